@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.25)
+project(envmap_conform VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+# Every layer's dependencies are found here, once.
+find_package(glm REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+find_package(Vulkan)
+find_package(glslang CONFIG)
+
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(oracles)
+add_subdirectory(drivers)
+add_subdirectory(suites)
+add_subdirectory(cli)

@@ -1,0 +1,28 @@
+// envmap-conform: the suite's command line.
+#include <cstdio>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "input.hpp"
+#include "oracle_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"envmap-conform: environment-mapping conformance of GL and Vulkan drivers"};
+  app.require_subcommand(1);
+  envmap::cli::addOracleCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    fmt::print(stderr, "envmap-conform: error: {}\n", e.what());
+    return 2;
+  } catch (const envmap::cli::InputError& e) {
+    fmt::print(stderr, "envmap-conform: error: {}\n", e.what());
+    return 2;
+  }
+  return 0;
+}

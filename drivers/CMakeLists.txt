@@ -1,0 +1,1 @@
+# Driver backends (added by the drivers issue).

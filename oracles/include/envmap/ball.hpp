@@ -1,0 +1,108 @@
+// Interval arithmetic for float32 shader expressions, as balls (centre, radius): the centre is
+// the exact value (evaluated in double from the float32 operands), the radius bounds how far any
+// conformant float32 evaluation can be from it. Each operation adds the error its precision row
+// allows; where the spec lets an implementation fuse a*b+c or reorder a sum, every legal form
+// has the same centre, so the union of their balls is the ball with the largest radius.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "envmap/float_bits.hpp"
+
+namespace envmap {
+
+// Precision of float32 shader arithmetic, per operation, in ULPs of the exact result.
+// GLSL 4.60 §4.7.1 (= Vulkan "Precision of Individual Operations"): a+b, a-b, a*b correctly
+// rounded, with the rounding mode undefined; a/b 2.5 ULP; inversesqrt 2 ULP; sqrt inherited from
+// 1.0/inversesqrt(); dot, reflect and refract inherited from their formulas; a*b+c may be fused
+// unless `precise`; denormals may be flushed to zero.
+struct ArithmeticPrecision {
+  double roundUlps;    // + - *: 0.5 = round to nearest, 1 = either neighbour
+  double divUlps;      // x / y
+  double invSqrtUlps;  // inversesqrt(x)
+  bool flushDenorms;   // a denormal input or result may become zero
+
+  // What a good implementation does: round to nearest, 1 ULP division and inversesqrt.
+  // Flushing stays allowed: it is what GPUs do (llvmpipe among them).
+  static ArithmeticPrecision strict() { return {0.5, 1.0, 1.0, true}; }
+  // What the spec text allows.
+  static ArithmeticPrecision spec() { return {1.0, 2.5, 2.0, true}; }
+};
+
+struct Ball {
+  double c = 0.0;  // exact value
+  double r = 0.0;  // every conformant result lies in [c - r, c + r]
+  bool contains(double x) const { return std::fabs(x - c) <= r; }
+  double lo() const { return c - r; }
+  double hi() const { return c + r; }
+};
+using BallVec = std::array<Ball, 3>;
+
+// The smallest ball centred on a's centre holding both a and b.
+inline Ball hull(Ball a, Ball b) {
+  return {a.c, std::max(a.r, b.r + std::fabs(b.c - a.c))};
+}
+
+class BallArithmetic {
+ public:
+  explicit BallArithmetic(const ArithmeticPrecision& p) : p_(p) {}
+
+  // An input exactly as the GPU receives it; a denormal may be flushed.
+  Ball in(float x) const {
+    return {double(x), p_.flushDenorms && isDenormal(x) ? std::fabs(double(x)) : 0.0};
+  }
+  BallVec in(float x, float y, float z) const { return {in(x), in(y), in(z)}; }
+
+  Ball add(Ball a, Ball b) const { return rounded(a.c + b.c, a.r + b.r, p_.roundUlps); }
+  Ball sub(Ball a, Ball b) const { return rounded(a.c - b.c, a.r + b.r, p_.roundUlps); }
+  Ball mul(Ball a, Ball b) const {
+    const double r = std::fabs(a.c) * b.r + std::fabs(b.c) * a.r + a.r * b.r;
+    return rounded(a.c * b.c, r, p_.roundUlps);
+  }
+  // 2 * a is exact in binary floating point (it only moves the exponent), barring overflow.
+  Ball twice(Ball a) const { return rounded(2.0 * a.c, 2.0 * a.r, 0.0); }
+  Ball neg(Ball a) const { return {-a.c, a.r}; }
+
+  // a*b + c, fused (one rounding) or not (two): the fused ball lies inside the unfused one
+  // (same centre, one error term fewer), so the union is the unfused ball.
+  Ball mad(Ball a, Ball b, Ball c) const { return add(mul(a, b), c); }
+
+  // dot(a, b) = a.x*b.x + a.y*b.y + a.z*b.z in each of the three summation orders, each
+  // product fused into its sum or not: the union of all of them.
+  Ball dot(const BallVec& a, const BallVec& b) const {
+    const Ball p0 = mul(a[0], b[0]), p1 = mul(a[1], b[1]), p2 = mul(a[2], b[2]);
+    const Ball s01 = add(add(p0, p1), p2);
+    const Ball s02 = add(add(p0, p2), p1);
+    const Ball s12 = add(add(p1, p2), p0);
+    return {s01.c, std::max({s01.r, s02.r, s12.r})};
+  }
+
+  // sqrt(k) over k's non-negative part, as the spec defines it: 1.0 / inversesqrt(k), with
+  // inversesqrt's relative error d1 and the division's d2, so
+  // sqrt(k)(1 - d2)/(1 + d1) <= result <= sqrt(k)(1 + d2)/(1 - d1).
+  Ball sqrt(Ball k) const {
+    const double d1 = p_.invSqrtUlps * 0x1p-23, d2 = p_.divUlps * 0x1p-23;
+    const double lo = std::sqrt(std::max(k.lo(), 0.0)) * (1.0 - d2) / (1.0 + d1);
+    const double hi = std::sqrt(std::max(k.hi(), 0.0)) * (1.0 + d2) / (1.0 - d1);
+    const double c = std::sqrt(std::max(k.c, 0.0));
+    return {c, std::max(c - lo, hi - c) + 0x1p-53 * c};
+  }
+
+ private:
+  // A result with exact value c, propagated radius r, rounded to float32 within `ulps` ULPs.
+  // The double evaluation of c itself is within 2^-53 |c|. A result beyond FLT_MAX may
+  // overflow to infinity; one that can reach the denormal range may be flushed to zero.
+  Ball rounded(double c, double r, double ulps) const {
+    const double m = std::fabs(c) + r;
+    if (m > kFloatMax) return {c, INFINITY};
+    r += ulps * ulpF32(m) + 0x1p-53 * std::fabs(c);
+    if (p_.flushDenorms && std::fabs(c) - r < kFloatMin) r = std::max(r, std::fabs(c));
+    return {c, r};
+  }
+
+  ArithmeticPrecision p_;
+};
+
+}  // namespace envmap

@@ -1,0 +1,126 @@
+// Cube-map face selection and texel lookup: the exact reference (layer 1) and what a conformant
+// sampler may return (layer 2).
+//
+// Face table: OpenGL 4.6 §8.13 Table 8.19 = Vulkan "Cube Map Face Selection and Transformations":
+//
+//   major axis  face (layer)  sc    tc        s = 1/2 (sc/|ma| + 1)
+//   +rx         +X (0)        -rz   -ry       t = 1/2 (tc/|ma| + 1)
+//   -rx         -X (1)        +rz   -ry
+//   +ry         +Y (2)        +rx   +rz       NEAREST: i = floor(s * size), clamped to the edge;
+//   -ry         -Y (3)        +rx   -rz       row j = 0 is the first row uploaded.
+//   +rz         +Z (4)        +rx   -ry
+//   -rz         -Z (5)        -rx   -ry
+//
+// Ties between major axes: GL lets the implementation pick any deterministic rule; Vulkan
+// recommends z over y and x, then y over x. The reference uses the Vulkan rule and the sign
+// *bit* picks + or - (rz = -0.0 selects -Z); the acceptance set holds every tied face.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <glm/vec3.hpp>
+
+#include "envmap/verdict.hpp"
+
+namespace envmap {
+
+enum class Face : uint8_t { PosX, NegX, PosY, NegY, PosZ, NegZ };  // value = array layer
+constexpr int kFaceCount = 6;
+
+std::string_view faceName(Face f);  // "+X" ... "-Z"
+std::optional<Face> faceFromName(std::string_view name);
+// The face on `axis` (0 = x, 1 = y, 2 = z) for a component with sign bit `negative`.
+constexpr Face faceOn(int axis, bool negative) {
+  return Face(2 * axis + (negative ? 1 : 0));
+}
+constexpr int axisOf(Face f) {
+  return int(f) / 2;
+}
+
+// A set of faces, one bit per layer.
+struct FaceSet {
+  uint8_t bits = 0;
+  void add(Face f) { bits |= uint8_t(1u << int(f)); }
+  bool has(Face f) const { return (bits >> int(f)) & 1u; }
+  int size() const { return __builtin_popcount(bits); }
+  std::string str() const;  // "+X|-Z", in layer order
+};
+
+// True when the spec defines a lookup of r: every component finite and the major axis at
+// least FLT_MIN (a GPU may flush denormals, so an all-denormal direction can become zero).
+bool isDefinedDirection(const glm::vec3& r);
+
+Face selectFace(const glm::vec3& r);    // Vulkan's recommended tie rule, sign bit picks +-
+FaceSet tiedFaces(const glm::vec3& r);  // every face whose |axis component| equals the major
+
+struct FaceCoord {
+  double s, t;
+};
+// s, t of r projected on face f (Table 8.19), in double from the float32 components. For a
+// face other than r's major one the values can leave [0, 1].
+FaceCoord faceCoord(const glm::vec3& r, Face f);
+
+struct Texel {
+  Face face;
+  int i, j;
+  bool operator==(const Texel&) const = default;
+};
+int nearestIndex(double s, int size);              // floor(s * size), clamped to [0, size - 1]
+Texel nearestTexel(const glm::vec3& r, int size);  // the exact reference texel
+
+// How far a conformant sampler's face coordinate may be from the exact one. Neither GL 4.6 §8.13
+// nor Vulkan states a float precision for the cube coordinate arithmetic, so the tiers follow
+// dEQP's LookupPrecision convention (coordinate bits, sub-texel bits, face tie tolerance):
+//   strict: |ds|, |dt| <= 2^-22 (a few float32 ULPs: s = sc*(0.5/|ma|) + 0.5 rounded in float
+//           is within 2^-23), no sub-texel snapping, faces only where the axes tie exactly;
+//   spec:   |ds|, |dt| <= 2^-20, plus Vulkan's texel-space snapping to subTexelPrecisionBits
+//           (at least 4, the spec's minimum), faces whose axes tie within 2^-20.
+struct LookupPrecision {
+  double coordError;  // absolute error of s and t on the face, where s, t are in [0, 1]
+  double texelSnap;   // extra error in texels from sub-texel snapping (2^-subTexelPrecisionBits)
+  double faceTie;     // relative: a face whose |axis| >= (1 - faceTie) |ma| may be selected
+
+  static LookupPrecision strict();
+  static LookupPrecision spec(int subTexelPrecisionBits = 4);
+  double texelError(int size) const { return coordError * size + texelSnap; }
+};
+
+// Texels i0..i1, j0..j1 (inclusive) of one face.
+struct TexelRange {
+  Face face;
+  int i0, i1, j0, j1;
+  bool contains(const Texel& t) const {
+    return t.face == face && t.i >= i0 && t.i <= i1 && t.j >= j0 && t.j <= j1;
+  }
+};
+
+// Every (face, texel) a conformant NEAREST lookup of r may return under one precision tier:
+// each face tied within precision, and on it each texel whose footprint meets the coordinate's
+// error interval [u - E, u + E], E = texelError(size).
+struct LookupAcceptance {
+  bool defined = false;  // false: the spec leaves this lookup undefined
+  Texel reference{};
+  FaceSet faces;
+  std::array<TexelRange, 3> ranges{};  // one per face in `faces` (at most 3, at a corner)
+  int rangeCount = 0;
+  bool contains(const Texel& t) const;
+};
+LookupAcceptance acceptLookup(const glm::vec3& r, int size, const LookupPrecision& p);
+
+struct LookupVerdict {
+  Verdict verdict;
+  // Texels from the exact coordinate to the returned texel's footprint on its face (0 when the
+  // coordinate lies inside it): how close to a boundary the driver chose the other texel.
+  double texelDistance;
+  // The larger of texelDistance / E and the face tie gap / faceTie, both of the spec tier:
+  // <= 1 is within what the spec allows.
+  double boundUnits;
+};
+LookupVerdict judgeLookup(const glm::vec3& r, int size, const Texel& got,
+                          const Tiers<LookupPrecision>& tiers = {});
+
+}  // namespace envmap

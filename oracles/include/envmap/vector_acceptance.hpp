@@ -1,0 +1,48 @@
+// Layer 2 for reflect() and refract(): the balls of results a conformant float32 implementation
+// may return (ball.hpp), and the verdict on a driver's result.
+//
+// reflect: GLSL 4.60 §8.5, precision inherited from I - 2.0 * dot(N, I) * N.
+// refract: inherited from eta * I - (eta * dot(N, I) + sqrt(k)) * N,
+//          k = 1.0 - eta * eta * (1.0 - dot(N, I) * dot(N, I)); k < 0 gives precisely 0.0.
+// Near total internal reflection the driver's k can fall on either side of 0: when k's ball
+// holds 0 the zero vector and the refracted ball are both accepted (never NaN); when k is
+// surely negative only the zero vector is.
+#pragma once
+
+#include <array>
+
+#include <glm/vec3.hpp>
+
+#include "envmap/ball.hpp"
+#include "envmap/verdict.hpp"
+
+namespace envmap {
+
+BallVec reflectBounds(const glm::vec3& I, const glm::vec3& N, const ArithmeticPrecision& p);
+
+struct RefractBounds {
+  Ball k;
+  BallVec t;              // the refracted vector for k's non-negative part
+  bool zeroAllowed;       // the driver's k may be negative: the zero vector is allowed
+  bool refractedAllowed;  // the driver's k may be >= 0: a vector in t is allowed
+};
+RefractBounds refractBounds(const glm::vec3& I, const glm::vec3& N, float eta,
+                            const ArithmeticPrecision& p);
+
+// Reflect and refract are defined for finite inputs of any length (GLSL 4.60 §8.5 asks for
+// unit vectors only for the physical meaning); Inf and NaN inputs are undefined.
+bool isDefinedVectorInput(const glm::vec3& I, const glm::vec3& N, float eta = 1.0f);
+
+struct VectorVerdict {
+  Verdict verdict;
+  std::array<double, 3> ulps;        // |got - exact| per component, in float32 ULPs of exact
+  std::array<double, 3> boundUnits;  // |got - exact| / spec-tier radius (<= 1: within spec)
+  bool nan;                          // a component of got is NaN
+};
+
+VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::vec3& got,
+                           const Tiers<ArithmeticPrecision>& tiers = {});
+VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, const glm::vec3& got,
+                           const Tiers<ArithmeticPrecision>& tiers = {});
+
+}  // namespace envmap

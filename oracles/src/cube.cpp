@@ -1,0 +1,158 @@
+#include "envmap/cube.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "envmap/float_bits.hpp"
+
+namespace envmap {
+namespace {
+
+constexpr std::array<std::string_view, kFaceCount> kFaceNames = {"+X", "-X", "+Y",
+                                                                 "-Y", "+Z", "-Z"};
+
+// Table 8.19, one row per face: sc = sSign * r[sAxis], tc = tSign * r[tAxis].
+struct FaceRow {
+  int sAxis, sSign, tAxis, tSign;
+};
+constexpr std::array<FaceRow, kFaceCount> kFaceTable = {{
+    {2, -1, 1, -1},  // +X: sc = -rz, tc = -ry
+    {2, +1, 1, -1},  // -X: sc = +rz, tc = -ry
+    {0, +1, 2, +1},  // +Y: sc = +rx, tc = +rz
+    {0, +1, 2, -1},  // -Y: sc = +rx, tc = -rz
+    {0, +1, 1, -1},  // +Z: sc = +rx, tc = -ry
+    {0, -1, 1, -1},  // -Z: sc = -rx, tc = -ry
+}};
+
+double majorMagnitude(const glm::vec3& r) {
+  return std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
+}
+
+int clampIndex(double u, int size) {
+  return std::clamp(static_cast<int>(std::max(std::floor(u), -1.0)), 0, size - 1);
+}
+
+// Distance from u to the interval [k, k + 1].
+double distanceToTexel(double u, int k) {
+  return std::max({0.0, double(k) - u, u - double(k + 1)});
+}
+
+}  // namespace
+
+std::string_view faceName(Face f) {
+  return kFaceNames[int(f)];
+}
+
+std::optional<Face> faceFromName(std::string_view name) {
+  for (int f = 0; f < kFaceCount; ++f)
+    if (kFaceNames[f] == name) return Face(f);
+  return std::nullopt;
+}
+
+std::string FaceSet::str() const {
+  std::string out;
+  for (int f = 0; f < kFaceCount; ++f) {
+    if (!has(Face(f))) continue;
+    if (!out.empty()) out += '|';
+    out += kFaceNames[f];
+  }
+  return out;
+}
+
+bool isDefinedDirection(const glm::vec3& r) {
+  return std::isfinite(r.x) && std::isfinite(r.y) && std::isfinite(r.z) &&
+         majorMagnitude(r) >= kFloatMin;
+}
+
+Face selectFace(const glm::vec3& r) {
+  const float ax = std::fabs(r.x), ay = std::fabs(r.y), az = std::fabs(r.z);
+  if (az >= ax && az >= ay) return faceOn(2, std::signbit(r.z));  // z beats y and x
+  if (ay >= ax) return faceOn(1, std::signbit(r.y));              // then y beats x
+  return faceOn(0, std::signbit(r.x));
+}
+
+FaceSet tiedFaces(const glm::vec3& r) {
+  const double ma = majorMagnitude(r);
+  FaceSet set;
+  for (int axis = 0; axis < 3; ++axis)
+    if (std::fabs(double(r[axis])) == ma) set.add(faceOn(axis, std::signbit(r[axis])));
+  return set;
+}
+
+FaceCoord faceCoord(const glm::vec3& r, Face f) {
+  const FaceRow& row = kFaceTable[int(f)];
+  const double ma = std::fabs(double(r[axisOf(f)]));
+  const double sc = row.sSign * double(r[row.sAxis]);
+  const double tc = row.tSign * double(r[row.tAxis]);
+  return {0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)};
+}
+
+int nearestIndex(double s, int size) {
+  return clampIndex(s * size, size);
+}
+
+Texel nearestTexel(const glm::vec3& r, int size) {
+  const Face f = selectFace(r);
+  const FaceCoord st = faceCoord(r, f);
+  return {f, nearestIndex(st.s, size), nearestIndex(st.t, size)};
+}
+
+LookupPrecision LookupPrecision::strict() {
+  return {0x1p-22, 0.0, 0.0};
+}
+
+LookupPrecision LookupPrecision::spec(int subTexelPrecisionBits) {
+  return {0x1p-20, std::ldexp(1.0, -subTexelPrecisionBits), 0x1p-20};
+}
+
+bool LookupAcceptance::contains(const Texel& t) const {
+  for (int k = 0; k < rangeCount; ++k)
+    if (ranges[k].contains(t)) return true;
+  return false;
+}
+
+LookupAcceptance acceptLookup(const glm::vec3& r, int size, const LookupPrecision& p) {
+  LookupAcceptance acc;
+  if (!isDefinedDirection(r)) return acc;
+  acc.defined = true;
+  acc.reference = nearestTexel(r, size);
+  const double ma = majorMagnitude(r);
+  const double e = p.texelError(size);
+  for (int axis = 0; axis < 3; ++axis) {
+    const double m = std::fabs(double(r[axis]));
+    if (m < ma * (1.0 - p.faceTie)) continue;
+    const Face f = faceOn(axis, std::signbit(r[axis]));
+    acc.faces.add(f);
+    const FaceCoord st = faceCoord(r, f);
+    const double u = st.s * size, v = st.t * size;
+    acc.ranges[acc.rangeCount++] = {f, clampIndex(u - e, size), clampIndex(u + e, size),
+                                    clampIndex(v - e, size), clampIndex(v + e, size)};
+  }
+  return acc;
+}
+
+LookupVerdict judgeLookup(const glm::vec3& r, int size, const Texel& got,
+                          const Tiers<LookupPrecision>& tiers) {
+  const LookupAcceptance strict = acceptLookup(r, size, tiers.strict);
+  if (!strict.defined) return {Verdict::Undefined, 0.0, 0.0};
+  const LookupAcceptance spec = acceptLookup(r, size, tiers.spec);
+
+  // How far the exact coordinate, projected on the returned face, lies from the returned texel.
+  const double ma = majorMagnitude(r);
+  const double m = std::fabs(double(r[axisOf(got.face)]));
+  const bool sameSign = got.face == faceOn(axisOf(got.face), std::signbit(r[axisOf(got.face)]));
+  double distance = INFINITY, faceUnits = INFINITY;
+  if (sameSign && m > 0.0) {
+    const FaceCoord st = faceCoord(r, got.face);
+    const double u = std::clamp(st.s * size, 0.0, double(size));
+    const double v = std::clamp(st.t * size, 0.0, double(size));
+    distance = std::max(distanceToTexel(u, got.i), distanceToTexel(v, got.j));
+    const double gap = (ma - m) / ma;
+    faceUnits = gap == 0.0 ? 0.0 : gap / tiers.spec.faceTie;
+  }
+  const double units = std::max(distance / tiers.spec.texelError(size), faceUnits);
+  const Verdict v = classify(got == strict.reference, strict.contains(got), spec.contains(got));
+  return {v, distance, units};
+}
+
+}  // namespace envmap

@@ -1,0 +1,102 @@
+#include "envmap/vector_acceptance.hpp"
+
+#include <cmath>
+
+namespace envmap {
+namespace {
+
+bool finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+bool isZero(const glm::vec3& v) {
+  return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
+}
+
+bool inside(const BallVec& b, const glm::vec3& v) {
+  return b[0].contains(v.x) && b[1].contains(v.y) && b[2].contains(v.z);
+}
+
+bool equalsRounded(const BallVec& b, const glm::vec3& v) {
+  for (int i = 0; i < 3; ++i)
+    if (float(b[i].c) != v[i]) return false;
+  return true;
+}
+
+// Errors of `got` against the exact value `exact` (centres), the spec tier's radii `spec`.
+VectorVerdict measure(Verdict v, const glm::vec3& got, const std::array<double, 3>& exact,
+                      const BallVec& spec) {
+  VectorVerdict out{v, {}, {}, std::isnan(got.x) || std::isnan(got.y) || std::isnan(got.z)};
+  for (int i = 0; i < 3; ++i) {
+    const double err = std::fabs(double(got[i]) - exact[i]);
+    out.ulps[i] = err / ulpF32(exact[i]);
+    out.boundUnits[i] = err == 0.0 ? 0.0 : err / spec[i].r;
+  }
+  return out;
+}
+
+}  // namespace
+
+BallVec reflectBounds(const glm::vec3& I, const glm::vec3& N, const ArithmeticPrecision& p) {
+  const BallArithmetic a(p);
+  const BallVec i = a.in(I.x, I.y, I.z), n = a.in(N.x, N.y, N.z);
+  const Ball d2 = a.twice(a.dot(n, i));  // 2.0 * dot(N, I)
+  BallVec r;
+  for (int c = 0; c < 3; ++c) r[c] = a.sub(i[c], a.mul(d2, n[c]));  // I - (2 dot) * N
+  return r;
+}
+
+RefractBounds refractBounds(const glm::vec3& I, const glm::vec3& N, float eta,
+                            const ArithmeticPrecision& p) {
+  const BallArithmetic a(p);
+  const BallVec i = a.in(I.x, I.y, I.z), n = a.in(N.x, N.y, N.z);
+  const Ball e = a.in(eta), one{1.0, 0.0};
+  const Ball d = a.dot(n, i);
+  const Ball sin2 = a.sub(one, a.mul(d, d));  // 1 - dot * dot
+  // k = 1 - (eta * eta) * sin2, or 1 - eta * (eta * sin2): the union of both orders.
+  const Ball k = hull(a.sub(one, a.mul(a.mul(e, e), sin2)), a.sub(one, a.mul(e, a.mul(e, sin2))));
+  const Ball v = a.mad(e, d, a.sqrt(k));  // eta * dot + sqrt(k)
+  RefractBounds out{k, {}, k.lo() < 0.0, k.hi() >= 0.0};
+  for (int c = 0; c < 3; ++c) out.t[c] = a.sub(a.mul(e, i[c]), a.mul(v, n[c]));
+  return out;
+}
+
+bool isDefinedVectorInput(const glm::vec3& I, const glm::vec3& N, float eta) {
+  return finite(I) && finite(N) && std::isfinite(eta);
+}
+
+VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::vec3& got,
+                           const Tiers<ArithmeticPrecision>& tiers) {
+  const BallVec strict = reflectBounds(I, N, tiers.strict);
+  const BallVec spec = reflectBounds(I, N, tiers.spec);
+  const std::array<double, 3> exact = {strict[0].c, strict[1].c, strict[2].c};
+  if (!isDefinedVectorInput(I, N)) return measure(Verdict::Undefined, got, exact, spec);
+  const Verdict v = classify(equalsRounded(strict, got), inside(strict, got), inside(spec, got));
+  return measure(v, got, exact, spec);
+}
+
+VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, const glm::vec3& got,
+                           const Tiers<ArithmeticPrecision>& tiers) {
+  const RefractBounds strict = refractBounds(I, N, eta, tiers.strict);
+  const RefractBounds spec = refractBounds(I, N, eta, tiers.spec);
+  const bool exactTir = strict.k.c < 0.0;
+  std::array<double, 3> exact = {0.0, 0.0, 0.0};
+  if (!exactTir) exact = {strict.t[0].c, strict.t[1].c, strict.t[2].c};
+  if (!isDefinedVectorInput(I, N, eta)) return measure(Verdict::Undefined, got, exact, spec.t);
+
+  const bool zero = isZero(got);
+  auto accepts = [&](const RefractBounds& b) {
+    return (b.zeroAllowed && zero) || (b.refractedAllowed && inside(b.t, got));
+  };
+  const bool isExact = exactTir ? zero : equalsRounded(strict.t, got);
+  VectorVerdict out =
+      measure(classify(isExact, accepts(strict), accepts(spec)), got, exact, spec.t);
+  if (zero && !exactTir && spec.zeroAllowed) {
+    // The zero vector near the critical angle: how close k came to the TIR side, in k's radius.
+    const double units = std::fabs(spec.k.c) / spec.k.r;
+    out.boundUnits = {units, units, units};
+  }
+  return out;
+}
+
+}  // namespace envmap
