@@ -4,13 +4,16 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "envmap/driver.hpp"
 #include "input.hpp"
 #include "oracle_command.hpp"
+#include "probe_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"envmap-conform: environment-mapping conformance of GL and Vulkan drivers"};
   app.require_subcommand(1);
   envmap::cli::addOracleCommand(app);
+  envmap::cli::addProbeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -23,6 +26,12 @@ int main(int argc, char** argv) {
   } catch (const envmap::cli::InputError& e) {
     fmt::print(stderr, "envmap-conform: error: {}\n", e.what());
     return 2;
+  } catch (const envmap::cli::NotSupported& e) {
+    fmt::print(stderr, "envmap-conform: not supported: {}\n", e.what());
+    return envmap::cli::kNotSupported;
+  } catch (const envmap::DriverError& e) {
+    fmt::print(stderr, "envmap-conform: driver error: {}\n", e.what());
+    return 1;
   }
   return 0;
 }

@@ -1,12 +1,35 @@
 # GoogleTest suites, one executable per layer, discovered into ctest with a label per layer.
+add_subdirectory(harness)
+
 add_executable(oracle_tests
   oracle/cube_test.cpp
   oracle/vector_test.cpp
   oracle/acceptance_test.cpp
-  oracle/cli_test.cpp)
-target_link_libraries(oracle_tests PRIVATE envmap_oracles fmt::fmt GTest::gtest_main)
+  oracle/cli_test.cpp
+  oracle/harness_test.cpp)
+target_link_libraries(oracle_tests PRIVATE envmap_harness fmt::fmt GTest::gtest_main)
+target_include_directories(oracle_tests PRIVATE .)
 target_compile_definitions(oracle_tests PRIVATE
   ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
   ENVMAP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/oracle/data")
 add_dependencies(oracle_tests envmap-conform)
 gtest_discover_tests(oracle_tests PROPERTIES LABELS oracle)
+
+# The driver suites: the same TEST_P table, one executable (and ctest label) per driver.
+foreach(driver gl vulkan)
+  set(name gl-osmesa)
+  if(driver STREQUAL vulkan)
+    set(name vulkan)
+  endif()
+  add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp)
+  if(driver STREQUAL vulkan)
+    target_sources(${driver}_tests PRIVATE drivers/vulkan_loader_test.cpp)
+  endif()
+  target_link_libraries(${driver}_tests PRIVATE envmap_drivers envmap_harness fmt::fmt
+    GTest::gtest_main)
+  target_include_directories(${driver}_tests PRIVATE .)
+  target_compile_definitions(${driver}_tests PRIVATE ENVMAP_DRIVERS="${name}"
+    ENVMAP_CLI="$<TARGET_FILE:envmap-conform>")
+  add_dependencies(${driver}_tests envmap-conform)
+  gtest_discover_tests(${driver}_tests PROPERTIES LABELS ${driver} DISCOVERY_TIMEOUT 60)
+endforeach()

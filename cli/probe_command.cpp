@@ -1,0 +1,106 @@
+#include "probe_command.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "envmap/driver.hpp"
+#include "input.hpp"
+
+namespace envmap::cli {
+namespace {
+
+struct Options {
+  std::string driver, probe, stage = "fragment", device, input = "-";
+  int size = 64;
+};
+
+std::vector<std::string> names(int count, std::string_view (*name)(int)) {
+  std::vector<std::string> out;
+  for (int i = 0; i < count; ++i) out.emplace_back(name(i));
+  return out;
+}
+
+// The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta].
+std::vector<glm::vec4> packInputs(ProbeKind kind, const std::vector<InputRow>& rows) {
+  std::vector<glm::vec4> in;
+  for (const InputRow& row : rows) {
+    const auto& v = row.values;
+    in.emplace_back(v[0], v[1], v[2], v.size() == 7 ? v[6] : 0.0f);
+    if (inputVec4s(kind) == 2) in.emplace_back(v[3], v[4], v[5], 0.0f);
+  }
+  return in;
+}
+
+std::string header(ProbeKind kind) {
+  const int columns = inputColumns(kind);
+  std::string h = columns == 3 ? "x,y,z" : "ix,iy,iz,nx,ny,nz";
+  if (columns == 7) h += ",eta";
+  if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";
+  if (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) h += ",tx,ty,tz";
+  if (samplesCube(kind)) h += ",face,i,j";
+  return h + "\n";
+}
+
+std::string texelColumns(ProbeKind kind, const glm::vec4& v, int size) {
+  const std::optional<Texel> t = decodeTexel(kind, v, size);
+  if (!t) return "none,,";  // not a value the cube map holds
+  return fmt::format("{},{},{}", faceName(t->face), t->i, t->j);
+}
+
+void runProbe(const Options& opt) {
+  const ProbeKind kind = *probeFromName(opt.probe);
+  const ProbeSetup setup{kind, *stageFromName(opt.stage), opt.size};
+  const std::vector<InputRow> rows = readRowsFrom(opt.input, inputColumns(kind));
+  DriverStart start = createDriver(opt.driver, {opt.device});
+  if (!start.driver) throw NotSupported(fmt::format("driver {}: {}", opt.driver, start.reason));
+  if (auto why = start.driver->unsupported(setup))
+    throw NotSupported(
+        fmt::format("driver {}: probe {} not supported: {}", opt.driver, opt.probe, *why));
+  const std::vector<glm::vec4> in = packInputs(kind, rows);
+  std::vector<glm::vec4> out(rows.size() * outputVec4s(kind));
+  if (!rows.empty()) start.driver->run(setup, in, out);
+
+  std::string csv = header(kind);
+  const int size = cubeSize(kind, opt.size), per = outputVec4s(kind);
+  for (size_t s = 0; s < rows.size(); ++s) {
+    for (size_t c = 0; c < rows[s].values.size(); ++c)
+      csv += fmt::format("{}{}", c ? "," : "", rows[s].values[c]);
+    const glm::vec4& o = out[s * per];
+    if (kind != ProbeKind::Lookup && kind != ProbeKind::Faces)
+      csv += fmt::format(",{:.9g},{:.9g},{:.9g}", o.x, o.y, o.z);
+    if (samplesCube(kind)) csv += "," + texelColumns(kind, out[s * per + per - 1], size);
+    csv += "\n";
+  }
+  std::fwrite(csv.data(), 1, csv.size(), stdout);
+}
+
+}  // namespace
+
+void addProbeCommand(CLI::App& app) {
+  auto opt = std::make_shared<Options>();
+  CLI::App* sub = app.add_subcommand(
+      "probe", "what a driver returns: run one probe on inputs given one per line");
+  sub->add_option("--driver", opt->driver, "driver to ask")
+      ->required()
+      ->check(CLI::IsMember(driverNames()));
+  sub->add_option("--probe", opt->probe, "probe kind")
+      ->required()
+      ->check(CLI::IsMember(names(kProbeKindCount, [](int k) { return probeName(ProbeKind(k)); })));
+  sub->add_option("--stage", opt->stage, "shader stage")
+      ->check(CLI::IsMember(names(2, [](int s) { return stageName(Stage(s)); })))
+      ->capture_default_str();
+  sub->add_option("--size", opt->size, "cube face size N (N x N); faces is always 1x1")
+      ->check(CLI::Range(1, 1 << 14))
+      ->capture_default_str();
+  sub->add_option("--device", opt->device, "vulkan: the first device whose name contains this");
+  sub->add_option("input", opt->input,
+                  "input file, or - for standard input; lines 'x y z' for lookup and faces, "
+                  "'ix iy iz nx ny nz' for reflect, plus ' eta' for refract")
+      ->capture_default_str();
+  sub->callback([opt] { runProbe(*opt); });
+}
+
+}  // namespace envmap::cli

@@ -1,0 +1,236 @@
+// gl-osmesa: OpenGL 4.5 core profile through OSMesa. The context renders into its own FBO of
+// RGBA32F textures (fragment stage) or writes an SSBO (compute stage, GL 4.3).
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>  // includes GL/gl.h, which must come before glext.h
+
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <map>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "backends.hpp"
+
+namespace envmap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+void check(const char* what) {
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw DriverError(fmt::format("{}: GL error 0x{:04x}", what, e));
+}
+
+GLuint compile(GLenum type, const std::string& source) {
+  const GLuint s = glCreateShader(type);
+  const char* text = source.c_str();
+  glShaderSource(s, 1, &text, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetShaderInfoLog(s, sizeof log, nullptr, log);
+    glDeleteShader(s);
+    throw DriverError(fmt::format("shader compile failed: {}", log));
+  }
+  return s;
+}
+
+GLuint link(std::initializer_list<GLuint> shaders) {
+  const GLuint p = glCreateProgram();
+  for (GLuint s : shaders) glAttachShader(p, s);
+  glLinkProgram(p);
+  for (GLuint s : shaders) glDeleteShader(s);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetProgramInfoLog(p, sizeof log, nullptr, log);
+    glDeleteProgram(p);
+    throw DriverError(fmt::format("program link failed: {}", log));
+  }
+  return p;
+}
+
+class GlOsmesaDriver final : public Driver {
+ public:
+  GlOsmesaDriver() {
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           4,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           5,
+                           0};
+    ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (!ctx_) throw DriverError("OSMesa could not create an OpenGL 4.5 core context");
+    if (!OSMesaMakeCurrent(ctx_, &pixel_, GL_UNSIGNED_BYTE, 1, 1)) {
+      OSMesaDestroyContext(ctx_);
+      throw DriverError("OSMesaMakeCurrent failed");
+    }
+    auto str = [](GLenum e) { return std::string(reinterpret_cast<const char*>(glGetString(e))); };
+    const std::string version = str(GL_VERSION);  // "4.5 (Core Profile) Mesa 22.3.6"
+    const auto mesa = version.find("Mesa");
+    id_ = {"gl-osmesa", "OpenGL " + version.substr(0, version.find(' ')) + " core",
+           str(GL_RENDERER), mesa == std::string::npos ? version : version.substr(mesa), 0};
+    glGenVertexArrays(1, &vao_);
+    glGenBuffers(1, &inputs_);
+    glGenBuffers(1, &params_);
+    glGenBuffers(1, &outputs_);
+    glGenFramebuffers(1, &fbo_);
+    glGenTextures(2, targets_);
+    for (GLuint t : targets_) {
+      glBindTexture(GL_TEXTURE_2D, t);
+      glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, kTargetWidth, kChunkSamples / kTargetWidth);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    for (int a = 0; a < 2; ++a)
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + a, GL_TEXTURE_2D, targets_[a],
+                             0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw DriverError("RGBA32F framebuffer is not complete");
+    check("driver setup");
+  }
+
+  ~GlOsmesaDriver() override {
+    for (auto& [key, program] : programs_) glDeleteProgram(program);
+    for (auto& [key, tex] : cubes_) glDeleteTextures(1, &tex);
+    glDeleteTextures(2, targets_);
+    glDeleteFramebuffers(1, &fbo_);
+    const GLuint buffers[] = {inputs_, params_, outputs_};
+    glDeleteBuffers(3, buffers);
+    glDeleteVertexArrays(1, &vao_);
+    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+    OSMesaDestroyContext(ctx_);
+  }
+
+  const DriverIdentity& identity() const override { return id_; }
+
+  std::optional<std::string> unsupported(const ProbeSetup& setup) const override {
+    GLint maxCube = 0;
+    glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube);
+    if (setup.faceSize < 1 || setup.faceSize > maxCube)
+      return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube);
+    return std::nullopt;
+  }
+
+ private:
+  void prepare(const ProbeSetup& setup) override {
+    glUseProgram(program(setup));
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, cube(setup));
+  }
+
+  void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
+                std::span<glm::vec4> out, DriverTimings& t) override {
+    const size_t outVec4s = outputVec4s(setup.kind);
+    auto start = Clock::now();
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, inputs_);
+    glBufferData(GL_SHADER_STORAGE_BUFFER, in.size_bytes(), in.data(), GL_STREAM_DRAW);
+    const uint32_t params[4] = {n, kTargetWidth, 0, 0};
+    glBindBufferBase(GL_UNIFORM_BUFFER, 1, params_);
+    glBufferData(GL_UNIFORM_BUFFER, sizeof params, params, GL_STREAM_DRAW);
+    glFinish();
+    t.upload += since(start);
+
+    start = Clock::now();
+    const GLsizei rows = GLsizei((n + kTargetWidth - 1) / kTargetWidth);
+    if (setup.stage == Stage::Fragment) {
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+      const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+      glDrawBuffers(GLsizei(outVec4s), bufs);
+      glViewport(0, 0, kTargetWidth, rows);
+      glBindVertexArray(vao_);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    } else {
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, outputs_);
+      glBufferData(GL_SHADER_STORAGE_BUFFER, out.size_bytes(), nullptr, GL_STREAM_READ);
+      glDispatchCompute((n + 63) / 64, 1, 1);
+      glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    }
+    glFinish();
+    t.execute += since(start);
+
+    start = Clock::now();
+    if (setup.stage == Stage::Fragment) {
+      staging_.resize(size_t(rows) * kTargetWidth);
+      glPixelStorei(GL_PACK_ALIGNMENT, 4);
+      for (size_t a = 0; a < outVec4s; ++a) {
+        glReadBuffer(GLenum(GL_COLOR_ATTACHMENT0 + a));
+        glReadPixels(0, 0, kTargetWidth, rows, GL_RGBA, GL_FLOAT, staging_.data());
+        for (uint32_t s = 0; s < n; ++s) out[s * outVec4s + a] = staging_[s];
+      }
+    } else {
+      glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, out.size_bytes(), out.data());
+    }
+    t.readback += since(start);
+    check("run");
+  }
+
+  GLuint program(const ProbeSetup& setup) {
+    const auto key = std::make_tuple(setup.kind, setup.stage);
+    if (auto it = programs_.find(key); it != programs_.end()) return it->second;
+    const GLuint p = setup.stage == Stage::Fragment
+                         ? link({compile(GL_VERTEX_SHADER, probeShaderSource(setup, true)),
+                                 compile(GL_FRAGMENT_SHADER, probeShaderSource(setup))})
+                         : link({compile(GL_COMPUTE_SHADER, probeShaderSource(setup))});
+    return programs_[key] = p;
+  }
+
+  // The probe's cube map, NEAREST, clamp to edge, base level only. GL's cube maps are not
+  // seamless unless GL_TEXTURE_CUBE_MAP_SEAMLESS is enabled; NEAREST never reads a neighbour.
+  GLuint cube(const ProbeSetup& setup) {
+    const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize));
+    if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
+    const CubeImage img = cubeImageFor(setup.kind, setup.faceSize);
+    GLuint tex = 0;
+    glGenTextures(1, &tex);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, tex);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    const size_t texels = size_t(img.size) * img.size;
+    for (int f = 0; f < kFaceCount; ++f) {
+      const GLenum target = GL_TEXTURE_CUBE_MAP_POSITIVE_X + f;
+      if (img.format == CubeImage::Format::Rgb8)  // as the seed uploads it
+        glTexImage2D(target, 0, GL_RGB8, img.size, img.size, 0, GL_RGB, GL_UNSIGNED_BYTE,
+                     img.rgb8.data() + f * texels * 3);
+      else
+        glTexImage2D(target, 0, GL_RGBA32F, img.size, img.size, 0, GL_RGBA, GL_FLOAT,
+                     img.rgba32f.data() + f * texels * 4);
+    }
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, 0);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+      glTexParameteri(GL_TEXTURE_CUBE_MAP, wrap, GL_CLAMP_TO_EDGE);
+    check("cube map upload");
+    return cubes_[key] = tex;
+  }
+
+  OSMesaContext ctx_ = nullptr;
+  uint32_t pixel_ = 0;  // the 1x1 default framebuffer OSMesa needs; probes render to fbo_
+  DriverIdentity id_;
+  GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
+  std::map<std::tuple<ProbeKind, Stage>, GLuint> programs_;
+  std::map<std::tuple<ProbeKind, int>, GLuint> cubes_;
+  std::vector<glm::vec4> staging_;
+};
+
+}  // namespace
+
+std::unique_ptr<Driver> createGlOsmesaDriver(const DriverOptions&) {
+  return std::make_unique<GlOsmesaDriver>();
+}
+
+}  // namespace envmap

@@ -1,0 +1,91 @@
+// The one interface every backend implements (model: amber::Engine).
+//
+// Lifecycle:
+//   1. createDriver(name, options) starts the API (instance/device or context). A name that is
+//      not compiled in, or a driver that cannot start here, gives no driver and the reason.
+//   2. identity() says what is running, for results and goldens.
+//   3. For each probe: unsupported(setup) is checked first (three outcomes: run, skip with the
+//      reason, fail); run(setup, inputs, outputs) then runs it on any number of samples. The
+//      backend compiles the probe's shaders and builds its cube map on first use and keeps
+//      them; it splits large batches into chunks internally, so memory stays bounded.
+//   4. Destroying the driver releases everything it created.
+// A driver is used from one thread at a time. Errors from the API throw DriverError.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "envmap/probe.hpp"
+
+namespace envmap {
+
+struct DriverError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct DriverIdentity {
+  std::string name;           // the factory name: "gl-osmesa", "vulkan"
+  std::string api;            // "OpenGL 4.5 core", "Vulkan 1.3.230"
+  std::string device;         // renderer / device name
+  std::string driverVersion;  // the driver's own version string
+  int subTexelPrecisionBits;  // Vulkan's limit; 0 where the API does not report one
+};
+
+// Seconds spent per phase of run(), summed over its chunks.
+struct DriverTimings {
+  double upload = 0.0;    // inputs to the device
+  double execute = 0.0;   // draw or dispatch, to completion
+  double readback = 0.0;  // results back to host memory
+  double total() const { return upload + execute + readback; }
+};
+
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  virtual const DriverIdentity& identity() const = 0;
+  // Why this driver cannot run `setup`, or nothing when it can.
+  virtual std::optional<std::string> unsupported(const ProbeSetup& setup) const = 0;
+  // inputs.size() == samples * inputVec4s(kind), outputs.size() == samples * outputVec4s(kind).
+  // Each output is what the driver returned, as raw float32 bits. Prepares the probe, then
+  // runs it in chunks of at most kChunkSamples.
+  DriverTimings run(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
+                    std::span<glm::vec4> outputs);
+
+ protected:
+  // Makes setup's shaders and cube map current, building them on first use.
+  virtual void prepare(const ProbeSetup& setup) = 0;
+  // Runs n <= kChunkSamples samples of the prepared probe, adding its phases' times to t.
+  virtual void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
+                        std::span<glm::vec4> out, DriverTimings& t) = 0;
+};
+
+struct DriverOptions {
+  std::string device;  // Vulkan: pick the first device whose name contains this (empty: first)
+};
+
+struct DriverStart {
+  std::unique_ptr<Driver> driver;  // null when the driver is not available
+  std::string reason;              // "not compiled in" or "not available here: <why>"
+};
+DriverStart createDriver(std::string_view name, const DriverOptions& options = {});
+
+// Every name the factory knows, compiled in or not.
+std::vector<std::string> driverNames();
+
+// Samples per draw or dispatch: a 1024 x 1024 render target, 16 MiB per RGBA32F attachment.
+constexpr uint32_t kChunkSamples = 1u << 20;
+constexpr uint32_t kTargetWidth = 1024;
+
+// The GLSL 4.50 source of a probe's stage, shared by GL and Vulkan: the #version line, the
+// probe's defines, drivers/shaders/probe.glsl and the stage's main. `vertex` gives the
+// full-screen triangle that the fragment stage draws with.
+std::string probeShaderSource(const ProbeSetup& setup, bool vertex = false);
+
+}  // namespace envmap

@@ -1,0 +1,83 @@
+// Probes: what one sample asks a driver, and how its inputs, outputs and cube map are laid out.
+// Shared by every backend (they differ only in how they run the same GLSL) and by the harness
+// that judges the readback.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "envmap/cube.hpp"
+
+namespace envmap {
+
+enum class ProbeKind : uint8_t {
+  Lookup,         // NEAREST sample of a cube map whose texels encode (face, i, j)
+  Faces,          // the seed's 1x1 cube map in six colours, 8-bit RGB
+  Reflect,        // reflect(I, N) as computed
+  Refract,        // refract(I, N, eta) as computed
+  EnvmapReflect,  // the seed's shaders end to end: R = reflect(I, N), then texture(cube, R)
+  EnvmapRefract,  // T = refract(I, N, eta), then texture(cube, T)
+};
+constexpr int kProbeKindCount = 6;
+
+enum class Stage : uint8_t {
+  Fragment,  // one fragment per sample, texture() as the seed's fragment shader does
+  Compute,   // one invocation per sample, textureLod(..., 0)
+};
+
+std::string_view probeName(ProbeKind k);  // "lookup", "faces", "reflect", ... "envmap-refract"
+std::optional<ProbeKind> probeFromName(std::string_view name);
+std::string_view stageName(Stage s);  // "fragment", "compute"
+std::optional<Stage> stageFromName(std::string_view name);
+
+// Per sample, the shader reads inputVec4s() vec4s (std430):
+//   lookup, faces:      [0] = direction (xyz)
+//   reflect, refract,
+//   envmap-*:           [0] = I (xyz), eta (w, refract only); [1] = N (xyz)
+// and writes outputVec4s() vec4s:
+//   lookup, faces:      [0] = the texel as sampled
+//   reflect, refract:   [0] = the vector (xyz)
+//   envmap-*:           [0] = the vector (xyz); [1] = the texel sampled with it
+int inputVec4s(ProbeKind k);
+int outputVec4s(ProbeKind k);
+bool samplesCube(ProbeKind k);  // every probe but reflect and refract
+// The face size the probe's cube map uses: faces is always 1x1, the others `requested`.
+int cubeSize(ProbeKind k, int requested);
+// The number of inputs the probe takes on one line of text: 3 for a direction, 6 for I and N,
+// 7 with eta.
+int inputColumns(ProbeKind k);
+
+// What to run: which probe, on which stage, with which cube face size.
+struct ProbeSetup {
+  ProbeKind kind = ProbeKind::Lookup;
+  Stage stage = Stage::Fragment;
+  int faceSize = 64;
+  bool operator==(const ProbeSetup&) const = default;
+};
+
+// A cube map's six faces, layer order +X -X +Y -Y +Z -Z, row j = 0 first, column i.
+struct CubeImage {
+  enum class Format { Rgba32f, Rgb8 };
+  Format format;
+  int size;
+  std::vector<float> rgba32f;  // 6 * size * size * 4, for Rgba32f
+  std::vector<uint8_t> rgb8;   // 6 * size * size * 3, for Rgb8
+};
+
+// Lookup and envmap-*: RGBA32F texels (face, i, j, 1), so the readback names the texel chosen.
+// Faces: the seed's colours red, green, blue, cyan, magenta, yellow for +X, -X, +Y, -Y, +Z, -Z.
+CubeImage cubeImageFor(ProbeKind k, int faceSize);
+
+// The texel a readback names: (face, i, j) from a texel id, or the face of a seed colour (i, j
+// = 0); nothing when the value is not one the cube map holds.
+std::optional<Texel> decodeTexelId(const glm::vec4& v, int size);
+std::optional<Texel> decodeFaceColour(const glm::vec4& v);
+std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size);
+
+}  // namespace envmap

@@ -1,0 +1,43 @@
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "envmap/driver.hpp"
+
+namespace envmap {
+
+// Generated from drivers/shaders/*.glsl at configure time (drivers/CMakeLists.txt).
+extern const char* const probe_glsl;
+extern const char* const fullscreen_vert_glsl;
+extern const char* const probe_frag_glsl;
+extern const char* const probe_comp_glsl;
+
+DriverTimings Driver::run(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
+                          std::span<glm::vec4> outputs) {
+  const size_t in = inputVec4s(setup.kind), out = outputVec4s(setup.kind);
+  const size_t samples = inputs.size() / in;
+  if (inputs.size() != samples * in || outputs.size() != samples * out)
+    throw DriverError("run: inputs and outputs do not match the probe's layout");
+  prepare(setup);
+  DriverTimings t;
+  for (size_t first = 0; first < samples; first += kChunkSamples) {
+    const uint32_t n = uint32_t(std::min<size_t>(kChunkSamples, samples - first));
+    runChunk(setup, n, inputs.subspan(first * in, n * in), outputs.subspan(first * out, n * out),
+             t);
+  }
+  return t;
+}
+
+std::string probeShaderSource(const ProbeSetup& setup, bool vertex) {
+  if (vertex) return std::string("#version 450\n") + fullscreen_vert_glsl;
+  static constexpr const char* kDefines[kProbeKindCount] = {
+      "PROBE_LOOKUP",  "PROBE_FACES",          "PROBE_REFLECT",
+      "PROBE_REFRACT", "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT"};
+  const bool fragment = setup.stage == Stage::Fragment;
+  return fmt::format("#version 450\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}",
+                     kDefines[int(setup.kind)], fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE",
+                     outputVec4s(setup.kind), probe_glsl,
+                     fragment ? probe_frag_glsl : probe_comp_glsl);
+}
+
+}  // namespace envmap

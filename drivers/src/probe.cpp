@@ -1,0 +1,92 @@
+#include "envmap/probe.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace envmap {
+namespace {
+
+constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
+    "lookup", "faces", "reflect", "refract", "envmap-reflect", "envmap-refract"};
+constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
+
+// The seed's colours, in layer order +X -X +Y -Y +Z -Z.
+constexpr uint8_t kSeedColours[kFaceCount][3] = {{255, 0, 0},   {0, 255, 0},   {0, 0, 255},
+                                                 {0, 255, 255}, {255, 0, 255}, {255, 255, 0}};
+
+bool isIndex(float v, int size) {
+  return v >= 0.0f && v < float(size) && v == std::floor(v);
+}
+
+}  // namespace
+
+std::string_view probeName(ProbeKind k) {
+  return kProbeNames[int(k)];
+}
+std::optional<ProbeKind> probeFromName(std::string_view name) {
+  for (int k = 0; k < kProbeKindCount; ++k)
+    if (kProbeNames[k] == name) return ProbeKind(k);
+  return std::nullopt;
+}
+std::string_view stageName(Stage s) {
+  return kStageNames[int(s)];
+}
+std::optional<Stage> stageFromName(std::string_view name) {
+  for (int s = 0; s < 2; ++s)
+    if (kStageNames[s] == name) return Stage(s);
+  return std::nullopt;
+}
+
+int inputVec4s(ProbeKind k) {
+  return k == ProbeKind::Lookup || k == ProbeKind::Faces ? 1 : 2;
+}
+int outputVec4s(ProbeKind k) {
+  return k == ProbeKind::EnvmapReflect || k == ProbeKind::EnvmapRefract ? 2 : 1;
+}
+bool samplesCube(ProbeKind k) {
+  return k != ProbeKind::Reflect && k != ProbeKind::Refract;
+}
+int cubeSize(ProbeKind k, int requested) {
+  return k == ProbeKind::Faces ? 1 : requested;
+}
+int inputColumns(ProbeKind k) {
+  if (inputVec4s(k) == 1) return 3;
+  return k == ProbeKind::Refract || k == ProbeKind::EnvmapRefract ? 7 : 6;
+}
+
+CubeImage cubeImageFor(ProbeKind k, int faceSize) {
+  const int size = cubeSize(k, faceSize);
+  if (k == ProbeKind::Faces) {
+    CubeImage img{CubeImage::Format::Rgb8, 1, {}, {}};
+    for (const auto& c : kSeedColours) img.rgb8.insert(img.rgb8.end(), c, c + 3);
+    return img;
+  }
+  CubeImage img{CubeImage::Format::Rgba32f, size, {}, {}};
+  img.rgba32f.reserve(size_t(6) * size * size * 4);
+  for (int f = 0; f < kFaceCount; ++f)
+    for (int j = 0; j < size; ++j)
+      for (int i = 0; i < size; ++i)
+        img.rgba32f.insert(img.rgba32f.end(), {float(f), float(i), float(j), 1.0f});
+  return img;
+}
+
+std::optional<Texel> decodeTexelId(const glm::vec4& v, int size) {
+  if (!isIndex(v.x, kFaceCount) || !isIndex(v.y, size) || !isIndex(v.z, size) || v.w != 1.0f)
+    return std::nullopt;
+  return Texel{Face(int(v.x)), int(v.y), int(v.z)};
+}
+
+std::optional<Texel> decodeFaceColour(const glm::vec4& v) {
+  for (int f = 0; f < kFaceCount; ++f) {
+    const uint8_t* c = kSeedColours[f];
+    if (v.x == c[0] / 255.0f && v.y == c[1] / 255.0f && v.z == c[2] / 255.0f && v.w == 1.0f)
+      return Texel{Face(f), 0, 0};
+  }
+  return std::nullopt;
+}
+
+std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size) {
+  return k == ProbeKind::Faces ? decodeFaceColour(v) : decodeTexelId(v, size);
+}
+
+}  // namespace envmap

@@ -1,0 +1,667 @@
+// vulkan: any Vulkan ICD through the loader (which honours VK_ICD_FILENAMES / VK_DRIVER_FILES).
+// Fragment stage: a full-screen triangle into RGBA32F colour attachments, copied to a host
+// buffer. Compute stage: a storage buffer. Every submission is waited for before the next, so
+// one descriptor set and one command buffer serve all runs.
+#include <vulkan/vulkan.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <map>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "backends.hpp"
+#include "glsl_to_spirv.hpp"
+
+namespace envmap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+void vk(VkResult r, const char* what) {
+  if (r != VK_SUCCESS) throw DriverError(fmt::format("{} failed: VkResult {}", what, int(r)));
+}
+
+std::string versionString(uint32_t v) {
+  return fmt::format("{}.{}.{}", VK_API_VERSION_MAJOR(v), VK_API_VERSION_MINOR(v),
+                     VK_API_VERSION_PATCH(v));
+}
+
+constexpr VkFormat kTargetFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkDeviceSize kVec4 = sizeof(glm::vec4);
+constexpr VkDeviceSize kTargetBytes = VkDeviceSize(kChunkSamples) * kVec4;  // one attachment
+constexpr uint32_t kTargetHeight = kChunkSamples / kTargetWidth;
+
+struct Buffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  void* mapped = nullptr;
+  VkDeviceSize size = 0;
+};
+
+struct Image {
+  VkImage image = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+};
+
+class VulkanDriver final : public Driver {
+ public:
+  explicit VulkanDriver(const DriverOptions& options) {
+    try {
+      createInstance();
+      pickDevice(options.device);
+      createDevice();
+      createSharedObjects();
+    } catch (...) {
+      release();
+      throw;
+    }
+  }
+
+  ~VulkanDriver() override { release(); }
+
+  const DriverIdentity& identity() const override { return id_; }
+
+  std::optional<std::string> unsupported(const ProbeSetup& setup) const override {
+    const uint32_t maxCube = limits_.maxImageDimensionCube;
+    if (setup.faceSize < 1 || uint32_t(setup.faceSize) > maxCube)
+      return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube);
+    return std::nullopt;
+  }
+
+ private:
+  // --- start-up and shut-down -------------------------------------------------------------
+
+  // Destroys whatever exists; null handles are no-ops, so a half-built driver is released too.
+  void release() {
+    if (!device_) {
+      if (instance_) vkDestroyInstance(instance_, nullptr);
+      return;
+    }
+    vkDeviceWaitIdle(device_);
+    for (auto& [key, p] : pipelines_) vkDestroyPipeline(device_, p, nullptr);
+    for (auto& [key, c] : cubes_) destroy(c);
+    for (int a = 0; a < 2; ++a) {
+      vkDestroyFramebuffer(device_, framebuffers_[a], nullptr);
+      vkDestroyRenderPass(device_, renderPasses_[a], nullptr);
+      destroy(targets_[a]);
+    }
+    for (Buffer* b : {&inputs_, &params_, &outputs_, &readback_}) destroy(*b);
+    vkDestroySampler(device_, sampler_, nullptr);
+    vkDestroyDescriptorPool(device_, descriptorPool_, nullptr);
+    vkDestroyPipelineLayout(device_, pipelineLayout_, nullptr);
+    vkDestroyDescriptorSetLayout(device_, setLayout_, nullptr);
+    vkDestroyFence(device_, fence_, nullptr);
+    vkDestroyCommandPool(device_, commandPool_, nullptr);
+    vkDestroyDevice(device_, nullptr);
+    vkDestroyInstance(instance_, nullptr);
+  }
+
+  void createInstance() {
+    uint32_t loaderVersion = VK_API_VERSION_1_0;
+    if (auto enumerate = reinterpret_cast<PFN_vkEnumerateInstanceVersion>(
+            vkGetInstanceProcAddr(nullptr, "vkEnumerateInstanceVersion")))
+      enumerate(&loaderVersion);
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "envmap-conform";
+    app.apiVersion = std::min<uint32_t>(loaderVersion, VK_API_VERSION_1_2);
+    VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    info.pApplicationInfo = &app;
+    const VkResult r = vkCreateInstance(&info, nullptr, &instance_);
+    if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
+      throw DriverError("no Vulkan ICD found (install one, or point VK_ICD_FILENAMES at its JSON)");
+    vk(r, "vkCreateInstance");
+    instanceVersion_ = app.apiVersion;
+  }
+
+  void pickDevice(const std::string& wanted) {
+    uint32_t count = 0;
+    vk(vkEnumeratePhysicalDevices(instance_, &count, nullptr), "vkEnumeratePhysicalDevices");
+    std::vector<VkPhysicalDevice> devices(count);
+    vk(vkEnumeratePhysicalDevices(instance_, &count, devices.data()), "vkEnumeratePhysicalDevices");
+    if (devices.empty()) throw DriverError("the Vulkan loader found no physical device");
+    std::vector<std::string> seen;
+    for (VkPhysicalDevice d : devices) {
+      VkPhysicalDeviceProperties p;
+      vkGetPhysicalDeviceProperties(d, &p);
+      seen.emplace_back(p.deviceName);
+      if (wanted.empty() || seen.back().find(wanted) != std::string::npos) {
+        physical_ = d;
+        properties_ = p;
+        break;
+      }
+    }
+    if (!physical_)
+      throw DriverError(fmt::format("no Vulkan device name contains '{}' (devices: {})", wanted,
+                                    fmt::join(seen, "; ")));
+    limits_ = properties_.limits;
+
+    uint32_t families = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &families, nullptr);
+    std::vector<VkQueueFamilyProperties> props(families);
+    vkGetPhysicalDeviceQueueFamilyProperties(physical_, &families, props.data());
+    const VkQueueFlags need = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+    for (family_ = 0; family_ < families && (props[family_].queueFlags & need) != need;) ++family_;
+    if (family_ == families)
+      throw DriverError(fmt::format("{} has no graphics+compute queue", properties_.deviceName));
+
+    std::string driverVersion = fmt::format("driverVersion 0x{:08x}", properties_.driverVersion);
+    if (VK_API_VERSION_MINOR(properties_.apiVersion) >= 2 &&
+        instanceVersion_ >= VK_API_VERSION_1_2) {
+      VkPhysicalDeviceDriverProperties driver{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_DRIVER_PROPERTIES};
+      VkPhysicalDeviceProperties2 p2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2};
+      p2.pNext = &driver;
+      vkGetPhysicalDeviceProperties2(physical_, &p2);
+      driverVersion = driver.driverInfo[0] ? driver.driverInfo : driver.driverName;
+    }
+    id_ = {"vulkan", "Vulkan " + versionString(properties_.apiVersion), properties_.deviceName,
+           driverVersion, int(limits_.subTexelPrecisionBits)};
+  }
+
+  void createDevice() {
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    queue.queueFamilyIndex = family_;
+    queue.queueCount = 1;
+    queue.pQueuePriorities = &priority;
+    VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    info.queueCreateInfoCount = 1;
+    info.pQueueCreateInfos = &queue;
+    vk(vkCreateDevice(physical_, &info, nullptr, &device_), "vkCreateDevice");
+    vkGetDeviceQueue(device_, family_, 0, &queue_);
+  }
+
+  void createSharedObjects() {
+    VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool.queueFamilyIndex = family_;
+    vk(vkCreateCommandPool(device_, &pool, nullptr, &commandPool_), "vkCreateCommandPool");
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = commandPool_;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    vk(vkAllocateCommandBuffers(device_, &alloc, &cmd_), "vkAllocateCommandBuffers");
+    VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    vk(vkCreateFence(device_, &fence, nullptr, &fence_), "vkCreateFence");
+
+    // Bindings as drivers/shaders/probe.glsl declares them.
+    const VkShaderStageFlags both = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
+    const VkDescriptorSetLayoutBinding bindings[] = {
+        {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr},
+        {1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
+        {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, both, nullptr},
+        {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
+    VkDescriptorSetLayoutCreateInfo layout{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    layout.bindingCount = 4;
+    layout.pBindings = bindings;
+    vk(vkCreateDescriptorSetLayout(device_, &layout, nullptr, &setLayout_), "descriptor layout");
+    VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    pl.setLayoutCount = 1;
+    pl.pSetLayouts = &setLayout_;
+    vk(vkCreatePipelineLayout(device_, &pl, nullptr, &pipelineLayout_), "pipeline layout");
+    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
+                                          {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
+                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
+    VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    dp.maxSets = 1;
+    dp.poolSizeCount = 3;
+    dp.pPoolSizes = sizes;
+    vk(vkCreateDescriptorPool(device_, &dp, nullptr, &descriptorPool_), "descriptor pool");
+    VkDescriptorSetAllocateInfo ds{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    ds.descriptorPool = descriptorPool_;
+    ds.descriptorSetCount = 1;
+    ds.pSetLayouts = &setLayout_;
+    vk(vkAllocateDescriptorSets(device_, &ds, &set_), "descriptor set");
+
+    // NEAREST, clamp to edge, base level only. Vulkan cube maps are always seamless
+    // (VK_EXT_non_seamless_cube_map aside); NEAREST never reads a neighbour face.
+    VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    s.magFilter = s.minFilter = VK_FILTER_NEAREST;
+    s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    vk(vkCreateSampler(device_, &s, nullptr, &sampler_), "vkCreateSampler");
+
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    const VkMemoryPropertyFlags host =
+        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    inputs_ = createBuffer(2 * kTargetBytes, storage, host, 0);
+    params_ = createBuffer(16, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, host, 0);
+    outputs_ = createBuffer(2 * kTargetBytes, storage, host, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+    readback_ = createBuffer(2 * kTargetBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, host,
+                             VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+    for (uint32_t a = 0; a < 2; ++a) {
+      targets_[a] =
+          createImage(kTargetFormat, kTargetWidth, kTargetHeight, 1,
+                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+      renderPasses_[a] = createRenderPass(a + 1);
+    }
+    for (uint32_t a = 0; a < 2; ++a) {
+      const VkImageView views[2] = {targets_[0].view, targets_[1].view};
+      VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+      fb.renderPass = renderPasses_[a];
+      fb.attachmentCount = a + 1;
+      fb.pAttachments = views;
+      fb.width = kTargetWidth;
+      fb.height = kTargetHeight;
+      fb.layers = 1;
+      vk(vkCreateFramebuffer(device_, &fb, nullptr, &framebuffers_[a]), "vkCreateFramebuffer");
+    }
+  }
+
+  // --- resources ------------------------------------------------------------------------
+
+  uint32_t memoryType(uint32_t typeBits, VkMemoryPropertyFlags need, VkMemoryPropertyFlags want) {
+    VkPhysicalDeviceMemoryProperties mem;
+    vkGetPhysicalDeviceMemoryProperties(physical_, &mem);
+    for (VkMemoryPropertyFlags flags : {need | want, need})
+      for (uint32_t i = 0; i < mem.memoryTypeCount; ++i)
+        if ((typeBits >> i & 1u) && (mem.memoryTypes[i].propertyFlags & flags) == flags) return i;
+    throw DriverError("no suitable Vulkan memory type");
+  }
+
+  VkDeviceMemory allocate(VkMemoryRequirements req, VkMemoryPropertyFlags need,
+                          VkMemoryPropertyFlags want) {
+    VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    info.allocationSize = req.size;
+    info.memoryTypeIndex = memoryType(req.memoryTypeBits, need, want);
+    VkDeviceMemory memory;
+    vk(vkAllocateMemory(device_, &info, nullptr, &memory), "vkAllocateMemory");
+    return memory;
+  }
+
+  Buffer createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, VkMemoryPropertyFlags need,
+                      VkMemoryPropertyFlags want) {
+    Buffer b;
+    b.size = size;
+    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    info.size = size;
+    info.usage = usage;
+    vk(vkCreateBuffer(device_, &info, nullptr, &b.buffer), "vkCreateBuffer");
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(device_, b.buffer, &req);
+    b.memory = allocate(req, need, want);
+    vk(vkBindBufferMemory(device_, b.buffer, b.memory, 0), "vkBindBufferMemory");
+    vk(vkMapMemory(device_, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
+    return b;
+  }
+
+  Image createImage(VkFormat format, uint32_t w, uint32_t h, uint32_t layers,
+                    VkImageUsageFlags usage) {
+    Image img;
+    VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    info.flags = layers == 6 ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
+    info.imageType = VK_IMAGE_TYPE_2D;
+    info.format = format;
+    info.extent = {w, h, 1};
+    info.mipLevels = 1;
+    info.arrayLayers = layers;
+    info.samples = VK_SAMPLE_COUNT_1_BIT;
+    info.tiling = VK_IMAGE_TILING_OPTIMAL;
+    info.usage = usage;
+    vk(vkCreateImage(device_, &info, nullptr, &img.image), "vkCreateImage");
+    VkMemoryRequirements req;
+    vkGetImageMemoryRequirements(device_, img.image, &req);
+    img.memory = allocate(req, 0, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    vk(vkBindImageMemory(device_, img.image, img.memory, 0), "vkBindImageMemory");
+    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view.image = img.image;
+    view.viewType = layers == 6 ? VK_IMAGE_VIEW_TYPE_CUBE : VK_IMAGE_VIEW_TYPE_2D;
+    view.format = format;
+    view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
+    vk(vkCreateImageView(device_, &view, nullptr, &img.view), "vkCreateImageView");
+    return img;
+  }
+
+  void destroy(Buffer& b) {
+    vkDestroyBuffer(device_, b.buffer, nullptr);
+    vkFreeMemory(device_, b.memory, nullptr);
+  }
+  void destroy(Image& i) {
+    vkDestroyImageView(device_, i.view, nullptr);
+    vkDestroyImage(device_, i.image, nullptr);
+    vkFreeMemory(device_, i.memory, nullptr);
+  }
+
+  VkRenderPass createRenderPass(uint32_t attachments) {
+    VkAttachmentDescription desc[2] = {};
+    VkAttachmentReference refs[2] = {};
+    for (uint32_t a = 0; a < attachments; ++a) {
+      desc[a].format = kTargetFormat;
+      desc[a].samples = VK_SAMPLE_COUNT_1_BIT;
+      desc[a].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+      desc[a].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+      desc[a].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+      desc[a].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+      desc[a].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+      desc[a].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+      refs[a] = {a, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    }
+    VkSubpassDescription subpass{};
+    subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+    subpass.colorAttachmentCount = attachments;
+    subpass.pColorAttachments = refs;
+    VkSubpassDependency after{};  // colour writes before the copy to the host buffer
+    after.srcSubpass = 0;
+    after.dstSubpass = VK_SUBPASS_EXTERNAL;
+    after.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    after.dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+    after.srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+    after.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    VkRenderPassCreateInfo info{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+    info.attachmentCount = attachments;
+    info.pAttachments = desc;
+    info.subpassCount = 1;
+    info.pSubpasses = &subpass;
+    info.dependencyCount = 1;
+    info.pDependencies = &after;
+    VkRenderPass pass;
+    vk(vkCreateRenderPass(device_, &info, nullptr, &pass), "vkCreateRenderPass");
+    return pass;
+  }
+
+  // --- probes ---------------------------------------------------------------------------
+
+  VkShaderModule shaderModule(const std::string& source, GlslStage stage) {
+    const std::vector<uint32_t> spirv = glslToSpirv(source, stage);
+    VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    info.codeSize = spirv.size() * sizeof(uint32_t);
+    info.pCode = spirv.data();
+    VkShaderModule m;
+    vk(vkCreateShaderModule(device_, &info, nullptr, &m), "vkCreateShaderModule");
+    return m;
+  }
+
+  VkPipeline pipelineFor(const ProbeSetup& setup) {
+    const auto key = std::make_tuple(setup.kind, setup.stage);
+    if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second;
+    VkPipeline p;
+    if (setup.stage == Stage::Compute) {
+      VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+      info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+      info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+      info.stage.module = shaderModule(probeShaderSource(setup), GlslStage::Compute);
+      info.stage.pName = "main";
+      info.layout = pipelineLayout_;
+      const VkResult r = vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &p);
+      vkDestroyShaderModule(device_, info.stage.module, nullptr);
+      vk(r, "vkCreateComputePipelines");
+    } else {
+      p = graphicsPipeline(setup);
+    }
+    return pipelines_[key] = p;
+  }
+
+  VkPipeline graphicsPipeline(const ProbeSetup& setup) {
+    const uint32_t attachments = uint32_t(outputVec4s(setup.kind));
+    VkPipelineShaderStageCreateInfo stages[2] = {
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
+    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    stages[0].module = shaderModule(probeShaderSource(setup, true), GlslStage::Vertex);
+    stages[0].pName = "main";
+    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[1].module = shaderModule(probeShaderSource(setup), GlslStage::Fragment);
+    stages[1].pName = "main";
+    VkPipelineVertexInputStateCreateInfo vertexInput{
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo assembly{
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo viewport{
+        VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    viewport.viewportCount = viewport.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo raster{
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    raster.polygonMode = VK_POLYGON_MODE_FILL;
+    raster.cullMode = VK_CULL_MODE_NONE;
+    raster.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo multisample{
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineColorBlendAttachmentState blend[2] = {};
+    for (auto& b : blend) b.colorWriteMask = 0xf;
+    VkPipelineColorBlendStateCreateInfo colour{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    colour.attachmentCount = attachments;
+    colour.pAttachments = blend;
+    const VkDynamicState dynamic[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    VkPipelineDynamicStateCreateInfo dyn{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dyn.dynamicStateCount = 2;
+    dyn.pDynamicStates = dynamic;
+    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+    info.stageCount = 2;
+    info.pStages = stages;
+    info.pVertexInputState = &vertexInput;
+    info.pInputAssemblyState = &assembly;
+    info.pViewportState = &viewport;
+    info.pRasterizationState = &raster;
+    info.pMultisampleState = &multisample;
+    info.pColorBlendState = &colour;
+    info.pDynamicState = &dyn;
+    info.layout = pipelineLayout_;
+    info.renderPass = renderPasses_[attachments - 1];
+    VkPipeline p;
+    const VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &p);
+    for (auto& s : stages) vkDestroyShaderModule(device_, s.module, nullptr);
+    vk(r, "vkCreateGraphicsPipelines");
+    return p;
+  }
+
+  // The seed's 8-bit RGB where the device samples R8G8B8_UNORM, else RGBA8 with alpha 255.
+  VkFormat rgb8Format() {
+    VkFormatProperties props;
+    vkGetPhysicalDeviceFormatProperties(physical_, VK_FORMAT_R8G8B8_UNORM, &props);
+    return (props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT)
+               ? VK_FORMAT_R8G8B8_UNORM
+               : VK_FORMAT_R8G8B8A8_UNORM;
+  }
+
+  const Image& cubeFor(const ProbeSetup& setup) {
+    const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize));
+    if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
+    const CubeImage img = cubeImageFor(setup.kind, setup.faceSize);
+    VkFormat format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    std::vector<uint8_t> bytes(
+        reinterpret_cast<const uint8_t*>(img.rgba32f.data()),
+        reinterpret_cast<const uint8_t*>(img.rgba32f.data() + img.rgba32f.size()));
+    if (img.format == CubeImage::Format::Rgb8) {
+      format = rgb8Format();
+      bytes = img.rgb8;
+      if (format == VK_FORMAT_R8G8B8A8_UNORM) {
+        bytes.clear();
+        for (size_t t = 0; t < img.rgb8.size(); t += 3)
+          bytes.insert(bytes.end(), {img.rgb8[t], img.rgb8[t + 1], img.rgb8[t + 2], 255});
+      }
+    }
+    const uint32_t size = uint32_t(img.size);
+    Image cube = createImage(format, size, size, 6,
+                             VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+    Buffer staging =
+        createBuffer(bytes.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, 0);
+    std::memcpy(staging.mapped, bytes.data(), bytes.size());
+    begin();
+    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 6};
+    barrier(cube.image, all, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+            VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
+            VK_PIPELINE_STAGE_TRANSFER_BIT);
+    VkBufferImageCopy copy{};  // six tightly packed layers, +X first
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
+    copy.imageExtent = {size, size, 1};
+    vkCmdCopyBufferToImage(cmd_, staging.buffer, cube.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           1, &copy);
+    barrier(cube.image, all, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_ACCESS_TRANSFER_WRITE_BIT,
+            VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+            VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    submitAndWait();
+    destroy(staging);
+    return cubes_[key] = cube;
+  }
+
+  void bindDescriptors(const Image& cube) {
+    const VkDescriptorBufferInfo in{inputs_.buffer, 0, VK_WHOLE_SIZE};
+    const VkDescriptorBufferInfo params{params_.buffer, 0, VK_WHOLE_SIZE};
+    const VkDescriptorBufferInfo out{outputs_.buffer, 0, VK_WHOLE_SIZE};
+    const VkDescriptorImageInfo image{sampler_, cube.view,
+                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w[4];
+    for (uint32_t b = 0; b < 4; ++b) {
+      w[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+      w[b].dstSet = set_;
+      w[b].dstBinding = b;
+      w[b].descriptorCount = 1;
+    }
+    w[0].descriptorType = w[3].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w[0].pBufferInfo = &in;
+    w[3].pBufferInfo = &out;
+    w[1].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+    w[1].pBufferInfo = &params;
+    w[2].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    w[2].pImageInfo = &image;
+    vkUpdateDescriptorSets(device_, 4, w, 0, nullptr);
+  }
+
+  void prepare(const ProbeSetup& setup) override {
+    pipeline_ = pipelineFor(setup);
+    bindDescriptors(cubeFor(setup));
+  }
+
+  void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
+                std::span<glm::vec4> out, DriverTimings& t) override {
+    const VkPipeline pipeline = pipeline_;
+    const uint32_t outVec4s = uint32_t(outputVec4s(setup.kind));
+    auto start = Clock::now();
+    std::memcpy(inputs_.mapped, in.data(), in.size_bytes());
+    const uint32_t params[4] = {n, kTargetWidth, 0, 0};
+    std::memcpy(params_.mapped, params, sizeof params);
+    t.upload += since(start);
+
+    start = Clock::now();
+    begin();
+    const uint32_t rows = (n + kTargetWidth - 1) / kTargetWidth;
+    if (setup.stage == Stage::Fragment) {
+      VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+      rp.renderPass = renderPasses_[outVec4s - 1];
+      rp.framebuffer = framebuffers_[outVec4s - 1];
+      rp.renderArea = {{0, 0}, {kTargetWidth, rows}};
+      vkCmdBeginRenderPass(cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
+      vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+      vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout_, 0, 1, &set_,
+                              0, nullptr);
+      const VkViewport vp{0.0f, 0.0f, float(kTargetWidth), float(rows), 0.0f, 1.0f};
+      vkCmdSetViewport(cmd_, 0, 1, &vp);
+      vkCmdSetScissor(cmd_, 0, 1, &rp.renderArea);
+      vkCmdDraw(cmd_, 3, 1, 0, 0);
+      vkCmdEndRenderPass(cmd_);
+      for (uint32_t a = 0; a < outVec4s; ++a) {
+        VkBufferImageCopy copy{};
+        copy.bufferOffset = a * kTargetBytes;
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {kTargetWidth, rows, 1};
+        vkCmdCopyImageToBuffer(cmd_, targets_[a].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               readback_.buffer, 1, &copy);
+      }
+      hostReadBarrier(VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+    } else {
+      vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+      vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_, 0, 1, &set_, 0,
+                              nullptr);
+      vkCmdDispatch(cmd_, (n + 63) / 64, 1, 1);
+      hostReadBarrier(VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
+    }
+    submitAndWait();
+    t.execute += since(start);
+
+    start = Clock::now();
+    if (setup.stage == Stage::Fragment) {
+      for (uint32_t a = 0; a < outVec4s; ++a) {
+        const auto* image = reinterpret_cast<const glm::vec4*>(
+            static_cast<const uint8_t*>(readback_.mapped) + a * kTargetBytes);
+        for (uint32_t s = 0; s < n; ++s) out[size_t(s) * outVec4s + a] = image[s];
+      }
+    } else {
+      std::memcpy(out.data(), outputs_.mapped, out.size_bytes());
+    }
+    t.readback += since(start);
+  }
+
+  // --- commands -------------------------------------------------------------------------
+
+  void begin() {
+    vk(vkResetCommandBuffer(cmd_, 0), "vkResetCommandBuffer");
+    VkCommandBufferBeginInfo info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    info.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    vk(vkBeginCommandBuffer(cmd_, &info), "vkBeginCommandBuffer");
+  }
+
+  void submitAndWait() {
+    vk(vkEndCommandBuffer(cmd_), "vkEndCommandBuffer");
+    VkSubmitInfo submit{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &cmd_;
+    vk(vkResetFences(device_, 1, &fence_), "vkResetFences");
+    vk(vkQueueSubmit(queue_, 1, &submit, fence_), "vkQueueSubmit");
+    vk(vkWaitForFences(device_, 1, &fence_, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  }
+
+  void barrier(VkImage image, VkImageSubresourceRange range, VkImageLayout from, VkImageLayout to,
+               VkAccessFlags srcAccess, VkAccessFlags dstAccess, VkPipelineStageFlags srcStage,
+               VkPipelineStageFlags dstStage) {
+    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    b.oldLayout = from;
+    b.newLayout = to;
+    b.srcAccessMask = srcAccess;
+    b.dstAccessMask = dstAccess;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = image;
+    b.subresourceRange = range;
+    vkCmdPipelineBarrier(cmd_, srcStage, dstStage, 0, 0, nullptr, 0, nullptr, 1, &b);
+  }
+
+  void hostReadBarrier(VkPipelineStageFlags stage, VkAccessFlags access) {
+    VkMemoryBarrier b{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    b.srcAccessMask = access;
+    b.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    vkCmdPipelineBarrier(cmd_, stage, VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &b, 0, nullptr, 0, nullptr);
+  }
+
+  VkInstance instance_ = VK_NULL_HANDLE;
+  uint32_t instanceVersion_ = VK_API_VERSION_1_0;
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkPhysicalDeviceProperties properties_{};
+  VkPhysicalDeviceLimits limits_{};
+  uint32_t family_ = 0;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue queue_ = VK_NULL_HANDLE;
+  VkCommandPool commandPool_ = VK_NULL_HANDLE;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
+  VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
+  VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;
+  VkSampler sampler_ = VK_NULL_HANDLE;
+  Buffer inputs_, params_, outputs_, readback_;
+  Image targets_[2];
+  VkRenderPass renderPasses_[2] = {};  // one and two colour attachments
+  VkFramebuffer framebuffers_[2] = {};
+  std::map<std::tuple<ProbeKind, Stage>, VkPipeline> pipelines_;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;  // the prepared probe's
+  std::map<std::tuple<ProbeKind, int>, Image> cubes_;
+  DriverIdentity id_;
+};
+
+}  // namespace
+
+std::unique_ptr<Driver> createVulkanDriver(const DriverOptions& options) {
+  return std::make_unique<VulkanDriver>(options);
+}
+
+}  // namespace envmap

@@ -1,0 +1,40 @@
+// Running build/envmap-conform as a user runs it, for the CLI tests.
+#pragma once
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+namespace envmap::test {
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+// `env` is prepended to the command line (e.g. "VK_ICD_FILENAMES=/x.json").
+inline CliRun runCli(const std::string& args, const std::string& stdinText = "",
+                     const std::string& env = "") {
+  // ctest runs tests in parallel: each process gets files of its own.
+  const std::string base = fmt::format("{}envmap_cli_{}", testing::TempDir(), getpid());
+  const std::string in = base + ".in", err = base + ".err";
+  std::ofstream(in) << stdinText;
+  const std::string cmd = fmt::format("{} '{}' {} < '{}' 2> '{}'", env, ENVMAP_CLI, args, in, err);
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  for (size_t n; (n = fread(buf, 1, sizeof buf, pipe)) > 0;) out.append(buf, n);
+  const int status = pclose(pipe);
+  std::stringstream errText;
+  errText << std::ifstream(err).rdbuf();
+  return {WEXITSTATUS(status), out, errText.str()};
+}
+
+}  // namespace envmap::test

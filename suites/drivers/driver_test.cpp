@@ -1,0 +1,171 @@
+// Every probe on every stage of the driver(s) this executable is built for (ENVMAP_DRIVERS),
+// judged sample by sample by the oracle's acceptance sets.
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "envmap/driver.hpp"
+#include "generators.hpp"
+#include "judge.hpp"
+
+namespace envmap {
+namespace {
+
+// One driver per name for the whole process, started on first use and released when the tests
+// end: before static destruction, because Mesa tears its threads down in its own atexit
+// handlers, and a context destroyed after them crashes.
+class SharedDrivers : public testing::Environment {
+ public:
+  static Driver* get(const std::string& name, std::string& reason) {
+    auto it = started_.find(name);
+    if (it == started_.end()) it = started_.emplace(name, createDriver(name)).first;
+    reason = it->second.reason;
+    return it->second.driver.get();
+  }
+  void TearDown() override { started_.clear(); }
+
+ private:
+  static inline std::map<std::string, DriverStart> started_;
+};
+const testing::Environment* const kSharedDrivers =
+    testing::AddGlobalTestEnvironment(new SharedDrivers);
+
+// Samples per case: ENVMAP_SAMPLES, else 2^18.
+size_t samplesPerCase() {
+  const char* env = std::getenv("ENVMAP_SAMPLES");
+  return env ? std::strtoull(env, nullptr, 10) : size_t(1) << 18;
+}
+
+struct ProbeCase {
+  const char* name;
+  ProbeKind kind;
+  int faceSize;
+};
+
+const ProbeCase kProbes[] = {
+    {"lookup64", ProbeKind::Lookup, 64},
+    {"lookup1", ProbeKind::Lookup, 1},
+    {"lookup256", ProbeKind::Lookup, 256},
+    {"faces", ProbeKind::Faces, 1},
+    {"reflect", ProbeKind::Reflect, 64},
+    {"refract", ProbeKind::Refract, 64},
+    {"envmap_reflect", ProbeKind::EnvmapReflect, 64},
+    {"envmap_refract", ProbeKind::EnvmapRefract, 64},
+};
+
+using Param = std::tuple<std::string, ProbeCase, Stage>;
+
+class DriverProbeTest : public testing::TestWithParam<Param> {
+ protected:
+  void SetUp() override {
+    const auto& [name, probe, stage] = GetParam();
+    std::string reason;
+    driver_ = SharedDrivers::get(name, reason);
+    if (!driver_) GTEST_SKIP() << "driver " << name << ": " << reason;
+    setup_ = {probe.kind, stage, probe.faceSize};
+    if (auto why = driver_->unsupported(setup_)) GTEST_SKIP() << *why;
+  }
+
+  std::vector<glm::vec4> inputs(size_t n, uint64_t seed) const {
+    static const std::vector<float> etas = iorSweep();
+    return randomInputs(setup_.kind, n, seed, etas);
+  }
+
+  std::vector<glm::vec4> run(const std::vector<glm::vec4>& in) {
+    std::vector<glm::vec4> out(in.size() / inputVec4s(setup_.kind) * outputVec4s(setup_.kind));
+    timings_ = driver_->run(setup_, in, out);
+    return out;
+  }
+
+  Driver* driver_ = nullptr;
+  ProbeSetup setup_;
+  DriverTimings timings_;
+};
+
+TEST_P(DriverProbeTest, RandomDirectionsWithinTheSpec) {
+  const size_t n = samplesPerCase();
+  const std::vector<glm::vec4> in = inputs(n, 0x5eed + int(setup_.kind));
+  const std::vector<glm::vec4> out = run(in);
+  CaseResult r = judgeCase(setup_, in, out, JudgeOptions::forDriver(driver_->identity()));
+  r.driver = timings_;
+  std::cout << driver_->identity().device << " | " << r.summary() << "\n";
+  RecordProperty("samples", std::to_string(r.samples));
+  RecordProperty("driver_ms", std::to_string(r.driver.total() * 1e3));
+  RecordProperty("oracle_ms", std::to_string(r.oracleSeconds * 1e3));
+  RecordProperty("quality_warnings", std::to_string(r.count(Verdict::QualityWarning)));
+  EXPECT_EQ(r.samples, n);
+  EXPECT_EQ(r.count(Verdict::Fail), 0u) << r.report();
+  // Unit directions on the sphere are all defined lookups and vectors; only a refracted zero
+  // vector (total internal reflection) makes the envmap-refract lookup undefined.
+  if (setup_.kind != ProbeKind::EnvmapRefract) {
+    EXPECT_EQ(r.count(Verdict::Undefined), 0u);
+  }
+}
+
+// A sample's result depends on nothing but its inputs: not on the batch size, nor on its
+// position in the batch, nor on crossing from one draw or dispatch chunk into the next.
+TEST_P(DriverProbeTest, IndependentOfBatchSizeAndPosition) {
+  const size_t n = 4096, per = inputVec4s(setup_.kind), outPer = outputVec4s(setup_.kind);
+  const std::vector<glm::vec4> in = inputs(n, 77);
+  const std::vector<glm::vec4> alone = run(in);
+
+  // The same samples at the end of a batch that straddles the first chunk boundary.
+  const size_t lead = kChunkSamples - n / 2;
+  std::vector<glm::vec4> big;
+  big.reserve((lead + n) * per);
+  for (size_t s = 0; s < lead; ++s)
+    big.insert(big.end(), &in[(s % n) * per], &in[(s % n) * per] + per);
+  big.insert(big.end(), in.begin(), in.end());
+  const std::vector<glm::vec4> bigOut = run(big);
+  EXPECT_EQ(std::memcmp(&bigOut[lead * outPer], alone.data(), alone.size() * sizeof(glm::vec4)), 0)
+      << "results changed when the samples moved across a chunk boundary";
+
+  // One at a time.
+  for (size_t s = 0; s < 8; ++s) {
+    const std::vector<glm::vec4> one(&in[s * per], &in[s * per] + per);
+    const std::vector<glm::vec4> got = run(one);
+    EXPECT_EQ(std::memcmp(got.data(), &alone[s * outPer], outPer * sizeof(glm::vec4)), 0)
+        << "sample " << s << " changed in a batch of one";
+  }
+}
+
+// 4M + 1 samples in one run(): the driver splits them into chunks of kChunkSamples, so its
+// memory stays bounded whatever the batch, and the last, partial chunk is judged too.
+TEST(LargeBatch, FourMillionLookupsInBoundedChunks) {
+  const char* name = ENVMAP_DRIVERS;
+  std::string reason;
+  Driver* driver = SharedDrivers::get(name, reason);
+  if (!driver) GTEST_SKIP() << "driver " << name << ": " << reason;
+  const ProbeSetup setup{ProbeKind::Lookup, Stage::Compute, 64};
+  const size_t n = (size_t(4) << 20) + 1;
+  const std::vector<glm::vec4> in = randomInputs(setup.kind, n, 11);
+  std::vector<glm::vec4> out(n);
+  const DriverTimings t = driver->run(setup, in, out);
+  CaseResult r = judgeCase(setup, in, out, JudgeOptions::forDriver(driver->identity()));
+  r.driver = t;
+  std::cout << driver->identity().device << " | " << r.summary() << "\n";
+  EXPECT_EQ(r.samples, n);
+  EXPECT_EQ(r.count(Verdict::Fail), 0u) << r.report();
+  EXPECT_EQ(r.count(Verdict::Exact) + r.count(Verdict::Allowed), n);
+}
+
+std::string caseName(const testing::TestParamInfo<Param>& info) {
+  std::string name = std::get<0>(info.param) + "_" + std::get<1>(info.param).name + "_" +
+                     std::string(stageName(std::get<2>(info.param)));
+  for (char& c : name)
+    if (c == '-') c = '_';
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Probes, DriverProbeTest,
+                         testing::Combine(testing::Values(ENVMAP_DRIVERS),
+                                          testing::ValuesIn(kProbes),
+                                          testing::Values(Stage::Fragment, Stage::Compute)),
+                         caseName);
+
+}  // namespace
+}  // namespace envmap

@@ -1,0 +1,70 @@
+// `envmap-conform probe` against the driver(s) of this executable: a user asking a driver
+// about a few directions gets the driver's own answers, one row per input line, in order.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "cli_run.hpp"
+#include "envmap/driver.hpp"
+
+namespace envmap {
+namespace {
+
+using test::runCli;
+
+class ProbeCliTest : public testing::TestWithParam<std::tuple<std::string, std::string>> {
+ protected:
+  void SetUp() override {
+    DriverStart start = createDriver(driver());
+    if (!start.driver) GTEST_SKIP() << "driver " << driver() << ": " << start.reason;
+  }
+  std::string driver() const { return std::get<0>(GetParam()); }
+  std::string probe(const std::string& kind, const std::string& input, int size = 64) {
+    const test::CliRun r = runCli(fmt::format("probe --driver {} --probe {} --stage {} --size {} -",
+                                              driver(), kind, std::get<1>(GetParam()), size),
+                                  input);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.out;
+  }
+};
+
+// Directions away from every texel boundary and face edge, so exactly one answer is right.
+TEST_P(ProbeCliTest, Lookup) {
+  EXPECT_EQ(probe("lookup", "-4 3 -1\n0.1 0.2 1\n", 8),
+            "x,y,z,face,i,j\n-4,3,-1,-X,3,1\n0.1,0.2,1,+Z,4,3\n");
+}
+
+TEST_P(ProbeCliTest, Faces) {
+  EXPECT_EQ(probe("faces", "-4 3 -1\n0.1 -2 0.3\n"),
+            "x,y,z,face,i,j\n-4,3,-1,-X,0,0\n0.1,-2,0.3,-Y,0,0\n");
+}
+
+TEST_P(ProbeCliTest, ReflectAndRefract) {
+  EXPECT_EQ(probe("reflect", "1 -1 0  0 1 0\n"),
+            "ix,iy,iz,nx,ny,nz,rx,ry,rz\n1,-1,0,0,1,0,1,1,0\n");
+  EXPECT_EQ(
+      probe("refract", "0.9 -0.1 0  0 1 0  1.5\n0 -1 0  0 1 0  0.5\n"),
+      "ix,iy,iz,nx,ny,nz,eta,tx,ty,tz\n0.9,-0.1,0,0,1,0,1.5,0,0,0\n0,-1,0,0,1,0,0.5,0,-1,0\n");
+}
+
+TEST_P(ProbeCliTest, EnvmapReflect) {
+  // R = (0.2, 1, 0.1) exactly: +Y, s = 0.6, t = 0.55 on a 64 x 64 face.
+  EXPECT_EQ(probe("envmap-reflect", "0.2 -1 0.1  0 1 0\n"),
+            "ix,iy,iz,nx,ny,nz,rx,ry,rz,face,i,j\n"
+            "0.2,-1,0.1,0,1,0,0.200000003,1,0.100000001,+Y,38,35\n");
+}
+
+std::string name(const testing::TestParamInfo<ProbeCliTest::ParamType>& info) {
+  std::string n = std::get<0>(info.param) + "_" + std::get<1>(info.param);
+  for (char& c : n)
+    if (c == '-') c = '_';
+  return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, ProbeCliTest,
+                         testing::Combine(testing::Values(ENVMAP_DRIVERS),
+                                          testing::Values("fragment", "compute")),
+                         name);
+
+}  // namespace
+}  // namespace envmap

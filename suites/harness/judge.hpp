@@ -1,0 +1,67 @@
+// Judging a readback: each sample against the oracle's acceptance sets, aggregated into a case
+// result (counts per verdict, worst samples, error maxima, timings). A pure function of
+// (inputs, readback, precision).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "envmap/cube.hpp"
+#include "envmap/driver.hpp"
+#include "envmap/vector_acceptance.hpp"
+
+namespace envmap {
+
+struct JudgeOptions {
+  Tiers<LookupPrecision> lookup;
+  Tiers<ArithmeticPrecision> arithmetic;
+  size_t worstCount = 8;  // samples kept for the failure message, worst first
+
+  // The spec tier's sub-texel snapping from what the driver reports (Vulkan), else the
+  // spec minimum of 4 bits.
+  static JudgeOptions forDriver(const DriverIdentity& id);
+};
+
+struct SampleVerdict {
+  Verdict verdict;
+  double boundUnits;  // spec-tier bound units, the worst over the sample's checks
+  double ulps;        // largest vector component error in ULPs (0 for lookups)
+};
+
+// One sample: its inputVec4s() inputs and outputVec4s() outputs.
+SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                          const JudgeOptions& opt);
+
+// "inputs ..., got ..., expected ..., allowed ..." for a failure message.
+std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                           const JudgeOptions& opt);
+
+struct WorstSample {
+  size_t index;
+  SampleVerdict verdict;
+  std::string detail;
+};
+
+struct CaseResult {
+  ProbeSetup setup;
+  uint64_t samples = 0;
+  std::array<uint64_t, kVerdictCount> counts{};
+  double maxBoundUnits = 0.0, maxUlps = 0.0;  // over judged (not undefined) samples
+  std::vector<WorstSample> worst;
+  DriverTimings driver;
+  double oracleSeconds = 0.0;
+
+  uint64_t count(Verdict v) const { return counts[int(v)]; }
+  std::string summary() const;  // one line: counts, maxima, timings
+  std::string report() const;   // summary and the worst samples, one per line
+};
+
+CaseResult judgeCase(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
+                     std::span<const glm::vec4> outputs, const JudgeOptions& opt);
+
+}  // namespace envmap
