@@ -7,7 +7,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-add_compile_options(-Wall -Wextra)
+add_compile_options(-Wall -Wextra -fno-math-errno)  # sqrt() as one instruction, no errno
 
 # Every layer's dependencies are found here, once.
 find_package(glm REQUIRED)
@@ -15,6 +15,8 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 find_package(Vulkan)

@@ -1,4 +1,5 @@
 # The envmap-conform command line, built as build/envmap-conform.
-add_executable(envmap-conform main.cpp input.cpp oracle_command.cpp probe_command.cpp)
-target_link_libraries(envmap-conform PRIVATE envmap_drivers envmap_oracles CLI11::CLI11 fmt::fmt)
+add_executable(envmap-conform main.cpp input.cpp oracle_command.cpp probe_command.cpp bench_command.cpp)
+target_link_libraries(envmap-conform PRIVATE envmap_drivers envmap_harness envmap_oracles CLI11::CLI11 fmt::fmt
+  nlohmann_json::nlohmann_json)
 set_target_properties(envmap-conform PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "bench_command.hpp"
 #include "envmap/driver.hpp"
 #include "input.hpp"
 #include "oracle_command.hpp"
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   envmap::cli::addOracleCommand(app);
   envmap::cli::addProbeCommand(app);
+  envmap::cli::addBenchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -17,12 +17,6 @@ struct Options {
   int size = 64;
 };
 
-std::vector<std::string> names(int count, std::string_view (*name)(int)) {
-  std::vector<std::string> out;
-  for (int i = 0; i < count; ++i) out.emplace_back(name(i));
-  return out;
-}
-
 // The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta].
 std::vector<glm::vec4> packInputs(ProbeKind kind, const std::vector<InputRow>& rows) {
   std::vector<glm::vec4> in;
@@ -88,9 +82,9 @@ void addProbeCommand(CLI::App& app) {
       ->check(CLI::IsMember(driverNames()));
   sub->add_option("--probe", opt->probe, "probe kind")
       ->required()
-      ->check(CLI::IsMember(names(kProbeKindCount, [](int k) { return probeName(ProbeKind(k)); })));
+      ->check(CLI::IsMember(probeNames()));
   sub->add_option("--stage", opt->stage, "shader stage")
-      ->check(CLI::IsMember(names(2, [](int s) { return stageName(Stage(s)); })))
+      ->check(CLI::IsMember(stageNames()))
       ->capture_default_str();
   sub->add_option("--size", opt->size, "cube face size N (N x N); faces is always 1x1")
       ->check(CLI::Range(1, 1 << 14))

@@ -6,7 +6,8 @@ add_executable(oracle_tests
   oracle/vector_test.cpp
   oracle/acceptance_test.cpp
   oracle/cli_test.cpp
-  oracle/harness_test.cpp)
+  oracle/harness_test.cpp
+  oracle/fast_path_test.cpp)
 target_link_libraries(oracle_tests PRIVATE envmap_harness fmt::fmt GTest::gtest_main)
 target_include_directories(oracle_tests PRIVATE .)
 target_compile_definitions(oracle_tests PRIVATE
@@ -26,10 +27,14 @@ foreach(driver gl vulkan)
     target_sources(${driver}_tests PRIVATE drivers/vulkan_loader_test.cpp)
   endif()
   target_link_libraries(${driver}_tests PRIVATE envmap_drivers envmap_harness fmt::fmt
-    GTest::gtest_main)
+    nlohmann_json::nlohmann_json GTest::gtest_main)
   target_include_directories(${driver}_tests PRIVATE .)
   target_compile_definitions(${driver}_tests PRIVATE ENVMAP_DRIVERS="${name}"
     ENVMAP_CLI="$<TARGET_FILE:envmap-conform>")
   add_dependencies(${driver}_tests envmap-conform)
   gtest_discover_tests(${driver}_tests PROPERTIES LABELS ${driver} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Throughput of the oracle kernels and of judging (Google Benchmark); not a ctest test.
+add_executable(oracle_benchmark bench/oracle_benchmark.cpp)
+target_link_libraries(oracle_benchmark PRIVATE envmap_harness benchmark::benchmark)

@@ -15,7 +15,7 @@ constexpr uint8_t kSeedColours[kFaceCount][3] = {{255, 0, 0},   {0, 255, 0},   {
                                                  {0, 255, 255}, {255, 0, 255}, {255, 255, 0}};
 
 bool isIndex(float v, int size) {
-  return v >= 0.0f && v < float(size) && v == std::floor(v);
+  return v >= 0.0f && v < float(size) && v == float(int(v));  // a whole number in range
 }
 
 }  // namespace
@@ -35,6 +35,13 @@ std::optional<Stage> stageFromName(std::string_view name) {
   for (int s = 0; s < 2; ++s)
     if (kStageNames[s] == name) return Stage(s);
   return std::nullopt;
+}
+
+std::vector<std::string> probeNames() {
+  return {kProbeNames.begin(), kProbeNames.end()};
+}
+std::vector<std::string> stageNames() {
+  return {kStageNames.begin(), kStageNames.end()};
 }
 
 int inputVec4s(ProbeKind k) {

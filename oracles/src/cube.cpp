@@ -28,8 +28,16 @@ double majorMagnitude(const glm::vec3& r) {
   return std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
 }
 
+// Component `axis` of r without glm's switch on the index, whose branches random directions
+// make unpredictable.
+float component(const glm::vec3& r, int axis) {
+  const float c[3] = {r.x, r.y, r.z};
+  return c[axis];
+}
+
+// floor(u) clamped to [0, size - 1]; u is within a few texels of the face.
 int clampIndex(double u, int size) {
-  return std::clamp(static_cast<int>(std::max(std::floor(u), -1.0)), 0, size - 1);
+  return std::clamp(floorToInt(u), 0, size - 1);
 }
 
 // Distance from u to the interval [k, k + 1].
@@ -65,10 +73,12 @@ bool isDefinedDirection(const glm::vec3& r) {
 }
 
 Face selectFace(const glm::vec3& r) {
+  // Written without branches: random directions make them unpredictable.
   const float ax = std::fabs(r.x), ay = std::fabs(r.y), az = std::fabs(r.z);
-  if (az >= ax && az >= ay) return faceOn(2, std::signbit(r.z));  // z beats y and x
-  if (ay >= ax) return faceOn(1, std::signbit(r.y));              // then y beats x
-  return faceOn(0, std::signbit(r.x));
+  const bool z = az >= ax && az >= ay;  // z beats y and x
+  const bool y = !z && ay >= ax;        // then y beats x
+  const int axis = 2 * z + y;
+  return faceOn(axis, std::signbit(component(r, axis)));
 }
 
 FaceSet tiedFaces(const glm::vec3& r) {
@@ -81,9 +91,9 @@ FaceSet tiedFaces(const glm::vec3& r) {
 
 FaceCoord faceCoord(const glm::vec3& r, Face f) {
   const FaceRow& row = kFaceTable[int(f)];
-  const double ma = std::fabs(double(r[axisOf(f)]));
-  const double sc = row.sSign * double(r[row.sAxis]);
-  const double tc = row.tSign * double(r[row.tAxis]);
+  const double ma = std::fabs(double(component(r, axisOf(f))));
+  const double sc = row.sSign * double(component(r, row.sAxis));
+  const double tc = row.tSign * double(component(r, row.tAxis));
   return {0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)};
 }
 
@@ -133,8 +143,9 @@ LookupAcceptance acceptLookup(const glm::vec3& r, int size, const LookupPrecisio
 
 LookupVerdict judgeLookup(const glm::vec3& r, int size, const Texel& got,
                           const Tiers<LookupPrecision>& tiers) {
+  if (!isDefinedDirection(r)) return {Verdict::Undefined, 0.0, 0.0};
+  if (got == nearestTexel(r, size)) return {Verdict::Exact, 0.0, 0.0};  // the common case
   const LookupAcceptance strict = acceptLookup(r, size, tiers.strict);
-  if (!strict.defined) return {Verdict::Undefined, 0.0, 0.0};
   const LookupAcceptance spec = acceptLookup(r, size, tiers.spec);
 
   // How far the exact coordinate, projected on the returned face, lies from the returned texel.

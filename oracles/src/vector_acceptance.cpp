@@ -35,7 +35,86 @@ VectorVerdict measure(Verdict v, const glm::vec3& got, const std::array<double, 
   return out;
 }
 
+// reflect's exact centre, in the order of operations reflectBounds uses, so the doubles agree.
+struct ReflectCentre {
+  std::array<double, 3> p;  // N_j * I_j
+  double d, d2;             // dot(N, I), 2 dot(N, I)
+  std::array<double, 3> c;  // I - d2 * N
+};
+ReflectCentre reflectCentre(const glm::vec3& I, const glm::vec3& N) {
+  ReflectCentre r;
+  for (int j = 0; j < 3; ++j) r.p[j] = double(N[j]) * double(I[j]);
+  r.d = (r.p[0] + r.p[1]) + r.p[2];
+  r.d2 = 2.0 * r.d;
+  for (int i = 0; i < 3; ++i) r.c[i] = double(I[i]) - r.d2 * double(N[i]);
+  return r;
+}
+
+// Each term below is one term of reflectBounds' radius, at a magnitude no larger than the
+// ball's (|c| instead of |c| + r): the rounding of each product N_j I_j and of the sum, carried
+// through 2 dot * N_i; the rounding of that product; the rounding of the final subtraction.
+// Every term is one rounding error, so the floor is roundUlps times this sum of ULPs.
+std::array<double, 3> floorUlps(const ReflectCentre& r, const glm::vec3& N) {
+  const double dot = ulpF32(r.d) + ulpF32(r.p[0]) + ulpF32(r.p[1]) + ulpF32(r.p[2]);
+  std::array<double, 3> f;
+  for (int i = 0; i < 3; ++i) {
+    const double n = std::fabs(double(N[i]));
+    f[i] = ulpF32(r.c[i]) + ulpF32(r.d2 * n) + 2.0 * n * dot;
+  }
+  return f;
+}
+
 }  // namespace
+
+std::array<double, 3> reflectRadiusFloor(const glm::vec3& I, const glm::vec3& N,
+                                         const ArithmeticPrecision& p) {
+  std::array<double, 3> f = floorUlps(reflectCentre(I, N), N);
+  for (double& x : f) x *= p.roundUlps;
+  return f;
+}
+
+std::optional<QuickVerdict> quickJudgeReflect(const glm::vec3& I, const glm::vec3& N,
+                                              const glm::vec3& got,
+                                              const Tiers<ArithmeticPrecision>& tiers) {
+  if (!isDefinedVectorInput(I, N) || !finite(got)) return std::nullopt;
+  const ReflectCentre r = reflectCentre(I, N);
+  double err[3], ulps = 0.0;
+  bool exact = true;
+  for (int i = 0; i < 3; ++i) {
+    err[i] = std::fabs(double(got[i]) - r.c[i]);
+    ulps = std::max(ulps, err[i] / ulpF32(r.c[i]));
+    exact = exact && float(r.c[i]) == got[i];
+  }
+  if (exact) return QuickVerdict{Verdict::Exact, 0.0, ulps};
+  const std::array<double, 3> f = floorUlps(r, N);
+  double units = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (err[i] > tiers.strict.roundUlps * f[i]) return std::nullopt;
+    units = std::max(units, err[i] / (tiers.spec.roundUlps * f[i]));
+  }
+  return QuickVerdict{Verdict::Allowed, units, ulps};
+}
+
+std::optional<QuickVerdict> quickJudgeRefract(const glm::vec3& I, const glm::vec3& N, float eta,
+                                              const glm::vec3& got) {
+  if (!isDefinedVectorInput(I, N, eta)) return std::nullopt;
+  // refractBounds' centres: dot, sin2 = 1 - d d, k = 1 - (eta eta) sin2, v = eta d + sqrt(k).
+  const double e = eta;
+  const double d = (double(N.x) * I.x + double(N.y) * I.y) + double(N.z) * I.z;
+  const double k = 1.0 - (e * e) * (1.0 - d * d);
+  if (k < 0.0) {
+    if (!isZero(got)) return std::nullopt;
+    return QuickVerdict{Verdict::Exact, 0.0, 0.0};
+  }
+  const double v = e * d + std::sqrt(k);
+  double ulps = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double c = e * double(I[i]) - v * double(N[i]);
+    if (float(c) != got[i]) return std::nullopt;
+    ulps = std::max(ulps, std::fabs(double(got[i]) - c) / ulpF32(c));
+  }
+  return QuickVerdict{Verdict::Exact, 0.0, ulps};
+}
 
 BallVec reflectBounds(const glm::vec3& I, const glm::vec3& N, const ArithmeticPrecision& p) {
   const BallArithmetic a(p);

@@ -11,6 +11,7 @@
 #include "envmap/driver.hpp"
 #include "generators.hpp"
 #include "judge.hpp"
+#include "stream.hpp"
 
 namespace envmap {
 namespace {
@@ -34,10 +35,10 @@ class SharedDrivers : public testing::Environment {
 const testing::Environment* const kSharedDrivers =
     testing::AddGlobalTestEnvironment(new SharedDrivers);
 
-// Samples per case: ENVMAP_SAMPLES, else 2^18.
+// Samples per case: ENVMAP_SAMPLES, else 2^20.
 size_t samplesPerCase() {
   const char* env = std::getenv("ENVMAP_SAMPLES");
-  return env ? std::strtoull(env, nullptr, 10) : size_t(1) << 18;
+  return env ? std::strtoull(env, nullptr, 10) : size_t(1) << 20;
 }
 
 struct ProbeCase {
@@ -88,10 +89,12 @@ class DriverProbeTest : public testing::TestWithParam<Param> {
 
 TEST_P(DriverProbeTest, RandomDirectionsWithinTheSpec) {
   const size_t n = samplesPerCase();
-  const std::vector<glm::vec4> in = inputs(n, 0x5eed + int(setup_.kind));
-  const std::vector<glm::vec4> out = run(in);
-  CaseResult r = judgeCase(setup_, in, out, JudgeOptions::forDriver(driver_->identity()));
-  r.driver = timings_;
+  StreamPlan plan;
+  plan.setup = setup_;
+  plan.samples = n;
+  plan.seed = 0x5eed + int(setup_.kind);
+  plan.judge = JudgeOptions::forDriver(driver_->identity());
+  const CaseResult r = verifyStream(*driver_, plan);
   std::cout << driver_->identity().device << " | " << r.summary() << "\n";
   RecordProperty("samples", std::to_string(r.samples));
   RecordProperty("driver_ms", std::to_string(r.driver.total() * 1e3));
@@ -145,7 +148,7 @@ TEST(LargeBatch, FourMillionLookupsInBoundedChunks) {
   const std::vector<glm::vec4> in = randomInputs(setup.kind, n, 11);
   std::vector<glm::vec4> out(n);
   const DriverTimings t = driver->run(setup, in, out);
-  CaseResult r = judgeCase(setup, in, out, JudgeOptions::forDriver(driver->identity()));
+  CaseResult r = judgeCase(setup, in, out, JudgeOptions::forDriver(driver->identity()), 0, 2);
   r.driver = t;
   std::cout << driver->identity().device << " | " << r.summary() << "\n";
   EXPECT_EQ(r.samples, n);

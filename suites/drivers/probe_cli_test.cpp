@@ -1,8 +1,10 @@
 // `envmap-conform probe` against the driver(s) of this executable: a user asking a driver
 // about a few directions gets the driver's own answers, one row per input line, in order.
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
 #include "envmap/driver.hpp"
@@ -65,6 +67,40 @@ INSTANTIATE_TEST_SUITE_P(Cli, ProbeCliTest,
                          testing::Combine(testing::Values(ENVMAP_DRIVERS),
                                           testing::Values("fragment", "compute")),
                          name);
+
+}  // namespace
+}  // namespace envmap
+
+namespace envmap {
+namespace {
+
+// `bench` on this driver: a record per (probe, stage) in the JSON file, with every field.
+TEST(BenchCli, WritesOneRecordPerCase) {
+  const std::string driver = ENVMAP_DRIVERS;
+  DriverStart start = createDriver(driver);
+  if (!start.driver) GTEST_SKIP() << "driver " << driver << ": " << start.reason;
+  start.driver.reset();
+  const std::string json =
+      testing::TempDir() + "envmap_bench_" + std::to_string(getpid()) + ".json";
+  const test::CliRun r = test::runCli(fmt::format(
+      "bench --driver {} --probe lookup reflect --stage compute --samples 70000 --repeats 2 "
+      "--json '{}'",
+      driver, json));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream file(json);
+  const nlohmann::json records = nlohmann::json::parse(file);
+  ASSERT_EQ(records.size(), 2u);
+  for (const auto& rec : records) {
+    for (const char* key : {"driver", "probe", "stage", "samples", "driver_s", "oracle_s",
+                            "harness_s", "total_s", "verified_per_s", "peak_rss_mib"})
+      EXPECT_TRUE(rec.contains(key)) << key;
+    EXPECT_EQ(rec["samples"], 70000);
+    EXPECT_EQ(rec["fails"], 0);
+    EXPECT_GT(rec["driver_s"].get<double>(), 0.0);
+    EXPECT_NEAR(rec["verified_per_s"].get<double>(), 70000 / rec["total_s"].get<double>(), 1.0);
+  }
+  EXPECT_EQ(records[1]["probe"], "reflect");
+}
 
 }  // namespace
 }  // namespace envmap

@@ -1,7 +1,7 @@
 #include "generators.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "envmap/materials.hpp"
 
@@ -17,29 +17,75 @@ std::vector<float> iorSweep(int denseSteps) {
   return etas;
 }
 
+namespace {
+
+// A 32-bit integer hash with low bias (C. Wellons' "lowbias32"): the counter-based generator.
+inline uint32_t hash32(uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352du;
+  x ^= x >> 15;
+  x *= 0x846ca68bu;
+  x ^= x >> 16;
+  return x;
+}
+
+// Uniform on the unit sphere from two uniforms (Archimedes: z uniform in [-1, 1], the angle
+// uniform): z = 1 - 2 u, (x, y) = sqrt(1 - z^2) (cos 2 pi v, sin 2 pi v). cos and sin are
+// minimax polynomials on the octant after an exact quadrant reduction (error < 1e-7, so
+// |v| = 1 within float32 rounding), written without branches so the loop vectorizes.
+inline void unitVector(uint32_t hu, uint32_t hv, float* out) {
+  const float u = float(hu >> 8) * 0x1p-24f, v = float(hv >> 8) * 0x1p-24f;  // [0, 1)
+  const float z = 1.0f - 2.0f * u;
+  const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+  const float q = float(int(v * 4.0f + 0.5f));      // quadrant 0..4: round(4 v), exact
+  const float t = (v * 4.0f - q) * 1.57079632679f;  // [-pi/4, pi/4]
+  const float t2 = t * t;
+  const float sn =
+      t * (1.0f + t2 * (-1.66666546e-1f + t2 * (8.33216087e-3f + t2 * -1.95152959e-4f)));
+  const float cs =
+      1.0f + t2 * (-0.5f + t2 * (4.16666418e-2f + t2 * (-1.38873163e-3f + t2 * 2.44331571e-5f)));
+  const int quadrant = int(q) & 3;
+  const float c = quadrant == 0 ? cs : quadrant == 1 ? -sn : quadrant == 2 ? -cs : sn;
+  const float s = quadrant == 0 ? sn : quadrant == 1 ? cs : quadrant == 2 ? -sn : -cs;
+  out[0] = r * c;
+  out[1] = r * s;
+  out[2] = z;
+  out[3] = 0.0f;
+}
+
+// `per` unit vectors for each of samples [first, first + n), into f (4 floats each). Built
+// for AVX2 and baseline x86-64 like the oracle's batch kernels; the same floats either way.
+template <int per>
+__attribute__((target_clones("avx2", "default"))) void unitVectors(uint32_t key, uint64_t first,
+                                                                   size_t n, float* f) {
+  for (size_t k = 0; k < n; ++k) {
+    const uint64_t s = first + k;
+    const uint32_t base = hash32(key ^ hash32(uint32_t(s >> 30))) + uint32_t(s) * 4u;
+    for (int v = 0; v < per; ++v)
+      unitVector(hash32(base + 2u * v), hash32(base + 2u * v + 1u), f + 4 * (per * k + v));
+  }
+}
+
+}  // namespace
+
+void randomInputs(ProbeKind kind, uint64_t seed, size_t first, std::span<const float> etas,
+                  std::span<glm::vec4> out) {
+  const size_t per = inputVec4s(kind), n = out.size() / per;
+  const uint32_t key = hash32(uint32_t(seed) ^ hash32(uint32_t(seed >> 32) + 0x9e3779b9u));
+  if (per == 1)
+    unitVectors<1>(key, first, n, &out[0].x);
+  else
+    unitVectors<2>(key, first, n, &out[0].x);
+  if ((kind != ProbeKind::Refract && kind != ProbeKind::EnvmapRefract) || etas.empty()) return;
+  for (size_t k = 0, e = first % etas.size(); k < n; ++k, e = e + 1 == etas.size() ? 0 : e + 1)
+    out[k * per].w = etas[e];
+}
+
 std::vector<glm::vec4> randomInputs(ProbeKind kind, size_t n, uint64_t seed,
                                     std::span<const float> etas) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  auto unit = [&] {
-    double x, y, z, len;
-    do {
-      x = g(rng), y = g(rng), z = g(rng);
-      len = std::sqrt(x * x + y * y + z * z);
-    } while (len < 1e-6);
-    return glm::vec4(float(x / len), float(y / len), float(z / len), 0.0f);
-  };
-  const int per = inputVec4s(kind);
-  const bool refracts = kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract;
-  std::vector<glm::vec4> in;
-  in.reserve(n * per);
-  for (size_t s = 0; s < n; ++s) {
-    in.push_back(unit());
-    if (per == 1) continue;
-    if (refracts && !etas.empty()) in.back().w = etas[s % etas.size()];
-    in.push_back(unit());
-  }
-  return in;
+  std::vector<glm::vec4> out(n * inputVec4s(kind));
+  randomInputs(kind, seed, 0, etas, out);
+  return out;
 }
 
 }  // namespace envmap

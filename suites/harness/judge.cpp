@@ -1,8 +1,11 @@
 #include "judge.hpp"
 
+#include "envmap/batch.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -101,6 +104,131 @@ std::string describeVector(ProbeKind kind, const glm::vec4* in, const glm::vec3&
       b.zeroAllowed ? (b.refractedAllowed ? " (zero or refracted)" : " (zero only)") : "");
 }
 
+// A verdict that needs no acceptance set, where one is certain: exact texels and vectors,
+// undefined lookups, and vectors within the strict floor (vector_acceptance.hpp), whose
+// boundUnits is then an upper bound. Nothing otherwise.
+std::optional<SampleVerdict> quickTexel(ProbeKind kind, int size, const glm::vec3& dir,
+                                        const glm::vec4& texel) {
+  if (!isDefinedDirection(dir)) return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
+  const std::optional<Texel> t = decodeTexel(kind, texel, size);
+  if (!t || !(*t == nearestTexel(dir, size))) return std::nullopt;
+  return SampleVerdict{Verdict::Exact, 0.0, 0.0};
+}
+
+std::optional<SampleVerdict> quickVector(ProbeKind kind, const glm::vec4* in, const glm::vec3& got,
+                                         const JudgeOptions& opt) {
+  const glm::vec3 I = xyz(in[0]), N = xyz(in[1]);
+  const std::optional<QuickVerdict> q = refracts(kind)
+                                            ? quickJudgeRefract(I, N, in[0].w, got)
+                                            : quickJudgeReflect(I, N, got, opt.arithmetic);
+  if (!q) return std::nullopt;
+  return SampleVerdict{q->verdict, q->boundUnitsAtMost, q->ulps};
+}
+
+std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec4* in,
+                                         const glm::vec4* out, const JudgeOptions& opt) {
+  const int size = cubeSize(setup.kind, setup.faceSize);
+  if (!samplesCube(setup.kind)) return quickVector(setup.kind, in, xyz(out[0]), opt);
+  if (inputVec4s(setup.kind) == 1) return quickTexel(setup.kind, size, xyz(in[0]), out[0]);
+  const auto v = quickVector(setup.kind, in, xyz(out[0]), opt);
+  const auto t = quickTexel(setup.kind, size, xyz(out[0]), out[1]);
+  if (!v || !t) return std::nullopt;
+  return worse(*v, *t);
+}
+
+// The quick verdicts of samples [b, b + m), from the batch kernels where the probe has them
+// (batch.hpp), else sample by sample.
+constexpr int kQuickBlock = 1024;
+void quickBlock(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
+                std::span<const glm::vec4> outputs, const JudgeOptions& opt, size_t b, int m,
+                std::optional<SampleVerdict>* q) {
+  const size_t in = inputVec4s(setup.kind), out = outputVec4s(setup.kind);
+  const int size = cubeSize(setup.kind, setup.faceSize);
+  uint8_t texel[kQuickBlock], vec[kQuickBlock];
+  double units[kQuickBlock], ulps[kQuickBlock];
+  const bool reflects = setup.kind == ProbeKind::Reflect || setup.kind == ProbeKind::EnvmapReflect;
+  if (reflects)
+    classifyReflects(&inputs[b * in], &outputs[b * out], out, size_t(m),
+                     opt.arithmetic.strict.roundUlps, opt.arithmetic.spec.roundUlps, vec, units,
+                     ulps);
+  if (setup.kind == ProbeKind::Lookup)
+    markExactTexels(&inputs[b], 1, &outputs[b], 1, size_t(m), size, texel);
+  if (setup.kind == ProbeKind::EnvmapReflect)  // the texel looked up with the driver's vector
+    markExactTexels(&outputs[b * 2], 2, &outputs[b * 2 + 1], 2, size_t(m), size, texel);
+  const SampleVerdict exactTexel{Verdict::Exact, 0.0, 0.0};
+  for (int k = 0; k < m; ++k) {
+    const size_t s = b + k;
+    const SampleVerdict v{vec[k] == 1 ? Verdict::Exact : Verdict::Allowed,
+                          vec[k] == 1 ? 0.0 : units[k], ulps[k]};
+    if (setup.kind == ProbeKind::Reflect)  // the kernel settles all the scalar look would
+      q[k] = vec[k] ? std::optional(v) : std::nullopt;
+    else if (setup.kind == ProbeKind::Lookup && texel[k])
+      q[k] = exactTexel;
+    else if (setup.kind == ProbeKind::EnvmapReflect && vec[k] && texel[k])
+      q[k] = worse(v, exactTexel);
+    else
+      q[k] = quickSample(setup, &inputs[s * in], &outputs[s * out], opt);
+  }
+}
+
+// Worst first: the higher verdict rank, then the more bound units.
+bool worseThan(const SampleVerdict& a, const SampleVerdict& b) {
+  return std::make_pair(rank(a.verdict), a.boundUnits) >
+         std::make_pair(rank(b.verdict), b.boundUnits);
+}
+auto lessBad = [](const WorstSample& a, const WorstSample& b) {
+  return worseThan(a.verdict, b.verdict);
+};
+
+// One thread's slice: samples [begin, end).
+CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
+                      std::span<const glm::vec4> outputs, const JudgeOptions& opt, size_t begin,
+                      size_t end, size_t firstIndex) {
+  const size_t in = inputVec4s(setup.kind), out = outputVec4s(setup.kind);
+  CaseResult r;
+  r.setup = setup;
+  r.samples = end - begin;
+  // The worst samples, kept as a heap whose front is the least bad of them.
+  auto couldEnterWorst = [&](const SampleVerdict& v) {
+    return r.worst.size() < opt.worstCount || worseThan(v, r.worst.front().verdict);
+  };
+  std::optional<SampleVerdict> quick[kQuickBlock];
+  for (size_t s = begin; s < end; ++s) {
+    const glm::vec4* i = &inputs[s * in];
+    const glm::vec4* o = &outputs[s * out];
+    if (opt.quick && (s - begin) % kQuickBlock == 0)
+      quickBlock(setup, inputs, outputs, opt, s, int(std::min<size_t>(kQuickBlock, end - s)),
+                 quick);
+    SampleVerdict v;
+    if (const auto& q = quick[(s - begin) % kQuickBlock];
+        q && (q->verdict == Verdict::Exact || q->verdict == Verdict::Undefined ||
+              (q->boundUnits <= r.maxBoundUnits && !couldEnterWorst(*q)))) {
+      // Certain, and unable to move the maxima or the worst list: no acceptance set needed.
+      ++r.counts[int(q->verdict)];
+      if (q->verdict == Verdict::Allowed) r.maxUlps = std::max(r.maxUlps, q->ulps);
+      continue;
+    }
+    v = judgeSample(setup, i, o, opt);
+    ++r.counts[int(v.verdict)];
+    if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) continue;
+    r.maxBoundUnits = std::max(r.maxBoundUnits, v.boundUnits);
+    r.maxUlps = std::max(r.maxUlps, v.ulps);
+    if (opt.worstCount == 0 || !couldEnterWorst(v)) continue;
+    r.worst.push_back({firstIndex + s, v, {}});
+    std::push_heap(r.worst.begin(), r.worst.end(), lessBad);
+    if (r.worst.size() > opt.worstCount) {
+      std::pop_heap(r.worst.begin(), r.worst.end(), lessBad);
+      r.worst.pop_back();
+    }
+  }
+  std::sort_heap(r.worst.begin(), r.worst.end(), lessBad);
+  for (WorstSample& w : r.worst) {
+    const size_t s = w.index - firstIndex;
+    w.detail = describeSample(setup, &inputs[s * in], &outputs[s * out], opt);
+  }
+  return r;
+}
+
 }  // namespace
 
 JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
@@ -140,36 +268,40 @@ std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const g
 }
 
 CaseResult judgeCase(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
-                     std::span<const glm::vec4> outputs, const JudgeOptions& opt) {
+                     std::span<const glm::vec4> outputs, const JudgeOptions& opt, size_t firstIndex,
+                     unsigned threads) {
   const auto start = std::chrono::steady_clock::now();
-  const size_t in = inputVec4s(setup.kind), out = outputVec4s(setup.kind);
-  CaseResult r;
-  r.setup = setup;
-  r.samples = inputs.size() / in;
-  // The worst samples, kept as a heap whose top is the least bad of them.
-  auto lessBad = [](const WorstSample& a, const WorstSample& b) {
-    return std::make_pair(rank(a.verdict.verdict), a.verdict.boundUnits) >
-           std::make_pair(rank(b.verdict.verdict), b.verdict.boundUnits);
+  const size_t samples = inputs.size() / inputVec4s(setup.kind);
+  threads = std::max(1u, std::min<unsigned>(threads, unsigned(samples / 4096 + 1)));
+  std::vector<CaseResult> parts(threads);
+  std::vector<std::thread> workers;
+  auto slice = [&](unsigned t) {
+    parts[t] = judgeSlice(setup, inputs, outputs, opt, samples * t / threads,
+                          samples * (t + 1) / threads, firstIndex);
   };
-  for (size_t s = 0; s < r.samples; ++s) {
-    const SampleVerdict v = judgeSample(setup, &inputs[s * in], &outputs[s * out], opt);
-    ++r.counts[int(v.verdict)];
-    if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) continue;
-    r.maxBoundUnits = std::max(r.maxBoundUnits, v.boundUnits);
-    r.maxUlps = std::max(r.maxUlps, v.ulps);
-    if (opt.worstCount == 0) continue;
-    r.worst.push_back({s, v, {}});
-    std::push_heap(r.worst.begin(), r.worst.end(), lessBad);
-    if (r.worst.size() > opt.worstCount) {
-      std::pop_heap(r.worst.begin(), r.worst.end(), lessBad);
-      r.worst.pop_back();
-    }
-  }
-  std::sort_heap(r.worst.begin(), r.worst.end(), lessBad);
-  for (WorstSample& w : r.worst)
-    w.detail = describeSample(setup, &inputs[w.index * in], &outputs[w.index * out], opt);
+  for (unsigned t = 1; t < threads; ++t) workers.emplace_back(slice, t);
+  slice(0);
+  for (std::thread& w : workers) w.join();
+  CaseResult r = std::move(parts[0]);
+  for (unsigned t = 1; t < threads; ++t) r.merge(std::move(parts[t]), opt.worstCount);
   r.oracleSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
+}
+
+void CaseResult::merge(CaseResult&& part, size_t worstCount) {
+  samples += part.samples;
+  for (int v = 0; v < kVerdictCount; ++v) counts[v] += part.counts[v];
+  maxBoundUnits = std::max(maxBoundUnits, part.maxBoundUnits);
+  maxUlps = std::max(maxUlps, part.maxUlps);
+  for (WorstSample& w : part.worst) worst.push_back(std::move(w));
+  std::stable_sort(worst.begin(), worst.end(), lessBad);
+  if (worst.size() > worstCount) worst.resize(worstCount);
+  driver.upload += part.driver.upload;
+  driver.execute += part.driver.execute;
+  driver.readback += part.driver.readback;
+  oracleSeconds += part.oracleSeconds;
+  harnessSeconds += part.harnessSeconds;
+  wallSeconds += part.wallSeconds;
 }
 
 std::string CaseResult::summary() const {

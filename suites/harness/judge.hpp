@@ -21,6 +21,9 @@ struct JudgeOptions {
   Tiers<LookupPrecision> lookup;
   Tiers<ArithmeticPrecision> arithmetic;
   size_t worstCount = 8;  // samples kept for the failure message, worst first
+  // Settle certain samples with the batch kernels and quick verdicts first (batch.hpp). They
+  // change no result, only the time; off only for the test that shows it.
+  bool quick = true;
 
   // The spec tier's sub-texel snapping from what the driver reports (Vulkan), else the
   // spec minimum of 4 bits.
@@ -51,17 +54,25 @@ struct CaseResult {
   ProbeSetup setup;
   uint64_t samples = 0;
   std::array<uint64_t, kVerdictCount> counts{};
-  double maxBoundUnits = 0.0, maxUlps = 0.0;  // over judged (not undefined) samples
-  std::vector<WorstSample> worst;
+  double maxBoundUnits = 0.0, maxUlps = 0.0;  // over inexact, defined samples
+  std::vector<WorstSample> worst;             // worst first
   DriverTimings driver;
-  double oracleSeconds = 0.0;
+  double oracleSeconds = 0.0;   // judging (decoding the readback included)
+  double harnessSeconds = 0.0;  // generating and packing inputs
+  double wallSeconds = 0.0;     // end to end, where the phases overlap
 
   uint64_t count(Verdict v) const { return counts[int(v)]; }
+  // Adds a part judged separately (another slice or chunk), keeping the `worstCount` worst.
+  void merge(CaseResult&& part, size_t worstCount);
   std::string summary() const;  // one line: counts, maxima, timings
   std::string report() const;   // summary and the worst samples, one per line
 };
 
+// Judges samples [0, n) of inputs/outputs, numbering them from `firstIndex`, on `threads`
+// threads (each a contiguous slice). Exact counts, maxima and worst samples do not depend on
+// the number of threads.
 CaseResult judgeCase(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
-                     std::span<const glm::vec4> outputs, const JudgeOptions& opt);
+                     std::span<const glm::vec4> outputs, const JudgeOptions& opt,
+                     size_t firstIndex = 0, unsigned threads = 1);
 
 }  // namespace envmap

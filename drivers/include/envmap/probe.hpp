@@ -35,6 +35,8 @@ std::string_view probeName(ProbeKind k);  // "lookup", "faces", "reflect", ... "
 std::optional<ProbeKind> probeFromName(std::string_view name);
 std::string_view stageName(Stage s);  // "fragment", "compute"
 std::optional<Stage> stageFromName(std::string_view name);
+std::vector<std::string> probeNames();  // every probe's name, in ProbeKind order
+std::vector<std::string> stageNames();
 
 // Per sample, the shader reads inputVec4s() vec4s (std430):
 //   lookup, faces:      [0] = direction (xyz)

@@ -26,6 +26,13 @@ inline double ulpF32(double m) {
   return std::max(pow2 * 0x1p-23, kFloatDenormMin);
 }
 
+// floor(u) as an int, for |u| < 2^31: a truncation and a correction. Baseline x86-64 has no
+// rounding instruction, so std::floor is a library call; the hot paths use this instead.
+inline int floorToInt(double u) {
+  const int i = static_cast<int>(u);
+  return i - (double(i) > u);
+}
+
 // True for a nonzero float32 that is denormal (a GPU may flush it to zero, GLSL 4.60 §4.7.1).
 inline bool isDenormal(float f) {
   return f != 0.0f && std::fabs(f) < static_cast<float>(kFloatMin);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
 #include <glm/vec3.hpp>
 
@@ -44,5 +45,26 @@ VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::ve
                            const Tiers<ArithmeticPrecision>& tiers = {});
 VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, const glm::vec3& got,
                            const Tiers<ArithmeticPrecision>& tiers = {});
+
+// A cheap first look, for judging millions of samples: the exact centre (computed as the bounds
+// functions compute it) and, for reflect, a floor under each tier's radius: the sum of the
+// radius's own rounding terms taken at the exact magnitudes (each term of the ball is at least
+// that), so a result within the strict floor is within the strict ball, and
+// error / spec floor >= the spec bound units. Nothing when only the full judgement can tell.
+struct QuickVerdict {
+  Verdict verdict;          // Exact or Allowed
+  double boundUnitsAtMost;  // an upper bound of the spec bound units (0 when exact)
+  double ulps;              // the largest component error in ULPs, as judge*() reports it
+};
+std::optional<QuickVerdict> quickJudgeReflect(const glm::vec3& I, const glm::vec3& N,
+                                              const glm::vec3& got,
+                                              const Tiers<ArithmeticPrecision>& tiers = {});
+// Refract: exact results only (the zero vector where the exact k < 0).
+std::optional<QuickVerdict> quickJudgeRefract(const glm::vec3& I, const glm::vec3& N, float eta,
+                                              const glm::vec3& got);
+
+// The floors themselves, per component, for the tests that hold them under the balls.
+std::array<double, 3> reflectRadiusFloor(const glm::vec3& I, const glm::vec3& N,
+                                         const ArithmeticPrecision& p);
 
 }  // namespace envmap

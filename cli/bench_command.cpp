@@ -1,0 +1,150 @@
+#include "bench_command.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "envmap/driver.hpp"
+#include "input.hpp"
+#include "probe_command.hpp"
+#include "stream.hpp"
+
+namespace envmap::cli {
+namespace {
+
+struct Options {
+  std::vector<std::string> drivers, probes, stages;
+  std::string device, json;
+  size_t samples = size_t(4) << 20;
+  int repeats = 5;
+  unsigned threads = 0;
+  uint64_t seed = 1;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double peakRssMiB() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+template <typename T, typename Name>
+std::vector<T> parseAll(const std::vector<std::string>& names, Name fromName) {
+  std::vector<T> out;
+  for (const std::string& n : names) out.push_back(*fromName(n));
+  return out;
+}
+
+void runBench(const Options& opt) {
+  std::vector<std::string> drivers = opt.drivers.empty() ? driverNames() : opt.drivers;
+  const auto probes = parseAll<ProbeKind>(opt.probes, probeFromName);
+  const auto stages = parseAll<Stage>(opt.stages, stageFromName);
+  nlohmann::json records = nlohmann::json::array();
+  fmt::print("{:<10} {:<15} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8} {:>6}\n", "driver",
+             "probe", "stage", "samples", "driver_s", "oracle_s", "harness_s", "total_s",
+             "verified/s", "rss_MiB", "fails");
+  for (const std::string& name : drivers) {
+    DriverStart start = createDriver(name, {opt.device});
+    if (!start.driver) {
+      fmt::print("{:<10} skipped: {}\n", name, start.reason);
+      if (!opt.drivers.empty())
+        throw NotSupported(fmt::format("driver {}: {}", name, start.reason));
+      continue;
+    }
+    Driver& driver = *start.driver;
+    for (ProbeKind kind : probes)
+      for (Stage stage : stages) {
+        StreamPlan plan;
+        plan.setup = {kind, stage, 64};
+        plan.seed = opt.seed;
+        plan.threads = opt.threads;
+        plan.judge = JudgeOptions::forDriver(driver.identity());
+        if (auto why = driver.unsupported(plan.setup)) {
+          fmt::print("{:<10} {:<15} {:<8} skipped: {}\n", name, probeName(kind), stageName(stage),
+                     *why);
+          continue;
+        }
+        StreamVerifier verifier;
+        plan.samples = std::min<size_t>(opt.samples, 2 * kChunkSamples);  // warm-up: compile
+        verifier.run(driver, plan);  // the shaders, build the cube map, fault in the buffers
+        plan.samples = opt.samples;
+        std::vector<double> drv, ora, har, tot;
+        uint64_t fails = 0;
+        for (int r = 0; r < opt.repeats; ++r) {
+          const CaseResult res = verifier.run(driver, plan);
+          drv.push_back(res.driver.total());
+          ora.push_back(res.oracleSeconds);
+          har.push_back(res.harnessSeconds);
+          tot.push_back(res.wallSeconds);
+          fails = std::max(fails, res.count(Verdict::Fail));
+        }
+        const nlohmann::json rec = {{"driver", name},
+                                    {"device", driver.identity().device},
+                                    {"probe", probeName(kind)},
+                                    {"stage", stageName(stage)},
+                                    {"samples", opt.samples},
+                                    {"repeats", opt.repeats},
+                                    {"driver_s", median(drv)},
+                                    {"oracle_s", median(ora)},
+                                    {"harness_s", median(har)},
+                                    {"total_s", median(tot)},
+                                    {"verified_per_s", double(opt.samples) / median(tot)},
+                                    {"peak_rss_mib", peakRssMiB()},
+                                    {"fails", fails}};
+        fmt::print(
+            "{:<10} {:<15} {:<8} {:>9} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>11.1f}M {:>8.0f} "
+            "{:>6}\n",
+            name, probeName(kind), stageName(stage), opt.samples, median(drv), median(ora),
+            median(har), median(tot), double(opt.samples) / median(tot) / 1e6, peakRssMiB(), fails);
+        std::fflush(stdout);
+        records.push_back(rec);
+      }
+  }
+  if (!opt.json.empty()) {  // written whole or not at all
+    const std::string tmp = opt.json + ".tmp";
+    std::ofstream(tmp) << records.dump(2) << "\n";
+    std::filesystem::rename(tmp, opt.json);
+  }
+}
+
+}  // namespace
+
+void addBenchCommand(CLI::App& app) {
+  auto opt = std::make_shared<Options>();
+  const auto probes = probeNames();
+  const auto stages = stageNames();
+  opt->probes = probes;
+  opt->stages = stages;
+  CLI::App* sub = app.add_subcommand(
+      "bench", "driver, oracle and harness time and verified samples/s (medians of repeats)");
+  sub->add_option("--driver", opt->drivers, "drivers (default: every available one)")
+      ->check(CLI::IsMember(driverNames()));
+  sub->add_option("--probe", opt->probes, "probes (default: all)")->check(CLI::IsMember(probes));
+  sub->add_option("--stage", opt->stages, "stages (default: both)")->check(CLI::IsMember(stages));
+  sub->add_option("--device", opt->device, "vulkan: the first device whose name contains this");
+  sub->add_option("--samples", opt->samples, "samples per measured run")
+      ->check(CLI::Range(size_t(1), size_t(1) << 32))
+      ->capture_default_str();
+  sub->add_option("--repeats", opt->repeats, "measured runs per case; medians are reported")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  sub->add_option("--threads", opt->threads, "judging threads (0: one per core)")
+      ->capture_default_str();
+  sub->add_option("--seed", opt->seed, "sample stream seed")->capture_default_str();
+  sub->add_option("--json", opt->json, "also write the records to this file (JSON list)");
+  sub->callback([opt] { runBench(*opt); });
+}
+
+}  // namespace envmap::cli

@@ -1,0 +1,29 @@
+// Batch kernels: the first, cheap look at many samples at once. Plain loops without branches
+// or calls, which the compiler vectorizes; each is built for AVX2 and for baseline x86-64 and
+// the better one is picked at run time. They compute exactly what the scalar functions compute
+// (same double operations in the same order) and only ever say "certain" where those would:
+// every other sample is left for the full judgement.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include <glm/vec4.hpp>
+
+namespace envmap {
+
+// exact[s] = 1 when texels[s * texelStride] is the texel id (face, i, j, 1) of
+// nearestTexel(dirs[s * dirStride], size) and the direction is defined; else 0.
+void markExactTexels(const glm::vec4* dirs, size_t dirStride, const glm::vec4* texels,
+                     size_t texelStride, size_t n, int size, uint8_t* exact);
+
+// For reflect samples (inputs I, N as probe.hpp lays them out, got = the vector returned):
+// cls[s] = 1 when got equals the exact result rounded to float32, 2 when it lies within the
+// strict floor (quickJudgeReflect), 0 when only the full judgement can tell. For cls 2,
+// units[s] bounds the spec bound units from above (read it for class 2 only); ulps[s] is the
+// error in ULPs (classes 1 and 2).
+void classifyReflects(const glm::vec4* in, const glm::vec4* got, size_t gotStride, size_t n,
+                      double strictRoundUlps, double specRoundUlps, uint8_t* cls, double* units,
+                      double* ulps);
+
+}  // namespace envmap

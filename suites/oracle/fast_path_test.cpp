@@ -1,0 +1,156 @@
+// The fast paths change nothing: the floors lie under the balls, the batch kernels agree with
+// the scalar functions, and a case judged with them equals the case judged without them.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "envmap/batch.hpp"
+#include "envmap/float_bits.hpp"
+#include "envmap/reference.hpp"
+#include "envmap/vector_acceptance.hpp"
+#include "generators.hpp"
+#include "judge.hpp"
+
+namespace envmap {
+namespace {
+
+glm::vec3 xyz(const glm::vec4& v) {
+  return {v.x, v.y, v.z};
+}
+
+// Inputs of every scale, and results from exact to far off, so that every class occurs.
+struct ReflectSamples {
+  std::vector<glm::vec4> in, got;
+  explicit ReflectSamples(size_t n) : in(randomInputs(ProbeKind::Reflect, n, 21)) {
+    for (size_t s = 0; s < n; ++s) {
+      const float scale = std::ldexp(1.0f, int(s % 41) - 20);
+      in[2 * s] *= scale;
+      glm::vec3 r = reflect(xyz(in[2 * s]), xyz(in[2 * s + 1]));
+      r.x = stepUlps(r.x, int64_t(s % 7) - 3);  // -3 .. +3 ULPs
+      if (s % 13 == 0) r.y = stepUlps(r.y, 1000);
+      got.emplace_back(r, 0.0f);
+    }
+  }
+};
+
+TEST(FastPaths, ReflectFloorsLieUnderTheBalls) {
+  const ReflectSamples samples(20000);
+  for (const ArithmeticPrecision& p : {ArithmeticPrecision::strict(), ArithmeticPrecision::spec()})
+    for (size_t s = 0; s < 20000; ++s) {
+      const glm::vec3 I = xyz(samples.in[2 * s]), N = xyz(samples.in[2 * s + 1]);
+      const BallVec b = reflectBounds(I, N, p);
+      const std::array<double, 3> f = reflectRadiusFloor(I, N, p);
+      for (int c = 0; c < 3; ++c) ASSERT_LE(f[c], b[c].r) << "sample " << s << " component " << c;
+    }
+}
+
+TEST(FastPaths, QuickAndBatchReflectVerdictsAgreeWithTheFullOnes) {
+  const size_t n = 20000;
+  const ReflectSamples samples(n);
+  const Tiers<ArithmeticPrecision> tiers;
+  std::vector<uint8_t> cls(n);
+  std::vector<double> units(n), ulps(n);
+  classifyReflects(samples.in.data(), samples.got.data(), 1, n, tiers.strict.roundUlps,
+                   tiers.spec.roundUlps, cls.data(), units.data(), ulps.data());
+  int settled[3] = {};
+  for (size_t s = 0; s < n; ++s) {
+    const glm::vec3 I = xyz(samples.in[2 * s]), N = xyz(samples.in[2 * s + 1]);
+    const glm::vec3 got = xyz(samples.got[s]);
+    const VectorVerdict full = judgeReflect(I, N, got, tiers);
+    const std::optional<QuickVerdict> quick = quickJudgeReflect(I, N, got, tiers);
+    ASSERT_EQ(quick.has_value(), cls[s] != 0) << "sample " << s;
+    ++settled[cls[s]];
+    if (!quick) continue;
+    ASSERT_EQ(quick->verdict, full.verdict) << "sample " << s;
+    ASSERT_EQ(quick->verdict, cls[s] == 1 ? Verdict::Exact : Verdict::Allowed);
+    const double fullUnits = std::max({full.boundUnits[0], full.boundUnits[1], full.boundUnits[2]});
+    if (cls[s] == 2) {
+      ASSERT_GE(quick->boundUnitsAtMost, fullUnits) << "an upper bound";
+      ASSERT_EQ(units[s], quick->boundUnitsAtMost);
+    }
+    ASSERT_EQ(ulps[s], quick->ulps);
+  }
+  EXPECT_GT(settled[0], 0);  // each class occurs
+  EXPECT_GT(settled[1], 0);
+  EXPECT_GT(settled[2], 0);
+}
+
+TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
+  // Random directions, face edges and corners, texel boundaries, signed zeros, undefined ones.
+  std::vector<glm::vec4> dirs = randomInputs(ProbeKind::Lookup, 20000, 22);
+  for (float e : {1.0f, 0.5f, 0.25f, 0.0f, -0.0f, -0.5f})
+    for (float f : {1.0f, -1.0f, 0.75f, -0.0f}) {
+      dirs.emplace_back(1.0f, e, f, 0.0f);
+      dirs.emplace_back(e, f, -1.0f, 0.0f);
+      dirs.emplace_back(f, -1.0f, e, 0.0f);
+    }
+  dirs.emplace_back(0.0f, 0.0f, -0.0f, 0.0f);
+  dirs.emplace_back(NAN, 1.0f, 0.0f, 0.0f);
+  dirs.emplace_back(1e-40f, 0.0f, 0.0f, 0.0f);
+  for (int size : {1, 2, 7, 64}) {
+    std::vector<glm::vec4> texels;
+    for (size_t s = 0; s < dirs.size(); ++s) {
+      Texel t = nearestTexel(xyz(dirs[s]), size);
+      if (s % 5 == 0) t.i = (t.i + 1) % size;  // some wrong (or, at size 1, still right)
+      texels.emplace_back(float(t.face), float(t.i), float(t.j), 1.0f);
+    }
+    std::vector<uint8_t> exact(dirs.size());
+    markExactTexels(dirs.data(), 1, texels.data(), 1, dirs.size(), size, exact.data());
+    for (size_t s = 0; s < dirs.size(); ++s) {
+      const glm::vec3 d = xyz(dirs[s]);
+      const Texel ref = nearestTexel(d, size);
+      const bool want = isDefinedDirection(d) &&
+                        texels[s] == glm::vec4(float(ref.face), float(ref.i), float(ref.j), 1.0f);
+      ASSERT_EQ(bool(exact[s]), want) << "size " << size << " sample " << s;
+    }
+  }
+}
+
+void expectSameResult(const CaseResult& a, const CaseResult& b) {
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.counts, b.counts);
+  EXPECT_EQ(a.maxBoundUnits, b.maxBoundUnits);
+  EXPECT_EQ(a.maxUlps, b.maxUlps);
+  ASSERT_EQ(a.worst.size(), b.worst.size());
+  for (size_t w = 0; w < a.worst.size(); ++w) {
+    EXPECT_EQ(a.worst[w].index, b.worst[w].index);
+    EXPECT_EQ(a.worst[w].verdict.boundUnits, b.worst[w].verdict.boundUnits);
+    EXPECT_EQ(a.worst[w].detail, b.worst[w].detail);
+  }
+}
+
+TEST(FastPaths, JudgingWithOrWithoutThemOnAnyThreadsGivesTheSameCase) {
+  const size_t n = 30000;
+  const ReflectSamples samples(n);
+  const ProbeSetup setup{ProbeKind::Reflect, Stage::Compute, 64};
+  JudgeOptions slow;
+  slow.quick = false;
+  const CaseResult reference = judgeCase(setup, samples.in, samples.got, slow);
+  EXPECT_GT(reference.count(Verdict::Fail), 0u);
+  EXPECT_GT(reference.count(Verdict::Allowed), 0u);
+  for (unsigned threads : {1u, 2u, 3u}) {
+    SCOPED_TRACE(threads);
+    expectSameResult(judgeCase(setup, samples.in, samples.got, JudgeOptions{}, 0, threads),
+                     reference);
+  }
+}
+
+TEST(FastPaths, LookupCaseIsTheSameWithOrWithoutThem) {
+  const size_t n = 30000;
+  const ProbeSetup setup{ProbeKind::Lookup, Stage::Fragment, 16};
+  const std::vector<glm::vec4> in = randomInputs(ProbeKind::Lookup, n, 23);
+  std::vector<glm::vec4> out;
+  for (size_t s = 0; s < n; ++s) {
+    Texel t = nearestTexel(xyz(in[s]), 16);
+    if (s % 97 == 0) t.j = std::min(15, t.j + 1);  // allowed only at a boundary, else a failure
+    out.emplace_back(float(t.face), float(t.i), float(t.j), 1.0f);
+  }
+  JudgeOptions slow;
+  slow.quick = false;
+  const CaseResult reference = judgeCase(setup, in, out, slow);
+  EXPECT_GT(reference.count(Verdict::Fail), 0u);
+  expectSameResult(judgeCase(setup, in, out, JudgeOptions{}, 0, 2), reference);
+}
+
+}  // namespace
+}  // namespace envmap
