@@ -84,12 +84,15 @@ std::optional<Texel> decodeTexelId(const glm::vec4& v, int size) {
 }
 
 std::optional<Texel> decodeFaceColour(const glm::vec4& v) {
-  for (int f = 0; f < kFaceCount; ++f) {
-    const uint8_t* c = kSeedColours[f];
-    if (v.x == c[0] / 255.0f && v.y == c[1] / 255.0f && v.z == c[2] / 255.0f && v.w == 1.0f)
-      return Texel{Face(f), 0, 0};
-  }
-  return std::nullopt;
+  // Each seed colour is a distinct pattern of full channels: red 100, green 010, blue 001,
+  // cyan 011, magenta 101, yellow 110 (face = the pattern's position in this table).
+  static constexpr int kFaceOfPattern[8] = {-1, 2, 1, 3, 0, 4, 5, -1};
+  const int pattern = 4 * (v.x == 1.0f) + 2 * (v.y == 1.0f) + (v.z == 1.0f);
+  const int f = kFaceOfPattern[pattern];
+  if (f < 0 || v.w != 1.0f) return std::nullopt;
+  for (int c = 0; c < 3; ++c)
+    if (v[c] != kSeedColours[f][c] / 255.0f) return std::nullopt;  // the others exactly 0
+  return Texel{Face(f), 0, 0};
 }
 
 std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size) {

@@ -97,13 +97,15 @@ void classifyReflects(const glm::vec4* in, const glm::vec4* got, size_t gotStrid
                       double* ulps) {
   double I[3][kBlock], N[3][kBlock], G[3][kBlock];
   int64_t classes[kBlock];
+  const float* inF = &in[0].x;
+  const float* gotF = &got[0].x;
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
     for (int s = 0; s < m; ++s)
       for (int k = 0; k < 3; ++k) {
-        I[k][s] = in[2 * (first + s)][k];
-        N[k][s] = in[2 * (first + s) + 1][k];
-        G[k][s] = got[(first + s) * gotStride][k];
+        I[k][s] = inF[8 * (first + s) + k];
+        N[k][s] = inF[8 * (first + s) + 4 + k];
+        G[k][s] = gotF[4 * gotStride * (first + s) + k];
       }
     classifyReflectBlock(I, N, G, m, strictRoundUlps, specRoundUlps, classes, units + first,
                          ulps + first);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <thread>
 
 #include <fmt/format.h>
@@ -136,40 +137,60 @@ std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec
   return worse(*v, *t);
 }
 
-// The quick verdicts of samples [b, b + m), from the batch kernels where the probe has them
+// What the quick look settled for samples [b, b + m): a verdict, or kUnsettled; for Allowed,
+// an upper bound of the bound units; the ULPs. From the batch kernels where the probe has them
 // (batch.hpp), else sample by sample.
 constexpr int kQuickBlock = 1024;
-void quickBlock(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
-                std::span<const glm::vec4> outputs, const JudgeOptions& opt, size_t b, int m,
-                std::optional<SampleVerdict>* q) {
-  const size_t in = inputVec4s(setup.kind), out = outputVec4s(setup.kind);
-  const int size = cubeSize(setup.kind, setup.faceSize);
-  uint8_t texel[kQuickBlock], vec[kQuickBlock];
+constexpr uint8_t kUnsettled = 0xff;
+struct QuickBlock {
+  uint8_t verdict[kQuickBlock];
+  uint8_t texel[kQuickBlock];  // the batch texel check
   double units[kQuickBlock], ulps[kQuickBlock];
-  const bool reflects = setup.kind == ProbeKind::Reflect || setup.kind == ProbeKind::EnvmapReflect;
-  if (reflects)
-    classifyReflects(&inputs[b * in], &outputs[b * out], out, size_t(m),
-                     opt.arithmetic.strict.roundUlps, opt.arithmetic.spec.roundUlps, vec, units,
-                     ulps);
-  if (setup.kind == ProbeKind::Lookup)
-    markExactTexels(&inputs[b], 1, &outputs[b], 1, size_t(m), size, texel);
-  if (setup.kind == ProbeKind::EnvmapReflect)  // the texel looked up with the driver's vector
-    markExactTexels(&outputs[b * 2], 2, &outputs[b * 2 + 1], 2, size_t(m), size, texel);
-  const SampleVerdict exactTexel{Verdict::Exact, 0.0, 0.0};
-  for (int k = 0; k < m; ++k) {
-    const size_t s = b + k;
-    const SampleVerdict v{vec[k] == 1 ? Verdict::Exact : Verdict::Allowed,
-                          vec[k] == 1 ? 0.0 : units[k], ulps[k]};
-    if (setup.kind == ProbeKind::Reflect)  // the kernel settles all the scalar look would
-      q[k] = vec[k] ? std::optional(v) : std::nullopt;
-    else if (setup.kind == ProbeKind::Lookup && texel[k])
-      q[k] = exactTexel;
-    else if (setup.kind == ProbeKind::EnvmapReflect && vec[k] && texel[k])
-      q[k] = worse(v, exactTexel);
-    else
-      q[k] = quickSample(setup, &inputs[s * in], &outputs[s * out], opt);
+
+  void settle(int k, const std::optional<SampleVerdict>& v) {
+    verdict[k] = v ? uint8_t(v->verdict) : kUnsettled;
+    if (v) units[k] = v->boundUnits, ulps[k] = v->ulps;
   }
-}
+
+  void fill(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
+            std::span<const glm::vec4> outputs, const JudgeOptions& opt, size_t b, int m) {
+    const size_t in = inputVec4s(setup.kind), out = outputVec4s(setup.kind);
+    const int size = cubeSize(setup.kind, setup.faceSize);
+    const ProbeKind kind = setup.kind;
+    if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) {
+      classifyReflects(&inputs[b * in], &outputs[b * out], out, size_t(m),
+                       opt.arithmetic.strict.roundUlps, opt.arithmetic.spec.roundUlps, verdict,
+                       units, ulps);
+      for (int k = 0; k < m; ++k)  // kernel classes 0, 1, 2: unsettled, exact, allowed
+        verdict[k] = verdict[k] == 1   ? uint8_t(Verdict::Exact)
+                     : verdict[k] == 2 ? uint8_t(Verdict::Allowed)
+                                       : kUnsettled;
+    }
+    if (kind == ProbeKind::Lookup)
+      markExactTexels(&inputs[b], 1, &outputs[b], 1, size_t(m), size, texel);
+    if (kind == ProbeKind::Faces) {  // the seed colours as texel ids of the 1x1 faces
+      glm::vec4 ids[kQuickBlock];
+      for (int k = 0; k < m; ++k) {
+        const std::optional<Texel> t = decodeFaceColour(outputs[b + k]);
+        ids[k] = t ? glm::vec4(float(t->face), 0.0f, 0.0f, 1.0f) : glm::vec4(-1.0f);
+      }
+      markExactTexels(&inputs[b], 1, ids, 1, size_t(m), 1, texel);
+    }
+    if (kind == ProbeKind::EnvmapReflect)  // the texel looked up with the driver's vector
+      markExactTexels(&outputs[b * 2], 2, &outputs[b * 2 + 1], 2, size_t(m), size, texel);
+    for (int k = 0; k < m; ++k) {
+      const size_t s = b + k;
+      if (kind == ProbeKind::Reflect) continue;  // the kernel settles all the scalar look would
+      if ((kind == ProbeKind::Lookup || kind == ProbeKind::Faces) && texel[k]) {
+        verdict[k] = uint8_t(Verdict::Exact), units[k] = ulps[k] = 0.0;
+        continue;
+      }
+      if (kind == ProbeKind::EnvmapReflect && texel[k]) continue;  // the vector's verdict stands
+      if (kind == ProbeKind::EnvmapReflect) verdict[k] = kUnsettled;
+      settle(k, quickSample(setup, &inputs[s * in], &outputs[s * out], opt));
+    }
+  }
+};
 
 // Worst first: the higher verdict rank, then the more bound units.
 bool worseThan(const SampleVerdict& a, const SampleVerdict& b) {
@@ -192,22 +213,27 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
   auto couldEnterWorst = [&](const SampleVerdict& v) {
     return r.worst.size() < opt.worstCount || worseThan(v, r.worst.front().verdict);
   };
-  std::optional<SampleVerdict> quick[kQuickBlock];
+  auto quick = std::make_unique<QuickBlock>();
+  std::fill(std::begin(quick->verdict), std::end(quick->verdict), kUnsettled);
   for (size_t s = begin; s < end; ++s) {
     const glm::vec4* i = &inputs[s * in];
     const glm::vec4* o = &outputs[s * out];
-    if (opt.quick && (s - begin) % kQuickBlock == 0)
-      quickBlock(setup, inputs, outputs, opt, s, int(std::min<size_t>(kQuickBlock, end - s)),
-                 quick);
-    SampleVerdict v;
-    if (const auto& q = quick[(s - begin) % kQuickBlock];
-        q && (q->verdict == Verdict::Exact || q->verdict == Verdict::Undefined ||
-              (q->boundUnits <= r.maxBoundUnits && !couldEnterWorst(*q)))) {
-      // Certain, and unable to move the maxima or the worst list: no acceptance set needed.
-      ++r.counts[int(q->verdict)];
-      if (q->verdict == Verdict::Allowed) r.maxUlps = std::max(r.maxUlps, q->ulps);
-      continue;
+    const int k = int((s - begin) % kQuickBlock);
+    if (opt.quick && k == 0)
+      quick->fill(setup, inputs, outputs, opt, s, int(std::min<size_t>(kQuickBlock, end - s)));
+    if (const uint8_t q = quick->verdict[k]; q != kUnsettled) {
+      const SampleVerdict v{Verdict(q), quick->units[k], quick->ulps[k]};
+      if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) {
+        ++r.counts[q];  // certain, and unable to move the maxima or the worst list
+        continue;
+      }
+      if (v.boundUnits <= r.maxBoundUnits && !couldEnterWorst(v)) {
+        ++r.counts[q];
+        r.maxUlps = std::max(r.maxUlps, v.ulps);
+        continue;
+      }
     }
+    SampleVerdict v;
     v = judgeSample(setup, i, o, opt);
     ++r.counts[int(v.verdict)];
     if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) continue;
