@@ -15,6 +15,7 @@ namespace {
 struct Options {
   std::string driver, probe, stage = "fragment", device, input = "-";
   int size = 64;
+  bool nonSeamless = false;
 };
 
 // The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta].
@@ -34,6 +35,7 @@ std::string header(ProbeKind kind) {
   if (columns == 7) h += ",eta";
   if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";
   if (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) h += ",tx,ty,tz";
+  if (filtersLinear(kind)) return h + ",r,g,b,a\n";
   if (samplesCube(kind)) h += ",face,i,j";
   return h + "\n";
 }
@@ -46,7 +48,7 @@ std::string texelColumns(ProbeKind kind, const glm::vec4& v, int size) {
 
 void runProbe(const Options& opt) {
   const ProbeKind kind = *probeFromName(opt.probe);
-  const ProbeSetup setup{kind, *stageFromName(opt.stage), opt.size};
+  const ProbeSetup setup{kind, *stageFromName(opt.stage), opt.size, !opt.nonSeamless};
   const std::vector<InputRow> rows = readRowsFrom(opt.input, inputColumns(kind));
   DriverStart start = createDriver(opt.driver, {opt.device});
   if (!start.driver) throw NotSupported(fmt::format("driver {}: {}", opt.driver, start.reason));
@@ -63,6 +65,10 @@ void runProbe(const Options& opt) {
     for (size_t c = 0; c < rows[s].values.size(); ++c)
       csv += fmt::format("{}{}", c ? "," : "", rows[s].values[c]);
     const glm::vec4& o = out[s * per];
+    if (filtersLinear(kind)) {  // the blend itself
+      csv += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g}\n", o.x, o.y, o.z, o.w);
+      continue;
+    }
     if (kind != ProbeKind::Lookup && kind != ProbeKind::Faces)
       csv += fmt::format(",{:.9g},{:.9g},{:.9g}", o.x, o.y, o.z);
     if (samplesCube(kind)) csv += "," + texelColumns(kind, out[s * per + per - 1], size);
@@ -89,6 +95,8 @@ void addProbeCommand(CLI::App& app) {
   sub->add_option("--size", opt->size, "cube face size N (N x N); faces is always 1x1")
       ->check(CLI::Range(1, 1 << 14))
       ->capture_default_str();
+  sub->add_flag("--non-seamless", opt->nonSeamless,
+                "linear probes: clamp at face edges instead of filtering across them");
   sub->add_option("--device", opt->device, "vulkan: the first device whose name contains this");
   sub->add_option("input", opt->input,
                   "input file, or - for standard input; lines 'x y z' for lookup and faces, "

@@ -2,6 +2,7 @@
 add_library(envmap_oracles STATIC
   src/batch.cpp
   src/cube.cpp
+  src/linear.cpp
   src/materials.cpp
   src/vector_acceptance.cpp
   src/verdict.cpp)

@@ -7,7 +7,8 @@ add_executable(oracle_tests
   oracle/acceptance_test.cpp
   oracle/cli_test.cpp
   oracle/harness_test.cpp
-  oracle/fast_path_test.cpp)
+  oracle/fast_path_test.cpp
+  oracle/linear_test.cpp)
 target_link_libraries(oracle_tests PRIVATE envmap_harness fmt::fmt GTest::gtest_main)
 target_include_directories(oracle_tests PRIVATE .)
 target_compile_definitions(oracle_tests PRIVATE
@@ -22,7 +23,8 @@ foreach(driver gl vulkan)
   if(driver STREQUAL vulkan)
     set(name vulkan)
   endif()
-  add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp)
+  add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp
+    drivers/hard_case_test.cpp)
   if(driver STREQUAL vulkan)
     target_sources(${driver}_tests PRIVATE drivers/vulkan_loader_test.cpp)
   endif()

@@ -128,6 +128,11 @@ class GlOsmesaDriver final : public Driver {
 
  private:
   void prepare(const ProbeSetup& setup) override {
+    // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise.
+    if (setup.seamless && filtersLinear(setup.kind))
+      glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+    else
+      glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     glUseProgram(program(setup));
     glActiveTexture(GL_TEXTURE2);
     glBindTexture(GL_TEXTURE_CUBE_MAP, cube(setup));
@@ -189,8 +194,8 @@ class GlOsmesaDriver final : public Driver {
     return programs_[key] = p;
   }
 
-  // The probe's cube map, NEAREST, clamp to edge, base level only. GL's cube maps are not
-  // seamless unless GL_TEXTURE_CUBE_MAP_SEAMLESS is enabled; NEAREST never reads a neighbour.
+  // The probe's cube map, NEAREST (LINEAR for the linear probes), clamp to edge, base level
+  // only. GL's cube maps are not seamless unless GL_TEXTURE_CUBE_MAP_SEAMLESS is enabled.
   GLuint cube(const ProbeSetup& setup) {
     const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize));
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
@@ -209,8 +214,9 @@ class GlOsmesaDriver final : public Driver {
         glTexImage2D(target, 0, GL_RGBA32F, img.size, img.size, 0, GL_RGBA, GL_FLOAT,
                      img.rgba32f.data() + f * texels * 4);
     }
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    const GLint filter = filtersLinear(setup.kind) ? GL_LINEAR : GL_NEAREST;
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, filter);
     glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, 0);
     for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
       glTexParameteri(GL_TEXTURE_CUBE_MAP, wrap, GL_CLAMP_TO_EDGE);

@@ -32,7 +32,9 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex) {
   if (vertex) return std::string("#version 450\n") + fullscreen_vert_glsl;
   static constexpr const char* kDefines[kProbeKindCount] = {
       "PROBE_LOOKUP",  "PROBE_FACES",          "PROBE_REFLECT",
-      "PROBE_REFRACT", "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT"};
+      "PROBE_REFRACT", "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT",
+      "PROBE_LOOKUP",  // linear, linear-corners: the same sample; the sampler filters
+      "PROBE_LOOKUP"};
   const bool fragment = setup.stage == Stage::Fragment;
   return fmt::format("#version 450\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}",
                      kDefines[int(setup.kind)], fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE",

@@ -1,5 +1,7 @@
 #include "envmap/probe.hpp"
 
+#include "envmap/linear.hpp"
+
 #include <array>
 #include <cmath>
 
@@ -7,7 +9,8 @@ namespace envmap {
 namespace {
 
 constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
-    "lookup", "faces", "reflect", "refract", "envmap-reflect", "envmap-refract"};
+    "lookup",         "faces",          "reflect", "refract",
+    "envmap-reflect", "envmap-refract", "linear",  "linear-corners"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
 
 // The seed's colours, in layer order +X -X +Y -Y +Z -Z.
@@ -45,7 +48,10 @@ std::vector<std::string> stageNames() {
 }
 
 int inputVec4s(ProbeKind k) {
-  return k == ProbeKind::Lookup || k == ProbeKind::Faces ? 1 : 2;
+  return k == ProbeKind::Lookup || k == ProbeKind::Faces || filtersLinear(k) ? 1 : 2;
+}
+bool filtersLinear(ProbeKind k) {
+  return k == ProbeKind::Linear || k == ProbeKind::LinearCorners;
 }
 int outputVec4s(ProbeKind k) {
   return k == ProbeKind::EnvmapReflect || k == ProbeKind::EnvmapRefract ? 2 : 1;
@@ -54,7 +60,7 @@ bool samplesCube(ProbeKind k) {
   return k != ProbeKind::Reflect && k != ProbeKind::Refract;
 }
 int cubeSize(ProbeKind k, int requested) {
-  return k == ProbeKind::Faces ? 1 : requested;
+  return k == ProbeKind::Faces ? 1 : k == ProbeKind::LinearCorners ? 2 : requested;
 }
 int inputColumns(ProbeKind k) {
   if (inputVec4s(k) == 1) return 3;
@@ -70,10 +76,13 @@ CubeImage cubeImageFor(ProbeKind k, int faceSize) {
   }
   CubeImage img{CubeImage::Format::Rgba32f, size, {}, {}};
   img.rgba32f.reserve(size_t(6) * size * size * 4);
+  const TexelValue value = k == ProbeKind::LinearCorners ? cornerIdValue : texelIdValue;
   for (int f = 0; f < kFaceCount; ++f)
     for (int j = 0; j < size; ++j)
-      for (int i = 0; i < size; ++i)
-        img.rgba32f.insert(img.rgba32f.end(), {float(f), float(i), float(j), 1.0f});
+      for (int i = 0; i < size; ++i) {
+        const glm::dvec4 v = value({Face(f), i, j}, size);
+        img.rgba32f.insert(img.rgba32f.end(), {float(v.x), float(v.y), float(v.z), float(v.w)});
+      }
   return img;
 }
 

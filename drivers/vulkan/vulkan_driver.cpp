@@ -72,6 +72,11 @@ class VulkanDriver final : public Driver {
     const uint32_t maxCube = limits_.maxImageDimensionCube;
     if (setup.faceSize < 1 || uint32_t(setup.faceSize) > maxCube)
       return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube);
+    if (!filtersLinear(setup.kind)) return std::nullopt;
+    if (!linearFloat_)
+      return std::string("R32G32B32A32_SFLOAT has no SAMPLED_IMAGE_FILTER_LINEAR on this device");
+    if (!setup.seamless && !nonSeamless_)
+      return std::string("non-seamless cube maps need VK_EXT_non_seamless_cube_map");
     return std::nullopt;
   }
 
@@ -93,7 +98,7 @@ class VulkanDriver final : public Driver {
       destroy(targets_[a]);
     }
     for (Buffer* b : {&inputs_, &params_, &outputs_, &readback_}) destroy(*b);
-    vkDestroySampler(device_, sampler_, nullptr);
+    for (VkSampler sampler : samplers_) vkDestroySampler(device_, sampler, nullptr);
     vkDestroyDescriptorPool(device_, descriptorPool_, nullptr);
     vkDestroyPipelineLayout(device_, pipelineLayout_, nullptr);
     vkDestroyDescriptorSetLayout(device_, setLayout_, nullptr);
@@ -164,15 +169,42 @@ class VulkanDriver final : public Driver {
            driverVersion, int(limits_.subTexelPrecisionBits)};
   }
 
+  // VK_EXT_non_seamless_cube_map where the device exposes it and its feature, for the
+  // non-seamless LINEAR cases; nothing else beyond Vulkan 1.0.
   void createDevice() {
+    uint32_t count = 0;
+    vkEnumerateDeviceExtensionProperties(physical_, nullptr, &count, nullptr);
+    std::vector<VkExtensionProperties> exts(count);
+    vkEnumerateDeviceExtensionProperties(physical_, nullptr, &count, exts.data());
+    VkPhysicalDeviceNonSeamlessCubeMapFeaturesEXT nonSeamless{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_NON_SEAMLESS_CUBE_MAP_FEATURES_EXT};
+    for (const VkExtensionProperties& e : exts)
+      if (std::string_view(e.extensionName) == VK_EXT_NON_SEAMLESS_CUBE_MAP_EXTENSION_NAME &&
+          instanceVersion_ >= VK_API_VERSION_1_1) {
+        VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+        f2.pNext = &nonSeamless;
+        vkGetPhysicalDeviceFeatures2(physical_, &f2);
+        nonSeamless_ = nonSeamless.nonSeamlessCubeMap;
+      }
+    VkFormatProperties props;
+    vkGetPhysicalDeviceFormatProperties(physical_, kTargetFormat, &props);
+    linearFloat_ = props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
     queue.queueFamilyIndex = family_;
     queue.queueCount = 1;
     queue.pQueuePriorities = &priority;
+    const char* extension = VK_EXT_NON_SEAMLESS_CUBE_MAP_EXTENSION_NAME;
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     info.queueCreateInfoCount = 1;
     info.pQueueCreateInfos = &queue;
+    if (nonSeamless_) {
+      nonSeamless.pNext = nullptr;
+      info.pNext = &nonSeamless;
+      info.enabledExtensionCount = 1;
+      info.ppEnabledExtensionNames = &extension;
+    }
     vk(vkCreateDevice(physical_, &info, nullptr, &device_), "vkCreateDevice");
     vkGetDeviceQueue(device_, family_, 0, &queue_);
   }
@@ -219,13 +251,17 @@ class VulkanDriver final : public Driver {
     ds.pSetLayouts = &setLayout_;
     vk(vkAllocateDescriptorSets(device_, &ds, &set_), "descriptor set");
 
-    // NEAREST, clamp to edge, base level only. Vulkan cube maps are always seamless
-    // (VK_EXT_non_seamless_cube_map aside); NEAREST never reads a neighbour face.
-    VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    s.magFilter = s.minFilter = VK_FILTER_NEAREST;
-    s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-    vk(vkCreateSampler(device_, &s, nullptr, &sampler_), "vkCreateSampler");
+    // Clamp to edge, base level only: NEAREST; LINEAR, seamless (Vulkan's cube maps always
+    // are); LINEAR, non-seamless through VK_EXT_non_seamless_cube_map.
+    for (int k = 0; k < 3; ++k) {
+      if (k == 2 && !nonSeamless_) break;
+      VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+      s.magFilter = s.minFilter = k == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+      s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+      s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+      if (k == 2) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
+      vk(vkCreateSampler(device_, &s, nullptr, &samplers_[k]), "vkCreateSampler");
+    }
 
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     const VkMemoryPropertyFlags host =
@@ -505,12 +541,11 @@ class VulkanDriver final : public Driver {
     return cubes_[key] = cube;
   }
 
-  void bindDescriptors(const Image& cube) {
+  void bindDescriptors(const Image& cube, VkSampler sampler) {
     const VkDescriptorBufferInfo in{inputs_.buffer, 0, VK_WHOLE_SIZE};
     const VkDescriptorBufferInfo params{params_.buffer, 0, VK_WHOLE_SIZE};
     const VkDescriptorBufferInfo out{outputs_.buffer, 0, VK_WHOLE_SIZE};
-    const VkDescriptorImageInfo image{sampler_, cube.view,
-                                      VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    const VkDescriptorImageInfo image{sampler, cube.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkWriteDescriptorSet w[4];
     for (uint32_t b = 0; b < 4; ++b) {
       w[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
@@ -530,7 +565,8 @@ class VulkanDriver final : public Driver {
 
   void prepare(const ProbeSetup& setup) override {
     pipeline_ = pipelineFor(setup);
-    bindDescriptors(cubeFor(setup));
+    const int sampler = !filtersLinear(setup.kind) ? 0 : setup.seamless ? 1 : 2;
+    bindDescriptors(cubeFor(setup), samplers_[sampler]);
   }
 
   void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
@@ -647,7 +683,9 @@ class VulkanDriver final : public Driver {
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
-  VkSampler sampler_ = VK_NULL_HANDLE;
+  VkSampler samplers_[3] = {};  // nearest; linear seamless; linear non-seamless
+  bool nonSeamless_ = false;    // VK_EXT_non_seamless_cube_map enabled
+  bool linearFloat_ = false;    // RGBA32F can be filtered
   Buffer inputs_, params_, outputs_, readback_;
   Image targets_[2];
   VkRenderPass renderPasses_[2] = {};  // one and two colour attachments

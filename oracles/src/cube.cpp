@@ -97,6 +97,24 @@ FaceCoord faceCoord(const glm::vec3& r, Face f) {
   return {0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)};
 }
 
+glm::dvec3 directionOnFace(Face f, double sc, double tc) {
+  switch (f) {
+    case Face::PosX:
+      return {1.0, -tc, -sc};
+    case Face::NegX:
+      return {-1.0, -tc, sc};
+    case Face::PosY:
+      return {sc, 1.0, tc};
+    case Face::NegY:
+      return {sc, -1.0, -tc};
+    case Face::PosZ:
+      return {sc, -tc, 1.0};
+    case Face::NegZ:
+      return {-sc, -tc, -1.0};
+  }
+  return {};
+}
+
 int nearestIndex(double s, int size) {
   return clampIndex(s * size, size);
 }

@@ -144,12 +144,17 @@ bool isDefinedVectorInput(const glm::vec3& I, const glm::vec3& N, float eta) {
   return finite(I) && finite(N) && std::isfinite(eta);
 }
 
+bool canOverflow(const BallVec& b) {
+  return !std::isfinite(b[0].r) || !std::isfinite(b[1].r) || !std::isfinite(b[2].r);
+}
+
 VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::vec3& got,
                            const Tiers<ArithmeticPrecision>& tiers) {
   const BallVec strict = reflectBounds(I, N, tiers.strict);
   const BallVec spec = reflectBounds(I, N, tiers.spec);
   const std::array<double, 3> exact = {strict[0].c, strict[1].c, strict[2].c};
-  if (!isDefinedVectorInput(I, N)) return measure(Verdict::Undefined, got, exact, spec);
+  if (!isDefinedVectorInput(I, N) || canOverflow(spec))
+    return measure(Verdict::Undefined, got, exact, spec);
   const Verdict v = classify(equalsRounded(strict, got), inside(strict, got), inside(spec, got));
   return measure(v, got, exact, spec);
 }
@@ -159,21 +164,25 @@ VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, co
   const RefractBounds strict = refractBounds(I, N, eta, tiers.strict);
   const RefractBounds spec = refractBounds(I, N, eta, tiers.spec);
   const bool exactTir = strict.k.c < 0.0;
-  std::array<double, 3> exact = {0.0, 0.0, 0.0};
-  if (!exactTir) exact = {strict.t[0].c, strict.t[1].c, strict.t[2].c};
-  if (!isDefinedVectorInput(I, N, eta)) return measure(Verdict::Undefined, got, exact, spec.t);
+  const std::array<double, 3> refracted = {spec.t[0].c, spec.t[1].c, spec.t[2].c};
+  if (!isDefinedVectorInput(I, N, eta) || canOverflow(spec.t) || !std::isfinite(spec.k.r))
+    return measure(Verdict::Undefined, got, refracted, spec.t);
 
   const bool zero = isZero(got);
   auto accepts = [&](const RefractBounds& b) {
     return (b.zeroAllowed && zero) || (b.refractedAllowed && inside(b.t, got));
   };
   const bool isExact = exactTir ? zero : equalsRounded(strict.t, got);
-  VectorVerdict out =
-      measure(classify(isExact, accepts(strict), accepts(spec)), got, exact, spec.t);
-  if (zero && !exactTir && spec.zeroAllowed) {
-    // The zero vector near the critical angle: how close k came to the TIR side, in k's radius.
-    const double units = std::fabs(spec.k.c) / spec.k.r;
+  const Verdict v = classify(isExact, accepts(strict), accepts(spec));
+  // Errors are measured on the branch the driver took: a vector against the refracted ball
+  // (k clamped at 0 where k's exact value is negative), the zero vector by how close k came to
+  // the other side, in k's radius.
+  if (!zero) return measure(v, got, refracted, spec.t);
+  VectorVerdict out = measure(v, got, {0.0, 0.0, 0.0}, spec.t);
+  if (!exactTir) {
+    const double units = spec.zeroAllowed ? std::fabs(spec.k.c) / spec.k.r : INFINITY;
     out.boundUnits = {units, units, units};
+    out.ulps = {0.0, 0.0, 0.0};
   }
   return out;
 }

@@ -11,29 +11,13 @@
 #include "envmap/driver.hpp"
 #include "generators.hpp"
 #include "judge.hpp"
+#include "shared_drivers.hpp"
 #include "stream.hpp"
 
 namespace envmap {
 namespace {
 
-// One driver per name for the whole process, started on first use and released when the tests
-// end: before static destruction, because Mesa tears its threads down in its own atexit
-// handlers, and a context destroyed after them crashes.
-class SharedDrivers : public testing::Environment {
- public:
-  static Driver* get(const std::string& name, std::string& reason) {
-    auto it = started_.find(name);
-    if (it == started_.end()) it = started_.emplace(name, createDriver(name)).first;
-    reason = it->second.reason;
-    return it->second.driver.get();
-  }
-  void TearDown() override { started_.clear(); }
-
- private:
-  static inline std::map<std::string, DriverStart> started_;
-};
-const testing::Environment* const kSharedDrivers =
-    testing::AddGlobalTestEnvironment(new SharedDrivers);
+using test::SharedDrivers;
 
 // Samples per case: ENVMAP_SAMPLES, else 2^20.
 size_t samplesPerCase() {

@@ -22,7 +22,8 @@ int rank(Verdict v) {
 
 SampleVerdict worse(const SampleVerdict& a, const SampleVerdict& b) {
   return {rank(a.verdict) >= rank(b.verdict) ? a.verdict : b.verdict,
-          std::max(a.boundUnits, b.boundUnits), std::max(a.ulps, b.ulps)};
+          std::max(a.boundUnits, b.boundUnits), std::max(a.ulps, b.ulps),
+          std::max(a.texels, b.texels)};
 }
 
 glm::vec3 xyz(const glm::vec4& v) {
@@ -52,7 +53,33 @@ SampleVerdict judgeTexel(ProbeKind kind, int size, const glm::vec3& dir, const g
   const std::optional<Texel> t = decodeTexel(kind, texel, size);
   if (!t) return {Verdict::Fail, INFINITY, 0.0};  // not a value the cube map holds
   const LookupVerdict v = judgeLookup(dir, size, *t, opt.lookup);
-  return {v.verdict, v.boundUnits, 0.0};
+  return {v.verdict, v.boundUnits, 0.0, v.verdict == Verdict::Exact ? 0.0 : v.texelDistance};
+}
+
+TexelValue cubeValues(ProbeKind kind) {
+  return kind == ProbeKind::LinearCorners ? cornerIdValue : texelIdValue;
+}
+
+SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
+                            const JudgeOptions& opt) {
+  const LinearVerdict v = judgeLinear(dir, cubeSize(setup.kind, setup.faceSize), setup.seamless,
+                                      cubeValues(setup.kind), got, opt.linear);
+  return {v.verdict, v.boundUnits, 0.0, v.texelError};
+}
+
+std::string describeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
+                             const JudgeOptions& opt) {
+  const int size = cubeSize(setup.kind, setup.faceSize);
+  auto v4 = [](const glm::dvec4& v) {
+    return fmt::format("({:.7g}, {:.7g}, {:.7g}, {:.7g})", v.x, v.y, v.z, v.w);
+  };
+  const LinearAcceptance s =
+      acceptLinear(dir, size, setup.seamless, cubeValues(setup.kind), opt.linear.strict);
+  const LinearAcceptance p =
+      acceptLinear(dir, size, setup.seamless, cubeValues(setup.kind), opt.linear.spec);
+  return fmt::format("linear{} dir={} got={} exact={} strict=[{} .. {}] spec=[{} .. {}]",
+                     setup.seamless ? " seamless" : " non-seamless", str(dir), v4(glm::dvec4(got)),
+                     v4(s.exact), v4(s.lo), v4(s.hi), v4(p.lo), v4(p.hi));
 }
 
 VectorVerdict judgeVector(ProbeKind kind, const glm::vec4* in, const glm::vec3& got,
@@ -130,6 +157,7 @@ std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec
                                          const glm::vec4* out, const JudgeOptions& opt) {
   const int size = cubeSize(setup.kind, setup.faceSize);
   if (!samplesCube(setup.kind)) return quickVector(setup.kind, in, xyz(out[0]), opt);
+  if (filtersLinear(setup.kind)) return std::nullopt;  // always the full acceptance
   if (inputVec4s(setup.kind) == 1) return quickTexel(setup.kind, size, xyz(in[0]), out[0]);
   const auto v = quickVector(setup.kind, in, xyz(out[0]), opt);
   const auto t = quickTexel(setup.kind, size, xyz(out[0]), out[1]);
@@ -239,6 +267,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
     if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) continue;
     r.maxBoundUnits = std::max(r.maxBoundUnits, v.boundUnits);
     r.maxUlps = std::max(r.maxUlps, v.ulps);
+    r.maxTexels = std::max(r.maxTexels, v.texels);
     if (opt.worstCount == 0 || !couldEnterWorst(v)) continue;
     r.worst.push_back({firstIndex + s, v, {}});
     std::push_heap(r.worst.begin(), r.worst.end(), lessBad);
@@ -259,8 +288,11 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
 
 JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
   JudgeOptions opt;
-  if (id.subTexelPrecisionBits > 0)
+  if (id.subTexelPrecisionBits > 0) {
     opt.lookup.spec = LookupPrecision::spec(id.subTexelPrecisionBits);
+    opt.linear = {LinearPrecision::strict(id.subTexelPrecisionBits),
+                  LinearPrecision::spec(id.subTexelPrecisionBits)};
+  }
   return opt;
 }
 
@@ -280,6 +312,9 @@ SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const gl
       // applied to the driver's own vector, so the two errors stay separable.
       return worse(fromVector(judgeVector(setup.kind, in, xyz(out[0]), opt)),
                    judgeTexel(setup.kind, size, xyz(out[0]), out[1], opt));
+    case ProbeKind::Linear:
+    case ProbeKind::LinearCorners:
+      return judgeFiltered(setup, xyz(in[0]), out[0], opt);
   }
   return {Verdict::Fail, INFINITY, 0.0};
 }
@@ -288,6 +323,7 @@ std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const g
                            const JudgeOptions& opt) {
   const int size = cubeSize(setup.kind, setup.faceSize);
   if (!samplesCube(setup.kind)) return describeVector(setup.kind, in, xyz(out[0]), opt);
+  if (filtersLinear(setup.kind)) return describeFiltered(setup, xyz(in[0]), out[0], opt);
   if (inputVec4s(setup.kind) == 1) return describeTexel(setup.kind, size, xyz(in[0]), out[0], opt);
   return describeVector(setup.kind, in, xyz(out[0]), opt) + "; " +
          describeTexel(setup.kind, size, xyz(out[0]), out[1], opt);
@@ -319,6 +355,8 @@ void CaseResult::merge(CaseResult&& part, size_t worstCount) {
   for (int v = 0; v < kVerdictCount; ++v) counts[v] += part.counts[v];
   maxBoundUnits = std::max(maxBoundUnits, part.maxBoundUnits);
   maxUlps = std::max(maxUlps, part.maxUlps);
+  maxTexels = std::max(maxTexels, part.maxTexels);
+  nondeterministic += part.nondeterministic;
   for (WorstSample& w : part.worst) worst.push_back(std::move(w));
   std::stable_sort(worst.begin(), worst.end(), lessBad);
   if (worst.size() > worstCount) worst.resize(worstCount);

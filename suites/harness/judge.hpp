@@ -13,6 +13,7 @@
 
 #include "envmap/cube.hpp"
 #include "envmap/driver.hpp"
+#include "envmap/linear.hpp"
 #include "envmap/vector_acceptance.hpp"
 
 namespace envmap {
@@ -20,20 +21,23 @@ namespace envmap {
 struct JudgeOptions {
   Tiers<LookupPrecision> lookup;
   Tiers<ArithmeticPrecision> arithmetic;
+  Tiers<LinearPrecision> linear;
   size_t worstCount = 8;  // samples kept for the failure message, worst first
   // Settle certain samples with the batch kernels and quick verdicts first (batch.hpp). They
   // change no result, only the time; off only for the test that shows it.
   bool quick = true;
 
-  // The spec tier's sub-texel snapping from what the driver reports (Vulkan), else the
-  // spec minimum of 4 bits.
+  // Sub-texel snapping from what the driver reports (Vulkan): NEAREST's spec tier, LINEAR's
+  // weights in both tiers. Else the defaults (linear.hpp, cube.hpp).
   static JudgeOptions forDriver(const DriverIdentity& id);
 };
 
 struct SampleVerdict {
   Verdict verdict;
-  double boundUnits;  // spec-tier bound units, the worst over the sample's checks
-  double ulps;        // largest vector component error in ULPs (0 for lookups)
+  double boundUnits;    // spec-tier bound units, the worst over the sample's checks
+  double ulps;          // largest vector component error in ULPs (0 for lookups)
+  double texels = 0.0;  // NEAREST: texels from the exact coordinate to a texel other than the
+                        // reference; LINEAR: how far the blend is off, in texels
 };
 
 // One sample: its inputVec4s() inputs and outputVec4s() outputs.
@@ -50,16 +54,32 @@ struct WorstSample {
   std::string detail;
 };
 
+// One step of a sweep: how the samples at one distance from the failure point fared.
+struct StepResult {
+  double distance = 0.0;
+  uint64_t samples = 0;
+  std::array<uint64_t, kVerdictCount> counts{};
+  double maxBoundUnits = 0.0, maxUlps = 0.0;
+  uint64_t nanOrInf = 0;  // outputs with a NaN or infinite component
+};
+
 struct CaseResult {
+  std::string name;  // the case's name (cases.hpp); empty for an anonymous judgement
   ProbeSetup setup;
   uint64_t samples = 0;
   std::array<uint64_t, kVerdictCount> counts{};
   double maxBoundUnits = 0.0, maxUlps = 0.0;  // over inexact, defined samples
-  std::vector<WorstSample> worst;             // worst first
+  // The measured coordinate precision: the largest SampleVerdict::texels seen. For NEAREST,
+  // the farthest from a texel boundary at which the driver chose the other texel.
+  double maxTexels = 0.0;
+  std::vector<WorstSample> worst;  // worst first
   DriverTimings driver;
-  double oracleSeconds = 0.0;   // judging (decoding the readback included)
-  double harnessSeconds = 0.0;  // generating and packing inputs
-  double wallSeconds = 0.0;     // end to end, where the phases overlap
+  double oracleSeconds = 0.0;      // judging (decoding the readback included)
+  double harnessSeconds = 0.0;     // generating and packing inputs
+  double wallSeconds = 0.0;        // end to end, where the phases overlap
+  std::vector<StepResult> series;  // a sweep's steps, in order of approach
+  uint64_t nondeterministic = 0;   // samples whose bits changed when run again
+  std::vector<std::string> notes;  // characterization, determinism, what was measured
 
   uint64_t count(Verdict v) const { return counts[int(v)]; }
   // Adds a part judged separately (another slice or chunk), keeping the `worstCount` worst.

@@ -23,8 +23,10 @@ enum class ProbeKind : uint8_t {
   Refract,        // refract(I, N, eta) as computed
   EnvmapReflect,  // the seed's shaders end to end: R = reflect(I, N), then texture(cube, R)
   EnvmapRefract,  // T = refract(I, N, eta), then texture(cube, T)
+  Linear,         // LINEAR sample of the texel-id cube: the readback is the blend itself
+  LinearCorners,  // LINEAR sample of a 2 x 2 cube whose three texels at each corner are equal
 };
-constexpr int kProbeKindCount = 6;
+constexpr int kProbeKindCount = 8;
 
 enum class Stage : uint8_t {
   Fragment,  // one fragment per sample, texture() as the seed's fragment shader does
@@ -39,27 +41,34 @@ std::vector<std::string> probeNames();  // every probe's name, in ProbeKind orde
 std::vector<std::string> stageNames();
 
 // Per sample, the shader reads inputVec4s() vec4s (std430):
-//   lookup, faces:      [0] = direction (xyz)
+//   lookup, faces,
+//   linear*:            [0] = direction (xyz)
 //   reflect, refract,
 //   envmap-*:           [0] = I (xyz), eta (w, refract only); [1] = N (xyz)
 // and writes outputVec4s() vec4s:
-//   lookup, faces:      [0] = the texel as sampled
+//   lookup, faces,
+//   linear*:            [0] = the texel (or blend) as sampled
 //   reflect, refract:   [0] = the vector (xyz)
 //   envmap-*:           [0] = the vector (xyz); [1] = the texel sampled with it
 int inputVec4s(ProbeKind k);
 int outputVec4s(ProbeKind k);
-bool samplesCube(ProbeKind k);  // every probe but reflect and refract
-// The face size the probe's cube map uses: faces is always 1x1, the others `requested`.
+bool samplesCube(ProbeKind k);    // every probe but reflect and refract
+bool filtersLinear(ProbeKind k);  // linear, linear-corners
+// The face size the probe's cube map uses: faces is always 1x1, linear-corners 2x2, the others
+// `requested`.
 int cubeSize(ProbeKind k, int requested);
 // The number of inputs the probe takes on one line of text: 3 for a direction, 6 for I and N,
 // 7 with eta.
 int inputColumns(ProbeKind k);
 
-// What to run: which probe, on which stage, with which cube face size.
+// What to run: which probe, on which stage, with which cube face size, and for LINEAR
+// filtering whether the cube is seamless (Vulkan's default; GL's only with
+// GL_TEXTURE_CUBE_MAP_SEAMLESS). NEAREST never reads across an edge, so there it is moot.
 struct ProbeSetup {
   ProbeKind kind = ProbeKind::Lookup;
   Stage stage = Stage::Fragment;
   int faceSize = 64;
+  bool seamless = true;
   bool operator==(const ProbeSetup&) const = default;
 };
 
@@ -72,8 +81,10 @@ struct CubeImage {
   std::vector<uint8_t> rgb8;   // 6 * size * size * 3, for Rgb8
 };
 
-// Lookup and envmap-*: RGBA32F texels (face, i, j, 1), so the readback names the texel chosen.
-// Faces: the seed's colours red, green, blue, cyan, magenta, yellow for +X, -X, +Y, -Y, +Z, -Z.
+// Lookup, envmap-* and linear: RGBA32F texels (face, i, j, 1), so the readback names the texel
+// chosen (or, filtered, reveals the sampler's coordinate and weights). Linear-corners: the
+// corner ids of linear.hpp. Faces: the seed's colours red, green, blue, cyan, magenta, yellow
+// for +X, -X, +Y, -Y, +Z, -Z.
 CubeImage cubeImageFor(ProbeKind k, int faceSize);
 
 // The texel a readback names: (face, i, j) from a texel id, or the face of a seed colour (i, j

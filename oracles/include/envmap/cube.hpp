@@ -64,6 +64,9 @@ struct FaceCoord {
 // face other than r's major one the values can leave [0, 1].
 FaceCoord faceCoord(const glm::vec3& r, Face f);
 
+// Table 8.19 backwards: the direction whose projection on face f is (sc, tc) with |ma| = 1.
+glm::dvec3 directionOnFace(Face f, double sc, double tc);
+
 struct Texel {
   Face face;
   int i, j;

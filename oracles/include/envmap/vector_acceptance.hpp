@@ -31,8 +31,11 @@ RefractBounds refractBounds(const glm::vec3& I, const glm::vec3& N, float eta,
                             const ArithmeticPrecision& p);
 
 // Reflect and refract are defined for finite inputs of any length (GLSL 4.60 §8.5 asks for
-// unit vectors only for the physical meaning); Inf and NaN inputs are undefined.
+// unit vectors only for the physical meaning); Inf and NaN inputs are undefined, and so are
+// inputs where an intermediate result can overflow float32 (a non-finite radius: then
+// inf - inf = NaN is as correctly rounded as anything).
 bool isDefinedVectorInput(const glm::vec3& I, const glm::vec3& N, float eta = 1.0f);
+bool canOverflow(const BallVec& b);
 
 struct VectorVerdict {
   Verdict verdict;

@@ -1,0 +1,69 @@
+// LINEAR filtering of a cube map (layer 2 of the oracle for filtered lookups).
+//
+// Vulkan "Texel Filtering" / GL 4.6 §8.14.2: u = s * size - 1/2, i0 = floor(u), alpha = frac(u)
+// (likewise v, j0, beta), and the result is the bilinear blend of texels (i0, j0) .. (i0+1, j0+1).
+// A texel outside the face is clamped to the edge (CLAMP_TO_EDGE), unless the cube is seamless
+// (Vulkan always, without VK_EXT_non_seamless_cube_map; GL with GL_TEXTURE_CUBE_MAP_SEAMLESS):
+// then it is the neighbouring face's texel across that edge, and at a corner, where the fourth
+// texel does not exist, the recommended value is the average of the three real ones. The spec
+// requires less: where the three are equal, the result must equal them.
+#pragma once
+
+#include <optional>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "envmap/cube.hpp"
+#include "envmap/verdict.hpp"
+
+namespace envmap {
+
+// What the cube map holds: the value of texel (face, i, j) of a size x size face.
+using TexelValue = glm::dvec4 (*)(const Texel& t, int size);
+glm::dvec4 texelIdValue(const Texel& t, int size);  // (face, i, j, 1): the lookup probe's cube
+// (sign x, sign y, sign z, 1) of the cube corner nearest to the texel: on a 2 x 2 face every
+// texel touches one corner, and the three texels around each corner hold the same value.
+glm::dvec4 cornerIdValue(const Texel& t, int size);
+
+// The texel across face f's edge from (i, j), where exactly one of i, j is outside
+// [0, size): its centre, on f's plane extended past the edge, projected back onto the cube
+// (the inverse of Table 8.19). Nothing at a corner or inside the face.
+std::optional<Texel> adjacentTexel(Face f, int i, int j, int size);
+
+// How far a conformant LINEAR lookup may be from the exact bilinear blend.
+//   strict: coordinates as LookupPrecision::strict; weights snapped to `bits` sub-texel bits,
+//           rounded to nearest; the missing corner texel is the average of the three;
+//           the blend's own arithmetic within 4 ULPs of the largest texel value.
+//   spec:   coordinates as LookupPrecision::spec; weights snapped to `bits`, either way; the
+//           missing corner texel anywhere between the three; 16 ULPs of arithmetic.
+// Vulkan reports subTexelPrecisionBits; GL reports nothing, so there the strict tier assumes
+// 8 (what Mesa's sampler reports through Vulkan) and the spec tier Vulkan's minimum, 4.
+struct LinearPrecision {
+  double coordError;   // |ds|, |dt| on the face
+  double weightError;  // |d alpha|, |d beta| from snapping the weights
+  double faceTie;
+  double valueUlps;
+  bool cornerAverage;  // true: the missing corner texel is the average; false: between the three
+
+  static LinearPrecision strict(int subTexelBits = 8);
+  static LinearPrecision spec(int subTexelBits = 4);
+};
+
+struct LinearAcceptance {
+  bool defined = false;
+  glm::dvec4 exact{0.0};        // the exact blend on the selected face
+  glm::dvec4 lo{0.0}, hi{0.0};  // every conformant result lies in [lo, hi] per component
+};
+LinearAcceptance acceptLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
+                              const LinearPrecision& p);
+
+struct LinearVerdict {
+  Verdict verdict;
+  double boundUnits;  // the largest |got - exact| / spec half-width over the components
+  double texelError;  // the largest |got - exact| over the i and j channels: texels, for ids
+};
+LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
+                          const glm::vec4& got, const Tiers<LinearPrecision>& tiers = {});
+
+}  // namespace envmap

@@ -1,0 +1,165 @@
+#include "envmap/linear.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <glm/common.hpp>
+
+#include "envmap/float_bits.hpp"
+
+namespace envmap {
+namespace {
+
+glm::dvec4 lerp(const glm::dvec4& a, const glm::dvec4& b, double t) {
+  return a + (b - a) * t;
+}
+
+// The four texels of the quad at (i0, j0), in the order (i0, j0), (i0+1, j0), (i0, j0+1),
+// (i0+1, j0+1); for a seamless corner the missing one is the average of the other three, or,
+// with `missing` set, left for the caller (the spec lets it lie anywhere between the three).
+struct Quad {
+  std::array<glm::dvec4, 4> t;
+  int missing = -1;
+};
+
+Quad fetchQuad(Face f, int i0, int j0, int size, bool seamless, TexelValue value) {
+  Quad q;
+  for (int k = 0; k < 4; ++k) {
+    int i = i0 + (k & 1), j = j0 + (k >> 1);
+    const bool outI = i < 0 || i >= size, outJ = j < 0 || j >= size;
+    if (!seamless || (!outI && !outJ)) {
+      i = std::clamp(i, 0, size - 1);
+      j = std::clamp(j, 0, size - 1);
+      q.t[k] = value({f, i, j}, size);
+    } else if (outI && outJ) {
+      q.missing = k;
+    } else {
+      q.t[k] = value(*adjacentTexel(f, i, j, size), size);
+    }
+  }
+  if (q.missing >= 0) {
+    glm::dvec4 sum(0.0);
+    for (int k = 0; k < 4; ++k)
+      if (k != q.missing) sum += q.t[k];
+    q.t[q.missing] = sum / 3.0;
+  }
+  return q;
+}
+
+glm::dvec4 blend(const Quad& q, double a, double b) {
+  return lerp(lerp(q.t[0], q.t[1], a), lerp(q.t[2], q.t[3], a), b);
+}
+
+}  // namespace
+
+glm::dvec4 texelIdValue(const Texel& t, int) {
+  return {double(t.face), double(t.i), double(t.j), 1.0};
+}
+
+glm::dvec4 cornerIdValue(const Texel& t, int size) {
+  // The texel centre on its face, as a direction; the corner is the sign of each component.
+  const double sc = 2.0 * (t.i + 0.5) / size - 1.0, tc = 2.0 * (t.j + 0.5) / size - 1.0;
+  const glm::dvec3 d = directionOnFace(t.face, sc, tc);
+  return {d.x < 0 ? -1.0 : 1.0, d.y < 0 ? -1.0 : 1.0, d.z < 0 ? -1.0 : 1.0, 1.0};
+}
+
+std::optional<Texel> adjacentTexel(Face f, int i, int j, int size) {
+  const bool outI = i < 0 || i >= size, outJ = j < 0 || j >= size;
+  if (outI == outJ) return std::nullopt;  // inside, or a corner
+  const double sc = 2.0 * (i + 0.5) / size - 1.0, tc = 2.0 * (j + 0.5) / size - 1.0;
+  const glm::dvec3 d = directionOnFace(f, sc, tc);
+  const glm::vec3 r(d);  // exact: sc, tc are multiples of 1/size
+  return nearestTexel(r, size);
+}
+
+LinearPrecision LinearPrecision::strict(int bits) {
+  return {0x1p-22, 0.5 * std::ldexp(1.0, -bits), 0.0, 4.0, true};
+}
+LinearPrecision LinearPrecision::spec(int bits) {
+  return {0x1p-20, std::ldexp(1.0, -bits), 0x1p-20, 16.0, false};
+}
+
+LinearAcceptance acceptLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
+                              const LinearPrecision& p) {
+  LinearAcceptance acc;
+  if (!isDefinedDirection(r)) return acc;
+  acc.defined = true;
+  {
+    const Face f = selectFace(r);
+    const FaceCoord st = faceCoord(r, f);
+    const double u = st.s * size - 0.5, v = st.t * size - 0.5;
+    const int i0 = floorToInt(u), j0 = floorToInt(v);
+    acc.exact = blend(fetchQuad(f, i0, j0, size, seamless, value), u - i0, v - j0);
+  }
+  acc.lo = glm::dvec4(INFINITY);
+  acc.hi = glm::dvec4(-INFINITY);
+  double largest = 0.0;
+  const double ma =
+      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
+  const double e = p.coordError * size;
+  for (int axis = 0; axis < 3; ++axis) {
+    const float c = axis == 0 ? r.x : axis == 1 ? r.y : r.z;
+    if (std::fabs(double(c)) < ma * (1.0 - p.faceTie)) continue;
+    const Face f = faceOn(axis, std::signbit(c));
+    const FaceCoord st = faceCoord(r, f);
+    const double u = st.s * size - 0.5, v = st.t * size - 0.5;
+    for (int i0 = floorToInt(u - e); i0 <= floorToInt(u + e); ++i0)
+      for (int j0 = floorToInt(v - e); j0 <= floorToInt(v + e); ++j0) {
+        // The weights this quad can take: the coordinate's interval within it, then snapping.
+        const double a0 = std::clamp(u - e - i0, 0.0, 1.0), a1 = std::clamp(u + e - i0, 0.0, 1.0);
+        const double b0 = std::clamp(v - e - j0, 0.0, 1.0), b1 = std::clamp(v + e - j0, 0.0, 1.0);
+        const double as[2] = {std::max(0.0, a0 - p.weightError), std::min(1.0, a1 + p.weightError)};
+        const double bs[2] = {std::max(0.0, b0 - p.weightError), std::min(1.0, b1 + p.weightError)};
+        Quad q = fetchQuad(f, i0, j0, size, seamless, value);
+        // The blend is bilinear in (alpha, beta) and linear in the missing texel: its extremes
+        // lie at the corners of the weight box, with the missing texel at an end of its range.
+        std::array<glm::dvec4, 2> missing = {q.t[std::max(q.missing, 0)],
+                                             q.t[std::max(q.missing, 0)]};
+        if (q.missing >= 0 && !p.cornerAverage) {
+          missing = {glm::dvec4(INFINITY), glm::dvec4(-INFINITY)};
+          for (int k = 0; k < 4; ++k)
+            if (k != q.missing)
+              missing = {glm::min(missing[0], q.t[k]), glm::max(missing[1], q.t[k])};
+        }
+        for (const glm::dvec4& m : missing) {
+          if (q.missing >= 0) q.t[q.missing] = m;
+          for (const glm::dvec4& t : q.t)
+            for (int c = 0; c < 4; ++c) largest = std::max(largest, std::fabs(t[c]));
+          for (double a : as)
+            for (double b : bs) {
+              const glm::dvec4 x = blend(q, a, b);
+              acc.lo = glm::min(acc.lo, x);
+              acc.hi = glm::max(acc.hi, x);
+            }
+        }
+      }
+  }
+  const double slack = p.valueUlps * ulpF32(largest);  // the blend's own float arithmetic
+  acc.lo -= slack;
+  acc.hi += slack;
+  return acc;
+}
+
+LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
+                          const glm::vec4& got, const Tiers<LinearPrecision>& tiers) {
+  const LinearAcceptance strict = acceptLinear(r, size, seamless, value, tiers.strict);
+  if (!strict.defined) return {Verdict::Undefined, 0.0, 0.0};
+  const LinearAcceptance spec = acceptLinear(r, size, seamless, value, tiers.spec);
+  bool exact = true, inStrict = true, inSpec = true;
+  double units = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    const double g = got[c];
+    exact = exact && float(strict.exact[c]) == got[c];
+    inStrict = inStrict && g >= strict.lo[c] && g <= strict.hi[c];
+    inSpec = inSpec && g >= spec.lo[c] && g <= spec.hi[c];
+    const double err = std::fabs(g - spec.exact[c]);
+    const double half = std::max(spec.hi[c] - spec.exact[c], spec.exact[c] - spec.lo[c]);
+    units = std::max(units, err == 0.0 ? 0.0 : (std::isnan(g) ? INFINITY : err / half));
+  }
+  const double texels =
+      std::max(std::fabs(got.y - strict.exact.y), std::fabs(got.z - strict.exact.z));
+  return {classify(exact, inStrict, inSpec), units, texels};
+}
+
+}  // namespace envmap

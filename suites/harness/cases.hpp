@@ -1,0 +1,51 @@
+// Named cases: what the suites and `envmap-conform run` execute. A case is a probe setup and
+// its inputs: a random stream (generators.hpp), or an explicit, deterministic list aimed where
+// implementations disagree (hard_cases.cpp). A sweep's inputs come in steps that approach one
+// failure point; each step is judged on its own, so the results chart error against distance.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "envmap/driver.hpp"
+#include "judge.hpp"
+
+namespace envmap {
+
+struct SweepStep {
+  double distance;  // to the failure point, in the case's distanceUnit
+  size_t first, count;
+};
+
+struct CaseInputs {
+  std::vector<glm::vec4> inputs;  // the probe's layout (probe.hpp)
+  std::vector<SweepStep> steps;   // empty unless a sweep
+};
+
+struct CaseSpec {
+  std::string name;           // "lookup/face-edges", unique
+  ProbeSetup setup;           // the stage is chosen per run
+  std::string what;           // one line for people
+  std::string distanceUnit;   // sweeps: what SweepStep::distance measures
+  bool characterize = false;  // the spec leaves these inputs undefined: record, never judge
+  size_t randomSamples = 0;   // > 0: a random stream of this many samples, else inputs()
+  std::function<CaseInputs()> inputs;
+};
+
+// Every case the suite runs by default; random cases take `randomSamples` samples each.
+std::vector<CaseSpec> defaultCases(size_t randomSamples);
+
+// The hard cases alone (hard_cases.cpp).
+std::vector<CaseSpec> hardCases();
+
+// Runs `spec` on `driver` at `stage`: random cases stream (stream.hpp); explicit ones run as one
+// batch, judged step by step for a sweep, or characterized: what came back, summarized, and
+// whether a second run returned the same bits.
+CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const JudgeOptions& opt);
+
+}  // namespace envmap
