@@ -9,6 +9,7 @@
 #include "input.hpp"
 #include "oracle_command.hpp"
 #include "probe_command.hpp"
+#include "run_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"envmap-conform: environment-mapping conformance of GL and Vulkan drivers"};
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   envmap::cli::addOracleCommand(app);
   envmap::cli::addProbeCommand(app);
   envmap::cli::addBenchCommand(app);
+  envmap::cli::addRunCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -28,6 +30,8 @@ int main(int argc, char** argv) {
   } catch (const envmap::cli::InputError& e) {
     fmt::print(stderr, "envmap-conform: error: {}\n", e.what());
     return 2;
+  } catch (const envmap::cli::RunFailed& e) {
+    return e.status;
   } catch (const envmap::cli::NotSupported& e) {
     fmt::print(stderr, "envmap-conform: not supported: {}\n", e.what());
     return envmap::cli::kNotSupported;

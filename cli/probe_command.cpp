@@ -16,6 +16,7 @@ struct Options {
   std::string driver, probe, stage = "fragment", device, input = "-";
   int size = 64;
   bool nonSeamless = false;
+  std::string method = "builtin";
 };
 
 // The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta].
@@ -48,7 +49,8 @@ std::string texelColumns(ProbeKind kind, const glm::vec4& v, int size) {
 
 void runProbe(const Options& opt) {
   const ProbeKind kind = *probeFromName(opt.probe);
-  const ProbeSetup setup{kind, *stageFromName(opt.stage), opt.size, !opt.nonSeamless};
+  const ProbeSetup setup{kind, *stageFromName(opt.stage), opt.size, !opt.nonSeamless,
+                         *methodFromName(opt.method)};
   const std::vector<InputRow> rows = readRowsFrom(opt.input, inputColumns(kind));
   DriverStart start = createDriver(opt.driver, {opt.device});
   if (!start.driver) throw NotSupported(fmt::format("driver {}: {}", opt.driver, start.reason));
@@ -94,6 +96,11 @@ void addProbeCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--size", opt->size, "cube face size N (N x N); faces is always 1x1")
       ->check(CLI::Range(1, 1 << 14))
+      ->capture_default_str();
+  std::vector<std::string> methods;
+  for (int m = 0; m < kMethodCount; ++m) methods.emplace_back(methodName(Method(m)));
+  sub->add_option("--method", opt->method, "how the shader writes the operation (probe.hpp)")
+      ->check(CLI::IsMember(methods))
       ->capture_default_str();
   sub->add_flag("--non-seamless", opt->nonSeamless,
                 "linear probes: clamp at face edges instead of filtering across them");

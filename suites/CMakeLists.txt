@@ -40,3 +40,11 @@ endforeach()
 # Throughput of the oracle kernels and of judging (Google Benchmark); not a ctest test.
 add_executable(oracle_benchmark bench/oracle_benchmark.cpp)
 target_link_libraries(oracle_benchmark PRIVATE envmap_harness benchmark::benchmark)
+
+# The main job end to end: `run` on both drivers, its outputs, and the report in Chromium.
+add_executable(report_tests report/run_test.cpp)
+target_link_libraries(report_tests PRIVATE fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(report_tests PRIVATE .)
+target_compile_definitions(report_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>")
+add_dependencies(report_tests envmap-conform)
+gtest_discover_tests(report_tests PROPERTIES LABELS report)

@@ -19,14 +19,13 @@ struct CliRun {
   std::string out, err;
 };
 
-// `env` is prepended to the command line (e.g. "VK_ICD_FILENAMES=/x.json").
-inline CliRun runCli(const std::string& args, const std::string& stdinText = "",
-                     const std::string& env = "") {
+// Any shell command line, its stdout and stderr captured.
+inline CliRun runShell(const std::string& command, const std::string& stdinText = "") {
   // ctest runs tests in parallel: each process gets files of its own.
   const std::string base = fmt::format("{}envmap_cli_{}", testing::TempDir(), getpid());
   const std::string in = base + ".in", err = base + ".err";
   std::ofstream(in) << stdinText;
-  const std::string cmd = fmt::format("{} '{}' {} < '{}' 2> '{}'", env, ENVMAP_CLI, args, in, err);
+  const std::string cmd = fmt::format("{} < '{}' 2> '{}'", command, in, err);
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -35,6 +34,12 @@ inline CliRun runCli(const std::string& args, const std::string& stdinText = "",
   std::stringstream errText;
   errText << std::ifstream(err).rdbuf();
   return {WEXITSTATUS(status), out, errText.str()};
+}
+
+// build/envmap-conform with `args`; `env` is prepended (e.g. "VK_ICD_FILENAMES=/x.json").
+inline CliRun runCli(const std::string& args, const std::string& stdinText = "",
+                     const std::string& env = "") {
+  return runShell(fmt::format("{} '{}' {}", env, ENVMAP_CLI, args), stdinText);
 }
 
 }  // namespace envmap::test

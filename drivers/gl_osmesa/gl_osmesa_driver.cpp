@@ -106,7 +106,10 @@ class GlOsmesaDriver final : public Driver {
 
   ~GlOsmesaDriver() override {
     for (auto& [key, program] : programs_) glDeleteProgram(program);
-    for (auto& [key, tex] : cubes_) glDeleteTextures(1, &tex);
+    for (auto& [key, c] : cubes_) {
+      glDeleteTextures(1, &c.layers);
+      glDeleteTextures(1, &c.cube);
+    }
     glDeleteTextures(2, targets_);
     glDeleteFramebuffers(1, &fbo_);
     const GLuint buffers[] = {inputs_, params_, outputs_};
@@ -123,7 +126,10 @@ class GlOsmesaDriver final : public Driver {
     glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube);
     if (setup.faceSize < 1 || setup.faceSize > maxCube)
       return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube);
-    return std::nullopt;
+    if (setup.method == Method::Mediump)
+      return std::string(
+          "desktop GLSL has no relaxed precision: its precision qualifiers do nothing");
+    return unsupportedMethod(setup);
   }
 
  private:
@@ -134,8 +140,11 @@ class GlOsmesaDriver final : public Driver {
     else
       glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     glUseProgram(program(setup));
+    const Cube& c = cube(setup);
     glActiveTexture(GL_TEXTURE2);
-    glBindTexture(GL_TEXTURE_CUBE_MAP, cube(setup));
+    glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
+    glActiveTexture(GL_TEXTURE4);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, c.layers);
   }
 
   void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
@@ -185,7 +194,7 @@ class GlOsmesaDriver final : public Driver {
   }
 
   GLuint program(const ProbeSetup& setup) {
-    const auto key = std::make_tuple(setup.kind, setup.stage);
+    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method);
     if (auto it = programs_.find(key); it != programs_.end()) return it->second;
     const GLuint p = setup.stage == Stage::Fragment
                          ? link({compile(GL_VERTEX_SHADER, probeShaderSource(setup, true)),
@@ -194,42 +203,54 @@ class GlOsmesaDriver final : public Driver {
     return programs_[key] = p;
   }
 
-  // The probe's cube map, NEAREST (LINEAR for the linear probes), clamp to edge, base level
+  // The probe's cube map and, over the same storage, a 2D array view of its six layers (for
+  // the manual-face method). NEAREST (LINEAR for the linear probes), clamp to edge, base level
   // only. GL's cube maps are not seamless unless GL_TEXTURE_CUBE_MAP_SEAMLESS is enabled.
-  GLuint cube(const ProbeSetup& setup) {
+  struct Cube {
+    GLuint cube = 0, layers = 0;
+  };
+
+  static void sampling(GLenum target, GLint filter) {
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
+    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
+    glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
+    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+      glTexParameteri(target, wrap, GL_CLAMP_TO_EDGE);
+  }
+
+  const Cube& cube(const ProbeSetup& setup) {
     const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize));
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const CubeImage img = cubeImageFor(setup.kind, setup.faceSize);
-    GLuint tex = 0;
-    glGenTextures(1, &tex);
-    glBindTexture(GL_TEXTURE_CUBE_MAP, tex);
+    const bool rgb8 = img.format == CubeImage::Format::Rgb8;
+    Cube c;
+    glGenTextures(1, &c.cube);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    // Immutable storage, so a view can share it; the seed's 8-bit RGB as the seed uploads it.
+    glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, rgb8 ? GL_RGB8 : GL_RGBA32F, img.size, img.size);
     const size_t texels = size_t(img.size) * img.size;
-    for (int f = 0; f < kFaceCount; ++f) {
-      const GLenum target = GL_TEXTURE_CUBE_MAP_POSITIVE_X + f;
-      if (img.format == CubeImage::Format::Rgb8)  // as the seed uploads it
-        glTexImage2D(target, 0, GL_RGB8, img.size, img.size, 0, GL_RGB, GL_UNSIGNED_BYTE,
-                     img.rgb8.data() + f * texels * 3);
-      else
-        glTexImage2D(target, 0, GL_RGBA32F, img.size, img.size, 0, GL_RGBA, GL_FLOAT,
-                     img.rgba32f.data() + f * texels * 4);
-    }
+    for (int f = 0; f < kFaceCount; ++f)
+      glTexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, 0, 0, img.size, img.size,
+                      rgb8 ? GL_RGB : GL_RGBA, rgb8 ? GL_UNSIGNED_BYTE : GL_FLOAT,
+                      rgb8 ? static_cast<const void*>(img.rgb8.data() + f * texels * 3)
+                           : static_cast<const void*>(img.rgba32f.data() + f * texels * 4));
     const GLint filter = filtersLinear(setup.kind) ? GL_LINEAR : GL_NEAREST;
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, 0);
-    for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-      glTexParameteri(GL_TEXTURE_CUBE_MAP, wrap, GL_CLAMP_TO_EDGE);
+    sampling(GL_TEXTURE_CUBE_MAP, filter);
+    glGenTextures(1, &c.layers);
+    glTextureView(c.layers, GL_TEXTURE_2D_ARRAY, c.cube, rgb8 ? GL_RGB8 : GL_RGBA32F, 0, 1, 0, 6);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, c.layers);
+    sampling(GL_TEXTURE_2D_ARRAY, filter);
     check("cube map upload");
-    return cubes_[key] = tex;
+    return cubes_[key] = c;
   }
 
   OSMesaContext ctx_ = nullptr;
   uint32_t pixel_ = 0;  // the 1x1 default framebuffer OSMesa needs; probes render to fbo_
   DriverIdentity id_;
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
-  std::map<std::tuple<ProbeKind, Stage>, GLuint> programs_;
-  std::map<std::tuple<ProbeKind, int>, GLuint> cubes_;
+  std::map<std::tuple<ProbeKind, Stage, Method>, GLuint> programs_;
+  std::map<std::tuple<ProbeKind, int>, Cube> cubes_;
   std::vector<glm::vec4> staging_;
 };
 

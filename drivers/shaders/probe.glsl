@@ -1,5 +1,6 @@
 // The probe body, shared by GL and Vulkan and by both stages. Defines set by the driver:
-// PROBE_<KIND>, STAGE_FRAGMENT or STAGE_COMPUTE, OUT_VEC4S. Layouts: drivers/include/envmap/probe.hpp.
+// PROBE_<KIND>, METHOD_<METHOD>, STAGE_FRAGMENT or STAGE_COMPUTE, OUT_VEC4S.
+// Layouts and methods: drivers/include/envmap/probe.hpp.
 
 layout(std430, binding = 0) readonly buffer Inputs { vec4 inputs[]; };
 layout(std140, binding = 1) uniform Params {
@@ -7,33 +8,96 @@ layout(std140, binding = 1) uniform Params {
   uint width;  // fragment stage: render target width
 } params;
 layout(binding = 2) uniform samplerCube envmap;
+#ifdef METHOD_MANUAL_FACE
+layout(binding = 4) uniform sampler2DArray faces;  // the same image, its six layers
+#endif
 
-#ifdef STAGE_FRAGMENT
+#if defined(STAGE_FRAGMENT) && !defined(METHOD_LOD)
 #define SAMPLE_CUBE(dir) texture(envmap, dir)  // as the seed's fragment shader samples
+#define SAMPLE_ARRAY(stl) texture(faces, stl)
 #else
 #define SAMPLE_CUBE(dir) textureLod(envmap, dir, 0.0)  // no derivatives outside fragments
+#define SAMPLE_ARRAY(stl) textureLod(faces, stl, 0.0)
 #endif
+
+#ifdef METHOD_MANUAL_FACE
+// Face selection in the shader (GL 4.6 Table 8.19; z over y over x at ties, the sign bit
+// picking the face), then a 2D array sample at (s, t, layer).
+vec4 lookup(vec3 r) {
+  vec3 a = abs(r);
+  bvec3 neg = bvec3(floatBitsToUint(r.x) >> 31u != 0u, floatBitsToUint(r.y) >> 31u != 0u,
+                    floatBitsToUint(r.z) >> 31u != 0u);
+  float ma, sc, tc, layer;
+  if (a.z >= a.x && a.z >= a.y) {
+    ma = a.z; layer = neg.z ? 5.0 : 4.0; sc = neg.z ? -r.x : r.x; tc = -r.y;
+  } else if (a.y >= a.x) {
+    ma = a.y; layer = neg.y ? 3.0 : 2.0; sc = r.x; tc = neg.y ? -r.z : r.z;
+  } else {
+    ma = a.x; layer = neg.x ? 1.0 : 0.0; sc = neg.x ? r.z : -r.z; tc = -r.y;
+  }
+  return SAMPLE_ARRAY(vec3(0.5 * (vec2(sc, tc) / ma + 1.0), layer));
+}
+#else
+vec4 lookup(vec3 r) { return SAMPLE_CUBE(r); }
+#endif
+
+vec3 reflectBy(vec3 I, vec3 N) {
+#if defined(METHOD_EXPLICIT)
+  return I - 2.0 * dot(N, I) * N;
+#elif defined(METHOD_EXPLICIT_PRECISE)
+  precise vec3 r = I - 2.0 * dot(N, I) * N;
+  return r;
+#elif defined(METHOD_SEED)
+  vec3 V = -I;  // the lecture's R = 2(N.V)N - V, V pointing back at the eye
+  return 2.0 * dot(N, V) * N - V;
+#elif defined(METHOD_SEED_PRECISE)
+  vec3 V = -I;
+  precise vec3 r = 2.0 * dot(N, V) * N - V;
+  return r;
+#else
+  return reflect(I, N);
+#endif
+}
+
+vec3 refractBy(vec3 I, vec3 N, float eta) {
+#if defined(METHOD_EXPLICIT)
+  float d = dot(N, I);
+  float k = 1.0 - eta * eta * (1.0 - d * d);
+  return k < 0.0 ? vec3(0.0) : eta * I - (eta * d + sqrt(k)) * N;
+#elif defined(METHOD_HECKBERT)
+  float c1 = -dot(N, I);
+  float k = 1.0 - eta * eta * (1.0 - c1 * c1);
+  return k < 0.0 ? vec3(0.0) : eta * I + (eta * c1 - sqrt(k)) * N;
+#elif defined(METHOD_MEDIUMP)
+  mediump vec3 i = I, n = N;
+  mediump float e = eta;
+  mediump vec3 t = refract(i, n, e);
+  return t;
+#else
+  return refract(I, N, eta);
+#endif
+}
 
 void probe(uint s, out vec4 o0, out vec4 o1) {
   o1 = vec4(0.0);
 #if defined(PROBE_LOOKUP) || defined(PROBE_FACES)
-  o0 = SAMPLE_CUBE(inputs[s].xyz);
+  o0 = lookup(inputs[s].xyz);
 #else
   vec3 I = inputs[2u * s].xyz;
   vec3 N = inputs[2u * s + 1u].xyz;
   float eta = inputs[2u * s].w;
 #if defined(PROBE_REFLECT)
-  o0 = vec4(reflect(I, N), 0.0);
+  o0 = vec4(reflectBy(I, N), 0.0);
 #elif defined(PROBE_REFRACT)
-  o0 = vec4(refract(I, N, eta), 0.0);
+  o0 = vec4(refractBy(I, N, eta), 0.0);
 #elif defined(PROBE_ENVMAP_REFLECT)
   vec3 R = reflect(I, N);  // the seed: R = reflect(eyePos.xyz, N), then texture(texMap, R)
   o0 = vec4(R, 0.0);
-  o1 = SAMPLE_CUBE(R);
+  o1 = lookup(R);
 #elif defined(PROBE_ENVMAP_REFRACT)
   vec3 T = refract(I, N, eta);  // the seed: T = refract(eyePos.xyz, N, iorefr)
   o0 = vec4(T, 0.0);
-  o1 = SAMPLE_CUBE(T);
+  o1 = lookup(T);
 #endif
 #endif
 }

@@ -28,6 +28,16 @@ DriverTimings Driver::run(const ProbeSetup& setup, std::span<const glm::vec4> in
   return t;
 }
 
+std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
+  if (!methodApplies(setup.kind, setup.method))
+    return fmt::format("{} is not a way of writing {}", methodName(setup.method),
+                       probeName(setup.kind));
+  if (setup.method == Method::Lod && setup.stage == Stage::Compute)
+    return std::string(
+        "compute shaders have no implicit derivatives: textureLod is their only form");
+  return std::nullopt;
+}
+
 std::string probeShaderSource(const ProbeSetup& setup, bool vertex) {
   if (vertex) return std::string("#version 450\n") + fullscreen_vert_glsl;
   static constexpr const char* kDefines[kProbeKindCount] = {
@@ -35,11 +45,16 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex) {
       "PROBE_REFRACT", "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT",
       "PROBE_LOOKUP",  // linear, linear-corners: the same sample; the sampler filters
       "PROBE_LOOKUP"};
+  static constexpr const char* kMethods[kMethodCount] = {
+      "METHOD_BUILTIN",          "METHOD_EXPLICIT",     "METHOD_SEED",
+      "METHOD_EXPLICIT_PRECISE", "METHOD_SEED_PRECISE", "METHOD_HECKBERT",
+      "METHOD_MEDIUMP",          "METHOD_LOD",          "METHOD_MANUAL_FACE"};
   const bool fragment = setup.stage == Stage::Fragment;
-  return fmt::format("#version 450\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}",
-                     kDefines[int(setup.kind)], fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE",
-                     outputVec4s(setup.kind), probe_glsl,
-                     fragment ? probe_frag_glsl : probe_comp_glsl);
+  return fmt::format(
+      "#version 450\n#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}",
+      kDefines[int(setup.kind)], kMethods[int(setup.method)],
+      fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind), probe_glsl,
+      fragment ? probe_frag_glsl : probe_comp_glsl);
 }
 
 }  // namespace envmap

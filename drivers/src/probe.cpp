@@ -12,6 +12,9 @@ constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
     "lookup",         "faces",          "reflect", "refract",
     "envmap-reflect", "envmap-refract", "linear",  "linear-corners"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
+constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
+    "builtin",  "explicit", "seed", "explicit-precise", "seed-precise",
+    "heckbert", "mediump",  "lod",  "manual-face"};
 
 // The seed's colours, in layer order +X -X +Y -Y +Z -Z.
 constexpr uint8_t kSeedColours[kFaceCount][3] = {{255, 0, 0},   {0, 255, 0},   {0, 0, 255},
@@ -38,6 +41,35 @@ std::optional<Stage> stageFromName(std::string_view name) {
   for (int s = 0; s < 2; ++s)
     if (kStageNames[s] == name) return Stage(s);
   return std::nullopt;
+}
+
+std::string_view methodName(Method m) {
+  return kMethodNames[int(m)];
+}
+std::optional<Method> methodFromName(std::string_view name) {
+  for (int m = 0; m < kMethodCount; ++m)
+    if (kMethodNames[m] == name) return Method(m);
+  return std::nullopt;
+}
+
+bool methodApplies(ProbeKind k, Method m) {
+  switch (m) {
+    case Method::Builtin:
+      return true;
+    case Method::Explicit:
+      return k == ProbeKind::Reflect || k == ProbeKind::Refract;
+    case Method::Seed:
+    case Method::ExplicitPrecise:
+    case Method::SeedPrecise:
+      return k == ProbeKind::Reflect;
+    case Method::Heckbert:
+    case Method::Mediump:
+      return k == ProbeKind::Refract;
+    case Method::Lod:
+    case Method::ManualFace:
+      return k == ProbeKind::Lookup;
+  }
+  return false;
 }
 
 std::vector<std::string> probeNames() {

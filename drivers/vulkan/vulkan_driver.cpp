@@ -47,7 +47,8 @@ struct Buffer {
 struct Image {
   VkImage image = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
-  VkImageView view = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;    // 2D, or CUBE for a cube-compatible image
+  VkImageView layers = VK_NULL_HANDLE;  // a cube's six layers as a 2D array
 };
 
 class VulkanDriver final : public Driver {
@@ -72,6 +73,7 @@ class VulkanDriver final : public Driver {
     const uint32_t maxCube = limits_.maxImageDimensionCube;
     if (setup.faceSize < 1 || uint32_t(setup.faceSize) > maxCube)
       return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube);
+    if (auto why = unsupportedMethod(setup)) return why;
     if (!filtersLinear(setup.kind)) return std::nullopt;
     if (!linearFloat_)
       return std::string("R32G32B32A32_SFLOAT has no SAMPLED_IMAGE_FILTER_LINEAR on this device");
@@ -228,9 +230,10 @@ class VulkanDriver final : public Driver {
         {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr},
         {1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
         {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, both, nullptr},
-        {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr}};
+        {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
+        {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, both, nullptr}};
     VkDescriptorSetLayoutCreateInfo layout{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    layout.bindingCount = 4;
+    layout.bindingCount = 5;
     layout.pBindings = bindings;
     vk(vkCreateDescriptorSetLayout(device_, &layout, nullptr, &setLayout_), "descriptor layout");
     VkPipelineLayoutCreateInfo pl{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
@@ -239,7 +242,7 @@ class VulkanDriver final : public Driver {
     vk(vkCreatePipelineLayout(device_, &pl, nullptr, &pipelineLayout_), "pipeline layout");
     const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
                                           {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1}};
+                                          {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}};
     VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     dp.maxSets = 1;
     dp.poolSizeCount = 3;
@@ -351,6 +354,10 @@ class VulkanDriver final : public Driver {
     view.format = format;
     view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
     vk(vkCreateImageView(device_, &view, nullptr, &img.view), "vkCreateImageView");
+    if (layers == 6) {
+      view.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+      vk(vkCreateImageView(device_, &view, nullptr, &img.layers), "vkCreateImageView");
+    }
     return img;
   }
 
@@ -359,6 +366,7 @@ class VulkanDriver final : public Driver {
     vkFreeMemory(device_, b.memory, nullptr);
   }
   void destroy(Image& i) {
+    vkDestroyImageView(device_, i.layers, nullptr);
     vkDestroyImageView(device_, i.view, nullptr);
     vkDestroyImage(device_, i.image, nullptr);
     vkFreeMemory(device_, i.memory, nullptr);
@@ -414,7 +422,7 @@ class VulkanDriver final : public Driver {
   }
 
   VkPipeline pipelineFor(const ProbeSetup& setup) {
-    const auto key = std::make_tuple(setup.kind, setup.stage);
+    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method);
     if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second;
     VkPipeline p;
     if (setup.stage == Stage::Compute) {
@@ -546,8 +554,10 @@ class VulkanDriver final : public Driver {
     const VkDescriptorBufferInfo params{params_.buffer, 0, VK_WHOLE_SIZE};
     const VkDescriptorBufferInfo out{outputs_.buffer, 0, VK_WHOLE_SIZE};
     const VkDescriptorImageInfo image{sampler, cube.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet w[4];
-    for (uint32_t b = 0; b < 4; ++b) {
+    const VkDescriptorImageInfo layers{sampler, cube.layers,
+                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w[5];
+    for (uint32_t b = 0; b < 5; ++b) {
       w[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
       w[b].dstSet = set_;
       w[b].dstBinding = b;
@@ -560,7 +570,9 @@ class VulkanDriver final : public Driver {
     w[1].pBufferInfo = &params;
     w[2].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
     w[2].pImageInfo = &image;
-    vkUpdateDescriptorSets(device_, 4, w, 0, nullptr);
+    w[4].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    w[4].pImageInfo = &layers;
+    vkUpdateDescriptorSets(device_, 5, w, 0, nullptr);
   }
 
   void prepare(const ProbeSetup& setup) override {
@@ -690,7 +702,7 @@ class VulkanDriver final : public Driver {
   Image targets_[2];
   VkRenderPass renderPasses_[2] = {};  // one and two colour attachments
   VkFramebuffer framebuffers_[2] = {};
-  std::map<std::tuple<ProbeKind, Stage>, VkPipeline> pipelines_;
+  std::map<std::tuple<ProbeKind, Stage, Method>, VkPipeline> pipelines_;
   VkPipeline pipeline_ = VK_NULL_HANDLE;  // the prepared probe's
   std::map<std::tuple<ProbeKind, int>, Image> cubes_;
   DriverIdentity id_;

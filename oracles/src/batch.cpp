@@ -72,7 +72,8 @@ void classifyReflectBlock(const double (*I)[kBlock], const double (*N)[kBlock],
     const double d = (p0 + p1) + p2, d2 = 2.0 * d;
     // floorUlps (vector_acceptance.cpp).
     const double dot = ulpF32(d) + ulpF32(p0) + ulpF32(p1) + ulpF32(p2);
-    double worstUnits = 0.0, worstUlps = 0.0, inexact = 0.0, outside = -1.0, sum = 0.0;
+    double worstUnits = 0.0, worstErr = 0.0, largest = 0.0, inexact = 0.0, outside = -1.0,
+           sum = 0.0;
     for (int k = 0; k < 3; ++k) {
       const double c = I[k][s] - d2 * N[k][s], n3 = std::fabs(N[k][s]);
       const double err = std::fabs(G[k][s] - c);
@@ -81,12 +82,13 @@ void classifyReflectBlock(const double (*I)[kBlock], const double (*N)[kBlock],
       outside = std::max(outside, err - strictRoundUlps * f);
       sum += std::fabs(I[k][s]) + std::fabs(N[k][s]) + std::fabs(G[k][s]);  // NaN, Inf stick
       worstUnits = std::max(worstUnits, err / (specRoundUlps * f));
-      worstUlps = std::max(worstUlps, err / ulpF32(c));
+      worstErr = std::max(worstErr, err);
+      largest = std::max(largest, std::fabs(c));
     }
     const int64_t exact = inexact == 0.0, inside = outside <= 0.0, defined = sum <= 0x1p130;
     cls[s] = defined * (exact + 2 * (1 - exact) * inside);  // 0, 1 or 2
     units[s] = worstUnits;                                  // read only for class 2
-    ulps[s] = worstUlps;
+    ulps[s] = worstErr / ulpF32(largest);                   // normwise, as the scalar oracle
   }
 }
 

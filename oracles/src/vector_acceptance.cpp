@@ -26,12 +26,16 @@ bool equalsRounded(const BallVec& b, const glm::vec3& v) {
 // Errors of `got` against the exact value `exact` (centres), the spec tier's radii `spec`.
 VectorVerdict measure(Verdict v, const glm::vec3& got, const std::array<double, 3>& exact,
                       const BallVec& spec) {
-  VectorVerdict out{v, {}, {}, std::isnan(got.x) || std::isnan(got.y) || std::isnan(got.z)};
+  VectorVerdict out{v, {}, {}, std::isnan(got.x) || std::isnan(got.y) || std::isnan(got.z), 0.0};
+  double largest = 0.0, worst = 0.0;
   for (int i = 0; i < 3; ++i) {
     const double err = std::fabs(double(got[i]) - exact[i]);
     out.ulps[i] = err / ulpF32(exact[i]);
     out.boundUnits[i] = err == 0.0 ? 0.0 : err / spec[i].r;
+    largest = std::max(largest, std::fabs(exact[i]));
+    worst = std::isnan(err) ? INFINITY : std::max(worst, err);
   }
+  out.normUlps = worst / ulpF32(largest);
   return out;
 }
 
@@ -78,13 +82,15 @@ std::optional<QuickVerdict> quickJudgeReflect(const glm::vec3& I, const glm::vec
                                               const Tiers<ArithmeticPrecision>& tiers) {
   if (!isDefinedVectorInput(I, N) || !finite(got)) return std::nullopt;
   const ReflectCentre r = reflectCentre(I, N);
-  double err[3], ulps = 0.0;
+  double err[3], worst = 0.0, largest = 0.0;
   bool exact = true;
   for (int i = 0; i < 3; ++i) {
     err[i] = std::fabs(double(got[i]) - r.c[i]);
-    ulps = std::max(ulps, err[i] / ulpF32(r.c[i]));
+    worst = std::max(worst, err[i]);
+    largest = std::max(largest, std::fabs(r.c[i]));
     exact = exact && float(r.c[i]) == got[i];
   }
+  const double ulps = worst / ulpF32(largest);
   if (exact) return QuickVerdict{Verdict::Exact, 0.0, ulps};
   const std::array<double, 3> f = floorUlps(r, N);
   double units = 0.0;
@@ -107,13 +113,14 @@ std::optional<QuickVerdict> quickJudgeRefract(const glm::vec3& I, const glm::vec
     return QuickVerdict{Verdict::Exact, 0.0, 0.0};
   }
   const double v = e * d + std::sqrt(k);
-  double ulps = 0.0;
+  double worst = 0.0, largest = 0.0;
   for (int i = 0; i < 3; ++i) {
     const double c = e * double(I[i]) - v * double(N[i]);
     if (float(c) != got[i]) return std::nullopt;
-    ulps = std::max(ulps, std::fabs(double(got[i]) - c) / ulpF32(c));
+    worst = std::max(worst, std::fabs(double(got[i]) - c));
+    largest = std::max(largest, std::fabs(c));
   }
-  return QuickVerdict{Verdict::Exact, 0.0, ulps};
+  return QuickVerdict{Verdict::Exact, 0.0, worst / ulpF32(largest)};
 }
 
 BallVec reflectBounds(const glm::vec3& I, const glm::vec3& N, const ArithmeticPrecision& p) {
@@ -183,6 +190,7 @@ VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, co
     const double units = spec.zeroAllowed ? std::fabs(spec.k.c) / spec.k.r : INFINITY;
     out.boundUnits = {units, units, units};
     out.ulps = {0.0, 0.0, 0.0};
+    out.normUlps = 0.0;
   }
   return out;
 }

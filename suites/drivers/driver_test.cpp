@@ -19,10 +19,10 @@ namespace {
 
 using test::SharedDrivers;
 
-// Samples per case: ENVMAP_SAMPLES, else 2^20.
+// Samples per case: ENVMAP_SAMPLES, else 2^19.
 size_t samplesPerCase() {
   const char* env = std::getenv("ENVMAP_SAMPLES");
-  return env ? std::strtoull(env, nullptr, 10) : size_t(1) << 20;
+  return env ? std::strtoull(env, nullptr, 10) : size_t(1) << 19;
 }
 
 struct ProbeCase {

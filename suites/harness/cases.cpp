@@ -73,14 +73,15 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   return cases;
 }
 
-CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const JudgeOptions& opt) {
+CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const JudgeOptions& opt,
+                   uint64_t seed) {
   ProbeSetup setup = spec.setup;
   setup.stage = stage;
   if (spec.randomSamples > 0) {
     StreamPlan plan;
     plan.setup = setup;
     plan.samples = spec.randomSamples;
-    plan.seed = 0x5eed + int(setup.kind);
+    plan.seed = seed + int(setup.kind);
     plan.judge = opt;
     CaseResult r = verifyStream(driver, plan);
     r.name = spec.name;

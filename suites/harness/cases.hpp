@@ -46,6 +46,8 @@ std::vector<CaseSpec> hardCases();
 // Runs `spec` on `driver` at `stage`: random cases stream (stream.hpp); explicit ones run as one
 // batch, judged step by step for a sweep, or characterized: what came back, summarized, and
 // whether a second run returned the same bits.
-CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const JudgeOptions& opt);
+// Random cases draw from stream seed + probe kind.
+CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const JudgeOptions& opt,
+                   uint64_t seed = 0x5eed);
 
 }  // namespace envmap

@@ -38,11 +38,8 @@ bool refracts(ProbeKind k) {
 }
 
 SampleVerdict fromVector(const VectorVerdict& v) {
-  SampleVerdict s{v.verdict, 0.0, v.nan ? INFINITY : 0.0};
-  for (int c = 0; c < 3; ++c) {
-    s.boundUnits = std::max(s.boundUnits, v.boundUnits[c]);
-    s.ulps = std::max(s.ulps, v.ulps[c]);
-  }
+  SampleVerdict s{v.verdict, 0.0, v.nan ? INFINITY : v.normUlps};
+  for (int c = 0; c < 3; ++c) s.boundUnits = std::max(s.boundUnits, v.boundUnits[c]);
   if (v.verdict == Verdict::Undefined) s.boundUnits = s.ulps = 0.0;
   return s;
 }
@@ -253,18 +250,31 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       const SampleVerdict v{Verdict(q), quick->units[k], quick->ulps[k]};
       if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) {
         ++r.counts[q];  // certain, and unable to move the maxima or the worst list
+        if (v.verdict == Verdict::Exact) ++r.ulpHistogram[0], ++r.unitHistogram[0];
         continue;
       }
       if (v.boundUnits <= r.maxBoundUnits && !couldEnterWorst(v)) {
         ++r.counts[q];
         r.maxUlps = std::max(r.maxUlps, v.ulps);
+        ++r.ulpHistogram[ulpBin(v.ulps)];
+        ++r.unitHistogram[unitBin(v.boundUnits)];  // an upper bound
         continue;
       }
     }
     SampleVerdict v;
     v = judgeSample(setup, i, o, opt);
     ++r.counts[int(v.verdict)];
+    if (v.verdict != Verdict::Undefined) {
+      ++r.ulpHistogram[ulpBin(v.ulps)];
+      ++r.unitHistogram[unitBin(v.boundUnits)];
+    }
     if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) continue;
+    if (v.verdict != Verdict::Allowed || (samplesCube(setup.kind) && v.texels > 0.0)) {
+      const int cls = v.verdict == Verdict::Allowed          ? 0
+                      : v.verdict == Verdict::QualityWarning ? 1
+                                                             : 2;
+      r.heat.add(cls, inputVec4s(setup.kind) == 1 ? xyz(i[0]) : xyz(o[0]));
+    }
     r.maxBoundUnits = std::max(r.maxBoundUnits, v.boundUnits);
     r.maxUlps = std::max(r.maxUlps, v.ulps);
     r.maxTexels = std::max(r.maxTexels, v.texels);
@@ -285,6 +295,49 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
 }
 
 }  // namespace
+
+int ulpBin(double ulps) {
+  if (!(ulps < 0x1p40)) return kUlpBins - 1;
+  if (ulps < 8.0) return int(ulps * 8.0);
+  return std::min(kUlpBins - 1, 64 + int(std::floor(std::log2(ulps))) - 3);
+}
+int unitBin(double units) {
+  if (!(units < 0x1p19)) return kUnitBins - 1;
+  if (units < 1.0) return int(units * 128.0);
+  return std::min(kUnitBins - 1, 128 + int(std::floor(std::log2(units))));
+}
+double ulpBinTop(int bin) {
+  return bin < 64 ? (bin + 1) / 8.0 : std::ldexp(1.0, bin - 64 + 4);
+}
+double unitBinTop(int bin) {
+  return bin < 128 ? (bin + 1) / 128.0 : std::ldexp(1.0, bin - 127);
+}
+
+void FaceHeat::add(int cls, const glm::vec3& dir) {
+  if (!isDefinedDirection(dir)) return;
+  if (cells.empty()) cells.assign(size_t(3) * kFaceCount * kHeatBins * kHeatBins, 0);
+  const Face f = selectFace(dir);
+  const FaceCoord st = faceCoord(dir, f);
+  const int sb = std::clamp(int(st.s * kHeatBins), 0, kHeatBins - 1);
+  const int tb = std::clamp(int(st.t * kHeatBins), 0, kHeatBins - 1);
+  ++cells[((cls * kFaceCount + int(f)) * kHeatBins + tb) * kHeatBins + sb];
+}
+
+void FaceHeat::merge(const FaceHeat& other) {
+  if (other.cells.empty()) return;
+  if (cells.empty()) {
+    cells = other.cells;
+    return;
+  }
+  for (size_t k = 0; k < cells.size(); ++k) cells[k] += other.cells[k];
+}
+
+JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
+  JudgeOptions o = *this;
+  if (setup.method == Method::Mediump)
+    o.arithmetic = {ArithmeticPrecision::relaxed(), ArithmeticPrecision::relaxed()};
+  return o;
+}
 
 JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
   JudgeOptions opt;
@@ -357,6 +410,9 @@ void CaseResult::merge(CaseResult&& part, size_t worstCount) {
   maxUlps = std::max(maxUlps, part.maxUlps);
   maxTexels = std::max(maxTexels, part.maxTexels);
   nondeterministic += part.nondeterministic;
+  for (int b = 0; b < kUlpBins; ++b) ulpHistogram[b] += part.ulpHistogram[b];
+  for (int b = 0; b < kUnitBins; ++b) unitHistogram[b] += part.unitHistogram[b];
+  heat.merge(part.heat);
   for (WorstSample& w : part.worst) worst.push_back(std::move(w));
   std::stable_sort(worst.begin(), worst.end(), lessBad);
   if (worst.size() > worstCount) worst.resize(worstCount);

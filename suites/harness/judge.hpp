@@ -30,6 +30,8 @@ struct JudgeOptions {
   // Sub-texel snapping from what the driver reports (Vulkan): NEAREST's spec tier, LINEAR's
   // weights in both tiers. Else the defaults (linear.hpp, cube.hpp).
   static JudgeOptions forDriver(const DriverIdentity& id);
+  // These options for one setup: the relaxed arithmetic tier for the mediump method.
+  JudgeOptions forSetup(const ProbeSetup& setup) const;
 };
 
 struct SampleVerdict {
@@ -47,6 +49,40 @@ SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const gl
 // "inputs ..., got ..., expected ..., allowed ..." for a failure message.
 std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                            const JudgeOptions& opt);
+
+// Error histograms with fixed bins, so cases, chunks and shards add up.
+//   ULPs (normwise): bins of 1/8 over [0, 8), then [2^k, 2^(k+1)) for k = 3 .. 39; the last
+//   also holds larger and infinite ones.
+//   Bound units: bins of 1/128 over [0, 1), then [2^k, 2^(k+1)) for k = 0 .. 19, the last open.
+constexpr int kUlpBins = 64 + 37, kUnitBins = 128 + 20;
+int ulpBin(double ulps);
+int unitBin(double units);
+double ulpBinTop(int bin);  // the bin's upper edge
+double unitBinTop(int bin);
+// The smallest bin top below which at least fraction q of the histogram lies (0 when empty).
+template <size_t N>
+double quantile(const std::array<uint64_t, N>& h, double q, double (*top)(int)) {
+  uint64_t total = 0, run = 0;
+  for (uint64_t n : h) total += n;
+  if (total == 0) return 0.0;
+  for (size_t b = 0; b < N; ++b)
+    if ((run += h[b]) >= q * double(total)) return top(int(b));
+  return top(int(N) - 1);
+}
+
+// Where on the cube the notable samples fall, per face in kHeatBins x kHeatBins cells of (s, t):
+// class 0, another texel than the reference (allowed); 1, outside the strict tier (quality
+// warning); 2, outside the spec tier (fail). Positioned by the direction looked up (lookups),
+// else by the driver's vector. Empty until a sample lands.
+constexpr int kHeatBins = 32;
+struct FaceHeat {
+  std::vector<uint32_t> cells;  // [class][face][t bin][s bin], or empty
+  void add(int cls, const glm::vec3& dir);
+  void merge(const FaceHeat& other);
+  uint32_t at(int cls, int face, int tb, int sb) const {
+    return cells.empty() ? 0 : cells[((cls * kFaceCount + face) * kHeatBins + tb) * kHeatBins + sb];
+  }
+};
 
 struct WorstSample {
   size_t index;
@@ -72,6 +108,11 @@ struct CaseResult {
   // The measured coordinate precision: the largest SampleVerdict::texels seen. For NEAREST,
   // the farthest from a texel boundary at which the driver chose the other texel.
   double maxTexels = 0.0;
+  // Over defined samples. Where the quick path settled a sample, its bound units are an upper
+  // bound (judge.cpp), so that histogram errs high; with JudgeOptions::quick off it is exact.
+  std::array<uint64_t, kUlpBins> ulpHistogram{};
+  std::array<uint64_t, kUnitBins> unitHistogram{};
+  FaceHeat heat;
   std::vector<WorstSample> worst;  // worst first
   DriverTimings driver;
   double oracleSeconds = 0.0;      // judging (decoding the readback included)
@@ -82,6 +123,8 @@ struct CaseResult {
   std::vector<std::string> notes;  // characterization, determinism, what was measured
 
   uint64_t count(Verdict v) const { return counts[int(v)]; }
+  // The case's time: end to end where it streamed, else driver plus oracle.
+  double seconds() const { return wallSeconds > 0 ? wallSeconds : driver.total() + oracleSeconds; }
   // Adds a part judged separately (another slice or chunk), keeping the `worstCount` worst.
   void merge(CaseResult&& part, size_t worstCount);
   std::string summary() const;  // one line: counts, maxima, timings

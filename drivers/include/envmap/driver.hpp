@@ -79,6 +79,11 @@ DriverStart createDriver(std::string_view name, const DriverOptions& options = {
 // Every name the factory knows, compiled in or not.
 std::vector<std::string> driverNames();
 
+// Why no driver can run setup's method, or nothing: a method of another probe, or textureLod
+// chosen where it is the only form (compute has no implicit derivatives). Backends add their
+// own reasons.
+std::optional<std::string> unsupportedMethod(const ProbeSetup& setup);
+
 // Samples per draw or dispatch: a 1024 x 1024 render target, 16 MiB per RGBA32F attachment.
 constexpr uint32_t kChunkSamples = 1u << 20;
 constexpr uint32_t kTargetWidth = 1024;

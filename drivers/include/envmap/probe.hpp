@@ -28,6 +28,34 @@ enum class ProbeKind : uint8_t {
 };
 constexpr int kProbeKindCount = 8;
 
+// The ways a shader author writes an operation (each a shader variant of its probe):
+//   reflect: builtin reflect(); explicit I - 2.0*dot(N,I)*N; seed 2(N.V)N - V with V = -I; and
+//            both formulas `precise`.
+//   refract: builtin refract(); explicit, the GLSL formula written out; heckbert, the vector
+//            form with c1 = -dot(N,I), c2 = sqrt(1 - eta^2 (1 - c1^2)): eta I + (eta c1 - c2) N;
+//            mediump, builtin refract() at relaxed precision.
+//   lookup:  builtin, the hardware samplerCube; lod, textureLod(..., 0) in the fragment stage;
+//            manual-face, face selection in the shader and a 2D array sample (as engines that
+//            emulate cube maps do).
+// Each is the same formula up to exact negations, so each is judged by its probe's oracle;
+// mediump by the relaxed tier (ball.hpp).
+enum class Method : uint8_t {
+  Builtin,
+  Explicit,
+  Seed,
+  ExplicitPrecise,
+  SeedPrecise,
+  Heckbert,
+  Mediump,
+  Lod,
+  ManualFace,
+};
+constexpr int kMethodCount = 9;
+std::string_view methodName(Method m);
+std::optional<Method> methodFromName(std::string_view name);
+// Whether `m` is a way of writing probe `k` (builtin is every probe's).
+bool methodApplies(ProbeKind k, Method m);
+
 enum class Stage : uint8_t {
   Fragment,  // one fragment per sample, texture() as the seed's fragment shader does
   Compute,   // one invocation per sample, textureLod(..., 0)
@@ -69,6 +97,7 @@ struct ProbeSetup {
   Stage stage = Stage::Fragment;
   int faceSize = 64;
   bool seamless = true;
+  Method method = Method::Builtin;
   bool operator==(const ProbeSetup&) const = default;
 };
 

@@ -23,12 +23,19 @@ struct ArithmeticPrecision {
   double divUlps;      // x / y
   double invSqrtUlps;  // inversesqrt(x)
   bool flushDenorms;   // a denormal input or result may become zero
+  // The format the arithmetic runs in, relative to float32: a ULP is ulpScale float32 ULPs,
+  // inputs are rounded to it, and below minNormal it is denormal.
+  double ulpScale = 1.0;
+  double minNormal = kFloatMin;
 
   // What a good implementation does: round to nearest, 1 ULP division and inversesqrt.
   // Flushing stays allowed: it is what GPUs do (llvmpipe among them).
   static ArithmeticPrecision strict() { return {0.5, 1.0, 1.0, true}; }
   // What the spec text allows.
   static ArithmeticPrecision spec() { return {1.0, 2.5, 2.0, true}; }
+  // Relaxed precision (Vulkan's RelaxedPrecision, GLSL mediump): the spec's rows in binary16,
+  // 10 fraction bits, so a ULP is 2^13 float32 ULPs; normal from 2^-14; inputs rounded to it.
+  static ArithmeticPrecision relaxed() { return {1.0, 2.5, 2.0, true, 0x1p13, 0x1p-14}; }
 };
 
 struct Ball {
@@ -49,9 +56,13 @@ class BallArithmetic {
  public:
   explicit BallArithmetic(const ArithmeticPrecision& p) : p_(p) {}
 
-  // An input exactly as the GPU receives it; a denormal may be flushed.
+  // An input as the arithmetic receives it: exact in float32, rounded to a narrower format;
+  // a denormal may be flushed. Beyond binary16's range (65504) a relaxed input may overflow.
   Ball in(float x) const {
-    return {double(x), p_.flushDenorms && isDenormal(x) ? std::fabs(double(x)) : 0.0};
+    const double v = x, a = std::fabs(v);
+    if (p_.ulpScale > 1.0 && a > 65504.0) return {v, INFINITY};
+    const double r = p_.ulpScale > 1.0 ? 0.5 * p_.ulpScale * ulpF32(a) : 0.0;
+    return {v, p_.flushDenorms && x != 0.0f && a < p_.minNormal ? std::max(r, a) : r};
   }
   BallVec in(float x, float y, float z) const { return {in(x), in(y), in(z)}; }
 
@@ -83,7 +94,8 @@ class BallArithmetic {
   // inversesqrt's relative error d1 and the division's d2, so
   // sqrt(k)(1 - d2)/(1 + d1) <= result <= sqrt(k)(1 + d2)/(1 - d1).
   Ball sqrt(Ball k) const {
-    const double d1 = p_.invSqrtUlps * 0x1p-23, d2 = p_.divUlps * 0x1p-23;
+    const double d1 = p_.invSqrtUlps * p_.ulpScale * 0x1p-23,
+                 d2 = p_.divUlps * p_.ulpScale * 0x1p-23;
     const double lo = std::sqrt(std::max(k.lo(), 0.0)) * (1.0 - d2) / (1.0 + d1);
     const double hi = std::sqrt(std::max(k.hi(), 0.0)) * (1.0 + d2) / (1.0 - d1);
     const double c = std::sqrt(std::max(k.c, 0.0));
@@ -97,8 +109,10 @@ class BallArithmetic {
   Ball rounded(double c, double r, double ulps) const {
     const double m = std::fabs(c) + r;
     if (m > kFloatMax) return {c, INFINITY};
-    r += ulps * ulpF32(m) + 0x1p-53 * std::fabs(c);
-    if (p_.flushDenorms && std::fabs(c) - r < kFloatMin) r = std::max(r, std::fabs(c));
+    // The format's ULP at m, no smaller than its denormal step (minNormal * 2^-fraction bits).
+    const double ulp = p_.ulpScale * std::max(ulpF32(m), p_.minNormal * 0x1p-23);
+    r += ulps * ulp + 0x1p-53 * std::fabs(c);
+    if (p_.flushDenorms && std::fabs(c) - r < p_.minNormal) r = std::max(r, std::fabs(c));
     return {c, r};
   }
 

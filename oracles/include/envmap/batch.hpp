@@ -21,7 +21,7 @@ void markExactTexels(const glm::vec4* dirs, size_t dirStride, const glm::vec4* t
 // cls[s] = 1 when got equals the exact result rounded to float32, 2 when it lies within the
 // strict floor (quickJudgeReflect), 0 when only the full judgement can tell. For cls 2,
 // units[s] bounds the spec bound units from above (read it for class 2 only); ulps[s] is the
-// error in ULPs (classes 1 and 2).
+// normwise error in ULPs (classes 1 and 2; vector_acceptance.hpp).
 void classifyReflects(const glm::vec4* in, const glm::vec4* got, size_t gotStride, size_t n,
                       double strictRoundUlps, double specRoundUlps, uint8_t* cls, double* units,
                       double* ulps);

@@ -42,6 +42,9 @@ struct VectorVerdict {
   std::array<double, 3> ulps;        // |got - exact| per component, in float32 ULPs of exact
   std::array<double, 3> boundUnits;  // |got - exact| / spec-tier radius (<= 1: within spec)
   bool nan;                          // a component of got is NaN
+  // The largest |got - exact| in ULPs of the largest |exact| component: normwise, so a
+  // component near zero does not read as millions of ULPs.
+  double normUlps;
 };
 
 VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::vec3& got,
@@ -57,7 +60,7 @@ VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, co
 struct QuickVerdict {
   Verdict verdict;          // Exact or Allowed
   double boundUnitsAtMost;  // an upper bound of the spec bound units (0 when exact)
-  double ulps;              // the largest component error in ULPs, as judge*() reports it
+  double ulps;              // normwise ULPs, as judge*() reports them
 };
 std::optional<QuickVerdict> quickJudgeReflect(const glm::vec3& I, const glm::vec3& N,
                                               const glm::vec3& got,

@@ -1,0 +1,199 @@
+#include "html.hpp"
+
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "charts.hpp"
+#include "heat.hpp"
+#include "junit.hpp"
+
+namespace envmap::report {
+namespace {
+
+namespace fs = std::filesystem;
+const auto& esc = xmlEscape;
+
+std::string g3(double v) {
+  return std::isfinite(v) ? fmt::format("{:.3g}", v) : "inf";
+}
+
+std::string evidence(const CaseRecord& c) {
+  std::string t = fmt::format("{} on {} ({})\n{}\n\n{}\n", c.name, c.driver, c.what, c.status,
+                              c.result.report());
+  for (const std::string& n : c.result.notes) t += "note: " + n + "\n";
+  for (const StepResult& s : c.result.series)
+    t += fmt::format(
+        "step {} {}: {} samples, fail {}, quality-warning {}, worst {} bound units, {} ULP, "
+        "NaN/Inf {}\n",
+        g3(s.distance), c.distanceUnit, s.samples, s.counts[int(Verdict::Fail)],
+        s.counts[int(Verdict::QualityWarning)], g3(s.maxBoundUnits), g3(s.maxUlps), s.nanOrInf);
+  return t;
+}
+
+std::string summaryTable(const RunResults& run) {
+  std::string rows;
+  std::map<std::string, std::map<std::string, uint64_t>> by;
+  std::map<std::string, uint64_t> samples;
+  std::map<std::string, double> seconds;
+  for (const CaseRecord& c : run.cases) {
+    ++by[c.driver][c.status];
+    ++by[c.driver]["cases"];
+    samples[c.driver] += c.result.samples;
+    seconds[c.driver] += c.result.wallSeconds > 0
+                             ? c.result.wallSeconds
+                             : c.result.driver.total() + c.result.oracleSeconds;
+  }
+  for (const DriverIdentity& d : run.drivers) {
+    auto& n = by[d.name];
+    rows += fmt::format(
+        "<tr><td>{}</td><td>{}<br><small>{} &middot; {}</small></td><td>{}</td><td "
+        "class=pass>{}</td>"
+        "<td class=qw>{}</td><td class=fail>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td>{:.1f} s</td></tr>\n",
+        esc(d.name), esc(d.device), esc(d.api), esc(d.driverVersion), n["cases"], n["pass"],
+        n["quality-warning"], n["fail"], n["expected-fail"], n["skipped"], n["not-run"],
+        samples[d.name], seconds[d.name]);
+  }
+  for (const auto& [name, reason] : run.unavailable)
+    rows += fmt::format("<tr><td>{}</td><td colspan=10>not available: {}</td></tr>\n", esc(name),
+                        esc(reason));
+  return "<table><tr><th>driver</th><th>identity</th><th>cases</th><th>pass</th><th>quality "
+         "warning</th><th>fail</th><th>expected fail</th><th>skipped</th><th>not "
+         "run</th><th>samples "
+         "verified</th><th>time</th></tr>\n" +
+         rows + "</table>\n";
+}
+
+std::string methodsSection(const fs::path& dir, const RunResults& run) {
+  if (run.methods.empty()) return "<p>No methods were measured in this run.</p>\n";
+  std::string out, rows;
+  for (const std::string op : {"reflect", "refract", "lookup"}) {
+    std::vector<const MethodRecord*> ms;
+    for (const MethodRecord& m : run.methods)
+      if (m.result.operation == op) ms.push_back(&m);
+    if (ms.empty()) continue;
+    const std::string file = "charts/speed-" + op + ".svg";
+    speedAccuracyChart(dir / file, op, ms);
+    out += fmt::format("<figure><img src=\"{}\" alt=\"{} speed against accuracy\"></figure>\n",
+                       file, op);
+  }
+  for (const MethodRecord& m : run.methods) {
+    const MethodResult& r = m.result;
+    rows += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1f}M</td><td>{}</td><td>{}</"
+        "td><td>{}</td>"
+        "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        esc(r.operation), methodName(r.setup.method), esc(m.driver), stageName(r.setup.stage),
+        r.samplesPerSecond / 1e6, g3(r.maxUlps), g3(r.p999Ulps), g3(r.maxBoundUnits),
+        g3(r.p999BoundUnits), r.operation == "lookup" ? g3(r.mismatchRate) : "&ndash;",
+        r.fails             ? fmt::format("<span class=fail>{} fail</span>", r.fails)
+        : r.qualityWarnings ? fmt::format("<span class=qw>{} qw</span>", r.qualityWarnings)
+                            : "pass");
+  }
+  return out +
+         "<table><tr><th>operation</th><th>method</th><th>driver</th><th>stage</th><th>samples/s</"
+         "th>"
+         "<th>max ULP</th><th>p99.9 ULP</th><th>max bound units</th><th>p99.9 bound units</th>"
+         "<th>texel mismatch</th><th>verdict</th></tr>\n" +
+         rows + "</table>\n";
+}
+
+std::string stabilitySection(const fs::path& dir, const RunResults& run) {
+  std::map<std::string, std::vector<const CaseRecord*>> sweeps;
+  for (const CaseRecord& c : run.cases)
+    if (!c.result.series.empty()) sweeps[c.name].push_back(&c);
+  std::string out;
+  for (const auto& [name, runs] : sweeps) {
+    std::string file = "charts/stability-" + name + ".svg";
+    for (char& ch : file)
+      if (ch == '/' && &ch != &file[6]) ch = '.';
+    stabilityChart(dir / file, name, runs.front()->distanceUnit, runs);
+    out += fmt::format("<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n",
+                       file, esc(name), esc(runs.front()->what));
+  }
+  return out.empty() ? "<p>No sweeps ran.</p>\n" : out;
+}
+
+std::string casesSection(const fs::path& dir, const RunResults& run, std::string& heatmaps) {
+  std::string rows;
+  for (const CaseRecord& c : run.cases) {
+    const CaseResult& r = c.result;
+    std::string link;
+    if (!r.worst.empty() || !r.notes.empty() || !r.series.empty()) {
+      const std::string file = "cases/" + c.id() + ".txt";
+      writeAtomically(dir / file, evidence(c));
+      link = fmt::format("<a href=\"{}\">evidence</a>", file);
+    }
+    if (writeHeatMap(dir / ("heat/" + c.id() + ".png"), r.heat))
+      heatmaps += fmt::format(
+          "<figure class=heat><img src=\"heat/{}.png\" alt=\"{}\"><figcaption>{} &middot; {} "
+          "&middot; "
+          "{} &middot; <a href=\"cases/{}.txt\">worst samples</a></figcaption></figure>\n",
+          c.id(), esc(c.id()), esc(c.driver), esc(c.name), stageName(c.setup.stage), c.id());
+    const std::string cls = c.status == "pass"              ? "pass"
+                            : c.status == "fail"            ? "fail"
+                            : c.status == "quality-warning" ? "qw"
+                                                            : "";
+    rows += fmt::format(
+        "<tr id=\"{}\"><td class={}>{}</td><td>{}</td><td "
+        "title=\"{}\">{}</td><td>{}</td><td>{}</td>"
+        "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        c.id(), cls, esc(c.status + (c.reason.empty() ? "" : ": " + c.reason)), esc(c.driver),
+        esc(c.what), esc(c.name), stageName(c.setup.stage), r.samples, r.count(Verdict::Exact),
+        r.count(Verdict::Allowed), r.count(Verdict::QualityWarning), r.count(Verdict::Fail),
+        r.count(Verdict::Undefined), g3(r.maxBoundUnits), link);
+  }
+  return "<table><tr><th>status</th><th>driver</th><th>case</th><th>stage</th><th>samples</th>"
+         "<th>exact</th><th>allowed</th><th>quality warning</th><th>fail</th><th>undefined</th>"
+         "<th>worst bound units</th><th></th></tr>\n" +
+         rows + "</table>\n";
+}
+
+constexpr const char* kStyle = R"css(
+body { font-family: sans-serif; margin: 2em; color: #222; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
+td, th { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: left; }
+.pass { color: #1a7f37; } .qw { color: #b35900; } .fail { color: #c62828; font-weight: bold; }
+figure { display: inline-block; margin: 0.5em; } figure img { max-width: 880px; }
+figure.heat img { width: 384px; image-rendering: pixelated; border: 1px solid #ccc; }
+)css";
+
+// Marks the page loaded only when every image (chart, heat map) decoded: the browser test
+// reads #load-check.
+constexpr const char* kLoadCheck = R"js(
+window.addEventListener('load', () => {
+  const images = Array.from(document.images);
+  const broken = images.filter(i => !i.complete || i.naturalWidth === 0).map(i => i.getAttribute('src'));
+  const check = document.getElementById('load-check');
+  check.dataset.ok = broken.length === 0 ? 'yes' : 'no';
+  check.textContent = broken.length === 0 ? `all ${images.length} images loaded`
+                                          : `missing: ${broken.join(', ')}`;
+});
+)js";
+
+}  // namespace
+
+void writeReport(const fs::path& dir, const RunResults& run) {
+  for (const char* sub : {"charts", "heat", "cases"}) fs::create_directories(dir / sub);
+  std::string heatmaps;
+  const std::string cases = casesSection(dir, run, heatmaps);
+  const std::string html = fmt::format(
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>envmap-conform report</title>"
+      "<style>{}</style></head><body>\n<h1>envmap-conform report</h1>\n"
+      "<p>Run {} &middot; started {} &middot; finished {} &middot; <span id=\"load-check\" "
+      "data-ok=\"pending\">loading</span></p>\n"
+      "<h2>Summary</h2>\n{}\n<h2>Speed against accuracy</h2>\n{}\n"
+      "<h2>Stability where methods fail</h2>\n{}\n<h2>Where on the cube</h2>\n"
+      "<p>Blue: another texel than the reference (allowed); orange: outside the strict tier; red: "
+      "outside the spec tier. Faces unfolded: +Y above; -X, +Z, +X, -Z across; -Y below.</p>\n{}\n"
+      "<h2>Cases</h2>\n{}\n<script>{}</script>\n</body></html>\n",
+      kStyle, esc(run.state), esc(run.started), esc(run.finished), summaryTable(run),
+      methodsSection(dir, run), stabilitySection(dir, run),
+      heatmaps.empty() ? "<p>No sample took another texel or left a tier.</p>" : heatmaps, cases,
+      kLoadCheck);
+  writeAtomically(dir / "report.html", html);
+}
+
+}  // namespace envmap::report

@@ -1,0 +1,73 @@
+// A run's results: what `envmap-conform run` writes as results.json (stable, versioned schema)
+// and renders as junit.xml and report.html.
+//
+// results.json, schema "envmap-conform/results", version 1:
+//   { "schema", "version", "state": "running" | "complete" | "interrupted",
+//     "started", "finished", "options": {...},
+//     "drivers": [{"name", "api", "device", "driver_version", "sub_texel_precision_bits"}],
+//     "unavailable": [{"name", "reason"}],
+//     "cases": [{"id", "driver", "name", "what", "probe", "stage", "method", "face_size",
+//                "seamless", "status": "pass" | "quality-warning" | "fail" | "skipped" |
+//                "not-run", "reason", "samples", "counts": {verdict: n},
+//                "max_bound_units", "max_ulps", "max_texels", "nondeterministic",
+//                "histograms": {"ulps": [...], "bound_units": [...]},
+//                "timings": {"driver_s", "upload_s", "execute_s", "readback_s", "oracle_s",
+//                            "harness_s", "wall_s"},
+//                "worst": [{"index", "verdict", "bound_units", "ulps", "detail"}],
+//                "distance_unit", "series": [{"distance", "samples", "counts", "max_bound_units",
+//                                              "max_ulps", "nan_or_inf"}],
+//                "notes": [...]}],
+//     "methods": [{"driver", "operation", "method", "stage", "samples", "driver_s",
+//                  "samples_per_s", "max_ulps", "p999_ulps", "max_bound_units",
+//                  "p999_bound_units", "mismatch_rate", "fails", "quality_warnings"}] }
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "envmap/driver.hpp"
+#include "judge.hpp"
+#include "methods.hpp"
+
+namespace envmap::report {
+
+constexpr int kSchemaVersion = 1;
+
+struct CaseRecord {
+  std::string driver, name, what, distanceUnit;
+  ProbeSetup setup;
+  std::string status = "not-run";  // pass, quality-warning, fail, skipped, not-run
+  std::string reason;              // why skipped or not run
+  CaseResult result;
+  std::string id() const;  // "vulkan.lookup.face-edges.fragment": unique, safe as a file name
+};
+
+struct MethodRecord {
+  std::string driver;
+  MethodResult result;
+};
+
+struct RunResults {
+  std::string state = "running", started, finished;
+  nlohmann::json options = nlohmann::json::object();
+  std::vector<DriverIdentity> drivers;
+  std::vector<std::pair<std::string, std::string>> unavailable;  // driver name, reason
+  std::vector<CaseRecord> cases;
+  std::vector<MethodRecord> methods;
+};
+
+// pass (no fail, no quality warning), quality-warning, or fail, from a judged result.
+std::string statusOf(const CaseResult& r);
+
+nlohmann::json toJson(const RunResults& run);
+
+// Writes `text` to a temporary file beside `path`, then renames it over `path`: a reader sees
+// the old file or the new one, never half of one.
+void writeAtomically(const std::filesystem::path& path, const std::string& text);
+
+std::string nowIso8601();
+
+}  // namespace envmap::report

@@ -1,0 +1,34 @@
+// Methods charted speed against accuracy: each way of writing an operation (probe.hpp's
+// Method), on each driver and stage, timed and judged on the same random samples.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "envmap/driver.hpp"
+#include "judge.hpp"
+
+namespace envmap {
+
+struct MethodResult {
+  std::string operation;  // "reflect", "refract", "lookup"
+  ProbeSetup setup;       // the probe, method and stage
+  uint64_t samples = 0;
+  double driverSeconds = 0.0;            // median over the runs: upload, draw/dispatch, readback
+  double samplesPerSecond = 0.0;         // samples / driverSeconds
+  double maxUlps = 0.0, p999Ulps = 0.0;  // against the exact double reference
+  double maxBoundUnits = 0.0, p999BoundUnits = 0.0;
+  double mismatchRate = 0.0;  // lookups: the fraction of texels other than the reference
+  uint64_t fails = 0, qualityWarnings = 0;
+};
+
+// Every (probe, method) pair the suite charts, at the fragment stage (set the stage per run).
+std::vector<ProbeSetup> methodSetups();
+std::string operationOf(ProbeKind kind);
+
+// `repeats` timed runs of `samples` random samples after a warm-up, then one judgement with
+// every sample judged in full (so the percentiles are exact).
+MethodResult measureMethod(Driver& driver, const ProbeSetup& setup, size_t samples, int repeats,
+                           const JudgeOptions& opt);
+
+}  // namespace envmap

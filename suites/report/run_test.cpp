@@ -1,0 +1,213 @@
+// `envmap-conform run` end to end on this machine's drivers: the output folder, results.json's
+// schema, JUnit, the report in a real headless browser, shards and interruption.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <thread>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_run.hpp"
+
+namespace envmap {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runCli;
+
+fs::path tempDir(const std::string& name) {
+  const fs::path dir =
+      fs::path(testing::TempDir()) / fmt::format("envmap_run_{}_{}", name, getpid());
+  fs::remove_all(dir);
+  return dir;
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+const char* kSmall =
+    "--samples 20000 --method-samples 16384 --method-repeats 1 --filter 'random/lookup-64' "
+    "--filter 'lookup/texel-boundary-sweep' --filter 'methods/reflect/*'";
+
+// One small run, checked as a user and a CI system read it (one test: a run is the expensive
+// part, and ctest gives every test a process of its own).
+class SmallRun {
+ public:
+  SmallRun()
+      : dir_(tempDir("small")),
+        run_(runCli(fmt::format("run {} --out '{}'", kSmall, dir_.string()))) {}
+  void outputFolder() const;
+  void resultsSchema() const;
+  void junit() const;
+  void headlessBrowser() const;
+
+ private:
+  fs::path dir_;
+  test::CliRun run_;
+};
+
+TEST(Run, OutputsSchemaJunitAndTheReportInABrowser) {
+  const SmallRun run;
+  {
+    SCOPED_TRACE("output folder");
+    run.outputFolder();
+  }
+  {
+    SCOPED_TRACE("results.json");
+    run.resultsSchema();
+  }
+  {
+    SCOPED_TRACE("junit.xml");
+    run.junit();
+  }
+  {
+    SCOPED_TRACE("report.html in Chromium");
+    run.headlessBrowser();
+  }
+}
+
+void SmallRun::outputFolder() const {
+  ASSERT_EQ(run_.status, 0) << run_.out << run_.err;
+  for (const char* f : {"results.json", "junit.xml", "report.html", "charts/speed-reflect.svg",
+                        "charts/stability-lookup.texel-boundary-sweep.svg"})
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  EXPECT_NE(run_.out.find("passed"), std::string::npos) << run_.out;
+}
+
+void SmallRun::resultsSchema() const {
+  ASSERT_EQ(run_.status, 0) << run_.err;
+  const nlohmann::json r = readJson(dir_ / "results.json");
+  EXPECT_EQ(r["schema"], "envmap-conform/results");
+  EXPECT_EQ(r["version"], 1);
+  EXPECT_EQ(r["state"], "complete");
+  const size_t drivers = r["drivers"].size() + r["unavailable"].size();
+  EXPECT_EQ(drivers, 2u);
+  EXPECT_EQ(r["cases"].size(), 2 * 2 * r["drivers"].size());  // two cases, two stages
+  for (const auto& c : r["cases"]) {
+    EXPECT_EQ(c["status"], "pass") << c["id"];
+    EXPECT_GT(c["samples"].get<uint64_t>(), 0u);
+    for (const char* key : {"counts", "histograms", "timings", "worst", "series", "notes"})
+      EXPECT_TRUE(c.contains(key)) << key;
+    uint64_t total = 0;
+    for (const auto& [verdict, n] : c["counts"].items()) total += n.get<uint64_t>();
+    EXPECT_EQ(total, c["samples"].get<uint64_t>());
+    if (c["name"] == "lookup/texel-boundary-sweep") {
+      EXPECT_EQ(c["series"].size(), 24u);
+    }
+  }
+  EXPECT_EQ(r["methods"].size(), 5 * 2 * r["drivers"].size());  // five reflect methods
+  for (const auto& m : r["methods"]) EXPECT_GT(m["samples_per_s"].get<double>(), 0.0);
+}
+
+void SmallRun::junit() const {
+  ASSERT_EQ(run_.status, 0) << run_.err;
+  std::ifstream in(dir_ / "junit.xml");
+  const std::string xml((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(xml.find("<testsuites name=\"envmap-conform\" tests=\"8\" failures=\"0\""),
+            std::string::npos)
+      << xml.substr(0, 300);
+  EXPECT_NE(xml.find("<testsuite name=\"vulkan\""), std::string::npos);
+  EXPECT_NE(xml.find("classname=\"gl-osmesa.lookup/texel-boundary-sweep\""), std::string::npos);
+}
+
+// The report in Debian's Chromium, headless: it must load with every chart and heat map, and a
+// screenshot is kept beside it.
+void SmallRun::headlessBrowser() const {
+  ASSERT_EQ(run_.status, 0) << run_.err;
+  const char* chromium = "/usr/bin/chromium";
+  ASSERT_TRUE(fs::exists(chromium)) << "no /usr/bin/chromium: ci/setup installs it";
+  const std::string flags = fmt::format(
+      "--headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+      "--disable-background-networking --disable-component-update --disable-sync "
+      "--user-data-dir='{}' --virtual-time-budget=5000",
+      (dir_ / "chromium-profile").string());
+  const std::string url = "file://" + fs::absolute(dir_ / "report.html").string();
+  const test::CliRun dom =
+      test::runShell(fmt::format("{} {} --dump-dom '{}'", chromium, flags, url));
+  ASSERT_EQ(dom.status, 0) << dom.err;
+  EXPECT_NE(dom.out.find("id=\"load-check\" data-ok=\"yes\""), std::string::npos) << dom.out.substr(
+      dom.out.find("load-check") == std::string::npos ? 0 : dom.out.find("load-check"), 300);
+  const fs::path shot = dir_ / "report.png";
+  const test::CliRun png = test::runShell(fmt::format(
+      "{} {} --window-size=1280,2400 --screenshot='{}' '{}'", chromium, flags, shot.string(), url));
+  ASSERT_EQ(png.status, 0) << png.err;
+  EXPECT_GT(fs::file_size(shot), 20000u);
+}
+
+// Two shards together run exactly the cases of the whole.
+TEST(RunShards, PartitionTheCases) {
+  std::set<std::string> all, halves;
+  for (const char* shard : {"0/2", "1/2"}) {
+    const fs::path dir = tempDir(fmt::format("shard{}", shard[0]));
+    const test::CliRun r =
+        runCli(fmt::format("run {} --shard {} --out '{}'", kSmall, shard, dir.string()));
+    ASSERT_EQ(r.status, 0) << r.err;
+    for (const auto& c : readJson(dir / "results.json")["cases"]) {
+      const std::string id = c["id"];
+      EXPECT_TRUE(halves.insert(id).second) << id << " ran in both shards";
+    }
+  }
+  const fs::path dir = tempDir("whole");
+  ASSERT_EQ(runCli(fmt::format("run {} --out '{}'", kSmall, dir.string())).status, 0);
+  for (const auto& c : readJson(dir / "results.json")["cases"])
+    all.insert(c["id"].get<std::string>());
+  EXPECT_EQ(halves, all);
+}
+
+// Interrupted mid-run: the finished cases keep their results, the rest say they did not run.
+TEST(RunInterrupted, LeavesFinishedCasesAndAClearStatus) {
+  const fs::path dir = tempDir("interrupted");
+  fs::create_directories(dir);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(ENVMAP_CLI, ENVMAP_CLI, "run", "--samples", "4000000", "--filter", "random/*", "--out",
+          dir.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for the first finished case, then interrupt.
+  for (int k = 0; k < 600; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!fs::exists(dir / "results.json")) continue;
+    const std::string text = [&] {
+      std::ifstream in(dir / "results.json");
+      return std::string((std::istreambuf_iterator<char>(in)), {});
+    }();
+    if (text.find("\"status\": \"pass\"") != std::string::npos) break;
+  }
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const nlohmann::json r = readJson(dir / "results.json");
+  EXPECT_EQ(r["state"], "interrupted");
+  size_t finished = 0, notRun = 0;
+  for (const auto& c : r["cases"]) {
+    if (c["status"] == "pass") ++finished;
+    if (c["status"] == "not-run") {
+      ++notRun;
+      EXPECT_EQ(c["reason"], "interrupted");
+    }
+  }
+  EXPECT_GT(finished, 0u);
+  EXPECT_GT(notRun, 0u);
+  EXPECT_TRUE(fs::exists(dir / "report.html"));
+}
+
+TEST(RunUsage, BadOptionsExitTwo) {
+  EXPECT_EQ(runCli("run --shard 3/2 --out /tmp/envmap-never").status, 2);
+  const test::CliRun none = runCli("run --filter 'no/such/case' --out /tmp/envmap-never");
+  EXPECT_EQ(none.status, 2);
+  EXPECT_NE(none.err.find("no case matches --filter no/such/case"), std::string::npos) << none.err;
+}
+
+}  // namespace
+}  // namespace envmap
