@@ -41,9 +41,7 @@ std::string summaryTable(const RunResults& run) {
     ++by[c.driver][c.status];
     ++by[c.driver]["cases"];
     samples[c.driver] += c.result.samples;
-    seconds[c.driver] += c.result.wallSeconds > 0
-                             ? c.result.wallSeconds
-                             : c.result.driver.total() + c.result.oracleSeconds;
+    seconds[c.driver] += c.result.seconds();
   }
   for (const DriverIdentity& d : run.drivers) {
     auto& n = by[d.name];

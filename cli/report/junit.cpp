@@ -39,9 +39,7 @@ std::string junitXml(const RunResults& run) {
     double time = 0.0;
     std::string body;
     for (const CaseRecord* c : cases) {
-      const double t = c->result.wallSeconds > 0
-                           ? c->result.wallSeconds
-                           : c->result.driver.total() + c->result.oracleSeconds;
+      const double t = c->result.seconds();
       time += t;
       body += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.6f}\">\n",
                           xmlEscape(driver + "." + c->name), stageName(c->setup.stage), t);
