@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "baseline_command.hpp"
 #include "bench_command.hpp"
 #include "envmap/driver.hpp"
 #include "input.hpp"
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   envmap::cli::addProbeCommand(app);
   envmap::cli::addBenchCommand(app);
   envmap::cli::addRunCommand(app);
+  envmap::cli::addBaselineCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

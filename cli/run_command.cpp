@@ -1,47 +1,49 @@
 #include "run_command.hpp"
 
 #include <fnmatch.h>
+#include <poll.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "cases.hpp"
 #include "envmap/driver.hpp"
-#include "html.hpp"
+#include "expectations.hpp"
 #include "input.hpp"
 #include "junit.hpp"
 #include "methods.hpp"
 #include "probe_command.hpp"
+#include "render.hpp"
 #include "results.hpp"
 
 namespace envmap::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 using report::CaseRecord;
 using report::RunResults;
 
-struct Options {
-  std::vector<std::string> drivers, filters, stages = {"fragment", "compute"};
-  std::string device, out = "out", shard = "0/1";
-  size_t samples = size_t(1) << 18, methodSamples = size_t(1) << 18;
-  int methodRepeats = 3;
-  uint64_t seed = 1;
-};
-
 std::atomic<bool> interrupted{false};
+
+bool matches(const std::string& glob, const std::string& name) {
+  return fnmatch(glob.c_str(), name.c_str(), 0) == 0;
+}
 
 bool selected(const std::string& name, const std::vector<std::string>& filters) {
   if (filters.empty()) return true;
   for (const std::string& f : filters)
-    if (fnmatch(f.c_str(), name.c_str(), 0) == 0) return true;
+    if (matches(f, name)) return true;
   return false;
 }
 
@@ -49,21 +51,18 @@ bool selected(const std::string& name, const std::vector<std::string>& filters) 
 class Progress {
  public:
   explicit Progress(size_t total) : total_(total), tty_(isatty(STDOUT_FILENO)) {}
-  void show(size_t done, const std::string& what, double samplesPerSecond) {
+  void show(size_t done, const std::string& what) {
     if (!tty_) return;
     constexpr int kWidth = 24;
     const int filled = int(kWidth * done / std::max<size_t>(1, total_));
-    fmt::print("\r[{}{}] {}/{} {:<52.52} {:>7.1f}M samples/s", std::string(filled, '#'),
-               std::string(kWidth - filled, '.'), done, total_, what, samplesPerSecond / 1e6);
+    fmt::print("\r[{}{}] {}/{} {:<60.60}", std::string(filled, '#'),
+               std::string(kWidth - filled, '.'), done, total_, what);
     std::fflush(stdout);
   }
   void line(const std::string& text) {
-    if (tty_) fmt::print("\r{:<110}\r", "");
+    if (tty_) fmt::print("\r{:<100}\r", "");
     fmt::print("{}\n", text);
     std::fflush(stdout);
-  }
-  void finish() {
-    if (tty_) fmt::print("\r{:<110}\r", "");
   }
 
  private:
@@ -79,13 +78,175 @@ std::pair<size_t, size_t> parseShard(const std::string& s) {
   return {i, n};
 }
 
-struct Work {
-  size_t driver;         // index into the started drivers
-  const CaseSpec* spec;  // a case, or null for a method
-  ProbeSetup method;     // for a method
-  Stage stage;
-  std::string name;  // the case's name, or methods/<operation>/<method>
+// One thing to run on one driver: a case at a stage, or a method measurement.
+struct Item {
+  const CaseSpec* spec = nullptr;  // null for a method
+  ProbeSetup setup;                // with the stage
+  std::string name;                // the case's name, or methods/<operation>/<method>
+  std::string id(const std::string& driver) const {
+    CaseRecord r;
+    r.driver = driver, r.name = name, r.setup = setup;
+    return r.id();
+  }
 };
+
+// Test hooks, for the suite's own tests of crash, hang and flake handling; each names a glob
+// over test ids. They act in the worker, never silently: a hook leaves a note on the result.
+//   ENVMAP_INJECT_CRASH  the worker raises SIGSEGV when it starts a matching item
+//   ENVMAP_INJECT_HANG   the worker stops responding there
+//   ENVMAP_INJECT_FAIL   a matching case's verdict is forced to fail, every run
+//   ENVMAP_INJECT_FLAKE  a matching case's first run is forced to fail, its rerun not
+bool injected(const char* hook, const std::string& id) {
+  const char* glob = std::getenv(hook);
+  return glob && matches(glob, id);
+}
+
+// ---- the worker: one driver, in a child process ------------------------------------------
+
+class Worker {
+ public:
+  Worker(int fd, const Options& opt, const Expectations& expect)
+      : fd_(fd), opt_(opt), expect_(expect) {}
+
+  void send(const json& j) {
+    const std::string line = j.dump() + "\n";
+    for (size_t off = 0; off < line.size();) {
+      const ssize_t n = write(fd_, line.data() + off, line.size() - off);
+      if (n <= 0) _exit(3);  // the parent is gone
+      off += size_t(n);
+    }
+  }
+
+  // Starts the driver and runs items [from, end).
+  void run(const std::string& driverName, const std::vector<Item>& items, size_t from) {
+    DriverStart start = createDriver(driverName, {opt_.device});
+    if (!start.driver) {
+      send({{"event", "unavailable"}, {"reason", start.reason}});
+      return;
+    }
+    Driver& driver = *start.driver;
+    send({{"event", "driver"}, {"identity", report::identityToJson(driver.identity())}});
+    const JudgeOptions judge = JudgeOptions::forDriver(driver.identity());
+    for (size_t k = from; k < items.size(); ++k) {
+      const Item& item = items[k];
+      const std::string id = item.id(driverName);
+      send({{"event", "start"}, {"item", k}});
+      if (injected("ENVMAP_INJECT_CRASH", id)) std::raise(SIGSEGV);
+      while (injected("ENVMAP_INJECT_HANG", id)) std::this_thread::sleep_for(std::chrono::hours(1));
+      if (!item.spec) {
+        json j = {{"event", "method"}, {"item", k}};
+        if (auto why = driver.unsupported(item.setup))
+          j["skipped"] = *why;
+        else
+          j["record"] = report::methodToJson(
+              {driverName,
+               measureMethod(driver, item.setup, opt_.methodSamples, opt_.methodRepeats, judge)});
+        send(j);
+        continue;
+      }
+      send({{"event", "case"},
+            {"item", k},
+            {"record", report::caseToJson(runItem(driver, item, id, judge))}});
+    }
+    start.driver.reset();  // before exit: Mesa tears down in its own atexit handlers
+  }
+
+ private:
+  CaseRecord judged(Driver& driver, const Item& item, const std::string& id,
+                    const JudgeOptions& judge, bool firstRun) {
+    CaseRecord r;
+    r.driver = driver.identity().name;
+    r.name = item.name;
+    r.what = item.spec->what;
+    r.distanceUnit = item.spec->distanceUnit;
+    r.setup = item.setup;
+    if (auto why = driver.unsupported(item.setup)) {
+      r.status = "skipped";
+      r.reason = *why;
+      return r;
+    }
+    try {
+      r.result = runCase(driver, *item.spec, item.setup.stage, judge, opt_.seed);
+      r.status = report::statusOf(r.result);
+      if (item.spec->characterize)  // undefined inputs: never failed, flagged if not deterministic
+        r.status = r.result.nondeterministic ? "quality-warning" : "pass";
+    } catch (const DriverError& e) {
+      r.status = "fail";
+      r.reason = fmt::format("driver error: {}", e.what());
+    }
+    if (injected("ENVMAP_INJECT_FAIL", id) || (firstRun && injected("ENVMAP_INJECT_FLAKE", id))) {
+      r.status = "fail";
+      r.result.notes.push_back("failure injected by a test hook (ENVMAP_INJECT_FAIL / _FLAKE)");
+    }
+    return r;
+  }
+
+  // A case, then, when it fails unexpectedly, once more: a different outcome is a flake.
+  CaseRecord runItem(Driver& driver, const Item& item, const std::string& id,
+                     const JudgeOptions& judge) {
+    CaseRecord r = judged(driver, item, id, judge, true);
+    if (r.status == "fail" && !expect_.expected.contains(id)) {
+      CaseRecord again = judged(driver, item, id, judge, false);
+      if (again.status != "fail") {
+        again.status = "flake";
+        again.result.notes.push_back(
+            fmt::format("failed, then {} when run again{}", report::statusOf(again.result),
+                        expect_.knownFlake(id) ? ": a known flake" : ": a new flake"));
+        return again;
+      }
+    }
+    std::string note;
+    r.status = expect_.apply(id, r.status, note);
+    if (!note.empty()) r.result.notes.push_back(note);
+    return r;
+  }
+
+  int fd_;
+  const Options& opt_;
+  const Expectations& expect_;
+};
+
+// ---- the parent: supervising one worker at a time per driver ------------------------------
+
+// Reads whole lines from a worker, waiting at most `timeout` for each.
+class LineReader {
+ public:
+  explicit LineReader(int fd) : fd_(fd) {}
+  enum class Status { Line, Eof, Timeout };
+  Status next(std::string& line, std::chrono::seconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (true) {
+      if (const size_t nl = buf_.find('\n'); nl != std::string::npos) {
+        line = buf_.substr(0, nl);
+        buf_.erase(0, nl + 1);
+        return Status::Line;
+      }
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return Status::Timeout;
+      pollfd p{fd_, POLLIN, 0};
+      const int ready = poll(&p, 1, int(std::min<int64_t>(left.count(), 200)));
+      if (ready < 0 && errno == EINTR) continue;
+      if (ready <= 0) continue;
+      char chunk[65536];
+      const ssize_t n = read(fd_, chunk, sizeof chunk);
+      if (n <= 0) return Status::Eof;
+      buf_.append(chunk, size_t(n));
+    }
+  }
+
+ private:
+  int fd_;
+  std::string buf_;
+};
+
+std::string exitDescription(int status) {
+  if (WIFSIGNALED(status))
+    return fmt::format("killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
+  return fmt::format("exited with status {}", WEXITSTATUS(status));
+}
+
+}  // namespace
 
 int runAll(const Options& opt) {
   const auto [shard, shards] = parseShard(opt.shard);
@@ -98,121 +259,194 @@ int runAll(const Options& opt) {
                  {"filters", opt.filters},
                  {"stages", opt.stages},
                  {"samples", opt.samples},
+                 {"methods", opt.methods},
                  {"method_samples", opt.methodSamples},
                  {"method_repeats", opt.methodRepeats},
                  {"seed", opt.seed},
-                 {"shard", opt.shard}};
+                 {"shard", opt.shard},
+                 {"timeout_s", opt.timeout}};
 
-  std::vector<std::unique_ptr<Driver>> drivers;
-  for (const std::string& name : opt.drivers.empty() ? driverNames() : opt.drivers) {
-    DriverStart start = createDriver(name, {opt.device});
-    if (!start.driver) {
-      run.unavailable.emplace_back(name, start.reason);
-      continue;
-    }
-    run.drivers.push_back(start.driver->identity());
-    drivers.push_back(std::move(start.driver));
-  }
-
+  // The work, per driver, in a fixed order: cases by stage, then methods. Shards take every
+  // N-th item of the whole list; a worker never starts in this process (see Worker).
   const std::vector<CaseSpec> cases = defaultCases(opt.samples);
-  std::vector<Work> work;
-  size_t index = 0;
-  auto consider = [&](Work w) {
-    if (selected(w.name, opt.filters) && index++ % shards == shard) work.push_back(std::move(w));
-  };
+  const std::vector<std::string> drivers = opt.drivers.empty() ? driverNames() : opt.drivers;
+  std::vector<std::vector<Item>> work(drivers.size());
+  size_t index = 0, total = 0;
   for (size_t d = 0; d < drivers.size(); ++d) {
+    auto consider = [&](Item item) {
+      if (selected(item.name, opt.filters) && index++ % shards == shard)
+        work[d].push_back(std::move(item)), ++total;
+    };
     for (const CaseSpec& c : cases)
-      for (const std::string& s : opt.stages) consider({d, &c, {}, *stageFromName(s), c.name});
-    for (const ProbeSetup& m : methodSetups())
-      for (const std::string& s : opt.stages)
-        consider({d, nullptr, m, *stageFromName(s),
-                  fmt::format("methods/{}/{}", operationOf(m.kind), methodName(m.method))});
+      for (const std::string& s : opt.stages) {
+        ProbeSetup setup = c.setup;
+        setup.stage = *stageFromName(s);
+        consider({&c, setup, c.name});
+      }
+    if (!opt.methods) continue;
+    for (ProbeSetup m : methodSetups())
+      for (const std::string& s : opt.stages) {
+        m.stage = *stageFromName(s);
+        consider(
+            {nullptr, m, fmt::format("methods/{}/{}", operationOf(m.kind), methodName(m.method))});
+      }
   }
-
-  if (work.empty() && !drivers.empty())
+  if (total == 0)
     throw InputError(fmt::format("no case matches --filter {}", fmt::join(opt.filters, " ")));
 
   // Every case is listed from the start as not run, so a run that stops early says so.
-  for (const Work& w : work) {
-    if (!w.spec) continue;
-    CaseRecord r;
-    r.driver = drivers[w.driver]->identity().name;
-    r.name = w.name;
-    r.what = w.spec->what;
-    r.distanceUnit = w.spec->distanceUnit;
-    r.setup = w.spec->setup;
-    r.setup.stage = w.stage;
-    r.reason = "not reached";
-    run.cases.push_back(std::move(r));
-  }
+  std::vector<std::vector<size_t>> slot(drivers.size());  // item -> its index in run.cases
+  for (size_t d = 0; d < drivers.size(); ++d)
+    for (const Item& item : work[d]) {
+      slot[d].push_back(run.cases.size());
+      if (!item.spec) continue;
+      CaseRecord r;
+      r.driver = drivers[d], r.name = item.name, r.what = item.spec->what;
+      r.distanceUnit = item.spec->distanceUnit, r.setup = item.setup, r.reason = "not reached";
+      run.cases.push_back(std::move(r));
+    }
   auto save = [&] {
     report::writeAtomically(out / "results.json", report::toJson(run).dump(1) + "\n");
   };
   save();
 
-  Progress progress(work.size());
+  Progress progress(total);
   std::signal(SIGINT, [](int) { interrupted = true; });
-  bool failed = false;
-  size_t done = 0, caseIndex = 0;
-  for (const Work& w : work) {
-    if (interrupted) break;
-    Driver& driver = *drivers[w.driver];
-    const JudgeOptions judge = JudgeOptions::forDriver(driver.identity());
-    ProbeSetup setup = w.spec ? w.spec->setup : w.method;
-    setup.stage = w.stage;
-    const std::string label =
-        fmt::format("{} {} {}", driver.identity().name, w.name, stageName(w.stage));
-    progress.show(done, label, 0.0);
-    const std::optional<std::string> why = driver.unsupported(setup);
-    if (!w.spec) {  // a method: timed and judged for the speed/accuracy charts
-      if (!why) {
-        run.methods.push_back(
-            {driver.identity().name,
-             measureMethod(driver, setup, opt.methodSamples, opt.methodRepeats, judge)});
-        const MethodResult& m = run.methods.back().result;
-        failed = failed || m.fails > 0;
-        progress.line(fmt::format("{}: {:.1f}M samples/s, p99.9 {:.3g} ULP, {}", label,
-                                  m.samplesPerSecond / 1e6, m.p999Ulps, m.fails ? "FAIL" : "pass"));
+  size_t done = 0;
+  auto caseRecord = [&](size_t d, size_t k) -> CaseRecord& { return run.cases[slot[d][k]]; };
+  for (size_t d = 0; d < drivers.size() && !interrupted; ++d) {
+    const std::string& name = drivers[d];
+    const Expectations expect = Expectations::load(opt.goldens, name);
+    bool identified = false;
+    for (size_t next = 0; next < work[d].size() && !interrupted;) {
+      int fds[2];
+      if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+      std::fflush(nullptr);
+      const pid_t pid = fork();
+      if (pid == 0) {  // the worker
+        close(fds[0]);
+        std::signal(SIGINT, SIG_IGN);  // the parent decides when to stop
+        Worker(fds[1], opt, expect).run(name, work[d], next);
+        close(fds[1]);
+        _exit(0);
+      }
+      close(fds[1]);
+      LineReader reader(fds[0]);
+      constexpr size_t kNone = SIZE_MAX;
+      size_t current = kNone;  // the item started and not finished
+      std::string line, lost;
+      while (true) {
+        const auto status = reader.next(line, current != kNone ? std::chrono::seconds(opt.timeout)
+                                                               : std::chrono::seconds(3600));
+        if (status != LineReader::Status::Line) {
+          if (status == LineReader::Status::Timeout) kill(pid, SIGKILL);
+          int exit = 0;
+          waitpid(pid, &exit, 0);
+          lost = status == LineReader::Status::Timeout ? "timeout" : exitDescription(exit);
+          break;
+        }
+        const json e = json::parse(line);
+        const std::string event = e.at("event");
+        if (event == "unavailable") {
+          run.unavailable.emplace_back(name, e.at("reason"));
+          for (size_t k = next; k < work[d].size(); ++k)
+            if (work[d][k].spec)
+              caseRecord(d, k).status = "skipped",
+                            caseRecord(d, k).reason =
+                                "driver not available here: " + e.at("reason").get<std::string>();
+          done += work[d].size() - next;
+          next = work[d].size();
+          continue;
+        }
+        if (event == "driver") {
+          if (!identified) run.drivers.push_back(report::identityFromJson(e.at("identity")));
+          identified = true;
+          continue;
+        }
+        const size_t k = e.at("item");
+        const Item& item = work[d][k];
+        const std::string label =
+            fmt::format("{} {} {}", name, item.name, stageName(item.setup.stage));
+        if (event == "start") {
+          current = k;
+          progress.show(done, label);
+          continue;
+        }
+        current = kNone;
+        next = k + 1;
+        ++done;
+        if (event == "method") {
+          if (e.contains("skipped")) {
+            progress.line(
+                fmt::format("{}: skipped: {}", label, e.at("skipped").get<std::string>()));
+            continue;
+          }
+          run.methods.push_back(report::methodFromJson(e.at("record")));
+          const MethodResult& m = run.methods.back().result;
+          progress.line(fmt::format("{}: {:.1f}M samples/s, p99.9 {:.3g} ULP, {}", label,
+                                    m.samplesPerSecond / 1e6, m.p999Ulps,
+                                    m.fails ? "FAIL" : "pass"));
+          continue;
+        }
+        CaseRecord& record = caseRecord(d, k);
+        record = report::caseFromJson(e.at("record"));
+        const CaseResult& r = record.result;
+        progress.line(fmt::format("{}: {}{}{}", label, record.status,
+                                  record.reason.empty() ? "" : " (" + record.reason + ")",
+                                  r.samples ? fmt::format(" - {} samples, worst {:.3g} bound units",
+                                                          r.samples, r.maxBoundUnits)
+                                            : ""));
+        save();
+      }
+      close(fds[0]);
+      if (!identified && next < work[d].size()) {  // died starting the driver: nothing can run
+        for (size_t k = next; k < work[d].size(); ++k)
+          if (work[d][k].spec)
+            caseRecord(d, k).status = "crash",
+                          caseRecord(d, k).reason =
+                              "the driver's process " + lost + " while starting the driver";
+        progress.line(fmt::format("{}: crashed while starting: {}", name, lost));
+        done += work[d].size() - next;
+        break;
+      }
+      if (current == kNone) continue;  // the worker finished its items (or stopped between them)
+      // The worker died or hung in item `lostItem`: record it, then go on after it.
+      const size_t lostItem = current;
+      const Item& item = work[d][lostItem];
+      const std::string status = lost == "timeout" ? "timeout" : "crash";
+      const std::string reason =
+          lost == "timeout"
+              ? fmt::format("no answer within {} s; the worker was killed", opt.timeout)
+              : "the driver's process " + lost;
+      if (item.spec) {
+        CaseRecord& record = caseRecord(d, lostItem);
+        std::string note;
+        record.status = expect.apply(item.id(name), status, note);
+        record.reason = reason + (note.empty() ? "" : "; " + note);
       } else {
-        progress.line(fmt::format("{}: skipped: {}", label, *why));
+        CaseRecord r;  // a method lost this way still shows in the cases table
+        r.driver = name, r.name = item.name, r.setup = item.setup, r.status = status,
+        r.reason = reason;
+        run.cases.push_back(std::move(r));
       }
+      progress.line(fmt::format("{} {} {}: {}: {}", name, item.name, stageName(item.setup.stage),
+                                status, reason));
+      save();
+      next = lostItem + 1;
       ++done;
-      continue;
     }
-    CaseRecord& record = run.cases[caseIndex++];
-    record.reason.clear();
-    if (why) {
-      record.status = "skipped";
-      record.reason = *why;
-    } else {
-      try {
-        record.result = runCase(driver, *w.spec, w.stage, judge, opt.seed);
-        record.status = report::statusOf(record.result);
-        if (w.spec->characterize)  // undefined inputs: never failed, flagged if not deterministic
-          record.status = record.result.nondeterministic ? "quality-warning" : "pass";
-      } catch (const DriverError& e) {
-        record.status = "fail";
-        record.reason = fmt::format("driver error: {}", e.what());
-      }
-    }
-    failed = failed || record.status == "fail";
-    const CaseResult& r = record.result;
-    const double seconds = r.seconds();
-    progress.show(++done, label, seconds > 0 ? r.samples / seconds : 0.0);
-    progress.line(fmt::format(
-        "{}: {}{}{}", label, record.status, record.reason.empty() ? "" : " (" + record.reason + ")",
-        r.samples
-            ? fmt::format(" - {} samples, worst {:.3g} bound units", r.samples, r.maxBoundUnits)
-            : ""));
-    save();
   }
-  progress.finish();
-  for (; caseIndex < run.cases.size(); ++caseIndex) run.cases[caseIndex].reason = "interrupted";
+  bool failed = false;
+  for (CaseRecord& c : run.cases) {
+    if (c.status == "not-run" && interrupted) c.reason = "interrupted";
+    failed = failed || failsRun(c.status);
+  }
+  for (const report::MethodRecord& m : run.methods) failed = failed || m.result.fails > 0;
   run.state = interrupted ? "interrupted" : "complete";
   run.finished = report::nowIso8601();
   save();
   report::writeAtomically(out / "junit.xml", report::junitXml(run));
-  report::writeReport(out, run);
+  report::renderReport(out / "results.json", out);
   fmt::print("envmap-conform run: {} ({} cases, {} methods); results in {}\n",
              interrupted ? "interrupted"
              : failed    ? "FAILED"
@@ -221,15 +455,13 @@ int runAll(const Options& opt) {
   return failed || interrupted ? 1 : 0;
 }
 
-}  // namespace
-
 void addRunCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "run",
       "the conformance run: every case on every available driver; writes results.json, "
       "junit.xml and report.html");
-  sub->add_option("--driver", opt->drivers, "drivers (default: every one available here)")
+  sub->add_option("--driver", opt->drivers, "drivers (default: every one known)")
       ->check(CLI::IsMember(driverNames()));
   sub->add_option("--device", opt->device, "vulkan: the first device whose name contains this");
   sub->add_option("--filter", opt->filters,
@@ -239,6 +471,7 @@ void addRunCommand(CLI::App& app) {
   sub->add_option("--samples", opt->samples, "samples per random case")
       ->check(CLI::Range(size_t(1), size_t(1) << 32))
       ->capture_default_str();
+  sub->add_flag("!--no-methods", opt->methods, "skip the method measurements");
   sub->add_option("--method-samples", opt->methodSamples, "samples per method measurement")
       ->check(CLI::Range(size_t(1024), size_t(1) << 28))
       ->capture_default_str();
@@ -247,7 +480,13 @@ void addRunCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of the random cases")->capture_default_str();
   sub->add_option("--out", opt->out, "output folder")->capture_default_str();
-  sub->add_option("--shard", opt->shard, "I/N: run every N-th case from the I-th (0-based)")
+  sub->add_option("--shard", opt->shard, "I/N: run every N-th item from the I-th (0-based)")
+      ->capture_default_str();
+  sub->add_option("--goldens", opt->goldens,
+                  "folder of <driver>-expected.txt and <driver>-flakes.txt")
+      ->capture_default_str();
+  sub->add_option("--timeout", opt->timeout, "seconds an item may take before its worker is killed")
+      ->check(CLI::Range(1, 86400))
       ->capture_default_str();
   sub->callback([opt] {
     const int status = runAll(*opt);

@@ -1,17 +1,32 @@
-// `envmap-conform run`: the main job.
+// `envmap-conform run`: the main job. Each driver runs in a worker process of its own, so a
+// crash or a hang costs one case (recorded as crash or timeout), never the run.
 #pragma once
 
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 namespace envmap::cli {
 
-// A run that finished with unexpected failures (or was interrupted): exit status 1.
+struct Options {
+  std::vector<std::string> drivers, filters, stages = {"fragment", "compute"};
+  std::string device, out = "out", shard = "0/1", goldens = "goldens";
+  size_t samples = size_t(1) << 18, methodSamples = size_t(1) << 18;
+  bool methods = true;
+  int methodRepeats = 3, timeout = 300;
+  uint64_t seed = 1;
+};
+
+// A run that finished with failures that fail it (expectations.hpp), or was interrupted.
 struct RunFailed : std::runtime_error {
   explicit RunFailed(int status) : std::runtime_error("run failed"), status(status) {}
   int status;
 };
+
+// The run itself: 0 when nothing failed it, else 1.
+int runAll(const Options& opt);
 
 void addRunCommand(CLI::App& app);
 

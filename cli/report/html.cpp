@@ -171,6 +171,33 @@ window.addEventListener('load', () => {
 });
 )js";
 
+std::string comparisonsSection(const RunResults& run) {
+  std::string out;
+  for (const nlohmann::json& c : run.comparisons) {
+    std::string rows;
+    for (const auto& ch : c.at("cases"))
+      if (ch.at("kind") != "unchanged")
+        rows += fmt::format(
+            "<tr><td class={}>{}</td><td><a href=\"#{}\">{}</a></td><td>{}</td></tr>\n",
+            ch.at("kind") == "regressed" ? "fail"
+            : ch.at("kind") == "fixed"   ? "pass"
+                                         : "",
+            esc(ch.at("kind")), esc(ch.at("id")), esc(ch.at("id")), esc(ch.at("detail")));
+    std::string counts;
+    for (const auto& [kind, n] : c.at("counts").items())
+      counts += fmt::format(" &middot; {} {}", n.get<size_t>(), esc(kind));
+    out += fmt::format("<p>Against <code>{}</code> ({}){}</p>\n", esc(c.at("baseline")),
+                       esc(c.at("driver")), counts);
+    if (c.at("baseline_version") != c.at("run_version"))
+      out += fmt::format("<p>The baseline's driver is {}; this run's is {}.</p>\n",
+                         esc(c.at("baseline_version")), esc(c.at("run_version")));
+    if (!rows.empty())
+      out +=
+          "<table><tr><th>change</th><th>case</th><th>what moved</th></tr>\n" + rows + "</table>\n";
+  }
+  return out.empty() ? "" : "<h2>Against the baselines</h2>\n" + out;
+}
+
 }  // namespace
 
 void writeReport(const fs::path& dir, const RunResults& run) {
@@ -182,13 +209,13 @@ void writeReport(const fs::path& dir, const RunResults& run) {
       "<style>{}</style></head><body>\n<h1>envmap-conform report</h1>\n"
       "<p>Run {} &middot; started {} &middot; finished {} &middot; <span id=\"load-check\" "
       "data-ok=\"pending\">loading</span></p>\n"
-      "<h2>Summary</h2>\n{}\n<h2>Speed against accuracy</h2>\n{}\n"
+      "<h2>Summary</h2>\n{}\n{}<h2>Speed against accuracy</h2>\n{}\n"
       "<h2>Stability where methods fail</h2>\n{}\n<h2>Where on the cube</h2>\n"
       "<p>Blue: another texel than the reference (allowed); orange: outside the strict tier; red: "
       "outside the spec tier. Faces unfolded: +Y above; -X, +Z, +X, -Z across; -Y below.</p>\n{}\n"
       "<h2>Cases</h2>\n{}\n<script>{}</script>\n</body></html>\n",
       kStyle, esc(run.state), esc(run.started), esc(run.finished), summaryTable(run),
-      methodsSection(dir, run), stabilitySection(dir, run),
+      comparisonsSection(run), methodsSection(dir, run), stabilitySection(dir, run),
       heatmaps.empty() ? "<p>No sample took another texel or left a tier.</p>" : heatmaps, cases,
       kLoadCheck);
   writeAtomically(dir / "report.html", html);

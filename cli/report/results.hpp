@@ -16,10 +16,14 @@
 //                "worst": [{"index", "verdict", "bound_units", "ulps", "detail"}],
 //                "distance_unit", "series": [{"distance", "samples", "counts", "max_bound_units",
 //                                              "max_ulps", "nan_or_inf"}],
-//                "notes": [...]}],
+//                "notes": [...], "digest": hex of the readback bits, "alternatives": [sample
+//                indices that took another allowed texel or TIR branch], "heat": [[class, face,
+//                t bin, s bin, n], ...]}],
 //     "methods": [{"driver", "operation", "method", "stage", "samples", "driver_s",
 //                  "samples_per_s", "max_ulps", "p999_ulps", "max_bound_units",
-//                  "p999_bound_units", "mismatch_rate", "fails", "quality_warnings"}] }
+//                  "p999_bound_units", "mismatch_rate", "fails", "quality_warnings"}],
+//     "comparisons": [{"baseline", "driver", "baseline_version", "run_version", "counts",
+//                      "cases": [{"id", "kind", "detail"}]}] }   (compare.hpp)
 #pragma once
 
 #include <filesystem>
@@ -39,8 +43,10 @@ constexpr int kSchemaVersion = 1;
 struct CaseRecord {
   std::string driver, name, what, distanceUnit;
   ProbeSetup setup;
-  std::string status = "not-run";  // pass, quality-warning, fail, skipped, not-run
-  std::string reason;              // why skipped or not run
+  // pass, quality-warning, fail, skipped, not-run; crash, timeout (the driver's process died or
+  // hung); expected-fail, unexpected-pass, flake (expectations.hpp)
+  std::string status = "not-run";
+  std::string reason;  // why skipped or not run
   CaseResult result;
   std::string id() const;  // "vulkan.lookup.face-edges.fragment": unique, safe as a file name
 };
@@ -57,12 +63,22 @@ struct RunResults {
   std::vector<std::pair<std::string, std::string>> unavailable;  // driver name, reason
   std::vector<CaseRecord> cases;
   std::vector<MethodRecord> methods;
+  nlohmann::json comparisons = nlohmann::json::array();  // compare.hpp, one per baseline
 };
 
 // pass (no fail, no quality warning), quality-warning, or fail, from a judged result.
 std::string statusOf(const CaseResult& r);
 
 nlohmann::json toJson(const RunResults& run);
+nlohmann::json caseToJson(const CaseRecord& c);
+CaseRecord caseFromJson(const nlohmann::json& j);
+nlohmann::json methodToJson(const MethodRecord& m);
+MethodRecord methodFromJson(const nlohmann::json& j);
+nlohmann::json identityToJson(const DriverIdentity& d);
+DriverIdentity identityFromJson(const nlohmann::json& j);
+// The inverse of toJson (for compare and merge); throws std::runtime_error naming what is wrong.
+RunResults fromJson(const nlohmann::json& j);
+RunResults readResults(const std::filesystem::path& path);
 
 // Writes `text` to a temporary file beside `path`, then renames it over `path`: a reader sees
 // the old file or the new one, never half of one.

@@ -90,17 +90,6 @@ class GlOsmesaDriver final : public Driver {
     glGenBuffers(1, &params_);
     glGenBuffers(1, &outputs_);
     glGenFramebuffers(1, &fbo_);
-    glGenTextures(2, targets_);
-    for (GLuint t : targets_) {
-      glBindTexture(GL_TEXTURE_2D, t);
-      glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, kTargetWidth, kChunkSamples / kTargetWidth);
-    }
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-    for (int a = 0; a < 2; ++a)
-      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + a, GL_TEXTURE_2D, targets_[a],
-                             0);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw DriverError("RGBA32F framebuffer is not complete");
     check("driver setup");
   }
 
@@ -133,7 +122,26 @@ class GlOsmesaDriver final : public Driver {
   }
 
  private:
-  void prepare(const ProbeSetup& setup) override {
+  // RGBA32F render targets for chunks of `samples`, rebuilt larger when a run needs more.
+  void ensureTargets(uint32_t samples) {
+    const uint32_t rows = targetRows(samples);
+    if (rows <= rows_) return;
+    rows_ = rows;
+    glDeleteTextures(2, targets_);
+    glGenTextures(2, targets_);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    for (int a = 0; a < 2; ++a) {
+      glBindTexture(GL_TEXTURE_2D, targets_[a]);
+      glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, kTargetWidth, rows);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + a, GL_TEXTURE_2D, targets_[a],
+                             0);
+    }
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw DriverError("RGBA32F framebuffer is not complete");
+  }
+
+  void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {
+    if (setup.stage == Stage::Fragment) ensureTargets(chunkSamples);
     // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise.
     if (setup.seamless && filtersLinear(setup.kind))
       glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -249,6 +257,7 @@ class GlOsmesaDriver final : public Driver {
   uint32_t pixel_ = 0;  // the 1x1 default framebuffer OSMesa needs; probes render to fbo_
   DriverIdentity id_;
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
+  uint32_t rows_ = 0;  // rows of the render targets now
   std::map<std::tuple<ProbeKind, Stage, Method>, GLuint> programs_;
   std::map<std::tuple<ProbeKind, int>, Cube> cubes_;
   std::vector<glm::vec4> staging_;

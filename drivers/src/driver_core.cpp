@@ -18,7 +18,7 @@ DriverTimings Driver::run(const ProbeSetup& setup, std::span<const glm::vec4> in
   const size_t samples = inputs.size() / in;
   if (inputs.size() != samples * in || outputs.size() != samples * out)
     throw DriverError("run: inputs and outputs do not match the probe's layout");
-  prepare(setup);
+  prepare(setup, uint32_t(std::min<size_t>(samples, kChunkSamples)));
   DriverTimings t;
   for (size_t first = 0; first < samples; first += kChunkSamples) {
     const uint32_t n = uint32_t(std::min<size_t>(kChunkSamples, samples - first));
@@ -26,6 +26,12 @@ DriverTimings Driver::run(const ProbeSetup& setup, std::span<const glm::vec4> in
              t);
   }
   return t;
+}
+
+uint32_t targetRows(uint32_t samples) {
+  uint32_t rows = 1;
+  while (rows * kTargetWidth < samples) rows *= 2;
+  return rows;
 }
 
 std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {

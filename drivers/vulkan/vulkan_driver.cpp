@@ -34,8 +34,6 @@ std::string versionString(uint32_t v) {
 
 constexpr VkFormat kTargetFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
 constexpr VkDeviceSize kVec4 = sizeof(glm::vec4);
-constexpr VkDeviceSize kTargetBytes = VkDeviceSize(kChunkSamples) * kVec4;  // one attachment
-constexpr uint32_t kTargetHeight = kChunkSamples / kTargetWidth;
 
 struct Buffer {
   VkBuffer buffer = VK_NULL_HANDLE;
@@ -266,20 +264,35 @@ class VulkanDriver final : public Driver {
       vk(vkCreateSampler(device_, &s, nullptr, &samplers_[k]), "vkCreateSampler");
     }
 
+    params_ =
+        createBuffer(16, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT, 0);
+    for (uint32_t a = 0; a < 2; ++a) renderPasses_[a] = createRenderPass(a + 1);
+  }
+
+  // Buffers and render targets for chunks of `samples`, rebuilt larger when a run needs more.
+  void ensureCapacity(uint32_t samples) {
+    const uint32_t rows = targetRows(samples);
+    if (rows <= rows_) return;
+    vkDeviceWaitIdle(device_);
+    for (int a = 0; a < 2; ++a) {
+      vkDestroyFramebuffer(device_, framebuffers_[a], nullptr);
+      destroy(targets_[a]);
+    }
+    for (Buffer* b : {&inputs_, &outputs_, &readback_}) destroy(*b);
+    rows_ = rows;
+    targetBytes_ = VkDeviceSize(rows) * kTargetWidth * kVec4;
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     const VkMemoryPropertyFlags host =
         VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-    inputs_ = createBuffer(2 * kTargetBytes, storage, host, 0);
-    params_ = createBuffer(16, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, host, 0);
-    outputs_ = createBuffer(2 * kTargetBytes, storage, host, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
-    readback_ = createBuffer(2 * kTargetBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT, host,
+    inputs_ = createBuffer(2 * targetBytes_, storage, host, 0);
+    outputs_ = createBuffer(2 * targetBytes_, storage, host, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+    readback_ = createBuffer(2 * targetBytes_, VK_BUFFER_USAGE_TRANSFER_DST_BIT, host,
                              VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
-    for (uint32_t a = 0; a < 2; ++a) {
+    for (uint32_t a = 0; a < 2; ++a)
       targets_[a] =
-          createImage(kTargetFormat, kTargetWidth, kTargetHeight, 1,
+          createImage(kTargetFormat, kTargetWidth, rows, 1,
                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-      renderPasses_[a] = createRenderPass(a + 1);
-    }
     for (uint32_t a = 0; a < 2; ++a) {
       const VkImageView views[2] = {targets_[0].view, targets_[1].view};
       VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
@@ -287,7 +300,7 @@ class VulkanDriver final : public Driver {
       fb.attachmentCount = a + 1;
       fb.pAttachments = views;
       fb.width = kTargetWidth;
-      fb.height = kTargetHeight;
+      fb.height = rows;
       fb.layers = 1;
       vk(vkCreateFramebuffer(device_, &fb, nullptr, &framebuffers_[a]), "vkCreateFramebuffer");
     }
@@ -575,7 +588,8 @@ class VulkanDriver final : public Driver {
     vkUpdateDescriptorSets(device_, 5, w, 0, nullptr);
   }
 
-  void prepare(const ProbeSetup& setup) override {
+  void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {
+    ensureCapacity(chunkSamples);
     pipeline_ = pipelineFor(setup);
     const int sampler = !filtersLinear(setup.kind) ? 0 : setup.seamless ? 1 : 2;
     bindDescriptors(cubeFor(setup), samplers_[sampler]);
@@ -610,7 +624,7 @@ class VulkanDriver final : public Driver {
       vkCmdEndRenderPass(cmd_);
       for (uint32_t a = 0; a < outVec4s; ++a) {
         VkBufferImageCopy copy{};
-        copy.bufferOffset = a * kTargetBytes;
+        copy.bufferOffset = a * targetBytes_;
         copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         copy.imageExtent = {kTargetWidth, rows, 1};
         vkCmdCopyImageToBuffer(cmd_, targets_[a].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
@@ -631,7 +645,7 @@ class VulkanDriver final : public Driver {
     if (setup.stage == Stage::Fragment) {
       for (uint32_t a = 0; a < outVec4s; ++a) {
         const auto* image = reinterpret_cast<const glm::vec4*>(
-            static_cast<const uint8_t*>(readback_.mapped) + a * kTargetBytes);
+            static_cast<const uint8_t*>(readback_.mapped) + a * targetBytes_);
         for (uint32_t s = 0; s < n; ++s) out[size_t(s) * outVec4s + a] = image[s];
       }
     } else {
@@ -704,6 +718,8 @@ class VulkanDriver final : public Driver {
   VkFramebuffer framebuffers_[2] = {};
   std::map<std::tuple<ProbeKind, Stage, Method>, VkPipeline> pipelines_;
   VkPipeline pipeline_ = VK_NULL_HANDLE;  // the prepared probe's
+  uint32_t rows_ = 0;                     // render target rows the buffers now hold
+  VkDeviceSize targetBytes_ = 0;          // one attachment of rows_ rows
   std::map<std::tuple<ProbeKind, int>, Image> cubes_;
   DriverIdentity id_;
 };

@@ -184,8 +184,13 @@ VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, co
   // Errors are measured on the branch the driver took: a vector against the refracted ball
   // (k clamped at 0 where k's exact value is negative), the zero vector by how close k came to
   // the other side, in k's radius.
-  if (!zero) return measure(v, got, refracted, spec.t);
+  if (!zero) {
+    VectorVerdict out = measure(v, got, refracted, spec.t);
+    out.otherBranch = exactTir;
+    return out;
+  }
   VectorVerdict out = measure(v, got, {0.0, 0.0, 0.0}, spec.t);
+  out.otherBranch = !exactTir;
   if (!exactTir) {
     const double units = spec.zeroAllowed ? std::fabs(spec.k.c) / spec.k.r : INFINITY;
     out.boundUnits = {units, units, units};

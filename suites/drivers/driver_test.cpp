@@ -66,12 +66,28 @@ class DriverProbeTest : public testing::TestWithParam<Param> {
     return out;
   }
 
+  void withinTheSpec();
+  void independentOfBatch();
+
   Driver* driver_ = nullptr;
   ProbeSetup setup_;
   DriverTimings timings_;
 };
 
-TEST_P(DriverProbeTest, RandomDirectionsWithinTheSpec) {
+// Random directions judged by the acceptance sets, then the same samples' results compared
+// across batch sizes and positions (one test: a driver's start-up costs more than either).
+TEST_P(DriverProbeTest, WithinTheSpecAndIndependentOfBatch) {
+  {
+    SCOPED_TRACE("within the spec");
+    withinTheSpec();
+  }
+  {
+    SCOPED_TRACE("independent of batch size and position");
+    independentOfBatch();
+  }
+}
+
+void DriverProbeTest::withinTheSpec() {
   const size_t n = samplesPerCase();
   StreamPlan plan;
   plan.setup = setup_;
@@ -95,7 +111,7 @@ TEST_P(DriverProbeTest, RandomDirectionsWithinTheSpec) {
 
 // A sample's result depends on nothing but its inputs: not on the batch size, nor on its
 // position in the batch, nor on crossing from one draw or dispatch chunk into the next.
-TEST_P(DriverProbeTest, IndependentOfBatchSizeAndPosition) {
+void DriverProbeTest::independentOfBatch() {
   const size_t n = 4096, per = inputVec4s(setup_.kind), outPer = outputVec4s(setup_.kind);
   const std::vector<glm::vec4> in = inputs(n, 77);
   const std::vector<glm::vec4> alone = run(in);

@@ -126,6 +126,9 @@ CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const Judg
   }
   r.name = spec.name;
   r.driver = t;
+  Digest digest;
+  digest.update(out);
+  r.digest = digest.h;
   if (r.maxTexels > 0.0 && !filtersLinear(setup.kind))
     r.notes.push_back(fmt::format(
         "measured coordinate precision: chose another texel up to {:.3g} texels from a boundary "

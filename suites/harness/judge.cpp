@@ -23,7 +23,7 @@ int rank(Verdict v) {
 SampleVerdict worse(const SampleVerdict& a, const SampleVerdict& b) {
   return {rank(a.verdict) >= rank(b.verdict) ? a.verdict : b.verdict,
           std::max(a.boundUnits, b.boundUnits), std::max(a.ulps, b.ulps),
-          std::max(a.texels, b.texels)};
+          std::max(a.texels, b.texels), a.alternative || b.alternative};
 }
 
 glm::vec3 xyz(const glm::vec4& v) {
@@ -38,7 +38,7 @@ bool refracts(ProbeKind k) {
 }
 
 SampleVerdict fromVector(const VectorVerdict& v) {
-  SampleVerdict s{v.verdict, 0.0, v.nan ? INFINITY : v.normUlps};
+  SampleVerdict s{v.verdict, 0.0, v.nan ? INFINITY : v.normUlps, 0.0, v.otherBranch};
   for (int c = 0; c < 3; ++c) s.boundUnits = std::max(s.boundUnits, v.boundUnits[c]);
   if (v.verdict == Verdict::Undefined) s.boundUnits = s.ulps = 0.0;
   return s;
@@ -50,7 +50,8 @@ SampleVerdict judgeTexel(ProbeKind kind, int size, const glm::vec3& dir, const g
   const std::optional<Texel> t = decodeTexel(kind, texel, size);
   if (!t) return {Verdict::Fail, INFINITY, 0.0};  // not a value the cube map holds
   const LookupVerdict v = judgeLookup(dir, size, *t, opt.lookup);
-  return {v.verdict, v.boundUnits, 0.0, v.verdict == Verdict::Exact ? 0.0 : v.texelDistance};
+  const bool other = v.verdict != Verdict::Exact;  // exact: the reference texel itself
+  return {v.verdict, v.boundUnits, 0.0, other ? v.texelDistance : 0.0, other};
 }
 
 TexelValue cubeValues(ProbeKind kind) {
@@ -269,7 +270,8 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       ++r.unitHistogram[unitBin(v.boundUnits)];
     }
     if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) continue;
-    if (v.verdict != Verdict::Allowed || (samplesCube(setup.kind) && v.texels > 0.0)) {
+    if (v.alternative && v.verdict != Verdict::Fail) r.alternatives.push_back(firstIndex + s);
+    if (v.verdict != Verdict::Allowed || (samplesCube(setup.kind) && v.alternative)) {
       const int cls = v.verdict == Verdict::Allowed          ? 0
                       : v.verdict == Verdict::QualityWarning ? 1
                                                              : 2;
@@ -413,6 +415,8 @@ void CaseResult::merge(CaseResult&& part, size_t worstCount) {
   for (int b = 0; b < kUlpBins; ++b) ulpHistogram[b] += part.ulpHistogram[b];
   for (int b = 0; b < kUnitBins; ++b) unitHistogram[b] += part.unitHistogram[b];
   heat.merge(part.heat);
+  // Parts arrive in sample order (slices, chunks, steps), so the list stays ascending.
+  alternatives.insert(alternatives.end(), part.alternatives.begin(), part.alternatives.end());
   for (WorstSample& w : part.worst) worst.push_back(std::move(w));
   std::stable_sort(worst.begin(), worst.end(), lessBad);
   if (worst.size() > worstCount) worst.resize(worstCount);

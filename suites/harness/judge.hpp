@@ -40,6 +40,9 @@ struct SampleVerdict {
   double ulps;          // largest vector component error in ULPs (0 for lookups)
   double texels = 0.0;  // NEAREST: texels from the exact coordinate to a texel other than the
                         // reference; LINEAR: how far the blend is off, in texels
+  // A discrete alternative to the reference answer: another texel (NEAREST), the other side of
+  // total internal reflection (refract). What a baseline lists, so changes within tolerance show.
+  bool alternative = false;
 };
 
 // One sample: its inputVec4s() inputs and outputVec4s() outputs.
@@ -90,6 +93,16 @@ struct WorstSample {
   std::string detail;
 };
 
+// A 64-bit digest of readback bits (FNV-1a over 8-byte words), fed chunk by chunk in order:
+// the same bits in the same order give the same digest, on any machine.
+struct Digest {
+  uint64_t h = 0xcbf29ce484222325ull;
+  void update(std::span<const glm::vec4> v) {
+    const auto* w = reinterpret_cast<const uint64_t*>(v.data());
+    for (size_t k = 0; k < v.size() * 2; ++k) h = (h ^ w[k]) * 0x100000001b3ull;
+  }
+};
+
 // One step of a sweep: how the samples at one distance from the failure point fared.
 struct StepResult {
   double distance = 0.0;
@@ -118,6 +131,8 @@ struct CaseResult {
   double oracleSeconds = 0.0;      // judging (decoding the readback included)
   double harnessSeconds = 0.0;     // generating and packing inputs
   double wallSeconds = 0.0;        // end to end, where the phases overlap
+  uint64_t digest = 0;  // of the raw readback bits in sample order (Digest, below); 0: none
+  std::vector<uint64_t> alternatives;  // sample indices with SampleVerdict::alternative, ascending
   std::vector<StepResult> series;  // a sweep's steps, in order of approach
   uint64_t nondeterministic = 0;   // samples whose bits changed when run again
   std::vector<std::string> notes;  // characterization, determinism, what was measured

@@ -41,6 +41,7 @@ CaseResult StreamVerifier::run(Driver& driver, const StreamPlan& plan) {
   const size_t outPer = outputVec4s(plan.setup.kind);
 
   std::future<CaseResult> judged[2];
+  Digest digest;
   CaseResult total;
   total.setup = plan.setup;
   auto collect = [&](int k) {
@@ -55,6 +56,7 @@ CaseResult StreamVerifier::run(Driver& driver, const StreamPlan& plan) {
     slot.out.resize(n * outPer);
     total.harnessSeconds += std::chrono::duration<double>(Clock::now() - generating).count();
     const DriverTimings t = driver.run(plan.setup, slot.in, slot.out);
+    digest.update(slot.out);
     total.driver.upload += t.upload;
     total.driver.execute += t.execute;
     total.driver.readback += t.readback;
@@ -64,6 +66,7 @@ CaseResult StreamVerifier::run(Driver& driver, const StreamPlan& plan) {
   }
   collect(0);
   collect(1);
+  total.digest = digest.h;
   total.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
   return total;
 }

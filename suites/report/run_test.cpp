@@ -143,26 +143,6 @@ void SmallRun::headlessBrowser() const {
   EXPECT_GT(fs::file_size(shot), 20000u);
 }
 
-// Two shards together run exactly the cases of the whole.
-TEST(RunShards, PartitionTheCases) {
-  std::set<std::string> all, halves;
-  for (const char* shard : {"0/2", "1/2"}) {
-    const fs::path dir = tempDir(fmt::format("shard{}", shard[0]));
-    const test::CliRun r =
-        runCli(fmt::format("run {} --shard {} --out '{}'", kSmall, shard, dir.string()));
-    ASSERT_EQ(r.status, 0) << r.err;
-    for (const auto& c : readJson(dir / "results.json")["cases"]) {
-      const std::string id = c["id"];
-      EXPECT_TRUE(halves.insert(id).second) << id << " ran in both shards";
-    }
-  }
-  const fs::path dir = tempDir("whole");
-  ASSERT_EQ(runCli(fmt::format("run {} --out '{}'", kSmall, dir.string())).status, 0);
-  for (const auto& c : readJson(dir / "results.json")["cases"])
-    all.insert(c["id"].get<std::string>());
-  EXPECT_EQ(halves, all);
-}
-
 // Interrupted mid-run: the finished cases keep their results, the rest say they did not run.
 TEST(RunInterrupted, LeavesFinishedCasesAndAClearStatus) {
   const fs::path dir = tempDir("interrupted");

@@ -59,8 +59,9 @@ class Driver {
                     std::span<glm::vec4> outputs);
 
  protected:
-  // Makes setup's shaders and cube map current, building them on first use.
-  virtual void prepare(const ProbeSetup& setup) = 0;
+  // Makes setup's shaders and cube map current, building them on first use, with room for
+  // chunks of `chunkSamples` (<= kChunkSamples; buffers grow on demand, so small runs stay small).
+  virtual void prepare(const ProbeSetup& setup, uint32_t chunkSamples) = 0;
   // Runs n <= kChunkSamples samples of the prepared probe, adding its phases' times to t.
   virtual void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
                         std::span<glm::vec4> out, DriverTimings& t) = 0;
@@ -84,9 +85,13 @@ std::vector<std::string> driverNames();
 // own reasons.
 std::optional<std::string> unsupportedMethod(const ProbeSetup& setup);
 
-// Samples per draw or dispatch: a 1024 x 1024 render target, 16 MiB per RGBA32F attachment.
+// Samples per draw or dispatch, at most: a 1024 x 1024 render target, 16 MiB per RGBA32F
+// attachment.
 constexpr uint32_t kChunkSamples = 1u << 20;
 constexpr uint32_t kTargetWidth = 1024;
+// Render target rows for chunks of `samples`: enough, rounded up to a power of two so that
+// growing buffers are rebuilt rarely.
+uint32_t targetRows(uint32_t samples);
 
 // The GLSL 4.50 source of a probe's stage, shared by GL and Vulkan: the #version line, the
 // probe's defines, drivers/shaders/probe.glsl and the stage's main. `vertex` gives the

@@ -45,6 +45,9 @@ struct VectorVerdict {
   // The largest |got - exact| in ULPs of the largest |exact| component: normwise, so a
   // component near zero does not read as millions of ULPs.
   double normUlps;
+  // refract: the driver took the other side of total internal reflection than the exact
+  // value (the zero vector where k >= 0, or a vector where k < 0).
+  bool otherBranch = false;
 };
 
 VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::vec3& got,

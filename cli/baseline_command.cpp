@@ -1,0 +1,179 @@
+#include "baseline_command.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "compare.hpp"
+#include "envmap/driver.hpp"
+#include "input.hpp"
+#include "junit.hpp"
+#include "render.hpp"
+#include "results.hpp"
+#include "run_command.hpp"
+
+namespace envmap::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using report::RunResults;
+
+// A results file or a baseline that cannot be read is bad input (exit 2).
+template <typename Fn>
+auto readOrFail(Fn&& read) {
+  try {
+    return read();
+  } catch (const std::exception& e) {
+    throw InputError(e.what());
+  }
+}
+
+void writeRun(const fs::path& dir, const RunResults& run) {
+  fs::create_directories(dir);
+  report::writeAtomically(dir / "results.json", report::toJson(run).dump(1) + "\n");
+  report::writeAtomically(dir / "junit.xml", report::junitXml(run));
+  report::renderReport(dir / "results.json", dir);
+}
+
+struct RecordOptions {
+  Options run;
+  std::string from, outFile;
+};
+
+void record(RecordOptions o) {
+  const std::string driver = o.run.drivers.front();
+  fs::path results = o.from;
+  if (results.empty()) {  // run the cases now, beside the baseline
+    o.run.methods = false;
+    o.run.out =
+        (fs::path(o.outFile).parent_path() / fmt::format(".baseline-run-{}", getpid())).string();
+    runAll(o.run);
+    results = fs::path(o.run.out) / "results.json";
+  }
+  const RunResults run = readOrFail([&] { return report::readResults(results); });
+  const std::string text = readOrFail([&] { return report::baselineText(run, driver); });
+  report::writeAtomically(o.outFile, text);
+  if (o.from.empty()) fs::remove_all(o.run.out);
+  fmt::print("baseline of {} ({} cases) written to {}\n", driver,
+             std::count_if(run.cases.begin(), run.cases.end(),
+                           [&](const auto& c) { return c.driver == driver; }),
+             o.outFile);
+}
+
+struct CompareOptions {
+  std::string baseline, results = "out/results.json";
+};
+
+void compare(const CompareOptions& o) {
+  RunResults run = readOrFail([&] { return report::readResults(o.results); });
+  const nlohmann::json baseline = readOrFail([&] {
+    std::ifstream in(o.baseline);
+    if (!in) throw std::runtime_error(o.baseline + ": cannot open");
+    return nlohmann::json::parse(in);
+  });
+  const report::Comparison cmp =
+      readOrFail([&] { return report::compareWithBaseline(baseline, o.baseline, run); });
+  fmt::print("{}\n", cmp.summary());
+  // Into the results and the report beside them (a comparison against the same file replaces
+  // an earlier one).
+  nlohmann::json kept = nlohmann::json::array();
+  for (const auto& c : run.comparisons)
+    if (c.at("baseline") != o.baseline) kept.push_back(c);
+  kept.push_back(report::toJson(cmp));
+  run.comparisons = kept;
+  writeRun(fs::path(o.results).parent_path(), run);
+  if (cmp.regressed()) throw RunFailed(1);
+}
+
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out = "out";
+};
+
+void merge(const MergeOptions& o) {
+  RunResults merged;
+  std::set<std::string> ids;
+  bool complete = true;
+  for (const std::string& file : o.inputs) {
+    RunResults part = readOrFail([&] { return report::readResults(file); });
+    complete = complete && part.state == "complete";
+    if (merged.started.empty() || part.started < merged.started) merged.started = part.started;
+    merged.finished = std::max(merged.finished, part.finished);
+    if (merged.options.empty()) merged.options = part.options;
+    merged.options["merged_from"].push_back(file);
+    for (const DriverIdentity& d : part.drivers) {
+      const auto same = std::find_if(merged.drivers.begin(), merged.drivers.end(),
+                                     [&](const DriverIdentity& m) { return m.name == d.name; });
+      if (same == merged.drivers.end())
+        merged.drivers.push_back(d);
+      else if (same->driverVersion != d.driverVersion || same->device != d.device)
+        throw InputError(fmt::format("{}: driver {} is {} {}, another shard's is {} {}", file,
+                                     d.name, d.device, d.driverVersion, same->device,
+                                     same->driverVersion));
+    }
+    for (const auto& u : part.unavailable)
+      if (std::find(merged.unavailable.begin(), merged.unavailable.end(), u) ==
+          merged.unavailable.end())
+        merged.unavailable.push_back(u);
+    for (report::CaseRecord& c : part.cases) {
+      if (!ids.insert(c.id()).second)
+        throw InputError(fmt::format("{}: case {} is in another input too", file, c.id()));
+      merged.cases.push_back(std::move(c));
+    }
+    for (report::MethodRecord& m : part.methods) merged.methods.push_back(std::move(m));
+  }
+  merged.state = complete ? "complete" : "interrupted";
+  writeRun(o.out, merged);
+  fmt::print("merged {} results ({} cases, {} methods) into {}\n", o.inputs.size(),
+             merged.cases.size(), merged.methods.size(),
+             (fs::path(o.out) / "results.json").string());
+}
+
+}  // namespace
+
+void addBaselineCommands(CLI::App& app) {
+  CLI::App* baseline = app.add_subcommand("baseline", "goldens: record a driver's baseline");
+  baseline->require_subcommand(1);
+  auto rec = std::make_shared<RecordOptions>();
+  CLI::App* r = baseline->add_subcommand(
+      "record",
+      "record a driver's baseline: per case its status, counts, readback digest and alternatives");
+  rec->run.drivers.resize(1);
+  r->add_option("--driver", rec->run.drivers.front(), "the driver")
+      ->required()
+      ->check(CLI::IsMember(driverNames()));
+  r->add_option("--out", rec->outFile, "the baseline file to write (JSON, one case per line)")
+      ->required();
+  r->add_option("--from", rec->from,
+                "an existing results.json to record from (default: run the cases now)");
+  r->add_option("--filter", rec->run.filters, "case name globs (default: all)");
+  r->add_option("--samples", rec->run.samples, "samples per random case")->capture_default_str();
+  r->add_option("--seed", rec->run.seed, "seed of the random cases")->capture_default_str();
+  r->add_option("--device", rec->run.device, "vulkan: the first device whose name contains this");
+  r->callback([rec] { record(*rec); });
+
+  auto cmp = std::make_shared<CompareOptions>();
+  CLI::App* c = app.add_subcommand(
+      "compare",
+      "compare a run with a baseline: unchanged, changed within tolerance, fixed, regressed, new, "
+      "missing; exit 1 on a regression");
+  c->add_option("--baseline", cmp->baseline, "the baseline file")->required();
+  c->add_option("results", cmp->results,
+                "the run's results.json; the comparison is written into it and its report")
+      ->capture_default_str();
+  c->callback([cmp] { compare(*cmp); });
+
+  auto mg = std::make_shared<MergeOptions>();
+  CLI::App* m = app.add_subcommand(
+      "merge", "combine results.json files (shards of one run) into one run and report");
+  m->add_option("inputs", mg->inputs, "results.json files")->required();
+  m->add_option("--out", mg->out, "output folder")->capture_default_str();
+  m->callback([mg] { merge(*mg); });
+}
+
+}  // namespace envmap::cli

@@ -1,0 +1,39 @@
+// Expected results and known flakes, kept per driver as Mesa's deqp-runner users keep them:
+//
+//   <dir>/<driver>-expected.txt   "test,Status" lines; '#' starts a comment; the reason for an
+//                                 expectation goes on the comment line above it. Status is one
+//                                 of Fail, QualityWarning, Crash, Timeout.
+//   <dir>/<driver>-flakes.txt     one regular expression per line (ECMAScript), matched
+//                                 against whole test names; '#' comments.
+//
+// A test name is a case record's id, "<driver>.<case name, / as .>.<stage>" (results.hpp).
+// A listed test that ends as listed becomes expected-<status>; one that now passes becomes
+// unexpected-pass, which fails the run, so the list is kept honest.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <string>
+#include <vector>
+
+namespace envmap::cli {
+
+struct Expectations {
+  std::map<std::string, std::string> expected;  // test -> status as results.json spells it
+  std::map<std::string, std::string> reasons;   // test -> the comment above it
+  std::vector<std::regex> flakes;
+
+  // Both files of `driver` in `dir`; a file that does not exist expects nothing. A malformed
+  // line is an InputError naming the file and line.
+  static Expectations load(const std::filesystem::path& dir, const std::string& driver);
+
+  bool knownFlake(const std::string& test) const;
+  // The status a test ends with, given what it did; `note` says why when it changes.
+  std::string apply(const std::string& test, const std::string& actual, std::string& note) const;
+};
+
+// Statuses that fail a run: fail, crash, timeout, unexpected-pass.
+bool failsRun(const std::string& status);
+
+}  // namespace envmap::cli

@@ -1,0 +1,152 @@
+#include "compare.hpp"
+
+#include <algorithm>
+#include <map>
+
+#include <fmt/format.h>
+
+namespace envmap::report {
+namespace {
+
+// Statuses a run counts against the driver (expected failures included: they are failures).
+bool bad(const std::string& status) {
+  return status == "fail" || status == "crash" || status == "timeout" ||
+         status == "unexpected-pass" || status.rfind("expected-", 0) == 0;
+}
+
+std::string list(const std::vector<uint64_t>& v) {
+  std::string s;
+  for (size_t k = 0; k < v.size() && k < 6; ++k) s += fmt::format("{}{}", k ? ", " : "", v[k]);
+  return v.size() > 6 ? fmt::format("{} and {} more", s, v.size() - 6) : s;
+}
+
+}  // namespace
+
+std::string baselineText(const RunResults& run, const std::string& driver) {
+  const auto id = std::find_if(run.drivers.begin(), run.drivers.end(),
+                               [&](const DriverIdentity& d) { return d.name == driver; });
+  if (id == run.drivers.end())
+    throw std::runtime_error(fmt::format("driver {} did not run", driver));
+  const nlohmann::json head = {{"schema", "envmap-conform/baseline"},
+                               {"version", kBaselineVersion},
+                               {"recorded", run.finished},
+                               {"driver", identityToJson(*id)},
+                               {"options", run.options}};
+  std::string text = "{\n";
+  for (const auto& [key, value] : head.items())
+    text += fmt::format(" \"{}\": {},\n", key, value.dump());
+  text += " \"cases\": [\n";
+  bool first = true;
+  for (const CaseRecord& c : run.cases) {
+    if (c.driver != driver || c.name.rfind("methods/", 0) == 0) continue;
+    const nlohmann::json full = caseToJson(c);  // the baseline keeps what identifies a change
+    nlohmann::json j = nlohmann::json::object();
+    for (const char* key : {"id", "probe", "stage", "method", "face_size", "seamless", "status",
+                            "samples", "counts", "digest", "alternatives"})
+      j[key] = full.at(key);
+    text += (first ? "  " : ",\n  ") + j.dump();
+    first = false;
+  }
+  return text + "\n ]\n}\n";
+}
+
+size_t Comparison::count(const std::string& kind) const {
+  return size_t(std::count_if(cases.begin(), cases.end(),
+                              [&](const CaseChange& c) { return c.kind == kind; }));
+}
+
+std::string Comparison::summary() const {
+  std::string s = fmt::format("compared with {} ({}):", baseline, driver);
+  for (const char* kind : {"unchanged", "changed", "fixed", "regressed", "new", "missing"})
+    s += fmt::format(" {} {}", count(kind), kind);
+  if (baselineVersion != runVersion)
+    s += fmt::format("\nnote: the baseline's driver is {}, this run's is {}", baselineVersion,
+                     runVersion);
+  for (const CaseChange& c : cases)
+    if (c.kind != "unchanged")
+      s += fmt::format("\n  {} {}{}", c.kind, c.id, c.detail.empty() ? "" : ": " + c.detail);
+  return s;
+}
+
+Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string& file,
+                               const RunResults& run) {
+  if (baseline.value("schema", "") != "envmap-conform/baseline")
+    throw std::runtime_error(file + ": not an envmap-conform baseline");
+  if (baseline.value("version", 0) != kBaselineVersion)
+    throw std::runtime_error(fmt::format("{}: baseline version {} (this build reads {})", file,
+                                         baseline.value("version", 0), kBaselineVersion));
+  Comparison cmp;
+  cmp.baseline = file;
+  const DriverIdentity base = identityFromJson(baseline.at("driver"));
+  cmp.driver = base.name;
+  cmp.baselineVersion = fmt::format("{} {}", base.device, base.driverVersion);
+  for (const DriverIdentity& d : run.drivers)
+    if (d.name == base.name) cmp.runVersion = fmt::format("{} {}", d.device, d.driverVersion);
+  std::map<std::string, const CaseRecord*> now;
+  for (const CaseRecord& c : run.cases)
+    if (c.driver == base.name && c.status != "not-run" && c.status != "skipped") now[c.id()] = &c;
+  for (const auto& b : baseline.at("cases")) {
+    const std::string id = b.at("id");
+    const auto it = now.find(id);
+    if (it == now.end()) {
+      cmp.cases.push_back({id, "missing", "in the baseline, not run now"});
+      continue;
+    }
+    const CaseRecord& c = *it->second;
+    now.erase(it);
+    const std::string was = b.at("status");
+    if (!bad(was) && bad(c.status)) {
+      cmp.cases.push_back({id, "regressed", fmt::format("{} -> {}", was, c.status)});
+      continue;
+    }
+    if (bad(was) && !bad(c.status)) {
+      cmp.cases.push_back({id, "fixed", fmt::format("{} -> {}", was, c.status)});
+      continue;
+    }
+    std::vector<std::string> moved;
+    if (was != c.status) moved.push_back(fmt::format("status {} -> {}", was, c.status));
+    if (b.at("samples").get<uint64_t>() != c.result.samples)
+      moved.push_back(
+          fmt::format("samples {} -> {}", b.at("samples").get<uint64_t>(), c.result.samples));
+    for (int v = 0; v < kVerdictCount; ++v) {
+      const std::string name(verdictName(Verdict(v)));
+      const uint64_t before = b.at("counts").value(name, uint64_t(0)), after = c.result.counts[v];
+      if (before != after) moved.push_back(fmt::format("{} {} -> {}", name, before, after));
+    }
+    const std::vector<uint64_t> was_alt = b.at("alternatives");
+    std::vector<uint64_t> added, removed;
+    std::set_difference(c.result.alternatives.begin(), c.result.alternatives.end(), was_alt.begin(),
+                        was_alt.end(), std::back_inserter(added));
+    std::set_difference(was_alt.begin(), was_alt.end(), c.result.alternatives.begin(),
+                        c.result.alternatives.end(), std::back_inserter(removed));
+    if (!added.empty())
+      moved.push_back(fmt::format("now takes an alternative at sample {}", list(added)));
+    if (!removed.empty())
+      moved.push_back(fmt::format("no longer takes one at sample {}", list(removed)));
+    const std::string digest = fmt::format("{:016x}", c.result.digest);
+    if (b.at("digest") != digest)
+      moved.push_back(
+          fmt::format("readback digest {} -> {}", b.at("digest").get<std::string>(), digest));
+    std::string detail;
+    for (const std::string& m : moved) detail += (detail.empty() ? "" : "; ") + m;
+    cmp.cases.push_back({id, moved.empty() ? "unchanged" : "changed", detail});
+  }
+  for (const auto& [id, c] : now) cmp.cases.push_back({id, "new", "not in the baseline"});
+  return cmp;
+}
+
+nlohmann::json toJson(const Comparison& c) {
+  nlohmann::json j = {{"baseline", c.baseline},
+                      {"driver", c.driver},
+                      {"baseline_version", c.baselineVersion},
+                      {"run_version", c.runVersion}};
+  j["counts"] = nlohmann::json::object();
+  for (const char* kind : {"unchanged", "changed", "fixed", "regressed", "new", "missing"})
+    j["counts"][kind] = c.count(kind);
+  j["cases"] = nlohmann::json::array();
+  for (const CaseChange& ch : c.cases)
+    j["cases"].push_back({{"id", ch.id}, {"kind", ch.kind}, {"detail", ch.detail}});
+  return j;
+}
+
+}  // namespace envmap::report
