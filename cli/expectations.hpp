@@ -33,7 +33,4 @@ struct Expectations {
   std::string apply(const std::string& test, const std::string& actual, std::string& note) const;
 };
 
-// Statuses that fail a run: fail, crash, timeout, unexpected-pass.
-bool failsRun(const std::string& status);
-
 }  // namespace envmap::cli

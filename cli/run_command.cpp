@@ -439,7 +439,7 @@ int runAll(const Options& opt) {
   bool failed = false;
   for (CaseRecord& c : run.cases) {
     if (c.status == "not-run" && interrupted) c.reason = "interrupted";
-    failed = failed || failsRun(c.status);
+    failed = failed || report::failsRun(c.status);
   }
   for (const report::MethodRecord& m : run.methods) failed = failed || m.result.fails > 0;
   run.state = interrupted ? "interrupted" : "complete";

@@ -38,7 +38,7 @@ std::string summaryTable(const RunResults& run) {
   std::map<std::string, uint64_t> samples;
   std::map<std::string, double> seconds;
   for (const CaseRecord& c : run.cases) {
-    ++by[c.driver][c.status];
+    ++by[c.driver][failsRun(c.status) ? "fail" : c.status];  // crash, timeout, unexpected-pass
     ++by[c.driver]["cases"];
     samples[c.driver] += c.result.samples;
     seconds[c.driver] += c.result.seconds();
@@ -48,11 +48,13 @@ std::string summaryTable(const RunResults& run) {
     rows += fmt::format(
         "<tr><td>{}</td><td>{}<br><small>{} &middot; {}</small></td><td>{}</td><td "
         "class=pass>{}</td>"
-        "<td class=qw>{}</td><td class=fail>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
+        "<td class=qw>{}</td><td "
+        "class=fail>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
         "<td>{:.1f} s</td></tr>\n",
         esc(d.name), esc(d.device), esc(d.api), esc(d.driverVersion), n["cases"], n["pass"],
-        n["quality-warning"], n["fail"], n["expected-fail"], n["skipped"], n["not-run"],
-        samples[d.name], seconds[d.name]);
+        n["quality-warning"], n["fail"],
+        n["expected-fail"] + n["expected-crash"] + n["expected-timeout"], n["flake"], n["skipped"],
+        n["not-run"], samples[d.name], seconds[d.name]);
   }
   for (const auto& [name, reason] : run.unavailable)
     rows += fmt::format("<tr><td>{}</td><td colspan=10>not available: {}</td></tr>\n", esc(name),
@@ -131,7 +133,7 @@ std::string casesSection(const fs::path& dir, const RunResults& run, std::string
           "{} &middot; <a href=\"cases/{}.txt\">worst samples</a></figcaption></figure>\n",
           c.id(), esc(c.id()), esc(c.driver), esc(c.name), stageName(c.setup.stage), c.id());
     const std::string cls = c.status == "pass"              ? "pass"
-                            : c.status == "fail"            ? "fail"
+                            : failsRun(c.status)            ? "fail"
                             : c.status == "quality-warning" ? "qw"
                                                             : "";
     rows += fmt::format(

@@ -91,6 +91,11 @@ std::string statusOf(const CaseResult& r) {
   return r.count(Verdict::QualityWarning) > 0 ? "quality-warning" : "pass";
 }
 
+bool failsRun(const std::string& status) {
+  return status == "fail" || status == "crash" || status == "timeout" ||
+         status == "unexpected-pass";
+}
+
 nlohmann::json toJson(const RunResults& run) {
   nlohmann::json j = {{"schema", "envmap-conform/results"},
                       {"version", kSchemaVersion},

@@ -69,6 +69,9 @@ struct RunResults {
 // pass (no fail, no quality warning), quality-warning, or fail, from a judged result.
 std::string statusOf(const CaseResult& r);
 
+// Statuses that fail a run: fail, crash, timeout, unexpected-pass.
+bool failsRun(const std::string& status);
+
 nlohmann::json toJson(const RunResults& run);
 nlohmann::json caseToJson(const CaseRecord& c);
 CaseRecord caseFromJson(const nlohmann::json& j);

@@ -122,6 +122,10 @@ TEST(Isolation, ACrashIsRecordedAndTheRestKept) {
   EXPECT_EQ(run.status, 1);
   const nlohmann::json r = read(dir / "results.json");
   EXPECT_EQ(r.at("state"), "complete");
+  std::ifstream junit(dir / "junit.xml");
+  EXPECT_NE(std::string(std::istreambuf_iterator<char>(junit), {}).find("<failure type=\"crash\""),
+            std::string::npos)
+      << "a crash is a failure in JUnit too";
   for (const auto& [id, c] : byId(r)) {
     if (id == "gl-osmesa.lookup.texel-boundaries-2.fragment") {
       EXPECT_EQ(c.at("status"), "crash");
