@@ -43,10 +43,12 @@ std::string junitXml(const RunResults& run) {
       time += t;
       body += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.6f}\">\n",
                           xmlEscape(driver + "." + c->name), stageName(c->setup.stage), t);
-      if (c->status == "fail") {
+      if (failsRun(c->status)) {  // fail, crash, timeout, unexpected-pass
         ++f;
-        body += fmt::format("      <failure message=\"{}\">{}</failure>\n",
-                            xmlEscape(c->result.summary()), xmlEscape(c->result.report()));
+        const std::string message = c->status == "fail" && c->reason.empty() ? c->result.summary()
+                                                                              : c->status + ": " + c->reason;
+        body += fmt::format("      <failure type=\"{}\" message=\"{}\">{}</failure>\n", c->status,
+                            xmlEscape(message), xmlEscape(c->result.report()));
       } else if (c->status == "skipped" || c->status == "not-run") {
         ++s;
         body += fmt::format("      <skipped message=\"{}\"/>\n",
