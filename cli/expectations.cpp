@@ -88,9 +88,4 @@ std::string Expectations::apply(const std::string& test, const std::string& actu
   return actual;
 }
 
-bool failsRun(const std::string& status) {
-  return status == "fail" || status == "crash" || status == "timeout" ||
-         status == "unexpected-pass";
-}
-
 }  // namespace envmap::cli

@@ -10,8 +10,7 @@ namespace {
 
 // Statuses a run counts against the driver (expected failures included: they are failures).
 bool bad(const std::string& status) {
-  return status == "fail" || status == "crash" || status == "timeout" ||
-         status == "unexpected-pass" || status.rfind("expected-", 0) == 0;
+  return failsRun(status) || status.rfind("expected-", 0) == 0;
 }
 
 std::string list(const std::vector<uint64_t>& v) {
