@@ -128,14 +128,14 @@ struct CaseResult {
   FaceHeat heat;
   std::vector<WorstSample> worst;  // worst first
   DriverTimings driver;
-  double oracleSeconds = 0.0;      // judging (decoding the readback included)
-  double harnessSeconds = 0.0;     // generating and packing inputs
-  double wallSeconds = 0.0;        // end to end, where the phases overlap
-  uint64_t digest = 0;  // of the raw readback bits in sample order (Digest, below); 0: none
+  double oracleSeconds = 0.0;   // judging (decoding the readback included)
+  double harnessSeconds = 0.0;  // generating and packing inputs
+  double wallSeconds = 0.0;     // end to end, where the phases overlap
+  uint64_t digest = 0;          // of the raw readback bits in sample order (Digest, below); 0: none
   std::vector<uint64_t> alternatives;  // sample indices with SampleVerdict::alternative, ascending
-  std::vector<StepResult> series;  // a sweep's steps, in order of approach
-  uint64_t nondeterministic = 0;   // samples whose bits changed when run again
-  std::vector<std::string> notes;  // characterization, determinism, what was measured
+  std::vector<StepResult> series;      // a sweep's steps, in order of approach
+  uint64_t nondeterministic = 0;       // samples whose bits changed when run again
+  std::vector<std::string> notes;      // characterization, determinism, what was measured
 
   uint64_t count(Verdict v) const { return counts[int(v)]; }
   // The case's time: end to end where it streamed, else driver plus oracle.
