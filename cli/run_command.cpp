@@ -391,11 +391,13 @@ int runAll(const Options& opt) {
         CaseRecord& record = caseRecord(d, k);
         record = report::caseFromJson(e.at("record"));
         const CaseResult& r = record.result;
-        progress.line(fmt::format("{}: {}{}{}", label, record.status,
-                                  record.reason.empty() ? "" : " (" + record.reason + ")",
-                                  r.samples ? fmt::format(" - {} samples, worst {:.3g} bound units",
-                                                          r.samples, r.maxBoundUnits)
-                                            : ""));
+        progress.line(fmt::format(
+            "{}: {}{}{}", label, record.status,
+            record.reason.empty() ? "" : " (" + record.reason + ")",
+            r.samples ? fmt::format(
+                            " - {} samples, {:.1f}M samples/s, worst {:.3g} bound units", r.samples,
+                            r.seconds() > 0 ? r.samples / r.seconds() / 1e6 : 0.0, r.maxBoundUnits)
+                      : ""));
         save();
       }
       close(fds[0]);
