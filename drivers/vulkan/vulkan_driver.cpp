@@ -597,7 +597,6 @@ class VulkanDriver final : public Driver {
 
   void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
                 std::span<glm::vec4> out, DriverTimings& t) override {
-    const VkPipeline pipeline = pipeline_;
     const uint32_t outVec4s = uint32_t(outputVec4s(setup.kind));
     auto start = Clock::now();
     std::memcpy(inputs_.mapped, in.data(), in.size_bytes());
@@ -614,7 +613,7 @@ class VulkanDriver final : public Driver {
       rp.framebuffer = framebuffers_[outVec4s - 1];
       rp.renderArea = {{0, 0}, {kTargetWidth, rows}};
       vkCmdBeginRenderPass(cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
-      vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+      vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
       vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout_, 0, 1, &set_,
                               0, nullptr);
       const VkViewport vp{0.0f, 0.0f, float(kTargetWidth), float(rows), 0.0f, 1.0f};
@@ -632,7 +631,7 @@ class VulkanDriver final : public Driver {
       }
       hostReadBarrier(VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
     } else {
-      vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+      vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
       vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_, 0, 1, &set_, 0,
                               nullptr);
       vkCmdDispatch(cmd_, (n + 63) / 64, 1, 1);

@@ -9,10 +9,6 @@
 
 namespace envmap {
 
-std::vector<float> StreamPlan::iorSweepDefault() {
-  return iorSweep();
-}
-
 namespace {
 
 // Samples [first, first + n) generated on `threads` threads, each a contiguous part.

@@ -16,12 +16,10 @@ struct StreamPlan {
   ProbeSetup setup;
   size_t samples = 0;
   uint64_t seed = 1;
-  std::vector<float> etas = iorSweepDefault();  // refracting probes cycle through these
+  std::vector<float> etas = iorSweep();  // refracting probes cycle through these
   JudgeOptions judge;
   unsigned threads = 0;  // judging threads; 0 = one per core
   size_t chunk = kChunkSamples;
-
-  static std::vector<float> iorSweepDefault();
 };
 
 // Runs plans, keeping its two chunks of buffers from one run to the next (fresh memory costs a

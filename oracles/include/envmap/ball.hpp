@@ -74,7 +74,6 @@ class BallArithmetic {
   }
   // 2 * a is exact in binary floating point (it only moves the exponent), barring overflow.
   Ball twice(Ball a) const { return rounded(2.0 * a.c, 2.0 * a.r, 0.0); }
-  Ball neg(Ball a) const { return {-a.c, a.r}; }
 
   // a*b + c, fused (one rounding) or not (two): the fused ball lies inside the unfused one
   // (same centre, one error term fewer), so the union is the unfused ball.
