@@ -1,6 +1,7 @@
 #include "envmap/probe.hpp"
 
 #include "envmap/linear.hpp"
+#include "envmap/names.hpp"
 
 #include <array>
 #include <cmath>
@@ -30,26 +31,20 @@ std::string_view probeName(ProbeKind k) {
   return kProbeNames[int(k)];
 }
 std::optional<ProbeKind> probeFromName(std::string_view name) {
-  for (int k = 0; k < kProbeKindCount; ++k)
-    if (kProbeNames[k] == name) return ProbeKind(k);
-  return std::nullopt;
+  return fromName<ProbeKind>(kProbeNames, name);
 }
 std::string_view stageName(Stage s) {
   return kStageNames[int(s)];
 }
 std::optional<Stage> stageFromName(std::string_view name) {
-  for (int s = 0; s < 2; ++s)
-    if (kStageNames[s] == name) return Stage(s);
-  return std::nullopt;
+  return fromName<Stage>(kStageNames, name);
 }
 
 std::string_view methodName(Method m) {
   return kMethodNames[int(m)];
 }
 std::optional<Method> methodFromName(std::string_view name) {
-  for (int m = 0; m < kMethodCount; ++m)
-    if (kMethodNames[m] == name) return Method(m);
-  return std::nullopt;
+  return fromName<Method>(kMethodNames, name);
 }
 
 bool methodApplies(ProbeKind k, Method m) {

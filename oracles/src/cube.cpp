@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "envmap/float_bits.hpp"
+#include "envmap/names.hpp"
 
 namespace envmap {
 namespace {
@@ -52,9 +53,7 @@ std::string_view faceName(Face f) {
 }
 
 std::optional<Face> faceFromName(std::string_view name) {
-  for (int f = 0; f < kFaceCount; ++f)
-    if (kFaceNames[f] == name) return Face(f);
-  return std::nullopt;
+  return fromName<Face>(kFaceNames, name);
 }
 
 std::string FaceSet::str() const {
