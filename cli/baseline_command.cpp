@@ -13,6 +13,7 @@
 #include "envmap/driver.hpp"
 #include "input.hpp"
 #include "junit.hpp"
+#include "probe_command.hpp"
 #include "render.hpp"
 #include "results.hpp"
 #include "run_command.hpp"
@@ -37,7 +38,9 @@ void writeRun(const fs::path& dir, const RunResults& run) {
   fs::create_directories(dir);
   report::writeAtomically(dir / "results.json", report::toJson(run).dump(1) + "\n");
   report::writeAtomically(dir / "junit.xml", report::junitXml(run));
-  report::renderReport(dir / "results.json", dir);
+  if (auto why = report::renderReport(dir / "results.json", dir))
+    fmt::print(stderr, "envmap-conform: no report.html: {} (results.json and junit.xml are kept)\n",
+               *why);
 }
 
 struct RecordOptions {
@@ -46,7 +49,6 @@ struct RecordOptions {
 };
 
 void record(RecordOptions o) {
-  const std::string driver = o.run.drivers.front();
   fs::path results = o.from;
   if (results.empty()) {  // run the cases now, beside the baseline
     o.run.methods = false;
@@ -56,6 +58,13 @@ void record(RecordOptions o) {
     results = fs::path(o.run.out) / "results.json";
   }
   const RunResults run = readOrFail([&] { return report::readResults(results); });
+  // A backend's name ("vulkan") stands for the first of its drivers that ran.
+  std::string driver = o.run.drivers.front();
+  for (const DriverIdentity& d : run.drivers)
+    if (driver.find('/') == std::string::npos && d.name.rfind(driver + "/", 0) == 0) {
+      driver = d.name;
+      break;
+    }
   const std::string text = readOrFail([&] { return report::baselineText(run, driver); });
   report::writeAtomically(o.outFile, text);
   if (o.from.empty()) fs::remove_all(o.run.out);
@@ -146,7 +155,7 @@ void addBaselineCommands(CLI::App& app) {
   rec->run.drivers.resize(1);
   r->add_option("--driver", rec->run.drivers.front(), "the driver")
       ->required()
-      ->check(CLI::IsMember(driverNames()));
+      ->check(driverNameCheck());
   r->add_option("--out", rec->outFile, "the baseline file to write (JSON, one case per line)")
       ->required();
   r->add_option("--from", rec->from,
@@ -154,7 +163,9 @@ void addBaselineCommands(CLI::App& app) {
   r->add_option("--filter", rec->run.filters, "case name globs (default: all)");
   r->add_option("--samples", rec->run.samples, "samples per random case")->capture_default_str();
   r->add_option("--seed", rec->run.seed, "seed of the random cases")->capture_default_str();
-  r->add_option("--device", rec->run.device, "vulkan: the first device whose name contains this");
+  r->add_option(
+      "--device", rec->run.device,
+      "with --driver vulkan: the device named so (e.g. swiftshader) or whose name contains this");
   r->callback([rec] { record(*rec); });
 
   auto cmp = std::make_shared<CompareOptions>();

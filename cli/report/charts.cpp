@@ -40,9 +40,45 @@ void legend(int line, int colour, const std::string& text) {
   plmtex("b", 4.4 + 1.1 * line, 0.0, 0.0, text.c_str());
 }
 
-// Log10 of a positive value, pinned at `floor` for zero and small ones.
+// Log10 of a positive value, pinned at `floor` for zero and small ones. Infinite and NaN values
+// stay non-finite: Scale pins them at the top of the axis.
 double lg(double v, double floor) {
-  return std::log10(std::max(v, floor));
+  return std::isnan(v) ? v : std::log10(std::max(v, floor));
+}
+
+// A log10 axis range from the finite values, padded to whole decades; with no finite value,
+// [-1, 1]. Non-finite values are drawn at `offScale()`, just under the top, marked as off scale.
+struct Scale {
+  double lo = -1.0, hi = 1.0;
+  bool anyOff = false;
+  explicit Scale(const std::vector<double>& v) {
+    bool any = false;
+    for (double x : v) {
+      if (!std::isfinite(x)) {
+        anyOff = true;
+        continue;
+      }
+      lo = any ? std::min(lo, x) : x;
+      hi = any ? std::max(hi, x) : x;
+      any = true;
+    }
+    if (!any) lo = -1.0, hi = 1.0;
+    lo = std::floor(lo - 0.25);
+    hi = std::ceil(hi + 0.25) + (anyOff ? 1.0 : 0.0);  // a decade of room for the off-scale row
+  }
+  double offScale() const { return hi - 0.3; }
+  double at(double x) const { return std::isfinite(x) ? x : offScale(); }
+};
+
+// The off-scale row: a dotted line just under the top, labelled, for infinite or NaN values.
+void offScaleRow(const Scale& xs, const Scale& ys) {
+  if (!ys.anyOff) return;
+  PLFLT lx[2] = {xs.lo, xs.hi}, ly[2] = {ys.offScale(), ys.offScale()};
+  plcol0(3);
+  pllsty(3);
+  plline(2, lx, ly);
+  pllsty(1);
+  plptex(xs.lo, ys.offScale() + 0.08, 1.0, 0.0, 0.0, "  off scale: infinite or NaN error");
 }
 
 // Logarithmic axes over log10 ranges, with room under the plot for the legend lines.
@@ -52,13 +88,6 @@ void axes(double x0, double x1, double y0, double y1) {
   plwind(x0, x1, y0, y1);
   plcol0(1);
   plbox("bcnstl", 0.0, 0, "bcnstvl", 0.0, 0);
-}
-
-void bounds(const std::vector<double>& v, double& lo, double& hi) {
-  lo = *std::min_element(v.begin(), v.end());
-  hi = *std::max_element(v.begin(), v.end());
-  lo = std::floor(lo - 0.25);
-  hi = std::ceil(hi + 0.25);
 }
 
 }  // namespace
@@ -73,11 +102,12 @@ void speedAccuracyChart(const std::filesystem::path& svg, const std::string& ope
     y.push_back(lg(lookup ? m->result.mismatchRate : m->result.p999Ulps, floor));
   }
   if (x.empty()) return;
-  double x0, x1, y0, y1;
-  bounds(x, x0, x1);
-  bounds(y, y0, y1);
+  const Scale xs(x), ys(y);
+  for (double& v : x) v = xs.at(v);
+  for (double& v : y) v = ys.at(v);
   Page page(svg);
-  axes(x0, x1, y0, y1);
+  axes(xs.lo, xs.hi, ys.lo, ys.hi);
+  offScaleRow(xs, ys);
   pllab("", lookup ? "texel mismatch rate (1e-7: none)" : "p99.9 error, ULPs (normwise)",
         fmt::format("{}: speed against accuracy", operation).c_str());
   plmtex("b", 3.0, 0.5, 0.5, "samples per second (driver time only, median)");
@@ -125,16 +155,16 @@ void stabilityChart(const std::filesystem::path& svg, const std::string& caseNam
       ys.push_back(lg(s.maxBoundUnits, 1e-6));
     }
   if (xs.empty()) return;
-  double x0, x1, y0, y1;
-  bounds(xs, x0, x1);
-  bounds(ys, y0, y1);
-  y1 = std::max(y1, 1.0);
+  const Scale sx(xs);
+  Scale sy(ys);
+  sy.hi = std::max(sy.hi, 1.0);
   Page page(svg);
-  axes(x0, x1, y0, y1);
+  axes(sx.lo, sx.hi, sy.lo, sy.hi);
+  offScaleRow(sx, sy);
   pllab("", "worst bound units per step (1e-6: exact)",
         fmt::format("{}: error against distance to the failure point", caseName).c_str());
   plmtex("b", 3.0, 0.5, 0.5, distanceUnit.c_str());
-  PLFLT lx[2] = {x0, x1}, ly[2] = {0.0, 0.0};  // 1 bound unit: the spec's limit
+  PLFLT lx[2] = {sx.lo, sx.hi}, ly[2] = {0.0, 0.0};  // 1 bound unit: the spec's limit
   pllsty(2);
   plline(2, lx, ly);
   pllsty(1);
@@ -148,8 +178,8 @@ void stabilityChart(const std::filesystem::path& svg, const std::string& caseNam
     const CaseRecord& c = *runs[k];
     std::vector<PLFLT> x, y;
     for (const StepResult& s : c.result.series) {
-      x.push_back(lg(s.distance, 1e-30));
-      y.push_back(lg(s.maxBoundUnits, 1e-6));
+      x.push_back(sx.at(lg(s.distance, 1e-30)));
+      y.push_back(sy.at(lg(s.maxBoundUnits, 1e-6)));
       if (s.counts[int(Verdict::Fail)] > 0) {
         plcol0(3);
         PLFLT px = x.back(), py = y.back();

@@ -1,31 +1,52 @@
 #include "render.hpp"
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
-#include <stdexcept>
+#include <cstring>
+#include <thread>
 
 #include <fmt/format.h>
 
 namespace envmap::report {
 
-void renderReport(const std::filesystem::path& resultsJson, const std::filesystem::path& outDir) {
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+std::optional<std::string> renderReport(const std::filesystem::path& resultsJson,
+                                        const std::filesystem::path& outDir, int timeoutSeconds) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   const std::filesystem::path renderer = self.parent_path() / "envmap-conform-report";
-  if (!std::filesystem::exists(renderer))
-    throw std::runtime_error(fmt::format("{}: the report renderer is missing", renderer.string()));
+  if (ec || !std::filesystem::exists(renderer))
+    return fmt::format("the report renderer {} is missing", renderer.string());
   std::fflush(nullptr);
   const pid_t pid = fork();
+  if (pid < 0) return fmt::format("cannot start the report renderer: {}", std::strerror(errno));
   if (pid == 0) {
     execl(renderer.c_str(), renderer.c_str(), resultsJson.c_str(), outDir.c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
   }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeoutSeconds);
   int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(fmt::format("rendering {} failed", (outDir / "report.html").string()));
+  while (true) {
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR) return "lost the report renderer";
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return fmt::format("the report renderer took more than {} s and was stopped", timeoutSeconds);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (WIFSIGNALED(status))
+    return fmt::format("the report renderer was killed by signal {} ({})", WTERMSIG(status),
+                       strsignal(WTERMSIG(status)));
+  if (WEXITSTATUS(status) != 0)
+    return fmt::format("the report renderer exited with status {}", WEXITSTATUS(status));
+  return std::nullopt;
 }
 
 }  // namespace envmap::report

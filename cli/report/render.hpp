@@ -3,10 +3,19 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 namespace envmap::report {
 
-// Throws std::runtime_error when the renderer is missing or fails.
-void renderReport(const std::filesystem::path& resultsJson, const std::filesystem::path& outDir);
+// Seconds the renderer may take before it is killed.
+constexpr int kRenderTimeoutSeconds = 120;
+
+// Renders the report; on failure (renderer missing, failed, killed, or past the time limit) the
+// reason in one line. Never throws for the renderer's own failures: the caller keeps its
+// results.json and junit.xml and says the report is missing.
+std::optional<std::string> renderReport(const std::filesystem::path& resultsJson,
+                                        const std::filesystem::path& outDir,
+                                        int timeoutSeconds = kRenderTimeoutSeconds);
 
 }  // namespace envmap::report
