@@ -130,10 +130,12 @@ void addBenchCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "bench", "driver, oracle and harness time and verified samples/s (medians of repeats)");
   sub->add_option("--driver", opt->drivers, "drivers (default: every available one)")
-      ->check(CLI::IsMember(driverNames()));
+      ->check(driverNameCheck());
   sub->add_option("--probe", opt->probes, "probes (default: all)")->check(CLI::IsMember(probes));
   sub->add_option("--stage", opt->stages, "stages (default: both)")->check(CLI::IsMember(stages));
-  sub->add_option("--device", opt->device, "vulkan: the first device whose name contains this");
+  sub->add_option(
+      "--device", opt->device,
+      "with --driver vulkan: the device named so (e.g. swiftshader) or whose name contains this");
   sub->add_option("--samples", opt->samples, "samples per measured run")
       ->check(CLI::Range(size_t(1), size_t(1) << 32))
       ->capture_default_str();

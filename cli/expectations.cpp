@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "envmap/driver.hpp"
 #include "input.hpp"
 
 namespace envmap::cli {
@@ -24,7 +25,7 @@ std::string trim(const std::string& s) {
 
 Expectations Expectations::load(const std::filesystem::path& dir, const std::string& driver) {
   Expectations e;
-  const std::filesystem::path expected = dir / (driver + "-expected.txt");
+  const std::filesystem::path expected = dir / (driverFileStem(driver) + "-expected.txt");
   if (std::ifstream in(expected); in) {
     std::string line, comment;
     for (int n = 1; std::getline(in, line); ++n) {
@@ -48,7 +49,7 @@ Expectations Expectations::load(const std::filesystem::path& dir, const std::str
       comment.clear();
     }
   }
-  const std::filesystem::path flakes = dir / (driver + "-flakes.txt");
+  const std::filesystem::path flakes = dir / (driverFileStem(driver) + "-flakes.txt");
   if (std::ifstream in(flakes); in) {
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {

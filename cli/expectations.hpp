@@ -1,12 +1,14 @@
 // Expected results and known flakes, kept per driver as Mesa's deqp-runner users keep them:
 //
+// <driver> is the driver's name with '/' as '-' (vulkan-swiftshader).
 //   <dir>/<driver>-expected.txt   "test,Status" lines; '#' starts a comment; the reason for an
 //                                 expectation goes on the comment line above it. Status is one
 //                                 of Fail, QualityWarning, Crash, Timeout.
 //   <dir>/<driver>-flakes.txt     one regular expression per line (ECMAScript), matched
 //                                 against whole test names; '#' comments.
 //
-// A test name is a case record's id, "<driver>.<case name, / as .>.<stage>" (results.hpp).
+// A test name is a case record's id, "<driver>.<case name>.<stage>" with every / as .
+// (results.hpp): vulkan.swiftshader.lookup.corners.fragment.
 // A listed test that ends as listed becomes expected-<status>; one that now passes becomes
 // unexpected-pass, which fails the run, so the list is kept honest.
 #pragma once

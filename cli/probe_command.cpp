@@ -85,9 +85,7 @@ void addProbeCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "probe", "what a driver returns: run one probe on inputs given one per line");
-  sub->add_option("--driver", opt->driver, "driver to ask")
-      ->required()
-      ->check(CLI::IsMember(driverNames()));
+  sub->add_option("--driver", opt->driver, "driver to ask")->required()->check(driverNameCheck());
   sub->add_option("--probe", opt->probe, "probe kind")
       ->required()
       ->check(CLI::IsMember(probeNames()));
@@ -104,7 +102,9 @@ void addProbeCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--non-seamless", opt->nonSeamless,
                 "linear probes: clamp at face edges instead of filtering across them");
-  sub->add_option("--device", opt->device, "vulkan: the first device whose name contains this");
+  sub->add_option(
+      "--device", opt->device,
+      "with --driver vulkan: the device named so (e.g. swiftshader) or whose name contains this");
   sub->add_option("input", opt->input,
                   "input file, or - for standard input; lines 'x y z' for lookup and faces, "
                   "'ix iy iz nx ny nz' for reflect, plus ' eta' for refract")

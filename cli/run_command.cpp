@@ -169,7 +169,8 @@ class Worker {
       r.result = runCase(driver, *item.spec, item.setup.stage, judge, opt_.seed);
       r.status = report::statusOf(r.result);
       if (item.spec->characterize)  // undefined inputs: never failed, flagged if not deterministic
-        r.status = r.result.nondeterministic ? "quality-warning" : "pass";
+        r.status =
+            r.result.nondeterministic || r.result.positionDependent ? "quality-warning" : "pass";
     } catch (const DriverError& e) {
       r.status = "fail";
       r.reason = fmt::format("driver error: {}", e.what());
@@ -246,12 +247,52 @@ std::string exitDescription(int status) {
   return fmt::format("exited with status {}", WEXITSTATUS(status));
 }
 
+// What offeredDrivers() says, asked in a child process: enumerating loads every Vulkan ICD,
+// and the workers are forked from this process, which must stay free of driver state.
+std::vector<DriverOffer> discoverDrivers() {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    json list = json::array();
+    for (const DriverOffer& o : offeredDrivers())
+      list.push_back({{"name", o.name}, {"device", o.device}, {"reason", o.reason}});
+    const std::string text = list.dump() + "\n";
+    for (size_t off = 0; off < text.size();) {
+      const ssize_t n = write(fds[1], text.data() + off, text.size() - off);
+      if (n <= 0) _exit(3);
+      off += size_t(n);
+    }
+    _exit(0);
+  }
+  close(fds[1]);
+  LineReader reader(fds[0]);
+  std::string line;
+  const auto got = reader.next(line, std::chrono::seconds(120));
+  close(fds[0]);
+  if (got == LineReader::Status::Timeout) kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::vector<DriverOffer> offers;
+  if (got == LineReader::Status::Line)
+    for (const json& o : json::parse(line))
+      offers.push_back({o.at("name"), o.at("device"), o.at("reason")});
+  if (offers.empty())
+    for (const std::string& backend : driverNames())
+      offers.push_back({backend, "",
+                        fmt::format("enumerating drivers failed: {}",
+                                    got == LineReader::Status::Timeout ? "no answer within 120 s"
+                                                                       : exitDescription(status))});
+  return offers;
+}
+
 }  // namespace
 
 int runAll(const Options& opt) {
   const auto [shard, shards] = parseShard(opt.shard);
   const fs::path out = opt.out;
-  fs::create_directories(out);
 
   RunResults run;
   run.started = report::nowIso8601();
@@ -269,7 +310,22 @@ int runAll(const Options& opt) {
   // The work, per driver, in a fixed order: cases by stage, then methods. Shards take every
   // N-th item of the whole list; a worker never starts in this process (see Worker).
   const std::vector<CaseSpec> cases = defaultCases(opt.samples);
-  const std::vector<std::string> drivers = opt.drivers.empty() ? driverNames() : opt.drivers;
+  // The drivers by full name: every one offered here, or each one requested, which must be
+  // offered (else exit 3 before anything is written: a missing driver is not a pass).
+  const std::vector<DriverOffer> offers = discoverDrivers();
+  std::vector<std::string> drivers;
+  for (const std::string& requested : opt.drivers) {
+    std::string why;
+    const std::optional<std::string> name = resolveDriver(requested, {opt.device}, offers, why);
+    if (!name) throw NotSupported(fmt::format("driver {}: {}", requested, why));
+    if (std::find(drivers.begin(), drivers.end(), *name) == drivers.end()) drivers.push_back(*name);
+  }
+  if (opt.drivers.empty())
+    for (const DriverOffer& o : offers)
+      if (o.reason.empty())
+        drivers.push_back(o.name);
+      else
+        run.unavailable.emplace_back(o.name, o.reason);
   std::vector<std::vector<Item>> work(drivers.size());
   size_t index = 0, total = 0;
   for (size_t d = 0; d < drivers.size(); ++d) {
@@ -293,6 +349,7 @@ int runAll(const Options& opt) {
   }
   if (total == 0)
     throw InputError(fmt::format("no case matches --filter {}", fmt::join(opt.filters, " ")));
+  fs::create_directories(out);
 
   // Every case is listed from the start as not run, so a run that stops early says so.
   std::vector<std::vector<size_t>> slot(drivers.size());  // item -> its index in run.cases
@@ -349,11 +406,11 @@ int runAll(const Options& opt) {
         const std::string event = e.at("event");
         if (event == "unavailable") {
           run.unavailable.emplace_back(name, e.at("reason"));
+          progress.line(fmt::format("{}: {}", name, e.at("reason").get<std::string>()));
           for (size_t k = next; k < work[d].size(); ++k)
             if (work[d][k].spec)
               caseRecord(d, k).status = "skipped",
-                            caseRecord(d, k).reason =
-                                "driver not available here: " + e.at("reason").get<std::string>();
+                            caseRecord(d, k).reason = "driver " + e.at("reason").get<std::string>();
           done += work[d].size() - next;
           next = work[d].size();
           continue;
@@ -394,10 +451,10 @@ int runAll(const Options& opt) {
         progress.line(fmt::format(
             "{}: {}{}{}", label, record.status,
             record.reason.empty() ? "" : " (" + record.reason + ")",
-            r.samples ? fmt::format(
-                            " - {} samples, {:.1f}M samples/s, worst {:.3g} bound units", r.samples,
-                            r.seconds() > 0 ? r.samples / r.seconds() / 1e6 : 0.0, r.maxBoundUnits)
-                      : ""));
+            r.samples
+                ? fmt::format(" - {} samples, {:.1f}M samples/s, {}", r.samples,
+                              r.seconds() > 0 ? r.samples / r.seconds() / 1e6 : 0.0, r.headline())
+                : ""));
         save();
       }
       close(fds[0]);
@@ -448,13 +505,22 @@ int runAll(const Options& opt) {
   run.finished = report::nowIso8601();
   save();
   report::writeAtomically(out / "junit.xml", report::junitXml(run));
-  report::renderReport(out / "results.json", out);
+  if (auto why = report::renderReport(out / "results.json", out))
+    fmt::print(stderr, "envmap-conform: no report.html: {} (results.json and junit.xml are kept)\n",
+               *why);
+  // A requested driver that could not start fails the run as not supported (exit 3).
+  bool missing = false;
+  for (const auto& [name, reason] : run.unavailable) {
+    fmt::print("envmap-conform run: {} unavailable: {}\n", name, reason);
+    missing = missing || !opt.drivers.empty();
+  }
   fmt::print("envmap-conform run: {} ({} cases, {} methods); results in {}\n",
              interrupted ? "interrupted"
              : failed    ? "FAILED"
+             : missing   ? "NOT SUPPORTED: a requested driver is unavailable"
                          : "passed",
              run.cases.size(), run.methods.size(), (out / "report.html").string());
-  return failed || interrupted ? 1 : 0;
+  return failed || interrupted ? 1 : missing ? kNotSupported : 0;
 }
 
 void addRunCommand(CLI::App& app) {
@@ -463,9 +529,13 @@ void addRunCommand(CLI::App& app) {
       "run",
       "the conformance run: every case on every available driver; writes results.json, "
       "junit.xml and report.html");
-  sub->add_option("--driver", opt->drivers, "drivers (default: every one known)")
-      ->check(CLI::IsMember(driverNames()));
-  sub->add_option("--device", opt->device, "vulkan: the first device whose name contains this");
+  sub->add_option("--driver", opt->drivers,
+                  "drivers: gl-osmesa, vulkan (one device, see --device) or vulkan/<device> "
+                  "(default: every one offered here)")
+      ->check(driverNameCheck());
+  sub->add_option("--device", opt->device,
+                  "with --driver vulkan: the device named so (e.g. swiftshader) or whose name "
+                  "contains this");
   sub->add_option("--filter", opt->filters,
                   "case name globs, e.g. 'lookup/*' or 'methods/reflect/*' (default: all)");
   sub->add_option("--stage", opt->stages, "stages (default: both)")

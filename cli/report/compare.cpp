@@ -37,7 +37,10 @@ std::string baselineText(const RunResults& run, const std::string& driver) {
   text += " \"cases\": [\n";
   bool first = true;
   for (const CaseRecord& c : run.cases) {
-    if (c.driver != driver || c.name.rfind("methods/", 0) == 0) continue;
+    // Skipped and unrun cases have nothing to compare (compareWithBaseline ignores them too).
+    if (c.driver != driver || c.name.rfind("methods/", 0) == 0 || c.status == "skipped" ||
+        c.status == "not-run")
+      continue;
     const nlohmann::json full = caseToJson(c);  // the baseline keeps what identifies a change
     nlohmann::json j = nlohmann::json::object();
     for (const char* key : {"id", "probe", "stage", "method", "face_size", "seamless", "status",

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 const auto& esc = xmlEscape;
 
 std::string g3(double v) {
-  return std::isfinite(v) ? fmt::format("{:.3g}", v) : "inf";
+  return fmt::format("{:.3g}", v);  // inf, -inf and nan as words
 }
 
 std::string evidence(const CaseRecord& c) {
@@ -140,10 +140,13 @@ std::string casesSection(const fs::path& dir, const RunResults& run, std::string
         "<tr id=\"{}\"><td class={}>{}</td><td>{}</td><td "
         "title=\"{}\">{}</td><td>{}</td><td>{}</td>"
         "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-        c.id(), cls, esc(c.status + (c.reason.empty() ? "" : ": " + c.reason)), esc(c.driver),
-        esc(c.what), esc(c.name), stageName(c.setup.stage), r.samples, r.count(Verdict::Exact),
-        r.count(Verdict::Allowed), r.count(Verdict::QualityWarning), r.count(Verdict::Fail),
-        r.count(Verdict::Undefined), g3(r.maxBoundUnits), link);
+        c.id(), cls,
+        esc(c.status + (!c.reason.empty()        ? ": " + c.reason
+                        : r.count(Verdict::Fail) ? ": " + r.headline()
+                                                 : "")),
+        esc(c.driver), esc(c.what), esc(c.name), stageName(c.setup.stage), r.samples,
+        r.count(Verdict::Exact), r.count(Verdict::Allowed), r.count(Verdict::QualityWarning),
+        r.count(Verdict::Fail), r.count(Verdict::Undefined), g3(r.maxBoundUnits), link);
   }
   return "<table><tr><th>status</th><th>driver</th><th>case</th><th>stage</th><th>samples</th>"
          "<th>exact</th><th>allowed</th><th>quality warning</th><th>fail</th><th>undefined</th>"

@@ -45,9 +45,11 @@ std::string junitXml(const RunResults& run) {
                           xmlEscape(driver + "." + c->name), stageName(c->setup.stage), t);
       if (failsRun(c->status)) {  // fail, crash, timeout, unexpected-pass
         ++f;
-        const std::string message = c->status == "fail" && c->reason.empty()
-                                        ? c->result.summary()
-                                        : c->status + ": " + c->reason;
+        const std::string message =
+            c->status + ": " +
+            (!c->reason.empty()      ? c->reason
+             : c->result.samples > 0 ? c->result.headline() + "; " + c->result.summary()
+                                     : std::string("no samples"));
         body += fmt::format("      <failure type=\"{}\" message=\"{}\">{}</failure>\n", c->status,
                             xmlEscape(message), xmlEscape(c->result.report()));
       } else if (c->status == "skipped" || c->status == "not-run") {

@@ -15,9 +15,12 @@ nlohmann::json counts(const std::array<uint64_t, kVerdictCount>& c) {
   return j;
 }
 
-// JSON has no infinity: an unbounded error is written as null.
+// JSON has no infinity or NaN: they are written as the strings "inf", "-inf" and "nan", the
+// words the console prints (results.hpp).
 nlohmann::json number(double x) {
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json();
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return x;
 }
 
 nlohmann::json caseJsonImpl(const CaseRecord& c) {
@@ -39,6 +42,8 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
                       {"max_ulps", number(r.maxUlps)},
                       {"max_texels", number(r.maxTexels)},
                       {"nondeterministic", r.nondeterministic},
+                      {"position_dependent", r.positionDependent},
+                      {"headline", r.samples ? r.headline() : ""},
                       {"histograms", {{"ulps", r.ulpHistogram}, {"bound_units", r.unitHistogram}}},
                       {"timings",
                        {{"driver_s", r.driver.total()},
@@ -59,6 +64,11 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
         for (int sb = 0; sb < kHeatBins; ++sb)
           if (const uint32_t n = r.heat.at(cls, f, tb, sb))
             j["heat"].push_back({cls, f, tb, sb, n});
+  j["failures"] = nlohmann::json::object();
+  for (int f = 1; f < kFailureCount; ++f)
+    if (r.failures[f])
+      j["failures"][std::string(failureName(Failure(f)))] = {{"count", r.failures[f]},
+                                                             {"worst", number(r.failureWorst[f])}};
   j["worst"] = nlohmann::json::array();
   for (const WorstSample& w : r.worst)
     j["worst"].push_back({{"index", w.index},
@@ -68,7 +78,7 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
                           {"detail", w.detail}});
   j["series"] = nlohmann::json::array();
   for (const StepResult& s : r.series)
-    j["series"].push_back({{"distance", s.distance},
+    j["series"].push_back({{"distance", number(s.distance)},
                            {"samples", s.samples},
                            {"counts", counts(s.counts)},
                            {"max_bound_units", number(s.maxBoundUnits)},
@@ -80,20 +90,23 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
 }  // namespace
 
 std::string CaseRecord::id() const {
-  std::string n = name;
+  std::string n = fmt::format("{}.{}.{}", driver, name, stageName(setup.stage));
   for (char& ch : n)
     if (ch == '/') ch = '.';
-  return fmt::format("{}.{}.{}", driver, n, stageName(setup.stage));
+  return n;
 }
 
 std::string statusOf(const CaseResult& r) {
   if (r.count(Verdict::Fail) > 0) return "fail";
+  if (r.nondeterministic > 0) return "nondeterministic";
+  if (r.positionDependent > 0) return "position-dependent";
   return r.count(Verdict::QualityWarning) > 0 ? "quality-warning" : "pass";
 }
 
 bool failsRun(const std::string& status) {
   return status == "fail" || status == "crash" || status == "timeout" ||
-         status == "unexpected-pass";
+         status == "unexpected-pass" || status == "nondeterministic" ||
+         status == "position-dependent";
 }
 
 nlohmann::json toJson(const RunResults& run) {
@@ -130,8 +143,19 @@ std::array<uint64_t, kVerdictCount> countsFrom(const nlohmann::json& j) {
   return c;
 }
 
+// A number, or "inf", "-inf", "nan"; null (how files before these words wrote an unbounded
+// error) reads as infinity.
 double numberFrom(const nlohmann::json& j) {
-  return j.is_null() ? INFINITY : j.get<double>();
+  if (j.is_null()) return INFINITY;
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    const std::string& w = j.get_ref<const std::string&>();
+    if (w == "inf") return INFINITY;
+    if (w == "-inf") return -INFINITY;
+    if (w == "nan") return NAN;
+  }
+  throw std::runtime_error(
+      fmt::format("{} is not a number, \"inf\", \"-inf\" or \"nan\"", j.dump().substr(0, 40)));
 }
 
 template <typename T>
@@ -165,6 +189,15 @@ CaseRecord caseFromImpl(const nlohmann::json& j) {
   r.maxUlps = numberFrom(j.at("max_ulps"));
   r.maxTexels = numberFrom(j.at("max_texels"));
   r.nondeterministic = j.value("nondeterministic", uint64_t(0));
+  r.positionDependent = j.value("position_dependent", uint64_t(0));
+  const nlohmann::json failures = j.value("failures", nlohmann::json::object());
+  for (const auto& [name, f] : failures.items()) {
+    int k = 1;
+    while (k < kFailureCount && failureName(Failure(k)) != name) ++k;
+    if (k == kFailureCount) throw std::runtime_error("unknown failure kind '" + name + "'");
+    r.failures[k] = f.at("count").get<uint64_t>();
+    r.failureWorst[k] = numberFrom(f.at("worst"));
+  }
   j.at("histograms").at("ulps").get_to(r.ulpHistogram);
   j.at("histograms").at("bound_units").get_to(r.unitHistogram);
   const auto& t = j.at("timings");
@@ -178,7 +211,7 @@ CaseRecord caseFromImpl(const nlohmann::json& j) {
                         numberFrom(w.at("ulps"))},
                        w.at("detail")});
   for (const auto& s : j.at("series"))
-    r.series.push_back({s.at("distance"), s.at("samples"), countsFrom(s.at("counts")),
+    r.series.push_back({numberFrom(s.at("distance")), s.at("samples"), countsFrom(s.at("counts")),
                         numberFrom(s.at("max_bound_units")), numberFrom(s.at("max_ulps")),
                         s.at("nan_or_inf")});
   j.at("notes").get_to(r.notes);

@@ -7,9 +7,13 @@
 //     "drivers": [{"name", "api", "device", "driver_version", "sub_texel_precision_bits"}],
 //     "unavailable": [{"name", "reason"}],
 //     "cases": [{"id", "driver", "name", "what", "probe", "stage", "method", "face_size",
-//                "seamless", "status": "pass" | "quality-warning" | "fail" | "skipped" |
-//                "not-run", "reason", "samples", "counts": {verdict: n},
-//                "max_bound_units", "max_ulps", "max_texels", "nondeterministic",
+//                "seamless", "status": "pass" | "quality-warning" | "fail" |
+//                "nondeterministic" | "position-dependent" | "skipped" | "not-run" | "crash" |
+//                "timeout" | "expected-fail" | "unexpected-pass" | "flake", "reason", "samples",
+//                "counts": {verdict: n}, "max_bound_units", "max_ulps", "max_texels",
+//                "nondeterministic", "position_dependent", "headline": one line on how it fails,
+//                "failures": {"wrong-face" | "wrong-texel" | "not-a-texel" | "nan-or-inf" |
+//                             "wrong-tir-side" | "beyond-bound": {"count", "worst"}},
 //                "histograms": {"ulps": [...], "bound_units": [...]},
 //                "timings": {"driver_s", "upload_s", "execute_s", "readback_s", "oracle_s",
 //                            "harness_s", "wall_s"},
@@ -24,6 +28,9 @@
 //                  "p999_bound_units", "mismatch_rate", "fails", "quality_warnings"}],
 //     "comparisons": [{"baseline", "driver", "baseline_version", "run_version", "counts",
 //                      "cases": [{"id", "kind", "detail"}]}] }   (compare.hpp)
+//   Every floating-point field is a JSON number, or one of the strings "inf", "-inf", "nan"
+//   where the value is not finite (an unbounded error, a NaN result); readers also take null
+//   as "inf".
 #pragma once
 
 #include <filesystem>
@@ -43,12 +50,13 @@ constexpr int kSchemaVersion = 1;
 struct CaseRecord {
   std::string driver, name, what, distanceUnit;
   ProbeSetup setup;
-  // pass, quality-warning, fail, skipped, not-run; crash, timeout (the driver's process died or
-  // hung); expected-fail, unexpected-pass, flake (expectations.hpp)
+  // pass, quality-warning, fail, skipped, not-run; nondeterministic, position-dependent (bits
+  // changed when the case ran again, or ran again in reverse order); crash, timeout (the
+  // driver's process died or hung); expected-fail, unexpected-pass, flake (expectations.hpp)
   std::string status = "not-run";
   std::string reason;  // why skipped or not run
   CaseResult result;
-  std::string id() const;  // "vulkan.lookup.face-edges.fragment": unique, safe as a file name
+  std::string id() const;  // "vulkan.lavapipe.lookup.face-edges.fragment": unique, a file name
 };
 
 struct MethodRecord {
@@ -69,7 +77,8 @@ struct RunResults {
 // pass (no fail, no quality warning), quality-warning, or fail, from a judged result.
 std::string statusOf(const CaseResult& r);
 
-// Statuses that fail a run: fail, crash, timeout, unexpected-pass.
+// Statuses that fail a run: fail, nondeterministic, position-dependent, crash, timeout,
+// unexpected-pass.
 bool failsRun(const std::string& status);
 
 nlohmann::json toJson(const RunResults& run);

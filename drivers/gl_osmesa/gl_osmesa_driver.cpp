@@ -60,22 +60,43 @@ GLuint link(std::initializer_list<GLuint> shaders) {
   return p;
 }
 
+OSMesaContext coreContext(int major, int minor) {
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         major,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         minor,
+                         0};
+  return OSMesaCreateContextAttribs(attribs, nullptr);
+}
+
+// Why no 4.5 core context: what OSMesa does offer, from the newest core version it creates.
+std::string offered() {
+  for (const auto [major, minor] :
+       {std::pair{4, 4}, {4, 3}, {4, 2}, {4, 1}, {4, 0}, {3, 3}, {3, 2}, {3, 1}})
+    if (OSMesaContext ctx = coreContext(major, minor)) {
+      uint32_t pixel = 0;
+      std::string renderer = "?";
+      if (OSMesaMakeCurrent(ctx, &pixel, GL_UNSIGNED_BYTE, 1, 1))
+        renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+      OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+      OSMesaDestroyContext(ctx);
+      return fmt::format("OSMesa ({}) offers OpenGL {}.{} core, 4.5 core needed", renderer, major,
+                         minor);
+    }
+  return "OSMesa could not create an OpenGL core context (4.5 core needed)";
+}
+
 class GlOsmesaDriver final : public Driver {
  public:
   GlOsmesaDriver() {
-    const int attribs[] = {OSMESA_FORMAT,
-                           OSMESA_RGBA,
-                           OSMESA_DEPTH_BITS,
-                           0,
-                           OSMESA_PROFILE,
-                           OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION,
-                           4,
-                           OSMESA_CONTEXT_MINOR_VERSION,
-                           5,
-                           0};
-    ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
-    if (!ctx_) throw DriverError("OSMesa could not create an OpenGL 4.5 core context");
+    ctx_ = coreContext(4, 5);
+    if (!ctx_) throw DriverError(offered());
     if (!OSMesaMakeCurrent(ctx_, &pixel_, GL_UNSIGNED_BYTE, 1, 1)) {
       OSMesaDestroyContext(ctx_);
       throw DriverError("OSMesaMakeCurrent failed");
@@ -95,10 +116,7 @@ class GlOsmesaDriver final : public Driver {
 
   ~GlOsmesaDriver() override {
     for (auto& [key, program] : programs_) glDeleteProgram(program);
-    for (auto& [key, c] : cubes_) {
-      glDeleteTextures(1, &c.layers);
-      glDeleteTextures(1, &c.cube);
-    }
+    releaseCaseState();
     glDeleteTextures(2, targets_);
     glDeleteFramebuffers(1, &fbo_);
     const GLuint buffers[] = {inputs_, params_, outputs_};
@@ -138,6 +156,14 @@ class GlOsmesaDriver final : public Driver {
     }
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       throw DriverError("RGBA32F framebuffer is not complete");
+  }
+
+  void releaseCaseState() override {
+    for (auto& [key, c] : cubes_) {
+      glDeleteTextures(1, &c.layers);
+      glDeleteTextures(1, &c.cube);
+    }
+    cubes_.clear();
   }
 
   void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {

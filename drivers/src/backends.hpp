@@ -3,12 +3,19 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "envmap/driver.hpp"
 
 namespace envmap {
 
 std::unique_ptr<Driver> createGlOsmesaDriver(const DriverOptions& options);
-std::unique_ptr<Driver> createVulkanDriver(const DriverOptions& options);
+// `slug`: a device by its suite name ("lavapipe"); empty: the first matching options.device.
+std::unique_ptr<Driver> createVulkanDriver(const DriverOptions& options, std::string_view slug);
+// ("vulkan/<slug>", device name) for every Vulkan device here; throws DriverError when there
+// is none.
+std::vector<std::pair<std::string, std::string>> vulkanDriverNames();
 
 }  // namespace envmap

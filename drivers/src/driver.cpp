@@ -10,7 +10,14 @@ std::vector<std::string> driverNames() {
   return {"gl-osmesa", "vulkan"};
 }
 
+bool knownDriverName(std::string_view name) {
+  const std::string_view backend = name.substr(0, name.find('/'));
+  if (backend == "gl-osmesa") return name == backend;
+  return backend == "vulkan" && name != "vulkan/";
+}
+
 DriverStart createDriver(std::string_view name, const DriverOptions& options) {
+  const std::string_view backend = name.substr(0, name.find('/'));
   try {
     if (name == "gl-osmesa") {
 #ifdef ENVMAP_HAVE_GL_OSMESA
@@ -19,9 +26,10 @@ DriverStart createDriver(std::string_view name, const DriverOptions& options) {
       return {nullptr, "not compiled in (OSMesa was not found at build time)"};
 #endif
     }
-    if (name == "vulkan") {
+    if (backend == "vulkan" && knownDriverName(name)) {
 #ifdef ENVMAP_HAVE_VULKAN
-      return {createVulkanDriver(options), ""};
+      const std::string_view slug = name == backend ? "" : name.substr(backend.size() + 1);
+      return {createVulkanDriver(options, slug), ""};
 #else
       return {nullptr, "not compiled in (Vulkan or glslang was not found at build time)"};
 #endif
@@ -31,6 +39,63 @@ DriverStart createDriver(std::string_view name, const DriverOptions& options) {
   }
   return {nullptr,
           fmt::format("unknown driver '{}' (known: {})", name, fmt::join(driverNames(), ", "))};
+}
+
+std::vector<DriverOffer> offeredDrivers() {
+  std::vector<DriverOffer> offers;
+#ifdef ENVMAP_HAVE_GL_OSMESA
+  offers.push_back({"gl-osmesa", "", ""});
+#else
+  offers.push_back({"gl-osmesa", "", "not compiled in (OSMesa was not found at build time)"});
+#endif
+#ifdef ENVMAP_HAVE_VULKAN
+  try {
+    for (const auto& [name, device] : vulkanDriverNames()) offers.push_back({name, device, ""});
+  } catch (const DriverError& e) {
+    offers.push_back({"vulkan", "", fmt::format("not available here: {}", e.what())});
+  }
+#else
+  offers.push_back(
+      {"vulkan", "", "not compiled in (Vulkan or glslang was not found at build time)"});
+#endif
+  return offers;
+}
+
+std::optional<std::string> resolveDriver(std::string_view requested, const DriverOptions& options,
+                                         const std::vector<DriverOffer>& offers,
+                                         std::string& reason) {
+  const std::string_view backend = requested.substr(0, requested.find('/'));
+  std::vector<std::string> offered;
+  for (const DriverOffer& o : offers) {
+    if (o.name.substr(0, o.name.find('/')) != backend) continue;
+    if (!o.reason.empty()) {
+      reason = o.reason;
+      return std::nullopt;
+    }
+    const std::string_view slug =
+        o.name.size() > backend.size() ? std::string_view(o.name).substr(backend.size() + 1) : "";
+    const bool fits = requested != backend ? o.name == requested
+                                           : options.device.empty() || slug == options.device ||
+                                                 o.device.find(options.device) != std::string::npos;
+    if (fits) return o.name;
+    offered.push_back(o.device.empty() ? o.name : fmt::format("{} ({})", o.name, o.device));
+  }
+  if (offered.empty())
+    reason =
+        fmt::format("unknown driver '{}' (known: {})", requested, fmt::join(driverNames(), ", "));
+  else if (requested == backend)
+    reason = fmt::format("no {} device named or containing '{}' (offered: {})", backend,
+                         options.device, fmt::join(offered, "; "));
+  else
+    reason = fmt::format("no driver {} here (offered: {})", requested, fmt::join(offered, "; "));
+  return std::nullopt;
+}
+
+std::string driverFileStem(std::string_view name) {
+  std::string stem(name);
+  for (char& c : stem)
+    if (c == '/') c = '-';
+  return stem;
 }
 
 }  // namespace envmap

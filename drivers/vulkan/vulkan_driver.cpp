@@ -14,6 +14,7 @@
 
 #include "backends.hpp"
 #include "glsl_to_spirv.hpp"
+#include "vulkan_devices.hpp"
 
 namespace envmap {
 namespace {
@@ -51,10 +52,13 @@ struct Image {
 
 class VulkanDriver final : public Driver {
  public:
-  explicit VulkanDriver(const DriverOptions& options) {
+  explicit VulkanDriver(const VulkanDevice& device) {
     try {
-      createInstance();
-      pickDevice(options.device);
+      {
+        IcdOverride use(device.icd);
+        instance_ = createVulkanInstance(instanceVersion_);
+      }
+      pickDevice(device);
       createDevice();
       createSharedObjects();
     } catch (...) {
@@ -108,43 +112,17 @@ class VulkanDriver final : public Driver {
     vkDestroyInstance(instance_, nullptr);
   }
 
-  void createInstance() {
-    uint32_t loaderVersion = VK_API_VERSION_1_0;
-    if (auto enumerate = reinterpret_cast<PFN_vkEnumerateInstanceVersion>(
-            vkGetInstanceProcAddr(nullptr, "vkEnumerateInstanceVersion")))
-      enumerate(&loaderVersion);
-    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
-    app.pApplicationName = "envmap-conform";
-    app.apiVersion = std::min<uint32_t>(loaderVersion, VK_API_VERSION_1_2);
-    VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
-    info.pApplicationInfo = &app;
-    const VkResult r = vkCreateInstance(&info, nullptr, &instance_);
-    if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
-      throw DriverError("no Vulkan ICD found (install one, or point VK_ICD_FILENAMES at its JSON)");
-    vk(r, "vkCreateInstance");
-    instanceVersion_ = app.apiVersion;
-  }
-
-  void pickDevice(const std::string& wanted) {
+  void pickDevice(const VulkanDevice& device) {
     uint32_t count = 0;
     vk(vkEnumeratePhysicalDevices(instance_, &count, nullptr), "vkEnumeratePhysicalDevices");
     std::vector<VkPhysicalDevice> devices(count);
     vk(vkEnumeratePhysicalDevices(instance_, &count, devices.data()), "vkEnumeratePhysicalDevices");
-    if (devices.empty()) throw DriverError("the Vulkan loader found no physical device");
-    std::vector<std::string> seen;
-    for (VkPhysicalDevice d : devices) {
-      VkPhysicalDeviceProperties p;
-      vkGetPhysicalDeviceProperties(d, &p);
-      seen.emplace_back(p.deviceName);
-      if (wanted.empty() || seen.back().find(wanted) != std::string::npos) {
-        physical_ = d;
-        properties_ = p;
-        break;
-      }
+    if (device.index < devices.size()) {
+      physical_ = devices[device.index];
+      vkGetPhysicalDeviceProperties(physical_, &properties_);
     }
-    if (!physical_)
-      throw DriverError(fmt::format("no Vulkan device name contains '{}' (devices: {})", wanted,
-                                    fmt::join(seen, "; ")));
+    if (!physical_ || device.name != properties_.deviceName)
+      throw DriverError(fmt::format("Vulkan device '{}' is gone", device.name));
     limits_ = properties_.limits;
 
     uint32_t families = 0;
@@ -165,8 +143,8 @@ class VulkanDriver final : public Driver {
       vkGetPhysicalDeviceProperties2(physical_, &p2);
       driverVersion = driver.driverInfo[0] ? driver.driverInfo : driver.driverName;
     }
-    id_ = {"vulkan", "Vulkan " + versionString(properties_.apiVersion), properties_.deviceName,
-           driverVersion, int(limits_.subTexelPrecisionBits)};
+    id_ = {"vulkan/" + device.slug, "Vulkan " + versionString(properties_.apiVersion),
+           properties_.deviceName, driverVersion, int(limits_.subTexelPrecisionBits)};
   }
 
   // VK_EXT_non_seamless_cube_map where the device exposes it and its feature, for the
@@ -251,18 +229,6 @@ class VulkanDriver final : public Driver {
     ds.descriptorSetCount = 1;
     ds.pSetLayouts = &setLayout_;
     vk(vkAllocateDescriptorSets(device_, &ds, &set_), "descriptor set");
-
-    // Clamp to edge, base level only: NEAREST; LINEAR, seamless (Vulkan's cube maps always
-    // are); LINEAR, non-seamless through VK_EXT_non_seamless_cube_map.
-    for (int k = 0; k < 3; ++k) {
-      if (k == 2 && !nonSeamless_) break;
-      VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-      s.magFilter = s.minFilter = k == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
-      s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-      s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-      if (k == 2) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
-      vk(vkCreateSampler(device_, &s, nullptr, &samplers_[k]), "vkCreateSampler");
-    }
 
     params_ =
         createBuffer(16, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
@@ -588,11 +554,35 @@ class VulkanDriver final : public Driver {
     vkUpdateDescriptorSets(device_, 5, w, 0, nullptr);
   }
 
+  // Clamp to edge, base level only: NEAREST; LINEAR, seamless (Vulkan's cube maps always
+  // are); LINEAR, non-seamless through VK_EXT_non_seamless_cube_map. Made on first use in a
+  // case, released with its images.
+  VkSampler samplerFor(const ProbeSetup& setup) {
+    const int k = !filtersLinear(setup.kind) ? 0 : setup.seamless ? 1 : 2;
+    if (samplers_[k]) return samplers_[k];
+    VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    s.magFilter = s.minFilter = k == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+    s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    if (k == 2) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
+    vk(vkCreateSampler(device_, &s, nullptr, &samplers_[k]), "vkCreateSampler");
+    return samplers_[k];
+  }
+
+  void releaseCaseState() override {
+    vkDeviceWaitIdle(device_);
+    for (auto& [key, c] : cubes_) destroy(c);
+    cubes_.clear();
+    for (VkSampler& sampler : samplers_) {
+      vkDestroySampler(device_, sampler, nullptr);
+      sampler = VK_NULL_HANDLE;
+    }
+  }
+
   void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {
     ensureCapacity(chunkSamples);
     pipeline_ = pipelineFor(setup);
-    const int sampler = !filtersLinear(setup.kind) ? 0 : setup.seamless ? 1 : 2;
-    bindDescriptors(cubeFor(setup), samplers_[sampler]);
+    bindDescriptors(cubeFor(setup), samplerFor(setup));
   }
 
   void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
@@ -725,8 +715,25 @@ class VulkanDriver final : public Driver {
 
 }  // namespace
 
-std::unique_ptr<Driver> createVulkanDriver(const DriverOptions& options) {
-  return std::make_unique<VulkanDriver>(options);
+std::unique_ptr<Driver> createVulkanDriver(const DriverOptions& options, std::string_view slug) {
+  const std::vector<VulkanDevice> devices = vulkanDevices();
+  std::vector<std::string> names;
+  for (const VulkanDevice& d : devices) {
+    const bool wanted = !slug.empty() ? d.slug == slug
+                                      : options.device.empty() || d.slug == options.device ||
+                                            d.name.find(options.device) != std::string::npos;
+    if (wanted) return std::make_unique<VulkanDriver>(d);
+    names.push_back(fmt::format("vulkan/{} ({})", d.slug, d.name));
+  }
+  throw DriverError(fmt::format(
+      "no Vulkan device {} '{}' (devices: {})", slug.empty() ? "name contains" : "is named",
+      slug.empty() ? options.device : "vulkan/" + std::string(slug), fmt::join(names, "; ")));
+}
+
+std::vector<std::pair<std::string, std::string>> vulkanDriverNames() {
+  std::vector<std::pair<std::string, std::string>> names;
+  for (const VulkanDevice& d : vulkanDevices()) names.emplace_back("vulkan/" + d.slug, d.name);
+  return names;
 }
 
 }  // namespace envmap

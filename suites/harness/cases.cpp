@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "generators.hpp"
 #include "stream.hpp"
 
 namespace envmap {
@@ -55,7 +56,74 @@ std::vector<std::string> characterization(const ProbeSetup& setup, std::span<con
   return notes;
 }
 
+// A repetition's outcome into the case's result: counts and notes.
+void record(const Repetition& rep, CaseResult& r) {
+  r.nondeterministic = rep.nondeterministic;
+  r.positionDependent = rep.positionDependent;
+  if (rep.nondeterministic)
+    r.notes.push_back(fmt::format("NOT deterministic: {} of {} samples changed when run again",
+                                  rep.nondeterministic, rep.samples));
+  else if (rep.positionDependent)
+    r.notes.push_back(fmt::format(
+        "POSITION-DEPENDENT: {} of {} samples changed when run in reverse order (the same bits "
+        "came back when run again in the same order)",
+        rep.positionDependent, rep.samples));
+  else
+    r.notes.push_back(fmt::format(
+        "deterministic: all {} bit-identical run again in reverse sample order", rep.samples));
+  for (const std::string& e : rep.evidence) r.notes.push_back(e);
+}
+
+std::string vec4Text(const glm::vec4& v) {
+  return fmt::format("({:.9g}, {:.9g}, {:.9g}, {:.9g})", v.x, v.y, v.z, v.w);
+}
+
+// Samples whose output bits differ between `a` and `b`, the first few described as evidence.
+uint64_t differing(const ProbeSetup& setup, std::span<const glm::vec4> in,
+                   std::span<const glm::vec4> a, std::span<const glm::vec4> b, const char* what,
+                   std::vector<std::string>& evidence) {
+  const size_t inPer = inputVec4s(setup.kind), outPer = outputVec4s(setup.kind);
+  uint64_t n = 0;
+  for (size_t s = 0; s < a.size() / outPer; ++s) {
+    if (std::memcmp(&a[s * outPer], &b[s * outPer], outPer * sizeof(glm::vec4)) == 0) continue;
+    if (++n > 4) continue;
+    std::string got, again;
+    for (size_t k = 0; k < outPer; ++k)
+      got += vec4Text(a[s * outPer + k]), again += vec4Text(b[s * outPer + k]);
+    evidence.push_back(fmt::format("sample {} (input {}): {} first, {} {}", s,
+                                   vec4Text(in[s * inPer]), got, again, what));
+  }
+  return n;
+}
+
 }  // namespace
+
+Repetition checkRepetition(Driver& driver, const ProbeSetup& setup, std::span<const glm::vec4> in,
+                           std::span<const glm::vec4> out) {
+  const size_t inPer = inputVec4s(setup.kind), outPer = outputVec4s(setup.kind);
+  const size_t samples = in.size() / inPer;
+  // The same samples in reverse order: sample s sits at position samples - 1 - s.
+  std::vector<glm::vec4> rin(in.size()), rout(out.size()), back(out.size());
+  for (size_t s = 0; s < samples; ++s)
+    std::copy_n(&in[s * inPer], inPer, &rin[(samples - 1 - s) * inPer]);
+  driver.run(setup, rin, rout);
+  for (size_t s = 0; s < samples; ++s)
+    std::copy_n(&rout[(samples - 1 - s) * outPer], outPer, &back[s * outPer]);
+  Repetition r;
+  r.samples = samples;
+  std::vector<std::string> moved;
+  const uint64_t changed = differing(setup, in, out, back, "in reverse order", moved);
+  if (changed == 0) return r;
+  // Something moved: the same order again tells nondeterminism from position dependence.
+  std::vector<glm::vec4> again(out.size());
+  driver.run(setup, in, again);
+  r.nondeterministic = differing(setup, in, out, again, "run again", r.evidence);
+  if (r.nondeterministic == 0) {
+    r.positionDependent = changed;
+    r.evidence = std::move(moved);
+  }
+  return r;
+}
 
 std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   using K = ProbeKind;
@@ -77,6 +145,7 @@ CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const Judg
                    uint64_t seed) {
   ProbeSetup setup = spec.setup;
   setup.stage = stage;
+  driver.freshState();
   if (spec.randomSamples > 0) {
     StreamPlan plan;
     plan.setup = setup;
@@ -85,6 +154,12 @@ CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const Judg
     plan.judge = opt;
     CaseResult r = verifyStream(driver, plan);
     r.name = spec.name;
+    // Repetition on the stream's first samples (up to kRepetitionSamples), not all of them.
+    const std::vector<glm::vec4> in = randomInputs(
+        setup.kind, std::min(spec.randomSamples, kRepetitionSamples), plan.seed, plan.etas);
+    std::vector<glm::vec4> out(in.size() / inputVec4s(setup.kind) * outputVec4s(setup.kind));
+    driver.run(setup, in, out);
+    record(checkRepetition(driver, setup, in, out), r);
     return r;
   }
   const CaseInputs in = spec.inputs();
@@ -96,20 +171,10 @@ CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const Judg
   CaseResult r;
   if (spec.characterize) {
     // Undefined by the spec: what came back, and whether it comes back the same.
-    std::vector<glm::vec4> again(out.size());
-    driver.run(setup, in.inputs, again);
-    uint64_t changed = 0;
-    for (size_t s = 0; s < samples; ++s)
-      changed += std::memcmp(&out[s * outPer], &again[s * outPer], outPer * sizeof(glm::vec4)) != 0;
     r.setup = setup;
     r.samples = samples;
     r.counts[int(Verdict::Undefined)] = samples;
-    r.nondeterministic = changed;
     r.notes = characterization(setup, out);
-    r.notes.push_back(
-        changed
-            ? fmt::format("NOT deterministic: {} of {} changed on a second run", changed, samples)
-            : fmt::format("deterministic: all {} bit-identical on a second run", samples));
   } else if (in.steps.empty()) {
     r = judgeCase(setup, in.inputs, out, opt, 0, std::max(1u, std::thread::hardware_concurrency()));
   } else {
@@ -126,6 +191,7 @@ CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const Judg
   }
   r.name = spec.name;
   r.driver = t;
+  record(checkRepetition(driver, setup, in.inputs, out), r);
   Digest digest;
   digest.update(out);
   r.digest = digest.h;

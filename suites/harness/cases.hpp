@@ -43,10 +43,23 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples);
 // The hard cases alone (hard_cases.cpp).
 std::vector<CaseSpec> hardCases();
 
-// Runs `spec` on `driver` at `stage`: random cases stream (stream.hpp); explicit ones run as one
-// batch, judged step by step for a sweep, or characterized: what came back, summarized, and
-// whether a second run returned the same bits.
-// Random cases draw from stream seed + probe kind.
+// Running the same samples a second time in reverse order: any sample whose bits differ is
+// either nondeterministic (it differs again when run a third time in the original order) or
+// position-dependent (it does not). The first few differing samples are kept as evidence.
+struct Repetition {
+  uint64_t samples = 0, nondeterministic = 0, positionDependent = 0;
+  std::vector<std::string> evidence;
+};
+// `out` is what the driver returned for `in` in order.
+Repetition checkRepetition(Driver& driver, const ProbeSetup& setup, std::span<const glm::vec4> in,
+                           std::span<const glm::vec4> out);
+// Random cases check repetition on their first samples, at most this many.
+constexpr size_t kRepetitionSamples = size_t(1) << 16;
+
+// Runs `spec` on `driver` at `stage`, from fresh state (Driver::freshState): random cases stream
+// (stream.hpp); explicit ones run as one batch, judged step by step for a sweep, or characterized:
+// what came back, summarized. Every case then checks repetition (checkRepetition). Random cases
+// draw from stream seed + probe kind.
 CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const JudgeOptions& opt,
                    uint64_t seed = 0x5eed);
 

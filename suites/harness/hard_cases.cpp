@@ -395,6 +395,24 @@ CaseInputs faceCornerApproach(int size) {
   return b.done();
 }
 
+// The 8 exact cube corners and the 12 exact edge midpoints, at a few scales: ties of two or
+// three major axes, where a LINEAR footprint spans two or three faces.
+CaseInputs exactCornersAndEdges() {
+  Builder b(1);
+  for (float m : {1.0f, 0.125f, 7.0f}) {
+    for (int corner = 0; corner < 8; ++corner)
+      b.add({corner & 1 ? -m : m, corner & 2 ? -m : m, corner & 4 ? -m : m, 0.0f});
+    for (int zero = 0; zero < 3; ++zero)  // the axis that is 0 at the edge's midpoint
+      for (int signs = 0; signs < 4; ++signs) {
+        glm::vec4 v(0.0f);
+        v[(zero + 1) % 3] = signs & 1 ? -m : m;
+        v[(zero + 2) % 3] = signs & 2 ? -m : m;
+        b.add(v);
+      }
+  }
+  return b.done();
+}
+
 CaseSpec spec(std::string name, ProbeKind kind, int size, std::string what,
               std::function<CaseInputs()> inputs, std::string distanceUnit = "",
               bool seamless = true) {
@@ -487,7 +505,14 @@ std::vector<CaseSpec> hardCases() {
     cases.push_back(spec(
         p + "corner-sweep", K::Linear, 8, "2^-1 .. 2^-20 texels from a face corner, both axes",
         [] { return faceCornerApproach(8); }, "texels from the face corner", seamless));
+    cases.push_back(spec(p + "exact-corners-edges", K::Linear, 8,
+                         "the 8 exact cube corners and 12 exact edge midpoints",
+                         exactCornersAndEdges, "", seamless));
   }
+  cases.push_back(spec("linear-corners/exact-corners-edges", K::LinearCorners, 2,
+                       "the 8 exact cube corners (three equal texels: the result must equal "
+                       "them) and 12 exact edge midpoints",
+                       exactCornersAndEdges));
   cases.push_back(spec(
       "linear-corners/corner-sweep", K::LinearCorners, 2,
       "three equal corner texels: the result must equal them", [] { return faceCornerApproach(2); },

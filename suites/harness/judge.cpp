@@ -9,6 +9,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <glm/geometric.hpp>
 
 namespace envmap {
 namespace {
@@ -21,9 +22,23 @@ int rank(Verdict v) {
 }
 
 SampleVerdict worse(const SampleVerdict& a, const SampleVerdict& b) {
-  return {rank(a.verdict) >= rank(b.verdict) ? a.verdict : b.verdict,
-          std::max(a.boundUnits, b.boundUnits), std::max(a.ulps, b.ulps),
-          std::max(a.texels, b.texels), a.alternative || b.alternative};
+  const SampleVerdict& w = rank(a.verdict) >= rank(b.verdict) ? a : b;
+  return {w.verdict,
+          std::max(a.boundUnits, b.boundUnits),
+          std::max(a.ulps, b.ulps),
+          std::max(a.texels, b.texels),
+          a.alternative || b.alternative,
+          w.failure,
+          w.measure};
+}
+
+bool finite(const glm::vec4& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
+}
+
+double degreesBetween(const glm::dvec3& a, const glm::dvec3& b) {
+  const double c = glm::dot(a, b) / std::sqrt(glm::dot(a, a) * glm::dot(b, b));
+  return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI;
 }
 
 glm::vec3 xyz(const glm::vec4& v) {
@@ -37,10 +52,16 @@ bool refracts(ProbeKind k) {
   return k == ProbeKind::Refract || k == ProbeKind::EnvmapRefract;
 }
 
-SampleVerdict fromVector(const VectorVerdict& v) {
+SampleVerdict fromVector(const VectorVerdict& v, const glm::vec3& got) {
   SampleVerdict s{v.verdict, 0.0, v.nan ? INFINITY : v.normUlps, 0.0, v.otherBranch};
   for (int c = 0; c < 3; ++c) s.boundUnits = std::max(s.boundUnits, v.boundUnits[c]);
   if (v.verdict == Verdict::Undefined) s.boundUnits = s.ulps = 0.0;
+  if (v.verdict == Verdict::Fail) {
+    s.failure = !finite(glm::vec4(got, 0.0f)) ? Failure::NanInf
+                : v.otherBranch               ? Failure::WrongTirSide
+                                              : Failure::BeyondBound;
+    if (s.failure == Failure::BeyondBound) s.measure = s.boundUnits;
+  }
   return s;
 }
 
@@ -48,10 +69,28 @@ SampleVerdict judgeTexel(ProbeKind kind, int size, const glm::vec3& dir, const g
                          const JudgeOptions& opt) {
   if (!isDefinedDirection(dir)) return {Verdict::Undefined, 0.0, 0.0};
   const std::optional<Texel> t = decodeTexel(kind, texel, size);
-  if (!t) return {Verdict::Fail, INFINITY, 0.0};  // not a value the cube map holds
+  if (!t) {  // not a value the cube map holds
+    SampleVerdict s{Verdict::Fail, INFINITY, 0.0};
+    s.failure = Failure::NotATexel;
+    return s;
+  }
   const LookupVerdict v = judgeLookup(dir, size, *t, opt.lookup);
   const bool other = v.verdict != Verdict::Exact;  // exact: the reference texel itself
-  return {v.verdict, v.boundUnits, 0.0, other ? v.texelDistance : 0.0, other};
+  SampleVerdict s{v.verdict, v.boundUnits, 0.0, other ? v.texelDistance : 0.0, other};
+  if (v.verdict == Verdict::Fail) {
+    const LookupAcceptance spec = acceptLookup(dir, size, opt.lookup.spec);
+    bool faceAllowed = false;
+    for (int k = 0; k < spec.rangeCount; ++k) faceAllowed |= spec.ranges[k].face == t->face;
+    if (faceAllowed && std::isfinite(v.texelDistance)) {
+      s.failure = Failure::WrongTexel;
+      s.measure = v.texelDistance;
+    } else {
+      s.failure = Failure::WrongFace;  // the returned texel's centre, as a direction
+      const double sc = 2.0 * (t->i + 0.5) / size - 1.0, tc = 2.0 * (t->j + 0.5) / size - 1.0;
+      s.measure = degreesBetween(glm::dvec3(dir), directionOnFace(t->face, sc, tc));
+    }
+  }
+  return s;
 }
 
 TexelValue cubeValues(ProbeKind kind) {
@@ -62,7 +101,12 @@ SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const
                             const JudgeOptions& opt) {
   const LinearVerdict v = judgeLinear(dir, cubeSize(setup.kind, setup.faceSize), setup.seamless,
                                       cubeValues(setup.kind), got, opt.linear);
-  return {v.verdict, v.boundUnits, 0.0, v.texelError};
+  SampleVerdict s{v.verdict, v.boundUnits, 0.0, v.texelError};
+  if (v.verdict == Verdict::Fail) {
+    s.failure = finite(got) ? Failure::BeyondBound : Failure::NanInf;
+    if (s.failure == Failure::BeyondBound) s.measure = v.boundUnits;
+  }
+  return s;
 }
 
 std::string describeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
@@ -279,7 +323,11 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
     }
     r.maxBoundUnits = std::max(r.maxBoundUnits, v.boundUnits);
     r.maxUlps = std::max(r.maxUlps, v.ulps);
-    r.maxTexels = std::max(r.maxTexels, v.texels);
+    if (v.verdict != Verdict::Fail) r.maxTexels = std::max(r.maxTexels, v.texels);
+    if (v.verdict == Verdict::Fail) {
+      ++r.failures[int(v.failure)];
+      r.failureWorst[int(v.failure)] = std::max(r.failureWorst[int(v.failure)], v.measure);
+    }
     if (opt.worstCount == 0 || !couldEnterWorst(v)) continue;
     r.worst.push_back({firstIndex + s, v, {}});
     std::push_heap(r.worst.begin(), r.worst.end(), lessBad);
@@ -360,12 +408,12 @@ SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const gl
       return judgeTexel(setup.kind, size, xyz(in[0]), out[0], opt);
     case ProbeKind::Reflect:
     case ProbeKind::Refract:
-      return fromVector(judgeVector(setup.kind, in, xyz(out[0]), opt));
+      return fromVector(judgeVector(setup.kind, in, xyz(out[0]), opt), xyz(out[0]));
     case ProbeKind::EnvmapReflect:
     case ProbeKind::EnvmapRefract:
       // The vector against the reflect/refract oracle; the texel against the lookup oracle
       // applied to the driver's own vector, so the two errors stay separable.
-      return worse(fromVector(judgeVector(setup.kind, in, xyz(out[0]), opt)),
+      return worse(fromVector(judgeVector(setup.kind, in, xyz(out[0]), opt), xyz(out[0])),
                    judgeTexel(setup.kind, size, xyz(out[0]), out[1], opt));
     case ProbeKind::Linear:
     case ProbeKind::LinearCorners:
@@ -411,7 +459,12 @@ void CaseResult::merge(CaseResult&& part, size_t worstCount) {
   maxBoundUnits = std::max(maxBoundUnits, part.maxBoundUnits);
   maxUlps = std::max(maxUlps, part.maxUlps);
   maxTexels = std::max(maxTexels, part.maxTexels);
+  for (int f = 0; f < kFailureCount; ++f) {
+    failures[f] += part.failures[f];
+    failureWorst[f] = std::max(failureWorst[f], part.failureWorst[f]);
+  }
   nondeterministic += part.nondeterministic;
+  positionDependent += part.positionDependent;
   for (int b = 0; b < kUlpBins; ++b) ulpHistogram[b] += part.ulpHistogram[b];
   for (int b = 0; b < kUnitBins; ++b) unitHistogram[b] += part.unitHistogram[b];
   heat.merge(part.heat);
@@ -438,6 +491,30 @@ std::string CaseResult::summary() const {
       probeName(setup.kind), stageName(setup.stage), cubeSize(setup.kind, setup.faceSize), samples,
       counted, maxBoundUnits, maxUlps, driver.total() * 1e3, driver.upload * 1e3,
       driver.execute * 1e3, driver.readback * 1e3, oracleSeconds * 1e3);
+}
+
+std::string_view failureName(Failure f) {
+  static constexpr std::string_view kNames[kFailureCount] = {
+      "none",       "wrong-face",     "wrong-texel", "not-a-texel",
+      "nan-or-inf", "wrong-tir-side", "beyond-bound"};
+  return kNames[int(f)];
+}
+
+std::string CaseResult::headline() const {
+  const uint64_t fails = count(Verdict::Fail);
+  if (fails == 0) return fmt::format("worst {:.3g} bound units", maxBoundUnits);
+  std::vector<std::string> parts;
+  auto part = [&](Failure f, const char* text) {
+    if (const uint64_t n = failures[int(f)])
+      parts.push_back(fmt::format(fmt::runtime(text), n, failureWorst[int(f)]));
+  };
+  part(Failure::WrongFace, "{} wrong face (up to {:.3g} degrees from the direction)");
+  part(Failure::WrongTexel, "{} wrong texel (up to {:.3g} texels from the exact coordinate)");
+  part(Failure::NotATexel, "{} not a value of the cube map");
+  part(Failure::NanInf, "{} NaN or Inf results");
+  part(Failure::WrongTirSide, "{} on the wrong side of total internal reflection");
+  part(Failure::BeyondBound, "{} beyond the bound (worst {:.3g} bound units)");
+  return fmt::format("{} of {} samples fail: {}", fails, samples, fmt::join(parts, ", "));
 }
 
 std::string CaseResult::report() const {

@@ -34,6 +34,21 @@ struct JudgeOptions {
   JudgeOptions forSetup(const ProbeSetup& setup) const;
 };
 
+// How a failing sample fails, for a headline that says so (CaseResult::headline).
+enum class Failure : uint8_t {
+  None,
+  WrongFace,     // a texel of a face the direction cannot select; measure: degrees between the
+                 // direction and the returned texel's centre
+  WrongTexel,    // the right face, a texel outside the allowed set; measure: texels from the
+                 // exact coordinate to the returned texel
+  NotATexel,     // the readback is no value the cube map holds
+  NanInf,        // a NaN or infinite component where a finite result is due
+  WrongTirSide,  // refract: the zero vector where it refracts, or a vector where k < 0
+  BeyondBound,   // a finite result outside the spec tier; measure: bound units
+};
+constexpr int kFailureCount = 7;
+std::string_view failureName(Failure f);  // "wrong-face", ..., as results.json spells it
+
 struct SampleVerdict {
   Verdict verdict;
   double boundUnits;    // spec-tier bound units, the worst over the sample's checks
@@ -43,6 +58,8 @@ struct SampleVerdict {
   // A discrete alternative to the reference answer: another texel (NEAREST), the other side of
   // total internal reflection (refract). What a baseline lists, so changes within tolerance show.
   bool alternative = false;
+  Failure failure = Failure::None;  // for a Fail
+  double measure = 0.0;             // the failure's own measure (Failure), finite
 };
 
 // One sample: its inputVec4s() inputs and outputVec4s() outputs.
@@ -118,8 +135,9 @@ struct CaseResult {
   uint64_t samples = 0;
   std::array<uint64_t, kVerdictCount> counts{};
   double maxBoundUnits = 0.0, maxUlps = 0.0;  // over inexact, defined samples
-  // The measured coordinate precision: the largest SampleVerdict::texels seen. For NEAREST,
-  // the farthest from a texel boundary at which the driver chose the other texel.
+  // The measured coordinate precision: the largest SampleVerdict::texels seen over samples that
+  // passed. For NEAREST, the farthest from a texel boundary at which the driver chose the other
+  // texel.
   double maxTexels = 0.0;
   // Over defined samples. Where the quick path settled a sample, its bound units are an upper
   // bound (judge.cpp), so that histogram errs high; with JudgeOptions::quick off it is exact.
@@ -135,7 +153,11 @@ struct CaseResult {
   std::vector<uint64_t> alternatives;  // sample indices with SampleVerdict::alternative, ascending
   std::vector<StepResult> series;      // a sweep's steps, in order of approach
   uint64_t nondeterministic = 0;       // samples whose bits changed when run again
+  uint64_t positionDependent = 0;      // samples whose bits changed only in another position
   std::vector<std::string> notes;      // characterization, determinism, what was measured
+  // Failing samples by how they fail, and the largest measure of each (Failure).
+  std::array<uint64_t, kFailureCount> failures{};
+  std::array<double, kFailureCount> failureWorst{};
 
   uint64_t count(Verdict v) const { return counts[int(v)]; }
   // The case's time: end to end where it streamed, else driver plus oracle.
@@ -143,7 +165,10 @@ struct CaseResult {
   // Adds a part judged separately (another slice or chunk), keeping the `worstCount` worst.
   void merge(CaseResult&& part, size_t worstCount);
   std::string summary() const;  // one line: counts, maxima, timings
-  std::string report() const;   // summary and the worst samples, one per line
+  // One line on how the case fails ("12 of 60 samples fail: 12 wrong face (up to 54.7 degrees
+  // from the direction)"), or its worst bound units when nothing fails.
+  std::string headline() const;
+  std::string report() const;  // summary and the worst samples, one per line
 };
 
 // Judges samples [0, n) of inputs/outputs, numbering them from `firstIndex`, on `threads`

@@ -22,6 +22,7 @@ std::string operationOf(ProbeKind kind) {
 
 MethodResult measureMethod(Driver& driver, const ProbeSetup& setup, size_t samples, int repeats,
                            const JudgeOptions& base) {
+  driver.freshState();
   MethodResult m;
   m.operation = operationOf(setup.kind);
   m.setup = setup;

@@ -22,7 +22,7 @@ class GoldenTest : public testing::TestWithParam<std::string> {};
 
 TEST_P(GoldenTest, NoRegressionAgainstTheGolden) {
   const std::string driver = GetParam();
-  const fs::path golden = fs::path(ENVMAP_GOLDENS) / (driver + ".json");
+  const fs::path golden = fs::path(ENVMAP_GOLDENS) / (driverFileStem(driver) + ".json");
   ASSERT_TRUE(fs::exists(golden)) << golden;
   std::ifstream in(golden);
   const nlohmann::json g = nlohmann::json::parse(in);
@@ -36,12 +36,12 @@ TEST_P(GoldenTest, NoRegressionAgainstTheGolden) {
                    << "; the golden was recorded on " << want.at("device").get<std::string>() << " "
                    << want.at("driver_version").get<std::string>();
   }
-  const fs::path out =
-      fs::path(testing::TempDir()) / fmt::format("envmap_golden_{}_{}", driver, getpid());
+  const fs::path out = fs::path(testing::TempDir()) /
+                       fmt::format("envmap_golden_{}_{}", driverFileStem(driver), getpid());
   const auto& o = g.at("options");
-  const test::CliRun run = test::runCli(
-      fmt::format("run --driver {} --no-methods --samples {} --seed {} --out '{}'", driver,
-                  o.at("samples").get<size_t>(), o.at("seed").get<uint64_t>(), out.string()));
+  const test::CliRun run = test::runCli(fmt::format(
+      "run --driver {} --no-methods --samples {} --seed {} --goldens '{}' --out '{}'", driver,
+      o.at("samples").get<size_t>(), o.at("seed").get<uint64_t>(), ENVMAP_GOLDENS, out.string()));
   ASSERT_EQ(run.status, 0) << run.out << run.err;
   const test::CliRun cmp = test::runCli(fmt::format("compare --baseline '{}' '{}'", golden.string(),
                                                     (out / "results.json").string()));
@@ -57,11 +57,12 @@ TEST_P(GoldenTest, NoRegressionAgainstTheGolden) {
   RecordProperty("changed_within_tolerance", std::to_string(counts.at("changed").get<size_t>()));
 }
 
-INSTANTIATE_TEST_SUITE_P(Goldens, GoldenTest, testing::Values("gl-osmesa", "vulkan"),
+INSTANTIATE_TEST_SUITE_P(Goldens, GoldenTest,
+                         testing::Values("gl-osmesa", "vulkan/lavapipe", "vulkan/swiftshader"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
-                             if (c == '-') c = '_';
+                             if (c == '-' || c == '/') c = '_';
                            return n;
                          });
 

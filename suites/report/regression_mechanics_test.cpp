@@ -3,6 +3,7 @@
 // worker's test hooks (cli/run_command.cpp), which leave a note on what they touched.
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -45,14 +46,20 @@ std::map<std::string, nlohmann::json> byId(const nlohmann::json& results) {
 
 test::CliRun tinyRun(const fs::path& out, const std::string& env = "",
                      const std::string& extra = "") {
-  return runCli(fmt::format("run {} {} --out '{}'", kTiny, extra, out.string()), "", env);
+  const char* drivers = extra.find("--driver") == std::string::npos
+                            ? "--driver gl-osmesa --driver vulkan/lavapipe"
+                            : "";
+  return runCli(fmt::format("run {} {} {} --out '{}'", kTiny, drivers, extra, out.string()), "",
+                env);
 }
 
 TEST(Baseline, RecordedAndComparedTodayIsUnchanged) {
   const fs::path dir = fresh("today");
   ASSERT_EQ(tinyRun(dir / "run").status, 0);
-  for (const char* driver : {"gl-osmesa", "vulkan"}) {
-    const fs::path baseline = dir / fmt::format("{}.json", driver);
+  for (const char* driver : {"gl-osmesa", "vulkan/lavapipe"}) {
+    std::string stem = driver;
+    std::replace(stem.begin(), stem.end(), '/', '-');
+    const fs::path baseline = dir / (stem + ".json");
     const test::CliRun rec =
         runCli(fmt::format("baseline record --driver {} --from '{}' --out '{}'", driver,
                            (dir / "run/results.json").string(), baseline.string()));
@@ -70,15 +77,15 @@ TEST(Baseline, RecordedAndComparedTodayIsUnchanged) {
 // run: each is reported as what it is, and the regression fails the comparison.
 TEST(Baseline, AlterationsAreReportedPrecisely) {
   const fs::path dir = fresh("altered");
-  ASSERT_EQ(tinyRun(dir / "base", "", "--driver vulkan").status, 0);
+  ASSERT_EQ(tinyRun(dir / "base", "", "--driver vulkan/lavapipe").status, 0);
   const fs::path baseline = dir / "vulkan.json";
-  ASSERT_EQ(runCli(fmt::format("baseline record --driver vulkan --from '{}' --out '{}'",
+  ASSERT_EQ(runCli(fmt::format("baseline record --driver vulkan/lavapipe --from '{}' --out '{}'",
                                (dir / "base/results.json").string(), baseline.string()))
                 .status,
             0);
   nlohmann::json b = read(baseline);
-  const std::string digestCase = "vulkan.random.lookup-64.fragment";
-  const std::string altCase = "vulkan.lookup.texel-boundary-sweep.compute";
+  const std::string digestCase = "vulkan.lavapipe.random.lookup-64.fragment";
+  const std::string altCase = "vulkan.lavapipe.lookup.texel-boundary-sweep.compute";
   uint64_t dropped = 0;
   for (auto& c : b.at("cases")) {
     if (c.at("id") == digestCase) c["digest"] = "0123456789abcdef";
@@ -90,7 +97,7 @@ TEST(Baseline, AlterationsAreReportedPrecisely) {
   }
   std::ofstream(baseline) << b.dump();
   const test::CliRun run =
-      tinyRun(dir / "now", "ENVMAP_INJECT_FAIL='vulkan.random.lookup-64.compute'");
+      tinyRun(dir / "now", "ENVMAP_INJECT_FAIL='vulkan.lavapipe.random.lookup-64.compute'");
   EXPECT_EQ(run.status, 1) << "the injected failure fails the run";
   const test::CliRun cmp = runCli(fmt::format("compare --baseline '{}' '{}'", baseline.string(),
                                               (dir / "now/results.json").string()));
@@ -105,7 +112,7 @@ TEST(Baseline, AlterationsAreReportedPrecisely) {
                 fmt::format("changed {}: now takes an alternative at sample {}", altCase, dropped)),
             std::string::npos)
       << cmp.out;
-  EXPECT_NE(cmp.out.find("regressed vulkan.random.lookup-64.compute: pass -> fail"),
+  EXPECT_NE(cmp.out.find("regressed vulkan.lavapipe.random.lookup-64.compute: pass -> fail"),
             std::string::npos)
       << cmp.out;
   const nlohmann::json written = read(dir / "now/results.json").at("comparisons").at(0);
@@ -140,26 +147,27 @@ TEST(Isolation, ACrashIsRecordedAndTheRestKept) {
 
 TEST(Isolation, AHangIsATimeout) {
   const fs::path dir = fresh("hang");
-  const test::CliRun run =
-      tinyRun(dir, "ENVMAP_INJECT_HANG='vulkan.lookup.texel-boundaries-2.compute'", "--timeout 2");
+  const test::CliRun run = tinyRun(
+      dir, "ENVMAP_INJECT_HANG='vulkan.lavapipe.lookup.texel-boundaries-2.compute'", "--timeout 2");
   EXPECT_EQ(run.status, 1);
   const auto cases = byId(read(dir / "results.json"));
-  EXPECT_EQ(cases.at("vulkan.lookup.texel-boundaries-2.compute").at("status"), "timeout");
-  EXPECT_EQ(cases.at("vulkan.lookup.texel-boundary-sweep.fragment").at("status"), "pass");
+  EXPECT_EQ(cases.at("vulkan.lavapipe.lookup.texel-boundaries-2.compute").at("status"), "timeout");
+  EXPECT_EQ(cases.at("vulkan.lavapipe.lookup.texel-boundary-sweep.fragment").at("status"), "pass");
 }
 
 TEST(Expectations, ExpectedFailuresAndUnexpectedPasses) {
   const fs::path dir = fresh("expected");
-  const std::string failing = "vulkan.random.lookup-64.fragment",
-                    passing = "vulkan.random.lookup-64.compute";
-  std::ofstream(dir / "vulkan-expected.txt") << "# injected below\n" << failing << ",Fail\n";
+  const std::string failing = "vulkan.lavapipe.random.lookup-64.fragment",
+                    passing = "vulkan.lavapipe.random.lookup-64.compute";
+  std::ofstream(dir / "vulkan-lavapipe-expected.txt") << "# injected below\n"
+                                                      << failing << ",Fail\n";
   const std::string env = fmt::format("ENVMAP_INJECT_FAIL='{}'", failing);
-  const std::string flags = fmt::format("--driver vulkan --goldens '{}'", dir.string());
+  const std::string flags = fmt::format("--driver vulkan/lavapipe --goldens '{}'", dir.string());
   const test::CliRun ok = tinyRun(dir / "ok", env, flags);
   EXPECT_EQ(ok.status, 0) << ok.out;
   EXPECT_EQ(byId(read(dir / "ok/results.json")).at(failing).at("status"), "expected-fail");
-  std::ofstream(dir / "vulkan-expected.txt", std::ios::app) << "# no longer fails\n"
-                                                            << passing << ",Fail\n";
+  std::ofstream(dir / "vulkan-lavapipe-expected.txt", std::ios::app) << "# no longer fails\n"
+                                                                     << passing << ",Fail\n";
   const test::CliRun stale =
       tinyRun(dir / "stale", env, fmt::format("--goldens '{}'", dir.string()));
   EXPECT_EQ(stale.status, 1) << "a listed failure that passes fails the run";

@@ -35,7 +35,8 @@ nlohmann::json readJson(const fs::path& p) {
 }
 
 const char* kSmall =
-    "--samples 20000 --method-samples 16384 --method-repeats 1 --filter 'random/lookup-64' "
+    "--driver gl-osmesa --driver vulkan/lavapipe --samples 20000 --method-samples 16384 "
+    "--method-repeats 1 --filter 'random/lookup-64' "
     "--filter 'lookup/texel-boundary-sweep' --filter 'methods/reflect/*'";
 
 // One small run, checked as a user and a CI system read it (one test: a run is the expensive
@@ -115,7 +116,7 @@ void SmallRun::junit() const {
   EXPECT_NE(xml.find("<testsuites name=\"envmap-conform\" tests=\"8\" failures=\"0\""),
             std::string::npos)
       << xml.substr(0, 300);
-  EXPECT_NE(xml.find("<testsuite name=\"vulkan\""), std::string::npos);
+  EXPECT_NE(xml.find("<testsuite name=\"vulkan/lavapipe\""), std::string::npos);
   EXPECT_NE(xml.find("classname=\"gl-osmesa.lookup/texel-boundary-sweep\""), std::string::npos);
 }
 

@@ -8,7 +8,10 @@
 //      reason, fail); run(setup, inputs, outputs) then runs it on any number of samples. The
 //      backend compiles the probe's shaders and builds its cube map on first use and keeps
 //      them; it splits large batches into chunks internally, so memory stays bounded.
-//   4. Destroying the driver releases everything it created.
+//   4. freshState() between cases: the cube images and samplers made so far are released, so
+//      the next run creates and uploads its own (compiled shaders and pipelines are kept). A
+//      case's verdict then cannot depend on what ran before it.
+//   5. Destroying the driver releases everything it created.
 // A driver is used from one thread at a time. Errors from the API throw DriverError.
 #pragma once
 
@@ -31,7 +34,7 @@ struct DriverError : std::runtime_error {
 };
 
 struct DriverIdentity {
-  std::string name;           // the factory name: "gl-osmesa", "vulkan"
+  std::string name;           // the driver's full name: "gl-osmesa", "vulkan/lavapipe"
   std::string api;            // "OpenGL 4.5 core", "Vulkan 1.3.230"
   std::string device;         // renderer / device name
   std::string driverVersion;  // the driver's own version string
@@ -57,6 +60,8 @@ class Driver {
   // runs it in chunks of at most kChunkSamples.
   DriverTimings run(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
                     std::span<glm::vec4> outputs);
+  // Releases the images and samplers of earlier runs; the next run makes its own.
+  void freshState() { releaseCaseState(); }
 
  protected:
   // Makes setup's shaders and cube map current, building them on first use, with room for
@@ -65,20 +70,49 @@ class Driver {
   // Runs n <= kChunkSamples samples of the prepared probe, adding its phases' times to t.
   virtual void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
                         std::span<glm::vec4> out, DriverTimings& t) = 0;
+  // Destroys every cube image and sampler made so far.
+  virtual void releaseCaseState() = 0;
 };
 
 struct DriverOptions {
-  std::string device;  // Vulkan: pick the first device whose name contains this (empty: first)
+  // "vulkan": the first device whose suite name (e.g. "swiftshader") is this or whose device
+  // name contains it (empty: the first device). Ignored for a full name like "vulkan/lavapipe".
+  std::string device;
 };
 
 struct DriverStart {
   std::unique_ptr<Driver> driver;  // null when the driver is not available
   std::string reason;              // "not compiled in" or "not available here: <why>"
 };
+// `name` is a backend ("gl-osmesa"; "vulkan", a device chosen by options.device) or a full
+// name ("vulkan/swiftshader").
 DriverStart createDriver(std::string_view name, const DriverOptions& options = {});
 
-// Every name the factory knows, compiled in or not.
+// Every backend the factory knows, compiled in or not.
 std::vector<std::string> driverNames();
+// Whether `name` is a backend or backend/device name the factory may know.
+bool knownDriverName(std::string_view name);
+
+// The drivers this machine offers, by full name: gl-osmesa, and vulkan/<device> for every
+// Vulkan device (vulkan_devices.hpp says where they are looked for). A backend that is not
+// compiled in or reaches no device is listed by its backend name with the reason. Loads the
+// Vulkan ICDs into this process: run it where that does not matter (a worker).
+struct DriverOffer {
+  std::string name;    // "gl-osmesa", "vulkan/lavapipe"; the backend's name when unavailable
+  std::string device;  // the device's own name, where known before starting it
+  std::string reason;  // empty when the driver may start
+};
+std::vector<DriverOffer> offeredDrivers();
+
+// `requested` as a full name among `offers`: a full name as it is; "vulkan" the first Vulkan
+// offer whose suite name is options.device or whose device name contains it. Nothing when
+// none fits; `reason` then says why, and what was offered.
+std::optional<std::string> resolveDriver(std::string_view requested, const DriverOptions& options,
+                                         const std::vector<DriverOffer>& offers,
+                                         std::string& reason);
+
+// A driver's name as part of a file name: "vulkan/lavapipe" -> "vulkan-lavapipe".
+std::string driverFileStem(std::string_view name);
 
 // Why no driver can run setup's method, or nothing: a method of another probe, or textureLod
 // chosen where it is the only form (compute has no implicit derivatives). Backends add their
