@@ -304,6 +304,7 @@ int runAll(const Options& opt) {
                  {"method_samples", opt.methodSamples},
                  {"method_repeats", opt.methodRepeats},
                  {"seed", opt.seed},
+                 {"reverse", opt.reverse},
                  {"shard", opt.shard},
                  {"timeout_s", opt.timeout}};
 
@@ -349,6 +350,8 @@ int runAll(const Options& opt) {
   }
   if (total == 0)
     throw InputError(fmt::format("no case matches --filter {}", fmt::join(opt.filters, " ")));
+  if (opt.reverse)
+    for (std::vector<Item>& items : work) std::reverse(items.begin(), items.end());
   fs::create_directories(out);
 
   // Every case is listed from the start as not run, so a run that stops early says so.
@@ -505,9 +508,10 @@ int runAll(const Options& opt) {
   run.finished = report::nowIso8601();
   save();
   report::writeAtomically(out / "junit.xml", report::junitXml(run));
-  if (auto why = report::renderReport(out / "results.json", out))
+  const std::optional<std::string> unrendered = report::renderReport(out / "results.json", out);
+  if (unrendered)
     fmt::print(stderr, "envmap-conform: no report.html: {} (results.json and junit.xml are kept)\n",
-               *why);
+               *unrendered);
   // A requested driver that could not start fails the run as not supported (exit 3).
   bool missing = false;
   for (const auto& [name, reason] : run.unavailable) {
@@ -519,7 +523,8 @@ int runAll(const Options& opt) {
              : failed    ? "FAILED"
              : missing   ? "NOT SUPPORTED: a requested driver is unavailable"
                          : "passed",
-             run.cases.size(), run.methods.size(), (out / "report.html").string());
+             run.cases.size(), run.methods.size(),
+             (out / (unrendered ? "results.json" : "report.html")).string());
   return failed || interrupted ? 1 : missing ? kNotSupported : 0;
 }
 
@@ -551,6 +556,8 @@ void addRunCommand(CLI::App& app) {
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   sub->add_option("--seed", opt->seed, "seed of the random cases")->capture_default_str();
+  sub->add_flag("--reverse", opt->reverse,
+                "run each driver's items in reverse order (verdicts must not change)");
   sub->add_option("--out", opt->out, "output folder")->capture_default_str();
   sub->add_option("--shard", opt->shard, "I/N: run every N-th item from the I-th (0-based)")
       ->capture_default_str();

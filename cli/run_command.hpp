@@ -14,7 +14,7 @@ struct Options {
   std::vector<std::string> drivers, filters, stages = {"fragment", "compute"};
   std::string device, out = "out", shard = "0/1", goldens = "goldens";
   size_t samples = size_t(1) << 18, methodSamples = size_t(1) << 18;
-  bool methods = true;
+  bool methods = true, reverse = false;
   int methodRepeats = 3, timeout = 300;
   uint64_t seed = 1;
 };

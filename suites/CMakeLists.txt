@@ -42,11 +42,12 @@ add_executable(oracle_benchmark bench/oracle_benchmark.cpp)
 target_link_libraries(oracle_benchmark PRIVATE envmap_harness benchmark::benchmark)
 
 # The main job end to end: `run` on both drivers, its outputs, and the report in Chromium.
-add_executable(report_tests report/run_test.cpp report/regression_mechanics_test.cpp)
+add_executable(report_tests report/run_test.cpp report/regression_mechanics_test.cpp
+  report/trust_test.cpp)
 target_link_libraries(report_tests PRIVATE fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(report_tests PRIVATE .)
 target_compile_definitions(report_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
-  ENVMAP_ORACLE_TESTS="$<TARGET_FILE:oracle_tests>")
+  ENVMAP_ORACLE_TESTS="$<TARGET_FILE:oracle_tests>" ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
 add_dependencies(report_tests envmap-conform oracle_tests)
 gtest_discover_tests(report_tests PROPERTIES LABELS report)
 
@@ -59,3 +60,13 @@ target_compile_definitions(regression_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:en
   ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
 add_dependencies(regression_tests envmap-conform)
 gtest_discover_tests(regression_tests PROPERTIES LABELS regression)
+
+# Every probe x stage on every Vulkan device under the Khronos validation layer.
+add_executable(validation_tests validation/validation_test.cpp)
+target_link_libraries(validation_tests PRIVATE envmap_drivers fmt::fmt nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_include_directories(validation_tests PRIVATE .)
+target_compile_definitions(validation_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
+  ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
+add_dependencies(validation_tests envmap-conform)
+gtest_discover_tests(validation_tests PROPERTIES LABELS validation)

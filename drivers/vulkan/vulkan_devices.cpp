@@ -88,7 +88,12 @@ IcdOverride::~IcdOverride() {
       unsetenv(s.name);
 }
 
-VkInstance createVulkanInstance(uint32_t& apiVersion) {
+bool validationRequested() {
+  const char* v = std::getenv("ENVMAP_VULKAN_VALIDATION");
+  return v && std::string_view(v) == "1";
+}
+
+VkInstance createVulkanInstance(uint32_t& apiVersion, bool validation) {
   uint32_t loaderVersion = VK_API_VERSION_1_0;
   if (auto enumerate = reinterpret_cast<PFN_vkEnumerateInstanceVersion>(
           vkGetInstanceProcAddr(nullptr, "vkEnumerateInstanceVersion")))
@@ -98,6 +103,27 @@ VkInstance createVulkanInstance(uint32_t& apiVersion) {
   app.apiVersion = std::min<uint32_t>(loaderVersion, VK_API_VERSION_1_2);
   VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   info.pApplicationInfo = &app;
+  const char* layer = "VK_LAYER_KHRONOS_validation";
+  const char* extension = VK_EXT_DEBUG_UTILS_EXTENSION_NAME;
+  const VkValidationFeatureEnableEXT enables[] = {
+      VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+  VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+  features.enabledValidationFeatureCount = 1;
+  features.pEnabledValidationFeatures = enables;
+  if (validation) {
+    uint32_t count = 0;
+    vkEnumerateInstanceLayerProperties(&count, nullptr);
+    std::vector<VkLayerProperties> layers(count);
+    vkEnumerateInstanceLayerProperties(&count, layers.data());
+    if (std::none_of(layers.begin(), layers.end(),
+                     [&](const VkLayerProperties& l) { return std::string_view(l.layerName) == layer; }))
+      throw DriverError("validation requested, but VK_LAYER_KHRONOS_validation is not installed");
+    info.enabledLayerCount = 1;
+    info.ppEnabledLayerNames = &layer;
+    info.enabledExtensionCount = 1;
+    info.ppEnabledExtensionNames = &extension;
+    info.pNext = &features;
+  }
   VkInstance instance = VK_NULL_HANDLE;
   const VkResult r = vkCreateInstance(&info, nullptr, &instance);
   if (r == VK_ERROR_INCOMPATIBLE_DRIVER)

@@ -42,7 +42,12 @@ class IcdOverride {
 };
 
 // An instance for enumerating and running devices (Vulkan 1.2 where the loader has it), and
-// the API version it was created with. Throws DriverError.
-VkInstance createVulkanInstance(uint32_t& apiVersion);
+// the API version it was created with. With `validation`, the Khronos validation layer with
+// synchronization validation and VK_EXT_debug_utils (DriverError when the layer is missing).
+VkInstance createVulkanInstance(uint32_t& apiVersion, bool validation = false);
+
+// ENVMAP_VULKAN_VALIDATION=1: drivers run under the Khronos validation layer, and any error it
+// reports fails the run that caused it (vulkan_driver.cpp).
+bool validationRequested();
 
 }  // namespace envmap

@@ -56,11 +56,13 @@ class VulkanDriver final : public Driver {
     try {
       {
         IcdOverride use(device.icd);
-        instance_ = createVulkanInstance(instanceVersion_);
+        instance_ = createVulkanInstance(instanceVersion_, validationRequested());
       }
+      if (validationRequested()) createMessenger();
       pickDevice(device);
       createDevice();
       createSharedObjects();
+      checkValidation("starting the device");
     } catch (...) {
       release();
       throw;
@@ -90,6 +92,7 @@ class VulkanDriver final : public Driver {
   // Destroys whatever exists; null handles are no-ops, so a half-built driver is released too.
   void release() {
     if (!device_) {
+      destroyMessenger();
       if (instance_) vkDestroyInstance(instance_, nullptr);
       return;
     }
@@ -109,6 +112,7 @@ class VulkanDriver final : public Driver {
     vkDestroyFence(device_, fence_, nullptr);
     vkDestroyCommandPool(device_, commandPool_, nullptr);
     vkDestroyDevice(device_, nullptr);
+    destroyMessenger();
     vkDestroyInstance(instance_, nullptr);
   }
 
@@ -145,6 +149,61 @@ class VulkanDriver final : public Driver {
     }
     id_ = {"vulkan/" + device.slug, "Vulkan " + versionString(properties_.apiVersion),
            properties_.deviceName, driverVersion, int(limits_.subTexelPrecisionBits)};
+  }
+
+  // --- validation (ENVMAP_VULKAN_VALIDATION=1) ---------------------------------------------
+
+  static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(
+      VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
+      const VkDebugUtilsMessengerCallbackDataEXT* data, void* self) {
+    if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT)
+      static_cast<VulkanDriver*>(self)->validationErrors_.emplace_back(
+          data->pMessage ? data->pMessage : "(no message)");
+    return VK_FALSE;
+  }
+
+  // A messenger for the layer's errors, checked to work: a message submitted to it arrives.
+  void createMessenger() {
+    auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+    auto submit = reinterpret_cast<PFN_vkSubmitDebugUtilsMessageEXT>(
+        vkGetInstanceProcAddr(instance_, "vkSubmitDebugUtilsMessageEXT"));
+    if (!create || !submit) throw DriverError("validation: VK_EXT_debug_utils is missing");
+    VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT |
+                           VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
+    info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+    info.pfnUserCallback = onMessage;
+    info.pUserData = this;
+    vk(create(instance_, &info, nullptr, &messenger_), "vkCreateDebugUtilsMessengerEXT");
+    VkDebugUtilsMessengerCallbackDataEXT probe{
+        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CALLBACK_DATA_EXT};
+    probe.pMessage = "envmap-conform: the messenger works";
+    submit(instance_, VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT,
+           VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT, &probe);
+    if (validationErrors_.size() != 1 || validationErrors_[0] != probe.pMessage)
+      throw DriverError("validation: the debug messenger does not deliver messages");
+    validationErrors_.clear();
+  }
+
+  void destroyMessenger() {
+    if (!messenger_) return;
+    auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+        vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+    if (destroy) destroy(instance_, messenger_, nullptr);
+    messenger_ = VK_NULL_HANDLE;
+  }
+
+  // Any error the layer reported since the last check fails the run that caused it.
+  void checkValidation(const char* where) {
+    if (validationErrors_.empty()) return;
+    const std::string first = validationErrors_.front();
+    const size_t n = validationErrors_.size();
+    validationErrors_.clear();
+    throw DriverError(fmt::format("validation: {} error(s) in {}; the first: {}", n, where,
+                                  first.substr(0, 600)));
   }
 
   // VK_EXT_non_seamless_cube_map where the device exposes it and its feature, for the
@@ -583,6 +642,7 @@ class VulkanDriver final : public Driver {
     ensureCapacity(chunkSamples);
     pipeline_ = pipelineFor(setup);
     bindDescriptors(cubeFor(setup), samplerFor(setup));
+    checkValidation("preparing the probe");
   }
 
   void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
@@ -641,6 +701,7 @@ class VulkanDriver final : public Driver {
       std::memcpy(out.data(), outputs_.mapped, out.size_bytes());
     }
     t.readback += since(start);
+    checkValidation("a run");
   }
 
   // --- commands -------------------------------------------------------------------------
@@ -684,6 +745,8 @@ class VulkanDriver final : public Driver {
   }
 
   VkInstance instance_ = VK_NULL_HANDLE;
+  VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+  std::vector<std::string> validationErrors_;  // from the layer, since the last check
   uint32_t instanceVersion_ = VK_API_VERSION_1_0;
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   VkPhysicalDeviceProperties properties_{};
