@@ -12,6 +12,7 @@
 #include "compare.hpp"
 #include "envmap/driver.hpp"
 #include "input.hpp"
+#include "options.hpp"
 #include "junit.hpp"
 #include "probe_command.hpp"
 #include "render.hpp"
@@ -35,7 +36,7 @@ auto readOrFail(Fn&& read) {
 }
 
 void writeRun(const fs::path& dir, const RunResults& run) {
-  fs::create_directories(dir);
+  createOutDir(dir, "--out");
   report::writeAtomically(dir / "results.json", report::toJson(run).dump(1) + "\n");
   report::writeAtomically(dir / "junit.xml", report::junitXml(run));
   if (auto why = report::renderReport(dir / "results.json", dir))
@@ -48,16 +49,36 @@ struct RecordOptions {
   std::string from, outFile;
 };
 
+// A folder removed when it goes out of scope, whatever happened.
+struct Scratch {
+  fs::path dir;
+  ~Scratch() {
+    std::error_code ec;
+    if (!dir.empty()) fs::remove_all(dir, ec);
+  }
+};
+
 void record(RecordOptions o) {
+  checkOutFile(o.outFile, "--out");
+  if (!o.from.empty()) checkInFile(o.from, "--from");
   fs::path results = o.from;
+  Scratch scratch;
   if (results.empty()) {  // run the cases now, beside the baseline
     o.run.methods = false;
-    o.run.out =
-        (fs::path(o.outFile).parent_path() / fmt::format(".baseline-run-{}", getpid())).string();
+    scratch.dir = fs::absolute(o.outFile).parent_path() / fmt::format(".baseline-run-{}", getpid());
+    o.run.out = scratch.dir.string();
     runAll(o.run);
-    results = fs::path(o.run.out) / "results.json";
+    results = scratch.dir / "results.json";
   }
   const RunResults run = readOrFail([&] { return report::readResults(results); });
+  // A baseline is what a driver does, not where its process died.
+  size_t lost = 0;
+  for (const report::CaseRecord& c : run.cases)
+    lost += c.status == "crash" || c.status == "timeout" || c.status == "not-run";
+  if (run.state != "complete" || lost > 0)
+    throw RecordRefused(fmt::format(
+        "{}: the run is {} with {} case(s) crashed, timed out or not run: no baseline written",
+        results.string(), run.state, lost));
   // A backend's name ("vulkan") stands for the first of its drivers that ran.
   std::string driver = o.run.drivers.front();
   for (const DriverIdentity& d : run.drivers)
@@ -80,10 +101,15 @@ struct CompareOptions {
 
 void compare(const CompareOptions& o) {
   RunResults run = readOrFail([&] { return report::readResults(o.results); });
+  checkInFile(o.baseline, "--baseline");
   const nlohmann::json baseline = readOrFail([&] {
     std::ifstream in(o.baseline);
     if (!in) throw std::runtime_error(o.baseline + ": cannot open");
-    return nlohmann::json::parse(in);
+    try {
+      return nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("{}: {}", o.baseline, e.what()));
+    }
   });
   const report::Comparison cmp =
       readOrFail([&] { return report::compareWithBaseline(baseline, o.baseline, run); });
@@ -95,7 +121,8 @@ void compare(const CompareOptions& o) {
     if (c.at("baseline") != o.baseline) kept.push_back(c);
   kept.push_back(report::toJson(cmp));
   run.comparisons = kept;
-  writeRun(fs::path(o.results).parent_path(), run);
+  const fs::path folder = fs::path(o.results).parent_path();
+  writeRun(folder.empty() ? fs::path(".") : folder, run);
   if (cmp.regressed()) throw RunFailed(1);
 }
 
@@ -105,6 +132,7 @@ struct MergeOptions {
 };
 
 void merge(const MergeOptions& o) {
+  checkOutDir(o.out, "--out");
   RunResults merged;
   std::set<std::string> ids;
   bool complete = true;
@@ -161,8 +189,10 @@ void addBaselineCommands(CLI::App& app) {
   r->add_option("--from", rec->from,
                 "an existing results.json to record from (default: run the cases now)");
   r->add_option("--filter", rec->run.filters, "case name globs (default: all)");
-  r->add_option("--samples", rec->run.samples, "samples per random case")->capture_default_str();
-  r->add_option("--seed", rec->run.seed, "seed of the random cases")->capture_default_str();
+  r->add_option("--samples", rec->run.samples, "samples per random case")
+      ->check(wholeIn(1, uint64_t(1) << 32))
+      ->capture_default_str();
+  r->add_option("--seed", rec->run.seed, "seed of the random cases")->check(wholeIn(0, UINT64_MAX))->capture_default_str();
   r->add_option(
       "--device", rec->run.device,
       "with --driver vulkan: the device named so (e.g. swiftshader) or whose name contains this");

@@ -13,6 +13,8 @@
 
 #include "envmap/driver.hpp"
 #include "input.hpp"
+#include "results.hpp"
+#include "options.hpp"
 #include "probe_command.hpp"
 #include "stream.hpp"
 
@@ -48,6 +50,7 @@ std::vector<T> parseAll(const std::vector<std::string>& names, Name fromName) {
 }
 
 void runBench(const Options& opt) {
+  if (!opt.json.empty()) checkOutFile(opt.json, "--json");  // before the bench, not after
   std::vector<std::string> drivers = opt.drivers.empty() ? driverNames() : opt.drivers;
   const auto probes = parseAll<ProbeKind>(opt.probes, probeFromName);
   const auto stages = parseAll<Stage>(opt.stages, stageFromName);
@@ -113,9 +116,7 @@ void runBench(const Options& opt) {
       }
   }
   if (!opt.json.empty()) {  // written whole or not at all
-    const std::string tmp = opt.json + ".tmp";
-    std::ofstream(tmp) << records.dump(2) << "\n";
-    std::filesystem::rename(tmp, opt.json);
+    report::writeAtomically(opt.json, records.dump(2) + "\n");
   }
 }
 
@@ -137,14 +138,15 @@ void addBenchCommand(CLI::App& app) {
       "--device", opt->device,
       "with --driver vulkan: the device named so (e.g. swiftshader) or whose name contains this");
   sub->add_option("--samples", opt->samples, "samples per measured run")
-      ->check(CLI::Range(size_t(1), size_t(1) << 32))
+      ->check(wholeIn(1, uint64_t(1) << 32))
       ->capture_default_str();
   sub->add_option("--repeats", opt->repeats, "measured runs per case; medians are reported")
-      ->check(CLI::Range(1, 1000))
+      ->check(wholeIn(1, 1000))
       ->capture_default_str();
   sub->add_option("--threads", opt->threads, "judging threads (0: one per core)")
+      ->check(wholeIn(0, 256))
       ->capture_default_str();
-  sub->add_option("--seed", opt->seed, "sample stream seed")->capture_default_str();
+  sub->add_option("--seed", opt->seed, "sample stream seed")->check(wholeIn(0, UINT64_MAX))->capture_default_str();
   sub->add_option("--json", opt->json, "also write the records to this file (JSON list)");
   sub->callback([opt] { runBench(*opt); });
 }

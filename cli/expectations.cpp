@@ -2,6 +2,8 @@
 
 #include <fstream>
 
+#include <re2/re2.h>
+
 #include <fmt/format.h>
 
 #include "envmap/driver.hpp"
@@ -16,6 +18,22 @@ const std::map<std::string, std::string> kStatuses = {{"Fail", "fail"},
                                                       {"Crash", "crash"},
                                                       {"Timeout", "timeout"}};
 
+constexpr size_t kMaxLine = 1000;
+
+// The lines of `file`, a byte-order mark before the first skipped; InputError for a line too
+// long to be an expectation or a pattern.
+std::vector<std::string> linesOf(std::ifstream& in, const std::filesystem::path& file) {
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (lines.empty() && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
+    if (line.size() > kMaxLine)
+      throw InputError(fmt::format("{}:{}: a line of {} bytes (at most {})", file.string(),
+                                   lines.size() + 1, line.size(), kMaxLine));
+    lines.push_back(std::move(line));
+  }
+  return lines;
+}
+
 std::string trim(const std::string& s) {
   const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
   return a == std::string::npos ? "" : s.substr(a, b - a + 1);
@@ -26,10 +44,13 @@ std::string trim(const std::string& s) {
 Expectations Expectations::load(const std::filesystem::path& dir, const std::string& driver) {
   Expectations e;
   const std::filesystem::path expected = dir / (driverFileStem(driver) + "-expected.txt");
+  if (std::filesystem::is_directory(expected))
+    throw InputError(fmt::format("{}: is a folder, not a file", expected.string()));
   if (std::ifstream in(expected); in) {
-    std::string line, comment;
-    for (int n = 1; std::getline(in, line); ++n) {
-      line = trim(line);
+    const std::vector<std::string> lines = linesOf(in, expected);
+    std::string comment;
+    for (size_t n = 1; n <= lines.size(); ++n) {
+      const std::string line = trim(lines[n - 1]);
       if (line.empty()) continue;
       if (line[0] == '#') {
         comment = trim(line.substr(1));
@@ -40,35 +61,41 @@ Expectations Expectations::load(const std::filesystem::path& dir, const std::str
                                                      : kStatuses.find(trim(line.substr(comma + 1)));
       if (status == kStatuses.end())
         throw InputError(
-            fmt::format("{}:{}: expected 'test,Status' with Status one of Fail, QualityWarning, "
-                        "Crash, Timeout",
-                        expected.string(), n));
+            fmt::format("{}:{}: {}: expected 'test,Status' with Status one of Fail, "
+                        "QualityWarning, Crash, Timeout",
+                        expected.string(), n, shown(line)));
       const std::string test = trim(line.substr(0, comma));
+      if (test.empty())
+        throw InputError(fmt::format("{}:{}: {}: the test name is empty", expected.string(), n,
+                                     shown(line)));
       e.expected[test] = status->second;
       e.reasons[test] = comment;
       comment.clear();
     }
   }
   const std::filesystem::path flakes = dir / (driverFileStem(driver) + "-flakes.txt");
+  if (std::filesystem::is_directory(flakes))
+    throw InputError(fmt::format("{}: is a folder, not a file", flakes.string()));
   if (std::ifstream in(flakes); in) {
-    std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
-      line = trim(line);
+    const std::vector<std::string> lines = linesOf(in, flakes);
+    for (size_t n = 1; n <= lines.size(); ++n) {
+      const std::string line = trim(lines[n - 1]);
       if (line.empty() || line[0] == '#') continue;
-      try {
-        e.flakes.emplace_back(line);
-      } catch (const std::regex_error& err) {
-        throw InputError(
-            fmt::format("{}:{}: not a regular expression: {}", flakes.string(), n, err.what()));
-      }
+      RE2::Options options;
+      options.set_log_errors(false);
+      auto pattern = std::make_shared<const RE2>(line, options);
+      if (!pattern->ok())
+        throw InputError(fmt::format("{}:{}: not a regular expression: {}", flakes.string(), n,
+                                     shown(pattern->error())));
+      e.flakes.push_back(std::move(pattern));
     }
   }
   return e;
 }
 
 bool Expectations::knownFlake(const std::string& test) const {
-  for (const std::regex& r : flakes)
-    if (std::regex_match(test, r)) return true;
+  for (const auto& pattern : flakes)
+    if (RE2::FullMatch(test, *pattern)) return true;
   return false;
 }
 

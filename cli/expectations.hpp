@@ -4,8 +4,11 @@
 //   <dir>/<driver>-expected.txt   "test,Status" lines; '#' starts a comment; the reason for an
 //                                 expectation goes on the comment line above it. Status is one
 //                                 of Fail, QualityWarning, Crash, Timeout.
-//   <dir>/<driver>-flakes.txt     one regular expression per line (ECMAScript), matched
-//                                 against whole test names; '#' comments.
+//   <dir>/<driver>-flakes.txt     one regular expression per line (RE2 syntax: matched in
+//                                 linear time, so no pattern can hang a run), matched against
+//                                 whole test names; '#' comments; at most 1000 characters.
+// A UTF-8 byte-order mark before the first line is skipped; a line with an empty test name,
+// an unknown status or a pattern RE2 refuses is an InputError naming the file and line.
 //
 // A test name is a case record's id, "<driver>.<case name>.<stage>" with every / as .
 // (results.hpp): vulkan.swiftshader.lookup.corners.fragment.
@@ -15,16 +18,20 @@
 
 #include <filesystem>
 #include <map>
-#include <regex>
+#include <memory>
 #include <string>
 #include <vector>
+
+namespace re2 {
+class RE2;
+}
 
 namespace envmap::cli {
 
 struct Expectations {
   std::map<std::string, std::string> expected;  // test -> status as results.json spells it
   std::map<std::string, std::string> reasons;   // test -> the comment above it
-  std::vector<std::regex> flakes;
+  std::vector<std::shared_ptr<const re2::RE2>> flakes;
 
   // Both files of `driver` in `dir`; a file that does not exist expects nothing. A malformed
   // line is an InputError naming the file and line.

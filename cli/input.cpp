@@ -25,7 +25,7 @@ std::vector<InputRow> readRows(std::istream& in, const std::string& source, int 
       char* stop = nullptr;
       const float value = std::strtof(token.c_str(), &stop);  // correctly rounded to float32
       if (stop != token.c_str() + token.size())
-        throw InputError(fmt::format("{}:{}: '{}' is not a number", source, number, token));
+        throw InputError(fmt::format("{}:{}: {} is not a number", source, number, shown(token)));
       row.values.push_back(value);
       pos = end;
     }
@@ -40,9 +40,62 @@ std::vector<InputRow> readRows(std::istream& in, const std::string& source, int 
 
 std::vector<InputRow> readRowsFrom(const std::string& path, int columns) {
   if (path == "-") return readRows(std::cin, "<stdin>", columns);
+  checkInFile(path, "input");
   std::ifstream file(path);
   if (!file) throw InputError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   return readRows(file, path, columns);
+}
+
+std::string shown(std::string_view text) {
+  constexpr size_t kMax = 40;
+  std::string out = "'";
+  for (size_t k = 0; k < text.size() && k < kMax; ++k) {
+    const unsigned char c = static_cast<unsigned char>(text[k]);
+    if (c < 0x20 || c >= 0x7f)
+      out += fmt::format("\\x{:02x}", c);
+    else
+      out += char(c);
+  }
+  out += text.size() > kMax ? fmt::format("'... ({} bytes)", text.size()) : "'";
+  return out;
+}
+
+void checkOutDir(const std::filesystem::path& dir, const char* option) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) throw InputError(fmt::format("{}: an empty path is not a folder", option));
+  for (fs::path p = fs::absolute(dir); !p.empty(); p = p.parent_path()) {
+    std::error_code ec;
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+      throw InputError(fmt::format("{} {}: {} is a file, not a folder", option, dir.string(),
+                                   p.string()));
+    if (p == p.parent_path()) break;
+  }
+}
+
+void createOutDir(const std::filesystem::path& dir, const char* option) {
+  checkOutDir(dir, option);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(fmt::format("{} {}: cannot create: {}", option, dir.string(), ec.message()));
+}
+
+void checkOutFile(const std::filesystem::path& file, const char* option) {
+  namespace fs = std::filesystem;
+  if (file.empty()) throw InputError(fmt::format("{}: an empty path is not a file", option));
+  if (fs::is_directory(file))
+    throw InputError(fmt::format("{} {}: is a folder, not a file", option, file.string()));
+  const fs::path parent = fs::absolute(file).parent_path();
+  if (!fs::is_directory(parent))
+    throw InputError(fmt::format("{} {}: the folder {} does not exist", option, file.string(),
+                                 parent.string()));
+}
+
+void checkInFile(const std::filesystem::path& file, const char* what) {
+  namespace fs = std::filesystem;
+  if (fs::is_directory(file))
+    throw InputError(fmt::format("{} {}: is a folder, not a file", what, file.string()));
+  if (!fs::exists(file))
+    throw InputError(fmt::format("{}: cannot open: {} does not exist", file.string(), what));
 }
 
 }  // namespace envmap::cli

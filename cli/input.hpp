@@ -3,9 +3,11 @@
 // skipped. Every number is rounded to float32 as it is read: that is what the GPU receives.
 #pragma once
 
+#include <filesystem>
 #include <istream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace envmap::cli {
@@ -25,5 +27,19 @@ std::vector<InputRow> readRows(std::istream& in, const std::string& source, int 
 
 // Rows from a path, or standard input for "-".
 std::vector<InputRow> readRowsFrom(const std::string& path, int columns);
+
+// Text from input as an error message shows it: quoted, at most 40 characters (then "..."),
+// control bytes and non-ASCII bytes as \xNN, so a message stays one short line.
+std::string shown(std::string_view text);
+
+// An output folder given as `option`: InputError when the path is empty, is a file, or sits
+// below a file. Creates nothing; createOutDir does, once every input has been checked.
+void checkOutDir(const std::filesystem::path& dir, const char* option);
+void createOutDir(const std::filesystem::path& dir, const char* option);
+// An output file given as `option`: InputError when it is empty, a folder, or its folder does
+// not exist.
+void checkOutFile(const std::filesystem::path& file, const char* option);
+// An input file: InputError when it does not exist or is a folder.
+void checkInFile(const std::filesystem::path& file, const char* what);
 
 }  // namespace envmap::cli

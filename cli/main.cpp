@@ -1,5 +1,6 @@
 // envmap-conform: the suite's command line.
 #include <cstdio>
+#include <filesystem>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -39,6 +40,15 @@ int main(int argc, char** argv) {
     return envmap::cli::kNotSupported;
   } catch (const envmap::DriverError& e) {
     fmt::print(stderr, "envmap-conform: driver error: {}\n", e.what());
+    return 1;
+  } catch (const envmap::cli::RecordRefused& e) {
+    fmt::print(stderr, "envmap-conform: error: {}\n", e.what());
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {  // a path given that cannot be used
+    fmt::print(stderr, "envmap-conform: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {  // never an abort: a one-line error
+    fmt::print(stderr, "envmap-conform: internal error: {}\n", e.what());
     return 1;
   }
   return 0;

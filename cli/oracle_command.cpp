@@ -9,6 +9,7 @@
 #include "envmap/cube.hpp"
 #include "envmap/reference.hpp"
 #include "input.hpp"
+#include "options.hpp"
 
 namespace envmap::cli {
 namespace {
@@ -67,7 +68,7 @@ void addSub(CLI::App& oracle, const char* name, const char* help, int columns, F
       ->capture_default_str();
   if (std::string(name) == "lookup")
     sub->add_option("--size", opt->size, "face size N in texels (N x N)")
-        ->check(CLI::Range(1, 1 << 15))
+        ->check(wholeIn(1, 1 << 15))
         ->capture_default_str();
   sub->callback([opt, columns, format] {
     const std::string csv = format(readRowsFrom(opt->input, columns), opt->size);

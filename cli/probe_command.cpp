@@ -8,6 +8,7 @@
 
 #include "envmap/driver.hpp"
 #include "input.hpp"
+#include "options.hpp"
 
 namespace envmap::cli {
 namespace {
@@ -93,7 +94,7 @@ void addProbeCommand(CLI::App& app) {
       ->check(CLI::IsMember(stageNames()))
       ->capture_default_str();
   sub->add_option("--size", opt->size, "cube face size N (N x N); faces is always 1x1")
-      ->check(CLI::Range(1, 1 << 14))
+      ->check(wholeIn(1, 1 << 14))
       ->capture_default_str();
   std::vector<std::string> methods;
   for (int m = 0; m < kMethodCount; ++m) methods.emplace_back(methodName(Method(m)));

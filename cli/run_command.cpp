@@ -5,7 +5,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <sys/prctl.h>
+
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -20,6 +23,7 @@
 #include "envmap/driver.hpp"
 #include "expectations.hpp"
 #include "input.hpp"
+#include "options.hpp"
 #include "junit.hpp"
 #include "methods.hpp"
 #include "probe_command.hpp"
@@ -71,10 +75,15 @@ class Progress {
 };
 
 std::pair<size_t, size_t> parseShard(const std::string& s) {
+  const size_t slash = s.find('/');
+  auto number = [&](std::string_view digits, size_t& out) {
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), out);
+    return !digits.empty() && ec == std::errc() && end == digits.data() + digits.size();
+  };
   size_t i = 0, n = 0;
-  char slash = 0;
-  if (std::sscanf(s.c_str(), "%zu%c%zu", &i, &slash, &n) != 3 || slash != '/' || n == 0 || i >= n)
-    throw InputError(fmt::format("--shard {}: expected I/N with 0 <= I < N", s));
+  if (slash == std::string::npos || !number(std::string_view(s).substr(0, slash), i) ||
+      !number(std::string_view(s).substr(slash + 1), n) || n == 0 || i >= n)
+    throw InputError(fmt::format("--shard {}: expected I/N with 0 <= I < N", shown(s)));
   return {i, n};
 }
 
@@ -96,6 +105,13 @@ struct Item {
 //   ENVMAP_INJECT_HANG   the worker stops responding there
 //   ENVMAP_INJECT_FAIL   a matching case's verdict is forced to fail, every run
 //   ENVMAP_INJECT_FLAKE  a matching case's first run is forced to fail, its rerun not
+// In a child: it is killed when this process dies, however it dies.
+void dieWithParent() {
+  const pid_t parent = getppid();
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) _exit(3);  // the parent died before the line above
+}
+
 bool injected(const char* hook, const std::string& id) {
   const char* glob = std::getenv(hook);
   return glob && matches(glob, id);
@@ -213,7 +229,7 @@ class Worker {
 class LineReader {
  public:
   explicit LineReader(int fd) : fd_(fd) {}
-  enum class Status { Line, Eof, Timeout };
+  enum class Status { Line, Eof, Timeout, Interrupted };
   Status next(std::string& line, std::chrono::seconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (true) {
@@ -225,6 +241,7 @@ class LineReader {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
           deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) return Status::Timeout;
+      if (interrupted) return Status::Interrupted;
       pollfd p{fd_, POLLIN, 0};
       const int ready = poll(&p, 1, int(std::min<int64_t>(left.count(), 200)));
       if (ready < 0 && errno == EINTR) continue;
@@ -256,6 +273,7 @@ std::vector<DriverOffer> discoverDrivers() {
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);
+    dieWithParent();
     json list = json::array();
     for (const DriverOffer& o : offeredDrivers())
       list.push_back({{"name", o.name}, {"device", o.device}, {"reason", o.reason}});
@@ -293,6 +311,7 @@ std::vector<DriverOffer> discoverDrivers() {
 int runAll(const Options& opt) {
   const auto [shard, shards] = parseShard(opt.shard);
   const fs::path out = opt.out;
+  checkOutDir(out, "--out");
 
   RunResults run;
   run.started = report::nowIso8601();
@@ -352,7 +371,11 @@ int runAll(const Options& opt) {
     throw InputError(fmt::format("no case matches --filter {}", fmt::join(opt.filters, " ")));
   if (opt.reverse)
     for (std::vector<Item>& items : work) std::reverse(items.begin(), items.end());
-  fs::create_directories(out);
+  // Every input is checked before anything is written.
+  std::vector<Expectations> expectations;
+  for (const std::string& name : drivers)
+    expectations.push_back(Expectations::load(opt.goldens, name));
+  createOutDir(out, "--out");
 
   // Every case is listed from the start as not run, so a run that stops early says so.
   std::vector<std::vector<size_t>> slot(drivers.size());  // item -> its index in run.cases
@@ -371,12 +394,18 @@ int runAll(const Options& opt) {
   save();
 
   Progress progress(total);
-  std::signal(SIGINT, [](int) { interrupted = true; });
+  // Ctrl-C or SIGTERM: the worker is stopped at once, the rest is marked interrupted, and
+  // results.json, junit.xml and the report are still written.
+  struct sigaction stop {};
+  stop.sa_handler = [](int) { interrupted = true; };
+  sigemptyset(&stop.sa_mask);
+  sigaction(SIGINT, &stop, nullptr);
+  sigaction(SIGTERM, &stop, nullptr);
   size_t done = 0;
   auto caseRecord = [&](size_t d, size_t k) -> CaseRecord& { return run.cases[slot[d][k]]; };
   for (size_t d = 0; d < drivers.size() && !interrupted; ++d) {
     const std::string& name = drivers[d];
-    const Expectations expect = Expectations::load(opt.goldens, name);
+    const Expectations& expect = expectations[d];
     bool identified = false;
     for (size_t next = 0; next < work[d].size() && !interrupted;) {
       int fds[2];
@@ -385,7 +414,9 @@ int runAll(const Options& opt) {
       const pid_t pid = fork();
       if (pid == 0) {  // the worker
         close(fds[0]);
+        dieWithParent();
         std::signal(SIGINT, SIG_IGN);  // the parent decides when to stop
+        std::signal(SIGTERM, SIG_IGN);
         Worker(fds[1], opt, expect).run(name, work[d], next);
         close(fds[1]);
         _exit(0);
@@ -399,7 +430,7 @@ int runAll(const Options& opt) {
         const auto status = reader.next(line, current != kNone ? std::chrono::seconds(opt.timeout)
                                                                : std::chrono::seconds(3600));
         if (status != LineReader::Status::Line) {
-          if (status == LineReader::Status::Timeout) kill(pid, SIGKILL);
+          if (status != LineReader::Status::Eof) kill(pid, SIGKILL);
           int exit = 0;
           waitpid(pid, &exit, 0);
           lost = status == LineReader::Status::Timeout ? "timeout" : exitDescription(exit);
@@ -471,6 +502,7 @@ int runAll(const Options& opt) {
         done += work[d].size() - next;
         break;
       }
+      if (interrupted) break;  // the item in progress stays not-run, marked interrupted below
       if (current == kNone) continue;  // the worker finished its items (or stopped between them)
       // The worker died or hung in item `lostItem`: record it, then go on after it.
       const size_t lostItem = current;
@@ -546,16 +578,16 @@ void addRunCommand(CLI::App& app) {
   sub->add_option("--stage", opt->stages, "stages (default: both)")
       ->check(CLI::IsMember(stageNames()));
   sub->add_option("--samples", opt->samples, "samples per random case")
-      ->check(CLI::Range(size_t(1), size_t(1) << 32))
+      ->check(wholeIn(1, uint64_t(1) << 32))
       ->capture_default_str();
   sub->add_flag("!--no-methods", opt->methods, "skip the method measurements");
   sub->add_option("--method-samples", opt->methodSamples, "samples per method measurement")
-      ->check(CLI::Range(size_t(1024), size_t(1) << 28))
+      ->check(wholeIn(1024, uint64_t(1) << 28))
       ->capture_default_str();
   sub->add_option("--method-repeats", opt->methodRepeats, "timed runs per method (the median)")
-      ->check(CLI::Range(1, 100))
+      ->check(wholeIn(1, 100))
       ->capture_default_str();
-  sub->add_option("--seed", opt->seed, "seed of the random cases")->capture_default_str();
+  sub->add_option("--seed", opt->seed, "seed of the random cases")->check(wholeIn(0, UINT64_MAX))->capture_default_str();
   sub->add_flag("--reverse", opt->reverse,
                 "run each driver's items in reverse order (verdicts must not change)");
   sub->add_option("--out", opt->out, "output folder")->capture_default_str();
@@ -565,7 +597,7 @@ void addRunCommand(CLI::App& app) {
                   "folder of <driver>-expected.txt and <driver>-flakes.txt")
       ->capture_default_str();
   sub->add_option("--timeout", opt->timeout, "seconds an item may take before its worker is killed")
-      ->check(CLI::Range(1, 86400))
+      ->check(wholeIn(1, 86400))
       ->capture_default_str();
   sub->callback([opt] {
     const int status = runAll(*opt);

@@ -25,6 +25,12 @@ struct RunFailed : std::runtime_error {
   int status;
 };
 
+// A command that refuses to go on with what it was given, for a reason that is not bad usage
+// (exit 1): e.g. recording a baseline from a run that did not complete.
+struct RecordRefused : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // The run itself: 0 when nothing failed it, else 1.
 int runAll(const Options& opt);
 

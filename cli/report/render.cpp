@@ -1,6 +1,7 @@
 #include "render.hpp"
 
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,6 +25,7 @@ std::optional<std::string> renderReport(const std::filesystem::path& resultsJson
   const pid_t pid = fork();
   if (pid < 0) return fmt::format("cannot start the report renderer: {}", std::strerror(errno));
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // the renderer dies with its parent
     execl(renderer.c_str(), renderer.c_str(), resultsJson.c_str(), outDir.c_str(),
           static_cast<char*>(nullptr));
     _exit(127);

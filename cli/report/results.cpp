@@ -131,21 +131,92 @@ nlohmann::json toJson(const RunResults& run) {
 
 namespace {
 
+// Checked reads: a results file is input, so every field is checked for its type and range,
+// and an error names the field.
+using nlohmann::json;
+
+const json& field(const json& j, const char* key) {
+  if (!j.is_object()) throw std::runtime_error(fmt::format("expected an object holding '{}'", key));
+  const auto it = j.find(key);
+  if (it == j.end()) throw std::runtime_error(fmt::format("'{}' is missing", key));
+  return *it;
+}
+
+// A whole number in [lo, hi].
+uint64_t whole(const json& v, const std::string& what, uint64_t hi = UINT64_MAX) {
+  uint64_t n = 0;
+  if (v.is_number_unsigned())
+    n = v.get<uint64_t>();
+  else if (v.is_number_integer() && v.get<int64_t>() >= 0)
+    n = uint64_t(v.get<int64_t>());
+  else if (v.is_number_float() && v.get<double>() >= 0 && v.get<double>() < 0x1p53 &&
+           std::floor(v.get<double>()) == v.get<double>())
+    n = uint64_t(v.get<double>());
+  else
+    throw std::runtime_error(
+        fmt::format("'{}' is {}, not a whole number >= 0", what, v.dump().substr(0, 40)));
+  if (n > hi) throw std::runtime_error(fmt::format("'{}' is {}, more than {}", what, n, hi));
+  return n;
+}
+uint64_t whole(const json& j, const char* key, uint64_t hi = UINT64_MAX) {
+  return whole(field(j, key), key, hi);
+}
+
+std::string text(const json& j, const char* key) {
+  const json& v = field(j, key);
+  if (!v.is_string())
+    throw std::runtime_error(fmt::format("'{}' is {}, not a string", key, v.dump().substr(0, 40)));
+  return v.get<std::string>();
+}
+std::string text(const json& j, const char* key, const std::string& otherwise) {
+  return j.is_object() && j.contains(key) ? text(j, key) : otherwise;
+}
+
+bool flag(const json& j, const char* key) {
+  const json& v = field(j, key);
+  if (!v.is_boolean()) throw std::runtime_error(fmt::format("'{}' is not true or false", key));
+  return v.get<bool>();
+}
+
+// Seconds: a finite number >= 0.
+double seconds(const json& j, const char* key) {
+  const json& v = field(j, key);
+  if (!v.is_number() || !(v.get<double>() >= 0.0) || !std::isfinite(v.get<double>()))
+    throw std::runtime_error(
+        fmt::format("'{}' is {}, not a time in seconds", key, v.dump().substr(0, 40)));
+  return v.get<double>();
+}
+
+const json& array(const json& j, const char* key) {
+  const json& v = field(j, key);
+  if (!v.is_array()) throw std::runtime_error(fmt::format("'{}' is not an array", key));
+  return v;
+}
+
+template <size_t N>
+void fixedArray(const json& j, const char* key, std::array<uint64_t, N>& out) {
+  const json& v = array(j, key);
+  if (v.size() != N)
+    throw std::runtime_error(fmt::format("'{}' has {} entries, not {}", key, v.size(), N));
+  for (size_t k = 0; k < N; ++k) out[k] = whole(v[k], key);
+}
+
 Verdict verdictFromName(const std::string& name) {
   for (int v = 0; v < kVerdictCount; ++v)
     if (verdictName(Verdict(v)) == name) return Verdict(v);
-  throw std::runtime_error("unknown verdict '" + name + "'");
+  throw std::runtime_error("unknown verdict '" + name.substr(0, 40) + "'");
 }
 
-std::array<uint64_t, kVerdictCount> countsFrom(const nlohmann::json& j) {
+std::array<uint64_t, kVerdictCount> countsFrom(const json& j) {
+  if (!j.is_object()) throw std::runtime_error("'counts' is not an object");
   std::array<uint64_t, kVerdictCount> c{};
-  for (const auto& [name, n] : j.items()) c[int(verdictFromName(name))] = n.get<uint64_t>();
+  for (const auto& [name, n] : j.items()) c[int(verdictFromName(name))] = whole(n, name);
   return c;
 }
 
 // A number, or "inf", "-inf", "nan"; null (how files before these words wrote an unbounded
 // error) reads as infinity.
-double numberFrom(const nlohmann::json& j) {
+double numberFrom(const json& j) {
   if (j.is_null()) return INFINITY;
   if (j.is_number()) return j.get<double>();
   if (j.is_string()) {
@@ -157,73 +228,95 @@ double numberFrom(const nlohmann::json& j) {
   throw std::runtime_error(
       fmt::format("{} is not a number, \"inf\", \"-inf\" or \"nan\"", j.dump().substr(0, 40)));
 }
+double numberFrom(const json& j, const char* key) {
+  try {
+    return numberFrom(field(j, key));
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("'{}': {}", key, e.what()));
+  }
+}
 
 template <typename T>
 T required(std::optional<T> v, const std::string& what) {
-  if (!v) throw std::runtime_error("unknown " + what);
+  if (!v) throw std::runtime_error("unknown " + what.substr(0, 60));
   return *v;
 }
 
-CaseRecord caseFromImpl(const nlohmann::json& j) {
+CaseRecord caseFromImpl(const json& j) {
   CaseRecord c;
-  c.driver = j.at("driver");
-  c.name = j.at("name");
-  c.what = j.value("what", "");
-  c.distanceUnit = j.value("distance_unit", "");
-  c.status = j.at("status");
-  c.reason = j.value("reason", "");
-  c.setup.kind =
-      required(probeFromName(j.at("probe").get<std::string>()), "probe " + j.at("probe").dump());
-  c.setup.stage =
-      required(stageFromName(j.at("stage").get<std::string>()), "stage " + j.at("stage").dump());
-  c.setup.method = required(methodFromName(j.at("method").get<std::string>()),
-                            "method " + j.at("method").dump());
-  c.setup.faceSize = j.at("face_size");
-  c.setup.seamless = j.at("seamless");
+  c.driver = text(j, "driver");
+  c.name = text(j, "name");
+  c.what = text(j, "what", "");
+  c.distanceUnit = text(j, "distance_unit", "");
+  c.status = text(j, "status");
+  c.reason = text(j, "reason", "");
+  c.setup.kind = required(probeFromName(text(j, "probe")), "probe " + text(j, "probe"));
+  c.setup.stage = required(stageFromName(text(j, "stage")), "stage " + text(j, "stage"));
+  c.setup.method = required(methodFromName(text(j, "method")), "method " + text(j, "method"));
+  c.setup.faceSize = int(whole(j, "face_size", 1u << 20));
+  if (c.setup.faceSize < 1) throw std::runtime_error("'face_size' is 0");
+  c.setup.seamless = flag(j, "seamless");
   CaseResult& r = c.result;
   r.name = c.name;
   r.setup = c.setup;
-  r.samples = j.at("samples");
-  r.counts = countsFrom(j.at("counts"));
-  r.maxBoundUnits = numberFrom(j.at("max_bound_units"));
-  r.maxUlps = numberFrom(j.at("max_ulps"));
-  r.maxTexels = numberFrom(j.at("max_texels"));
-  r.nondeterministic = j.value("nondeterministic", uint64_t(0));
-  r.positionDependent = j.value("position_dependent", uint64_t(0));
-  const nlohmann::json failures = j.value("failures", nlohmann::json::object());
-  for (const auto& [name, f] : failures.items()) {
-    int k = 1;
-    while (k < kFailureCount && failureName(Failure(k)) != name) ++k;
-    if (k == kFailureCount) throw std::runtime_error("unknown failure kind '" + name + "'");
-    r.failures[k] = f.at("count").get<uint64_t>();
-    r.failureWorst[k] = numberFrom(f.at("worst"));
+  r.samples = whole(j, "samples");
+  r.counts = countsFrom(field(j, "counts"));
+  r.maxBoundUnits = numberFrom(j, "max_bound_units");
+  r.maxUlps = numberFrom(j, "max_ulps");
+  r.maxTexels = numberFrom(j, "max_texels");
+  r.nondeterministic = j.contains("nondeterministic") ? whole(j, "nondeterministic") : 0;
+  r.positionDependent = j.contains("position_dependent") ? whole(j, "position_dependent") : 0;
+  if (j.contains("failures")) {
+    const json& failures = field(j, "failures");
+    if (!failures.is_object()) throw std::runtime_error("'failures' is not an object");
+    for (const auto& [name, f] : failures.items()) {
+      int k = 1;
+      while (k < kFailureCount && failureName(Failure(k)) != name) ++k;
+      if (k == kFailureCount)
+        throw std::runtime_error("unknown failure kind '" + name.substr(0, 40) + "'");
+      r.failures[k] = whole(f, "count");
+      r.failureWorst[k] = numberFrom(f, "worst");
+    }
   }
-  j.at("histograms").at("ulps").get_to(r.ulpHistogram);
-  j.at("histograms").at("bound_units").get_to(r.unitHistogram);
-  const auto& t = j.at("timings");
-  r.driver = {t.at("upload_s"), t.at("execute_s"), t.at("readback_s")};
-  r.oracleSeconds = t.at("oracle_s");
-  r.harnessSeconds = t.at("harness_s");
-  r.wallSeconds = t.at("wall_s");
-  for (const auto& w : j.at("worst"))
-    r.worst.push_back({w.at("index"),
-                       {verdictFromName(w.at("verdict")), numberFrom(w.at("bound_units")),
-                        numberFrom(w.at("ulps"))},
-                       w.at("detail")});
-  for (const auto& s : j.at("series"))
-    r.series.push_back({numberFrom(s.at("distance")), s.at("samples"), countsFrom(s.at("counts")),
-                        numberFrom(s.at("max_bound_units")), numberFrom(s.at("max_ulps")),
-                        s.at("nan_or_inf")});
-  j.at("notes").get_to(r.notes);
-  r.digest = std::stoull(j.value("digest", std::string("0")), nullptr, 16);
-  j.value("alternatives", nlohmann::json::array()).get_to(r.alternatives);
-  for (const auto& h : j.value("heat", nlohmann::json::array())) {
-    if (r.heat.cells.empty())
-      r.heat.cells.assign(size_t(3) * kFaceCount * kHeatBins * kHeatBins, 0);
-    r.heat.cells[((h[0].get<int>() * kFaceCount + h[1].get<int>()) * kHeatBins + h[2].get<int>()) *
-                     kHeatBins +
-                 h[3].get<int>()] = h[4];
+  fixedArray(field(j, "histograms"), "ulps", r.ulpHistogram);
+  fixedArray(field(j, "histograms"), "bound_units", r.unitHistogram);
+  const json& t = field(j, "timings");
+  r.driver = {seconds(t, "upload_s"), seconds(t, "execute_s"), seconds(t, "readback_s")};
+  r.oracleSeconds = seconds(t, "oracle_s");
+  r.harnessSeconds = seconds(t, "harness_s");
+  r.wallSeconds = seconds(t, "wall_s");
+  for (const json& w : array(j, "worst"))
+    r.worst.push_back({whole(w, "index"),
+                       {verdictFromName(text(w, "verdict")), numberFrom(w, "bound_units"),
+                        numberFrom(w, "ulps")},
+                       text(w, "detail")});
+  for (const json& s : array(j, "series"))
+    r.series.push_back({numberFrom(s, "distance"), whole(s, "samples"),
+                        countsFrom(field(s, "counts")), numberFrom(s, "max_bound_units"),
+                        numberFrom(s, "max_ulps"), whole(s, "nan_or_inf")});
+  for (const json& n : array(j, "notes")) {
+    if (!n.is_string()) throw std::runtime_error("'notes' holds a value that is not a string");
+    r.notes.push_back(n.get<std::string>());
   }
+  const std::string digest = text(j, "digest", "0");
+  if (digest.empty() || digest.size() > 16 ||
+      digest.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw std::runtime_error("'digest' is not 1 to 16 lowercase hex digits");
+  r.digest = std::stoull(digest, nullptr, 16);
+  if (j.contains("alternatives"))
+    for (const json& a : array(j, "alternatives")) r.alternatives.push_back(whole(a, "alternatives"));
+  if (j.contains("heat"))
+    for (const json& h : array(j, "heat")) {
+      if (!h.is_array() || h.size() != 5)
+        throw std::runtime_error("a 'heat' entry is not [class, face, t bin, s bin, n]");
+      const uint64_t cls = whole(h[0], "heat class", 2), face = whole(h[1], "heat face", 5),
+                     tb = whole(h[2], "heat t bin", kHeatBins - 1),
+                     sb = whole(h[3], "heat s bin", kHeatBins - 1),
+                     n = whole(h[4], "heat count", UINT32_MAX);
+      if (r.heat.cells.empty())
+        r.heat.cells.assign(size_t(3) * kFaceCount * kHeatBins * kHeatBins, 0);
+      r.heat.cells[((cls * kFaceCount + face) * kHeatBins + tb) * kHeatBins + sb] = uint32_t(n);
+    }
   return c;
 }
 
@@ -244,8 +337,8 @@ nlohmann::json identityToJson(const DriverIdentity& d) {
           {"sub_texel_precision_bits", d.subTexelPrecisionBits}};
 }
 DriverIdentity identityFromJson(const nlohmann::json& d) {
-  return {d.at("name"), d.at("api"), d.at("device"), d.at("driver_version"),
-          d.at("sub_texel_precision_bits")};
+  return {text(d, "name"), text(d, "api"), text(d, "device"), text(d, "driver_version"),
+          int(whole(d, "sub_texel_precision_bits", 32))};
 }
 
 nlohmann::json methodToJson(const MethodRecord& m) {
@@ -268,47 +361,76 @@ nlohmann::json methodToJson(const MethodRecord& m) {
 
 MethodRecord methodFromJson(const nlohmann::json& m) {
   MethodRecord rec;
-  rec.driver = m.at("driver");
+  rec.driver = text(m, "driver");
   MethodResult& r = rec.result;
-  r.operation = m.at("operation");
-  r.setup.method = required(methodFromName(m.at("method").get<std::string>()), "method");
-  r.setup.stage = required(stageFromName(m.at("stage").get<std::string>()), "stage");
+  r.operation = text(m, "operation");
+  r.setup.method = required(methodFromName(text(m, "method")), "method " + text(m, "method"));
+  r.setup.stage = required(stageFromName(text(m, "stage")), "stage " + text(m, "stage"));
   r.setup.kind = r.operation == "lookup" ? ProbeKind::Lookup
                                          : required(probeFromName(r.operation), "operation");
-  r.samples = m.at("samples");
-  r.driverSeconds = m.at("driver_s");
-  r.samplesPerSecond = m.at("samples_per_s");
-  r.maxUlps = numberFrom(m.at("max_ulps"));
-  r.p999Ulps = numberFrom(m.at("p999_ulps"));
-  r.maxBoundUnits = numberFrom(m.at("max_bound_units"));
-  r.p999BoundUnits = numberFrom(m.at("p999_bound_units"));
-  r.mismatchRate = m.at("mismatch_rate");
-  r.fails = m.at("fails");
-  r.qualityWarnings = m.at("quality_warnings");
+  r.samples = whole(m, "samples");
+  r.driverSeconds = seconds(m, "driver_s");
+  r.samplesPerSecond = numberFrom(m, "samples_per_s");
+  r.maxUlps = numberFrom(m, "max_ulps");
+  r.p999Ulps = numberFrom(m, "p999_ulps");
+  r.maxBoundUnits = numberFrom(m, "max_bound_units");
+  r.p999BoundUnits = numberFrom(m, "p999_bound_units");
+  r.mismatchRate = numberFrom(m, "mismatch_rate");
+  r.fails = whole(m, "fails");
+  r.qualityWarnings = whole(m, "quality_warnings");
   return rec;
 }
 
 RunResults fromJson(const nlohmann::json& j) {
-  if (j.value("schema", "") != "envmap-conform/results")
+  if (!j.is_object() || text(j, "schema", "") != "envmap-conform/results")
     throw std::runtime_error("not an envmap-conform results file");
-  if (j.value("version", 0) != kSchemaVersion)
+  if (!j.contains("version") || !j.at("version").is_number_integer() ||
+      j.at("version").get<int64_t>() != kSchemaVersion)
     throw std::runtime_error(fmt::format("results schema version {} (this build reads {})",
-                                         j.value("version", 0), kSchemaVersion));
+                                         j.value("version", nlohmann::json()).dump().substr(0, 20),
+                                         kSchemaVersion));
   RunResults run;
-  run.state = j.at("state");
-  run.started = j.value("started", "");
-  run.finished = j.value("finished", "");
-  run.options = j.value("options", nlohmann::json::object());
-  for (const auto& d : j.at("drivers")) run.drivers.push_back(identityFromJson(d));
-  for (const auto& u : j.at("unavailable"))
-    run.unavailable.emplace_back(u.at("name"), u.at("reason"));
-  for (const auto& c : j.at("cases")) run.cases.push_back(caseFromJson(c));
-  for (const auto& m : j.at("methods")) run.methods.push_back(methodFromJson(m));
-  run.comparisons = j.value("comparisons", nlohmann::json::array());
+  run.state = text(j, "state");
+  if (run.state != "running" && run.state != "complete" && run.state != "interrupted")
+    throw std::runtime_error("'state' is not running, complete or interrupted");
+  run.started = text(j, "started", "");
+  run.finished = text(j, "finished", "");
+  if (j.contains("options")) {
+    run.options = field(j, "options");
+    if (!run.options.is_object()) throw std::runtime_error("'options' is not an object");
+  }
+  for (const auto& d : array(j, "drivers")) run.drivers.push_back(identityFromJson(d));
+  for (const auto& u : array(j, "unavailable"))
+    run.unavailable.emplace_back(text(u, "name"), text(u, "reason"));
+  const json& cases = array(j, "cases");
+  for (size_t k = 0; k < cases.size(); ++k) try {
+      run.cases.push_back(caseFromJson(cases[k]));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("cases[{}]: {}", k, e.what()));
+    }
+  const json& methods = array(j, "methods");
+  for (size_t k = 0; k < methods.size(); ++k) try {
+      run.methods.push_back(methodFromJson(methods[k]));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("methods[{}]: {}", k, e.what()));
+    }
+  if (j.contains("comparisons")) {
+    run.comparisons = field(j, "comparisons");
+    if (!run.comparisons.is_array()) throw std::runtime_error("'comparisons' is not an array");
+    for (const json& c : run.comparisons) {  // compare.hpp's toJson
+      text(c, "baseline"), text(c, "driver"), text(c, "baseline_version"), text(c, "run_version");
+      if (!field(c, "counts").is_object())
+        throw std::runtime_error("comparisons: 'counts' is not an object");
+      for (const auto& [kind, n] : field(c, "counts").items()) whole(n, kind);
+      for (const json& ch : array(c, "cases")) text(ch, "id"), text(ch, "kind"), text(ch, "detail");
+    }
+  }
   return run;
 }
 
 RunResults readResults(const std::filesystem::path& path) {
+  if (std::filesystem::is_directory(path))
+    throw std::runtime_error(fmt::format("{}: is a directory, not a results file", path.string()));
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open", path.string()));
   try {

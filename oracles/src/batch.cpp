@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "envmap/cube.hpp"
 #include "envmap/float_bits.hpp"
 
 namespace envmap {
@@ -39,16 +40,7 @@ void markExactTexels(const glm::vec4* dirs, size_t dirStride, const glm::vec4* t
     // Table 8.19 (cube.hpp), as faceCoord evaluates it.
     const float sc = pick(xw, pick(neg, d.z, -d.z), pick(yw, d.x, pick(neg, -d.x, d.x)));
     const float tc = pick(yw, pick(neg, -d.z, d.z), -d.y);
-    const double ma = m;
-    const double u = 0.5 * (double(sc) / ma + 1.0) * size;
-    const double v = 0.5 * (double(tc) / ma + 1.0) * size;
-    int i = int(u), j = int(v);
-    i -= double(i) > u;
-    j -= double(j) > v;
-    i = i < 0 ? 0 : i;
-    i = i > size - 1 ? size - 1 : i;
-    j = j < 0 ? 0 : j;
-    j = j > size - 1 ? size - 1 : j;
+    const int i = exactTexelIndex(sc, m, size), j = exactTexelIndex(tc, m, size);
     // isDefinedDirection: finite, major axis at least FLT_MIN.
     const bool defined = finite(d.x) & finite(d.y) & finite(d.z) & (m >= float(kFloatMin));
     exact[s] =

@@ -120,8 +120,10 @@ int nearestIndex(double s, int size) {
 
 Texel nearestTexel(const glm::vec3& r, int size) {
   const Face f = selectFace(r);
-  const FaceCoord st = faceCoord(r, f);
-  return {f, nearestIndex(st.s, size), nearestIndex(st.t, size)};
+  const FaceRow& row = kFaceTable[int(f)];
+  const float ma = std::fabs(component(r, axisOf(f)));
+  return {f, exactTexelIndex(row.sSign * component(r, row.sAxis), ma, size),
+          exactTexelIndex(row.tSign * component(r, row.tAxis), ma, size)};
 }
 
 LookupPrecision LookupPrecision::strict() {

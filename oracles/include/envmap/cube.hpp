@@ -16,6 +16,8 @@
 // *bit* picks + or - (rz = -0.0 selects -Z); the acceptance set holds every tied face.
 #pragma once
 
+#include <cmath>
+
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -73,6 +75,21 @@ struct Texel {
   bool operator==(const Texel&) const = default;
 };
 int nearestIndex(double s, int size);              // floor(s * size), clamped to [0, size - 1]
+
+// The NEAREST index floor(s * size) for s = (sc / ma + 1) / 2 (Table 8.19, ma = |major| > 0),
+// exact for the float32 sc and ma, clamped to [0, size - 1]. Double arithmetic rounds s; where
+// that could move s * size across a whole number k, the sign of sc * size + ma * (size - 2k)
+// decides (both products are exact in double, and a sum's rounding keeps its sign): a
+// denormal sc just below 0 lands below the middle boundary, as exact arithmetic says.
+inline int exactTexelIndex(float sc, float ma, int size) {
+  const double u = 0.5 * (double(sc) / double(ma) + 1.0) * size;
+  int i = int(u);
+  i -= double(i) > u;  // floor, for u > -1
+  const double k = double(i) + (u - double(i) >= 0.5);  // the nearest whole number
+  if (std::fabs(u - k) < 0x1p-30)
+    i = int(k) - (double(sc) * size + double(ma) * (size - 2.0 * k) < 0.0);
+  return i < 0 ? 0 : i > size - 1 ? size - 1 : i;
+}
 Texel nearestTexel(const glm::vec3& r, int size);  // the exact reference texel
 
 // How far a conformant sampler's face coordinate may be from the exact one. Neither GL 4.6 §8.13

@@ -1,0 +1,44 @@
+// Checks shared by the commands' options (CLI11 validators: they see the text as typed).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "envmap/driver.hpp"
+
+namespace envmap::cli {
+
+// --driver: a backend (gl-osmesa, vulkan) or a full name (vulkan/swiftshader).
+inline CLI::Validator driverNameCheck() {
+  return CLI::Validator(
+      [](std::string& name) -> std::string {
+        if (knownDriverName(name)) return "";
+        return fmt::format("unknown driver '{}' (known: {}, or vulkan/<device>)",
+                           name.substr(0, 40), fmt::join(driverNames(), ", "));
+      },
+      "DRIVER");
+}
+
+// A whole number written in decimal digits, in [lo, hi]: no sign, no exponent, no fraction,
+// nothing after it, so "-1", "1e3" and "64x" are refused rather than read as something else.
+inline CLI::Validator wholeIn(uint64_t lo, uint64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        if (text.empty() || text.size() > 20 ||
+            text.find_first_not_of("0123456789") != std::string::npos)
+          return fmt::format("'{}' is not a whole number (decimal digits only)",
+                             text.substr(0, 40));
+        const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
+        if (errno == ERANGE || v < lo || v > hi) {
+          errno = 0;
+          return fmt::format("{} is not in {}..{}", text, lo, hi);
+        }
+        return "";
+      },
+      fmt::format("INT in [{} - {}]", lo, hi));
+}
+
+}  // namespace envmap::cli
