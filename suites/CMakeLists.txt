@@ -43,7 +43,7 @@ target_link_libraries(oracle_benchmark PRIVATE envmap_harness benchmark::benchma
 
 # The main job end to end: `run` on both drivers, its outputs, and the report in Chromium.
 add_executable(report_tests report/run_test.cpp report/regression_mechanics_test.cpp
-  report/trust_test.cpp)
+  report/trust_test.cpp report/hostile_input_test.cpp)
 target_link_libraries(report_tests PRIVATE fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(report_tests PRIVATE .)
 target_compile_definitions(report_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"

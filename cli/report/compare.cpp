@@ -70,6 +70,47 @@ std::string Comparison::summary() const {
   return s;
 }
 
+namespace {
+
+// A baseline is input: each case must hold what the comparison reads, in its types and ranges.
+void checkBaselineCases(const nlohmann::json& baseline, const std::string& file) {
+  const auto bad = [&](size_t k, const std::string& what) {
+    return std::runtime_error(fmt::format("{}: cases[{}]: {}", file, k, what));
+  };
+  if (!baseline.contains("cases") || !baseline.at("cases").is_array())
+    throw std::runtime_error(file + ": 'cases' is missing or not an array");
+  const nlohmann::json& cases = baseline.at("cases");
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const nlohmann::json& c = cases[k];
+    if (!c.is_object()) throw bad(k, "not an object");
+    for (const char* key : {"id", "status", "digest"})
+      if (!c.contains(key) || !c.at(key).is_string())
+        throw bad(k, fmt::format("'{}' is not a string", key));
+    if (!c.contains("samples") || !c.at("samples").is_number_unsigned())
+      throw bad(k, "'samples' is not a whole number >= 0");
+    if (!c.contains("counts") || !c.at("counts").is_object())
+      throw bad(k, "'counts' is not an object");
+    for (const auto& [name, n] : c.at("counts").items())
+      if (!n.is_number_unsigned())
+        throw bad(k, fmt::format("count '{}' is not a whole number >= 0", name.substr(0, 40)));
+    if (!c.contains("alternatives") || !c.at("alternatives").is_array())
+      throw bad(k, "'alternatives' is not an array");
+    uint64_t last = 0;
+    bool first = true;
+    for (const nlohmann::json& a : c.at("alternatives")) {
+      if (!a.is_number_unsigned())
+        throw bad(k,
+                  fmt::format("alternative {} is not a sample index >= 0", a.dump().substr(0, 40)));
+      if (!first && a.get<uint64_t>() <= last) throw bad(k, "'alternatives' is not ascending");
+      last = a.get<uint64_t>(), first = false;
+    }
+  }
+  if (!baseline.contains("driver") || !baseline.at("driver").is_object())
+    throw std::runtime_error(file + ": 'driver' is missing or not an object");
+}
+
+}  // namespace
+
 Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string& file,
                                const RunResults& run) {
   if (baseline.value("schema", "") != "envmap-conform/baseline")
@@ -77,9 +118,16 @@ Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string
   if (baseline.value("version", 0) != kBaselineVersion)
     throw std::runtime_error(fmt::format("{}: baseline version {} (this build reads {})", file,
                                          baseline.value("version", 0), kBaselineVersion));
+  checkBaselineCases(baseline, file);
   Comparison cmp;
   cmp.baseline = file;
-  const DriverIdentity base = identityFromJson(baseline.at("driver"));
+  const DriverIdentity base = [&] {
+    try {
+      return identityFromJson(baseline.at("driver"));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("{}: driver: {}", file, e.what()));
+    }
+  }();
   cmp.driver = base.name;
   cmp.baselineVersion = fmt::format("{} {}", base.device, base.driverVersion);
   for (const DriverIdentity& d : run.drivers)

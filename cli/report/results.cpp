@@ -142,8 +142,8 @@ const json& field(const json& j, const char* key) {
   return *it;
 }
 
-// A whole number in [lo, hi].
-uint64_t whole(const json& v, const std::string& what, uint64_t hi = UINT64_MAX) {
+// A whole number in [0, hi]; `what` names it in the error.
+uint64_t wholeValue(const json& v, const std::string& what, uint64_t hi = UINT64_MAX) {
   uint64_t n = 0;
   if (v.is_number_unsigned())
     n = v.get<uint64_t>();
@@ -159,7 +159,7 @@ uint64_t whole(const json& v, const std::string& what, uint64_t hi = UINT64_MAX)
   return n;
 }
 uint64_t whole(const json& j, const char* key, uint64_t hi = UINT64_MAX) {
-  return whole(field(j, key), key, hi);
+  return wholeValue(field(j, key), key, hi);
 }
 
 std::string text(const json& j, const char* key) {
@@ -198,7 +198,7 @@ void fixedArray(const json& j, const char* key, std::array<uint64_t, N>& out) {
   const json& v = array(j, key);
   if (v.size() != N)
     throw std::runtime_error(fmt::format("'{}' has {} entries, not {}", key, v.size(), N));
-  for (size_t k = 0; k < N; ++k) out[k] = whole(v[k], key);
+  for (size_t k = 0; k < N; ++k) out[k] = wholeValue(v[k], key);
 }
 
 Verdict verdictFromName(const std::string& name) {
@@ -210,7 +210,7 @@ Verdict verdictFromName(const std::string& name) {
 std::array<uint64_t, kVerdictCount> countsFrom(const json& j) {
   if (!j.is_object()) throw std::runtime_error("'counts' is not an object");
   std::array<uint64_t, kVerdictCount> c{};
-  for (const auto& [name, n] : j.items()) c[int(verdictFromName(name))] = whole(n, name);
+  for (const auto& [name, n] : j.items()) c[int(verdictFromName(name))] = wholeValue(n, name);
   return c;
 }
 
@@ -286,10 +286,10 @@ CaseRecord caseFromImpl(const json& j) {
   r.harnessSeconds = seconds(t, "harness_s");
   r.wallSeconds = seconds(t, "wall_s");
   for (const json& w : array(j, "worst"))
-    r.worst.push_back({whole(w, "index"),
-                       {verdictFromName(text(w, "verdict")), numberFrom(w, "bound_units"),
-                        numberFrom(w, "ulps")},
-                       text(w, "detail")});
+    r.worst.push_back(
+        {whole(w, "index"),
+         {verdictFromName(text(w, "verdict")), numberFrom(w, "bound_units"), numberFrom(w, "ulps")},
+         text(w, "detail")});
   for (const json& s : array(j, "series"))
     r.series.push_back({numberFrom(s, "distance"), whole(s, "samples"),
                         countsFrom(field(s, "counts")), numberFrom(s, "max_bound_units"),
@@ -304,15 +304,17 @@ CaseRecord caseFromImpl(const json& j) {
     throw std::runtime_error("'digest' is not 1 to 16 lowercase hex digits");
   r.digest = std::stoull(digest, nullptr, 16);
   if (j.contains("alternatives"))
-    for (const json& a : array(j, "alternatives")) r.alternatives.push_back(whole(a, "alternatives"));
+    for (const json& a : array(j, "alternatives"))
+      r.alternatives.push_back(wholeValue(a, "alternatives"));
   if (j.contains("heat"))
     for (const json& h : array(j, "heat")) {
       if (!h.is_array() || h.size() != 5)
         throw std::runtime_error("a 'heat' entry is not [class, face, t bin, s bin, n]");
-      const uint64_t cls = whole(h[0], "heat class", 2), face = whole(h[1], "heat face", 5),
-                     tb = whole(h[2], "heat t bin", kHeatBins - 1),
-                     sb = whole(h[3], "heat s bin", kHeatBins - 1),
-                     n = whole(h[4], "heat count", UINT32_MAX);
+      const uint64_t cls = wholeValue(h[0], "heat class", 2),
+                     face = wholeValue(h[1], "heat face", 5),
+                     tb = wholeValue(h[2], "heat t bin", kHeatBins - 1),
+                     sb = wholeValue(h[3], "heat s bin", kHeatBins - 1),
+                     n = wholeValue(h[4], "heat count", UINT32_MAX);
       if (r.heat.cells.empty())
         r.heat.cells.assign(size_t(3) * kFaceCount * kHeatBins * kHeatBins, 0);
       r.heat.cells[((cls * kFaceCount + face) * kHeatBins + tb) * kHeatBins + sb] = uint32_t(n);
@@ -421,7 +423,7 @@ RunResults fromJson(const nlohmann::json& j) {
       text(c, "baseline"), text(c, "driver"), text(c, "baseline_version"), text(c, "run_version");
       if (!field(c, "counts").is_object())
         throw std::runtime_error("comparisons: 'counts' is not an object");
-      for (const auto& [kind, n] : field(c, "counts").items()) whole(n, kind);
+      for (const auto& [kind, n] : field(c, "counts").items()) wholeValue(n, kind);
       for (const json& ch : array(c, "cases")) text(ch, "id"), text(ch, "kind"), text(ch, "detail");
     }
   }

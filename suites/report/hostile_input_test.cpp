@@ -1,0 +1,363 @@
+// Hostile input, table-driven: every bad option, file and results field gives one short line on
+// stderr naming the input and the problem, exit status 2 (1 where a run is refused), and
+// nothing new in or beside --out. Signals: Ctrl-C and SIGTERM stop a run within about a second
+// and still write its outputs; a killed parent takes its worker with it.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <thread>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_run.hpp"
+
+namespace envmap {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using test::runCli;
+using test::runShell;
+
+const fs::path& dir() {
+  static const fs::path d = [] {
+    const fs::path p = fs::path(testing::TempDir()) / fmt::format("envmap_hostile_{}", getpid());
+    fs::remove_all(p);
+    fs::create_directories(p / "goldens");
+    std::ofstream(p / "file") << "a file";
+    return p;
+  }();
+  return d;
+}
+
+// A small real results.json, made once, for the results-file mutations.
+const json& results() {
+  static const json r = [] {
+    const fs::path out = dir() / "good";
+    const test::CliRun run =
+        runCli(fmt::format("run --driver gl-osmesa --no-methods --samples 4096 --filter "
+                           "'lookup/texel-boundary-sweep' --filter 'random/lookup-64' --out '{}'",
+                           out.string()));
+    EXPECT_EQ(run.status, 0) << run.err;
+    std::ifstream in(out / "results.json");
+    return json::parse(in);
+  }();
+  return r;
+}
+
+std::string writeResults(const std::string& name, const std::function<void(json&)>& change) {
+  json r = results();
+  change(r);
+  const fs::path file = dir() / (name + ".json");
+  std::ofstream(file) << r.dump();
+  return file.string();
+}
+
+struct BadInput {
+  std::string name;
+  std::function<std::string()> args;  // the command line, made when the test runs
+  std::string says;                   // a part of the one-line error
+  int status = 2;
+  std::string stdinText = "";
+  std::string env = "";
+};
+
+class Hostile : public testing::TestWithParam<BadInput> {};
+
+TEST_P(Hostile, OneLineNamingTheProblemAndNothingWritten) {
+  const BadInput& b = GetParam();
+  const fs::path out = dir() / ("out-" + b.name);
+  std::string args = b.args();
+  for (size_t at; (at = args.find("OUT")) != std::string::npos;) args.replace(at, 3, out.string());
+  const test::CliRun r = runCli(args, b.stdinText, b.env);
+  EXPECT_EQ(r.status, b.status) << args << "\n" << r.out << r.err;
+  EXPECT_NE(r.err.find(b.says), std::string::npos) << args << "\nstderr: " << r.err;
+  const size_t errors = std::count(r.err.begin(), r.err.end(), '\n');
+  EXPECT_LE(errors, 1u) << "one line: " << r.err;
+  EXPECT_LT(r.err.size(), 400u) << "bounded: " << r.err.substr(0, 400);
+  for (char c : r.err) EXPECT_TRUE(c == '\n' || (unsigned char)c >= 0x20) << "raw control byte";
+  EXPECT_FALSE(fs::exists(out)) << "nothing written to --out";
+  for (const auto& e : fs::directory_iterator(dir()))
+    EXPECT_EQ(e.path().filename().string().rfind(".baseline-run", 0), std::string::npos)
+        << "left behind: " << e.path();
+}
+
+std::string quoted(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+const std::vector<BadInput> kBad = {
+    // Results files are input: every field checked.
+    {"heat-class",
+     [] {
+       return fmt::format("merge --out OUT {}", writeResults("heat-class", [](json& r) {
+                            r["cases"][0]["heat"] = json::parse("[[3,0,0,0,1]]");
+                          }));
+     },
+     "'heat class' is 3, more than 2"},
+    {"heat-face",
+     [] {
+       return fmt::format("merge --out OUT {}", writeResults("heat-face", [](json& r) {
+                            r["cases"][0]["heat"] = json::parse("[[0,1000000,0,0,1]]");
+                          }));
+     },
+     "'heat face' is 1000000, more than 5"},
+    {"heat-short",
+     [] {
+       return fmt::format("merge --out OUT {}", writeResults("heat-short", [](json& r) {
+                            r["cases"][0]["heat"] = json::parse("[[0]]");
+                          }));
+     },
+     "a 'heat' entry is not [class, face, t bin, s bin, n]"},
+    {"samples-1e30",
+     [] {
+       return fmt::format("merge --out OUT {}", writeResults("samples", [](json& r) {
+                            r["cases"][0]["samples"] = 1e30;
+                          }));
+     },
+     "'samples' is 1e+30, not a whole number"},
+    {"histogram-length",
+     [] {
+       return fmt::format("merge --out OUT {}", writeResults("hist", [](json& r) {
+                            r["cases"][0]["histograms"]["ulps"] = json::array({1, 2});
+                          }));
+     },
+     "'ulps' has 2 entries"},
+    {"record-from-bad",
+     [] {
+       return fmt::format(
+           "baseline record --driver gl-osmesa --from {} --out OUT",
+           writeResults("rec", [](json& r) { r["cases"][1]["counts"]["exact"] = -1; }));
+     },
+     "cases[1]: 'exact' is -1"},
+    {"comparisons-x",
+     [] {
+       return fmt::format("compare --baseline {} {}",
+                          (fs::path(ENVMAP_GOLDENS) / "gl-osmesa.json").string(),
+                          writeResults("cmp", [](json& r) { r["comparisons"] = "x"; }));
+     },
+     "'comparisons' is not an array"},
+    {"results-folder", [] { return fmt::format("merge --out OUT {}", quoted(dir())); },
+     "is a directory"},
+    // Baselines too.
+    {"baseline-negative",
+     [] {
+       std::ifstream in(fs::path(ENVMAP_GOLDENS) / "gl-osmesa.json");
+       json b = json::parse(in);
+       b["cases"][0]["alternatives"] = json::array({-1});
+       std::ofstream(dir() / "neg.json") << b.dump();
+       return fmt::format("compare --baseline {} {}", quoted(dir() / "neg.json"),
+                          writeResults("cmp2", [](json&) {}));
+     },
+     "alternative -1 is not a sample index"},
+    {"baseline-not-json",
+     [] {
+       std::ofstream(dir() / "broken.json") << "{ not json";
+       return fmt::format("compare --baseline {} {}", quoted(dir() / "broken.json"),
+                          writeResults("cmp3", [](json&) {}));
+     },
+     "broken.json: [json.exception.parse_error"},
+    // Output paths, checked before anything runs.
+    {"out-file", [] { return fmt::format("run --out {}", quoted(dir() / "file")); },
+     "is a file, not a folder"},
+    {"out-below-file", [] { return fmt::format("run --out {}", quoted(dir() / "file/sub")); },
+     "is a file, not a folder"},
+    {"out-empty", [] { return std::string("run --out ''"); }, "an empty path is not a folder"},
+    {"merge-out-file",
+     [] {
+       return fmt::format("merge --out {} {}", quoted(dir() / "file"),
+                          writeResults("m", [](json&) {}));
+     },
+     "is a file, not a folder"},
+    {"bench-json-folder",
+     [] {
+       return fmt::format("bench --driver gl-osmesa --samples 1024 --repeats 1 --json {}",
+                          quoted(dir() / "missing/b.json"));
+     },
+     "does not exist"},
+    {"record-out-folder",
+     [] { return fmt::format("baseline record --driver gl-osmesa --out {}", quoted(dir())); },
+     "is a folder, not a file"},
+    {"record-samples-0",
+     [] { return std::string("baseline record --driver gl-osmesa --samples 0 --out OUT"); },
+     "--samples: 0 is not in 1.."},
+    {"record-nothing",
+     [] {
+       return fmt::format("baseline record --driver gl-osmesa --filter 'nothing*' --out {}",
+                          quoted(dir() / "b.json"));
+     },
+     "no case matches"},
+    // A run that did not complete is no baseline.
+    {"record-crashed",
+     [] {
+       return fmt::format(
+           "baseline record --driver gl-osmesa --filter 'lookup/texel-boundaries-2' --out {}",
+           quoted(dir() / "crashed.json"));
+     },
+     "no baseline written", 1, "", "ENVMAP_INJECT_CRASH='*'"},
+    // Goldens: validated before results.json is written.
+    {"expected-status",
+     [] {
+       std::ofstream(dir() / "goldens/gl-osmesa-expected.txt") << "gl-osmesa.x.fragment,Broken\n";
+       return fmt::format("run --driver gl-osmesa --goldens {} --out OUT",
+                          quoted(dir() / "goldens"));
+     },
+     "gl-osmesa-expected.txt:1: 'gl-osmesa.x.fragment,Broken': expected 'test,Status'"},
+    {"expected-empty-name",
+     [] {
+       std::ofstream(dir() / "goldens/gl-osmesa-expected.txt") << ",Fail\n";
+       return fmt::format("run --driver gl-osmesa --goldens {} --out OUT",
+                          quoted(dir() / "goldens"));
+     },
+     "the test name is empty"},
+    {"flake-backtracking",
+     [] {
+       fs::remove(dir() / "goldens/gl-osmesa-expected.txt");
+       std::ofstream(dir() / "goldens/gl-osmesa-flakes.txt") << "vulkan.**.compute\n";
+       return fmt::format("run --driver gl-osmesa --goldens {} --out OUT",
+                          quoted(dir() / "goldens"));
+     },
+     "gl-osmesa-flakes.txt:1: not a regular expression: 'bad repetition operator: **'"},
+    {"flake-nesting",
+     [] {
+       std::ofstream(dir() / "goldens/gl-osmesa-flakes.txt")
+           << std::string(100000, '(') << std::string(100000, ')') << "\n";
+       return fmt::format("run --driver gl-osmesa --goldens {} --out OUT",
+                          quoted(dir() / "goldens"));
+     },
+     "gl-osmesa-flakes.txt:1: a line of 200000 bytes (at most 1000)"},
+    {"expected-folder",
+     [] {
+       fs::remove(dir() / "goldens/gl-osmesa-flakes.txt");
+       fs::create_directories(dir() / "goldens/gl-osmesa-expected.txt");
+       return fmt::format("run --driver gl-osmesa --goldens {} --out OUT",
+                          quoted(dir() / "goldens"));
+     },
+     "is a folder, not a file"},
+    // Numbers: whole, in range, nothing after them.
+    {"seed-negative", [] { return std::string("run --seed -1 --out OUT"); },
+     "--seed: '-1' is not a whole number"},
+    {"seed-huge", [] { return std::string("run --seed 99999999999999999999999 --out OUT"); },
+     "is not a whole number"},
+    {"shard-junk", [] { return std::string("run --shard 0/1junk --out OUT"); },
+     "--shard '0/1junk': expected I/N"},
+    {"size-word", [] { return std::string("oracle lookup --size abc -"); },
+     "--size: 'abc' is not a whole number"},
+    {"size-exponent", [] { return std::string("oracle lookup --size 1e3 -"); },
+     "--size: '1e3' is not a whole number"},
+    {"size-range", [] { return std::string("oracle lookup --size 100000 -"); },
+     "--size: 100000 is not in 1..32768"},
+    // Input lines.
+    {"input-folder", [] { return fmt::format("oracle lookup {}", quoted(dir())); },
+     "is a folder, not a file"},
+    {"huge-token", [] { return std::string("oracle lookup -"); }, "<stdin>:1: 'xxxxxxxx", 2,
+     std::string(1 << 20, 'x') + " 1 2\n"},
+    {"control-bytes", [] { return std::string("oracle lookup -"); },
+     "<stdin>:1: '\\x01\\x1b[2J' is not a number", 2, "\x01\x1b[2J 1 2\n"},
+    {"nul-byte", [] { return std::string("oracle reflect -"); },
+     "<stdin>:2: '7\\x00x' is not a number", 2, std::string("1 2 3 4 5 6\n7\0x 1 2 3 4 5\n", 26)},
+};
+
+INSTANTIATE_TEST_SUITE_P(Inputs, Hostile, testing::ValuesIn(kBad), [](const auto& info) {
+  std::string n = info.param.name;
+  for (char& c : n)
+    if (c == '-') c = '_';
+  return n;
+});
+
+// A byte-order mark before the first expectation does not hide it.
+TEST(HostileFiles, AByteOrderMarkIsSkipped) {
+  const fs::path goldens = dir() / "bom";
+  fs::create_directories(goldens);
+  std::ofstream(goldens / "gl-osmesa-expected.txt")
+      << "\xEF\xBB\xBFgl-osmesa.lookup.texel-boundaries-2.fragment,Fail\n";
+  const test::CliRun r =
+      runCli(fmt::format("run --driver gl-osmesa --no-methods --stage fragment --filter "
+                         "'lookup/texel-boundaries-2' --goldens {} --out {}",
+                         quoted(goldens), quoted(dir() / "bom-out")),
+             "", "ENVMAP_INJECT_FAIL='*'");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("expected-fail"), std::string::npos) << r.out;
+}
+
+// Runs `run` in a child, waits for `ready` in its results, sends `sig`.
+struct Running {
+  pid_t pid;
+  fs::path out;
+  Running(const std::string& name, const std::string& hang) : out(dir() / name) {
+    pid = fork();
+    if (pid == 0) {
+      setenv("ENVMAP_INJECT_HANG", hang.c_str(), 1);
+      const int null = open("/dev/null", O_WRONLY);
+      dup2(null, 1);
+      execl(ENVMAP_CLI, ENVMAP_CLI, "run", "--driver", "gl-osmesa", "--no-methods", "--filter",
+            "lookup/texel-boundaries-*", "--out", out.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  // The worker: the child of the run that is not the renderer.
+  pid_t worker() const {
+    for (int k = 0; k < 300; ++k) {
+      const test::CliRun r = runShell(fmt::format("pgrep -P {}", pid));
+      if (r.status == 0) return pid_t(std::stol(r.out));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return 0;
+  }
+};
+
+bool alive(pid_t p) {
+  return kill(p, 0) == 0;
+}
+
+TEST(Signals, InterruptAndTerminateStopWithinASecondAndWriteTheOutputs) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    Running run(fmt::format("signal-{}", sig), "gl-osmesa.lookup.texel-boundaries-64.*");
+    const pid_t worker = run.worker();
+    ASSERT_NE(worker, 0);
+    // Wait until the worker hangs in its item: results.json lists a finished case.
+    for (int k = 0; k < 300 && !fs::exists(run.out / "results.json"); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    const auto sent = std::chrono::steady_clock::now();
+    kill(run.pid, sig);
+    int status = 0;
+    waitpid(run.pid, &status, 0);
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+    EXPECT_LT(took, 5.0) << "signal " << sig;  // about a second; the report takes its share
+    EXPECT_EQ(WEXITSTATUS(status), 1);
+    std::ifstream in(run.out / "results.json");
+    const json r = json::parse(in);
+    EXPECT_EQ(r.at("state"), "interrupted");
+    EXPECT_TRUE(fs::exists(run.out / "junit.xml"));
+    EXPECT_TRUE(fs::exists(run.out / "report.html"));
+    EXPECT_FALSE(alive(worker)) << "the worker is gone";
+  }
+}
+
+TEST(Signals, AKilledRunTakesItsWorkerWithIt) {
+  Running run("killed", "*");
+  const pid_t worker = run.worker();
+  ASSERT_NE(worker, 0);
+  kill(run.pid, SIGKILL);
+  waitpid(run.pid, nullptr, 0);
+  bool gone = false;
+  for (int k = 0; k < 100 && !gone; ++k) {
+    gone = !alive(worker) ||
+           runShell(fmt::format("ps -o stat= -p {}", worker)).out.find('Z') != std::string::npos;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(gone) << "worker " << worker << " outlived its parent";
+}
+
+}  // namespace
+}  // namespace envmap
