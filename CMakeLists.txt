@@ -9,6 +9,15 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -fno-math-errno)  # sqrt() as one instruction, no errno
 
+# The sanitizer configuration (ci/test --sanitize): AddressSanitizer and UndefinedBehavior-
+# Sanitizer on every target, and with clang the libFuzzer targets (suites/fuzz/).
+option(ENVMAP_SANITIZE "build with ASan and UBSan" OFF)
+if(ENVMAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Every layer's dependencies are found here, once.
 find_package(glm REQUIRED)
 find_package(fmt REQUIRED)

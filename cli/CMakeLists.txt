@@ -1,9 +1,15 @@
 add_subdirectory(report)
 
+# What the command line reads (input lines, expectations and flakes), a library of its own so
+# that the fuzz targets (suites/fuzz/) test the same code.
+add_library(envmap_cli_inputs STATIC input.cpp expectations.cpp)
+target_include_directories(envmap_cli_inputs PUBLIC .)
+target_link_libraries(envmap_cli_inputs PUBLIC envmap_drivers PkgConfig::RE2 PRIVATE fmt::fmt)
+
 # The envmap-conform command line, built as build/envmap-conform.
-add_executable(envmap-conform main.cpp input.cpp oracle_command.cpp probe_command.cpp bench_command.cpp
-  run_command.cpp expectations.cpp baseline_command.cpp)
-target_link_libraries(envmap-conform PRIVATE envmap_drivers envmap_results envmap_harness envmap_oracles CLI11::CLI11 fmt::fmt
-  nlohmann_json::nlohmann_json PkgConfig::RE2)
+add_executable(envmap-conform main.cpp oracle_command.cpp probe_command.cpp bench_command.cpp
+  run_command.cpp baseline_command.cpp)
+target_link_libraries(envmap-conform PRIVATE envmap_cli_inputs envmap_drivers envmap_results
+  envmap_harness envmap_oracles CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 set_target_properties(envmap-conform PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_dependencies(envmap-conform envmap-conform-report)  # run, compare and merge render with it

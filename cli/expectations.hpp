@@ -36,6 +36,9 @@ struct Expectations {
   // Both files of `driver` in `dir`; a file that does not exist expects nothing. A malformed
   // line is an InputError naming the file and line.
   static Expectations load(const std::filesystem::path& dir, const std::string& driver);
+  // The same from the two files' text, named `expected` and `flakes` in errors.
+  static Expectations parse(const std::string& expectedText, const std::string& expected,
+                            const std::string& flakesText, const std::string& flakes);
 
   bool knownFlake(const std::string& test) const;
   // The status a test ends with, given what it did; `note` says why when it changes.

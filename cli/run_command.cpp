@@ -23,9 +23,9 @@
 #include "envmap/driver.hpp"
 #include "expectations.hpp"
 #include "input.hpp"
-#include "options.hpp"
 #include "junit.hpp"
 #include "methods.hpp"
+#include "options.hpp"
 #include "probe_command.hpp"
 #include "render.hpp"
 #include "results.hpp"
@@ -147,7 +147,10 @@ class Worker {
       const Item& item = items[k];
       const std::string id = item.id(driverName);
       send({{"event", "start"}, {"item", k}});
-      if (injected("ENVMAP_INJECT_CRASH", id)) std::raise(SIGSEGV);
+      if (injected("ENVMAP_INJECT_CRASH", id)) {
+        std::signal(SIGSEGV, SIG_DFL);  // a crash as a driver's would be, whoever handles SEGV
+        std::raise(SIGSEGV);
+      }
       while (injected("ENVMAP_INJECT_HANG", id)) std::this_thread::sleep_for(std::chrono::hours(1));
       if (!item.spec) {
         json j = {{"event", "method"}, {"item", k}};
@@ -309,7 +312,8 @@ std::vector<DriverOffer> discoverDrivers() {
 }  // namespace
 
 int runAll(const Options& opt) {
-  const auto [shard, shards] = parseShard(opt.shard);
+  const std::pair<size_t, size_t> shardOf = parseShard(opt.shard);
+  const size_t shard = shardOf.first, shards = shardOf.second;
   const fs::path out = opt.out;
   checkOutDir(out, "--out");
 
@@ -340,12 +344,14 @@ int runAll(const Options& opt) {
     if (!name) throw NotSupported(fmt::format("driver {}: {}", requested, why));
     if (std::find(drivers.begin(), drivers.end(), *name) == drivers.end()) drivers.push_back(*name);
   }
-  if (opt.drivers.empty())
-    for (const DriverOffer& o : offers)
+  if (opt.drivers.empty()) {
+    for (const DriverOffer& o : offers) {
       if (o.reason.empty())
         drivers.push_back(o.name);
       else
         run.unavailable.emplace_back(o.name, o.reason);
+    }
+  }
   std::vector<std::vector<Item>> work(drivers.size());
   size_t index = 0, total = 0;
   for (size_t d = 0; d < drivers.size(); ++d) {
@@ -587,7 +593,9 @@ void addRunCommand(CLI::App& app) {
   sub->add_option("--method-repeats", opt->methodRepeats, "timed runs per method (the median)")
       ->check(wholeIn(1, 100))
       ->capture_default_str();
-  sub->add_option("--seed", opt->seed, "seed of the random cases")->check(wholeIn(0, UINT64_MAX))->capture_default_str();
+  sub->add_option("--seed", opt->seed, "seed of the random cases")
+      ->check(wholeIn(0, UINT64_MAX))
+      ->capture_default_str();
   sub->add_flag("--reverse", opt->reverse,
                 "run each driver's items in reverse order (verdicts must not change)");
   sub->add_option("--out", opt->out, "output folder")->capture_default_str();

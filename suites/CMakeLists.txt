@@ -70,3 +70,8 @@ target_compile_definitions(validation_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:en
   ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
 add_dependencies(validation_tests envmap-conform)
 gtest_discover_tests(validation_tests PROPERTIES LABELS validation)
+
+# libFuzzer targets: only with clang in the sanitizer configuration (ci/test --sanitize).
+if(ENVMAP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_subdirectory(fuzz)
+endif()

@@ -113,11 +113,13 @@ void checkBaselineCases(const nlohmann::json& baseline, const std::string& file)
 
 Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string& file,
                                const RunResults& run) {
-  if (baseline.value("schema", "") != "envmap-conform/baseline")
+  if (!baseline.is_object() || !baseline.contains("schema") ||
+      baseline.at("schema") != "envmap-conform/baseline")
     throw std::runtime_error(file + ": not an envmap-conform baseline");
-  if (baseline.value("version", 0) != kBaselineVersion)
-    throw std::runtime_error(fmt::format("{}: baseline version {} (this build reads {})", file,
-                                         baseline.value("version", 0), kBaselineVersion));
+  if (!baseline.contains("version") || baseline.at("version") != kBaselineVersion)
+    throw std::runtime_error(fmt::format(
+        "{}: baseline version {} (this build reads {})", file,
+        baseline.value("version", nlohmann::json()).dump().substr(0, 20), kBaselineVersion));
   checkBaselineCases(baseline, file);
   Comparison cmp;
   cmp.baseline = file;

@@ -55,15 +55,24 @@ inline void unitVector(uint32_t hu, uint32_t hv, float* out) {
 
 // `per` unit vectors for each of samples [first, first + n), into f (4 floats each). Built
 // for AVX2 and baseline x86-64 like the oracle's batch kernels; the same floats either way.
+// (clang multiversions no templates: one clone per count, each inlining the loop.)
 template <int per>
-__attribute__((target_clones("avx2", "default"))) void unitVectors(uint32_t key, uint64_t first,
-                                                                   size_t n, float* f) {
+__attribute__((always_inline)) inline void unitVectors(uint32_t key, uint64_t first, size_t n,
+                                                       float* f) {
   for (size_t k = 0; k < n; ++k) {
     const uint64_t s = first + k;
     const uint32_t base = hash32(key ^ hash32(uint32_t(s >> 30))) + uint32_t(s) * 4u;
     for (int v = 0; v < per; ++v)
       unitVector(hash32(base + 2u * v), hash32(base + 2u * v + 1u), f + 4 * (per * k + v));
   }
+}
+__attribute__((target_clones("avx2", "default"))) void oneUnitVector(uint32_t key, uint64_t first,
+                                                                     size_t n, float* f) {
+  unitVectors<1>(key, first, n, f);
+}
+__attribute__((target_clones("avx2", "default"))) void twoUnitVectors(uint32_t key, uint64_t first,
+                                                                      size_t n, float* f) {
+  unitVectors<2>(key, first, n, f);
 }
 
 }  // namespace
@@ -73,9 +82,9 @@ void randomInputs(ProbeKind kind, uint64_t seed, size_t first, std::span<const f
   const size_t per = inputVec4s(kind), n = out.size() / per;
   const uint32_t key = hash32(uint32_t(seed) ^ hash32(uint32_t(seed >> 32) + 0x9e3779b9u));
   if (per == 1)
-    unitVectors<1>(key, first, n, &out[0].x);
+    oneUnitVector(key, first, n, &out[0].x);
   else
-    unitVectors<2>(key, first, n, &out[0].x);
+    twoUnitVectors(key, first, n, &out[0].x);
   if ((kind != ProbeKind::Refract && kind != ProbeKind::EnvmapRefract) || etas.empty()) return;
   for (size_t k = 0, e = first % etas.size(); k < n; ++k, e = e + 1 == etas.size() ? 0 : e + 1)
     out[k * per].w = etas[e];

@@ -34,7 +34,8 @@ nlohmann::json readJson(const fs::path& file) {
 // id -> "status digest" of every case that ran.
 std::map<std::string, std::string> verdicts(const fs::path& results) {
   std::map<std::string, std::string> out;
-  for (const auto& c : readJson(results).at("cases"))
+  const nlohmann::json all = readJson(results);
+  for (const auto& c : all.at("cases"))
     if (c.at("status") != "skipped")
       out[c.at("id")] = c.at("status").get<std::string>() + " " + c.at("digest").get<std::string>();
   return out;

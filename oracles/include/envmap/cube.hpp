@@ -74,7 +74,7 @@ struct Texel {
   int i, j;
   bool operator==(const Texel&) const = default;
 };
-int nearestIndex(double s, int size);              // floor(s * size), clamped to [0, size - 1]
+int nearestIndex(double s, int size);  // floor(s * size), clamped to [0, size - 1]
 
 // The NEAREST index floor(s * size) for s = (sc / ma + 1) / 2 (Table 8.19, ma = |major| > 0),
 // exact for the float32 sc and ma, clamped to [0, size - 1]. Double arithmetic rounds s; where
@@ -82,9 +82,10 @@ int nearestIndex(double s, int size);              // floor(s * size), clamped t
 // decides (both products are exact in double, and a sum's rounding keeps its sign): a
 // denormal sc just below 0 lands below the middle boundary, as exact arithmetic says.
 inline int exactTexelIndex(float sc, float ma, int size) {
-  const double u = 0.5 * (double(sc) / double(ma) + 1.0) * size;
+  double u = 0.5 * (double(sc) / double(ma) + 1.0) * size;
+  u = u > -1.0 ? (u < size + 1.0 ? u : size + 1.0) : -1.0;  // NaN too: a defined int below
   int i = int(u);
-  i -= double(i) > u;  // floor, for u > -1
+  i -= double(i) > u;                                   // floor, for u > -1
   const double k = double(i) + (u - double(i) >= 0.5);  // the nearest whole number
   if (std::fabs(u - k) < 0x1p-30)
     i = int(k) - (double(sc) * size + double(ma) * (size - 2.0 * k) < 0.0);

@@ -1,0 +1,18 @@
+# libFuzzer targets, in the sanitizer configuration with clang: the input-line parser, the
+# expectations and flakes loader, the results and baseline readers. Each ctest (label fuzz)
+# fuzzes for ENVMAP_FUZZ_SECONDS from its committed seed corpus (corpus/<target>/); what it
+# finds goes to a scratch folder in the build tree, never into the committed corpus.
+set(ENVMAP_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz test runs")
+foreach(target input_lines expectations results baseline)
+  add_executable(fuzz_${target} ${target}.cpp)
+  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_${target} PRIVATE envmap_cli_inputs envmap_results
+    nlohmann_json::nlohmann_json)
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/found_${target})
+  add_test(NAME fuzz.${target}
+    COMMAND sh -c "mkdir -p '${scratch}' && exec '$<TARGET_FILE:fuzz_${target}>' \
+-max_total_time=${ENVMAP_FUZZ_SECONDS} -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
+-print_final_stats=1 '${scratch}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}'")
+  set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz)
+endforeach()
