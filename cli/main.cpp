@@ -9,6 +9,7 @@
 #include "bench_command.hpp"
 #include "envmap/driver.hpp"
 #include "input.hpp"
+#include "judge_command.hpp"
 #include "oracle_command.hpp"
 #include "probe_command.hpp"
 #include "run_command.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   envmap::cli::addBenchCommand(app);
   envmap::cli::addRunCommand(app);
   envmap::cli::addBaselineCommands(app);
+  envmap::cli::addJudgeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

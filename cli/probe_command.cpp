@@ -31,17 +31,6 @@ std::vector<glm::vec4> packInputs(ProbeKind kind, const std::vector<InputRow>& r
   return in;
 }
 
-std::string header(ProbeKind kind) {
-  const int columns = inputColumns(kind);
-  std::string h = columns == 3 ? "x,y,z" : "ix,iy,iz,nx,ny,nz";
-  if (columns == 7) h += ",eta";
-  if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";
-  if (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) h += ",tx,ty,tz";
-  if (filtersLinear(kind)) return h + ",r,g,b,a\n";
-  if (samplesCube(kind)) h += ",face,i,j";
-  return h + "\n";
-}
-
 std::string texelColumns(ProbeKind kind, const glm::vec4& v, int size) {
   const std::optional<Texel> t = decodeTexel(kind, v, size);
   if (!t) return "none,,";  // not a value the cube map holds
@@ -62,7 +51,7 @@ void runProbe(const Options& opt) {
   std::vector<glm::vec4> out(rows.size() * outputVec4s(kind));
   if (!rows.empty()) start.driver->run(setup, in, out);
 
-  std::string csv = header(kind);
+  std::string csv = probeCsvHeader(kind) + "\n";
   const int size = cubeSize(kind, opt.size), per = outputVec4s(kind);
   for (size_t s = 0; s < rows.size(); ++s) {
     for (size_t c = 0; c < rows[s].values.size(); ++c)
@@ -81,6 +70,17 @@ void runProbe(const Options& opt) {
 }
 
 }  // namespace
+
+std::string probeCsvHeader(ProbeKind kind) {
+  const int columns = inputColumns(kind);
+  std::string h = columns == 3 ? "x,y,z" : "ix,iy,iz,nx,ny,nz";
+  if (columns == 7) h += ",eta";
+  if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";
+  if (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) h += ",tx,ty,tz";
+  if (filtersLinear(kind)) return h + ",r,g,b,a";
+  if (samplesCube(kind)) h += ",face,i,j";
+  return h;
+}
 
 void addProbeCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();

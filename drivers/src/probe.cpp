@@ -131,6 +131,12 @@ std::optional<Texel> decodeFaceColour(const glm::vec4& v) {
   return Texel{Face(f), 0, 0};
 }
 
+glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int size) {
+  if (k != ProbeKind::Faces) return glm::vec4(texelIdValue(t, size));
+  const auto& c = kSeedColours[int(t.face)];
+  return {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f, 1.0f};
+}
+
 std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size) {
   return k == ProbeKind::Faces ? decodeFaceColour(v) : decodeTexelId(v, size);
 }

@@ -1,5 +1,7 @@
 // `envmap-conform probe` against the driver(s) of this executable: a user asking a driver
 // about a few directions gets the driver's own answers, one row per input line, in order.
+#include <unistd.h>
+
 #include <fstream>
 #include <string>
 
@@ -61,6 +63,48 @@ std::string name(const testing::TestParamInfo<ProbeCliTest::ParamType>& info) {
   for (char& c : n)
     if (c == '-') c = '_';
   return n;
+}
+
+// `judge` on what `probe` printed: every probe's readbacks from this driver pass; each
+// deliberately altered row is caught and named by its line.
+TEST_P(ProbeCliTest, JudgeTakesWhatProbePrintedAndCatchesAlteredRows) {
+  const std::string directions = "-4 3 -1\n0.1 0.2 1\n-0.2 -0.9 0.4\n";
+  const std::string pairs = "0.2 -1 0.1  0 1 0\n-0.6 -0.8 0  0 1 0\n0.3 0.4 -0.866  0 0 1\n";
+  const std::string refracting =
+      "0.2 -1 0.1  0 1 0  0.75\n-0.6 -0.8 0  0 1 0  1.5\n0.9 -0.1 0  0 1 0  1.5\n";
+  struct Probe {
+    const char* name;
+    const std::string& input;
+    std::string alter, to;  // the text in the last row to replace, and its replacement
+  };
+  const Probe probes[] = {{"lookup", directions, "-Y", "+Y"},
+                          {"faces", directions, "-Y", "+X"},
+                          {"reflect", pairs, "0.866", "0.9"},
+                          {"refract", refracting, ",0,0,0", ",0,0.5,0"},
+                          {"envmap-reflect", pairs, "+Z", "-Z"},
+                          {"envmap-refract", refracting, ",0,0,0,", ",0,0.5,0,"},
+                          {"linear", directions, ",1\n", ",0.5\n"},
+                          {"linear-corners", directions, ",1\n", ",0.5\n"}};
+  const std::string dir = testing::TempDir();
+  for (const Probe& p : probes) {
+    const std::string csv = probe(p.name, p.input, 8);
+    const std::string file = fmt::format("{}judge_{}_{}.csv", dir, p.name, getpid());
+    std::ofstream(file) << csv;
+    const test::CliRun ok =
+        runCli(fmt::format("judge --probe {} --size 8 --summary '{}'", p.name, file));
+    EXPECT_EQ(ok.status, 0) << p.name << ": " << ok.out << ok.err << csv;
+    // Alter the last row (line 4 of the file: the header is line 1).
+    std::string bad = csv;
+    const size_t last = bad.rfind('\n', bad.size() - 2) + 1;
+    const size_t at = bad.find(p.alter, last);
+    ASSERT_NE(at, std::string::npos) << p.name << ": " << p.alter << " in " << bad.substr(last);
+    bad.replace(at, p.alter.size(), p.to);
+    std::ofstream(file) << bad;
+    const test::CliRun caught = runCli(fmt::format("judge --probe {} --size 8 '{}'", p.name, file));
+    EXPECT_EQ(caught.status, 1) << p.name << ": " << caught.out << caught.err;
+    EXPECT_NE(caught.out.find("\n4,fail,"), std::string::npos) << p.name << ": " << caught.out;
+    EXPECT_EQ(caught.out.find("\n2,fail,"), std::string::npos) << p.name << ": " << caught.out;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Cli, ProbeCliTest,

@@ -262,6 +262,14 @@ const std::vector<BadInput> kBad = {
      std::string(1 << 20, 'x') + " 1 2\n"},
     {"control-bytes", [] { return std::string("oracle lookup -"); },
      "<stdin>:1: '\\x01\\x1b[2J' is not a number", 2, "\x01\x1b[2J 1 2\n"},
+    // Readbacks for judge: its header, its faces and indices.
+    {"judge-header", [] { return std::string("judge --probe lookup -"); },
+     "<stdin>:1: 'x,y,z,r,g,b,a' is not the header of a lookup readback", 2, "x,y,z,r,g,b,a\n"},
+    {"judge-face", [] { return std::string("judge --probe lookup --size 8 -"); },
+     "<stdin>:2: '+W' is not a face", 2, "x,y,z,face,i,j\n1,0,0,+W,1,1\n"},
+    {"judge-index", [] { return std::string("judge --probe lookup --size 8 -"); },
+     "<stdin>:3: texel index '8' is not in 0..7", 2,
+     "x,y,z,face,i,j\n1,0,0,+X,4,4\n1,0,0,+X,8,1\n"},
     {"nul-byte", [] { return std::string("oracle reflect -"); },
      "<stdin>:2: '7\\x00x' is not a number", 2, std::string("1 2 3 4 5 6\n7\0x 1 2 3 4 5\n", 26)},
 };

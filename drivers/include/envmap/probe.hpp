@@ -121,5 +121,7 @@ CubeImage cubeImageFor(ProbeKind k, int faceSize);
 std::optional<Texel> decodeTexelId(const glm::vec4& v, int size);
 std::optional<Texel> decodeFaceColour(const glm::vec4& v);
 std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size);
+// The value the probe's cube map holds at texel t: decodeTexel's inverse.
+glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int size);
 
 }  // namespace envmap
