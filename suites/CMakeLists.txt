@@ -51,25 +51,21 @@ target_compile_definitions(report_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap
 add_dependencies(report_tests envmap-conform oracle_tests)
 gtest_discover_tests(report_tests PROPERTIES LABELS report)
 
+# Suites that run envmap-conform on this machine's drivers, with the committed goldens.
+function(envmap_driver_cli_suite name label source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE envmap_drivers fmt::fmt nlohmann_json::nlohmann_json
+    GTest::gtest_main)
+  target_include_directories(${name} PRIVATE .)
+  target_compile_definitions(${name} PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
+    ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
+  add_dependencies(${name} envmap-conform)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label})
+endfunction()
 # This machine's drivers against the committed goldens.
-add_executable(regression_tests regression/golden_test.cpp)
-target_link_libraries(regression_tests PRIVATE envmap_drivers fmt::fmt nlohmann_json::nlohmann_json
-  GTest::gtest_main)
-target_include_directories(regression_tests PRIVATE .)
-target_compile_definitions(regression_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
-  ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
-add_dependencies(regression_tests envmap-conform)
-gtest_discover_tests(regression_tests PROPERTIES LABELS regression)
-
+envmap_driver_cli_suite(regression_tests regression regression/golden_test.cpp)
 # Every probe x stage on every Vulkan device under the Khronos validation layer.
-add_executable(validation_tests validation/validation_test.cpp)
-target_link_libraries(validation_tests PRIVATE envmap_drivers fmt::fmt nlohmann_json::nlohmann_json
-  GTest::gtest_main)
-target_include_directories(validation_tests PRIVATE .)
-target_compile_definitions(validation_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
-  ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
-add_dependencies(validation_tests envmap-conform)
-gtest_discover_tests(validation_tests PROPERTIES LABELS validation)
+envmap_driver_cli_suite(validation_tests validation validation/validation_test.cpp)
 
 # libFuzzer targets: only with clang in the sanitizer configuration (ci/test --sanitize).
 if(ENVMAP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -34,6 +35,14 @@ inline CliRun runShell(const std::string& command, const std::string& stdinText 
   std::stringstream errText;
   errText << std::ifstream(err).rdbuf();
   return {WEXITSTATUS(status), out, errText.str()};
+}
+
+// A fresh, empty-to-be folder for one test: "<temp>/envmap_<name>_<pid>", removed if there.
+inline std::filesystem::path freshDir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::path(testing::TempDir()) / fmt::format("envmap_{}_{}", name, getpid());
+  std::filesystem::remove_all(dir);
+  return dir;
 }
 
 // build/envmap-conform with `args`; `env` is prepended (e.g. "VK_ICD_FILENAMES=/x.json").

@@ -23,10 +23,7 @@ namespace fs = std::filesystem;
 using test::runCli;
 
 fs::path tempDir(const std::string& name) {
-  const fs::path dir =
-      fs::path(testing::TempDir()) / fmt::format("envmap_run_{}_{}", name, getpid());
-  fs::remove_all(dir);
-  return dir;
+  return test::freshDir("run_" + name);
 }
 
 nlohmann::json readJson(const fs::path& p) {

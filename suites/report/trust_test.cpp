@@ -20,10 +20,7 @@ namespace fs = std::filesystem;
 using test::runCli;
 
 fs::path fresh(const std::string& name) {
-  const fs::path dir =
-      fs::path(testing::TempDir()) / fmt::format("envmap_trust_{}_{}", name, getpid());
-  fs::remove_all(dir);
-  return dir;
+  return test::freshDir("trust_" + name);
 }
 
 nlohmann::json readJson(const fs::path& file) {
