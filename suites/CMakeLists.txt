@@ -17,11 +17,14 @@ target_compile_definitions(oracle_tests PRIVATE
 add_dependencies(oracle_tests envmap-conform)
 gtest_discover_tests(oracle_tests PROPERTIES LABELS oracle)
 
-# The driver suites: the same TEST_P table, one executable (and ctest label) per driver.
-foreach(driver gl vulkan)
+# The driver suites: the same TEST_P table, one executable (and ctest label) per driver:
+# gl (gl-osmesa), egl (gl-egl: the first EGL device), vulkan (the first Vulkan device).
+foreach(driver gl egl vulkan)
   set(name gl-osmesa)
   if(driver STREQUAL vulkan)
     set(name vulkan)
+  elseif(driver STREQUAL egl)
+    set(name gl-egl)
   endif()
   add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp
     drivers/hard_case_test.cpp)

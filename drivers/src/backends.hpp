@@ -12,6 +12,10 @@
 namespace envmap {
 
 std::unique_ptr<Driver> createGlOsmesaDriver(const DriverOptions& options);
+// `slug`: an EGL device by its suite name ("llvmpipe"); empty: options.device's, or the first.
+std::unique_ptr<Driver> createGlEglDriver(const DriverOptions& options, std::string_view slug);
+// ("gl-egl/<slug>", its EGL platform) for every EGL device here; DriverError when none.
+std::vector<std::pair<std::string, std::string>> glEglDriverNames();
 // `slug`: a device by its suite name ("lavapipe"); empty: the first matching options.device.
 std::unique_ptr<Driver> createVulkanDriver(const DriverOptions& options, std::string_view slug);
 // ("vulkan/<slug>", device name) for every Vulkan device here; throws DriverError when there

@@ -7,13 +7,13 @@
 namespace envmap {
 
 std::vector<std::string> driverNames() {
-  return {"gl-osmesa", "vulkan"};
+  return {"gl-osmesa", "gl-egl", "vulkan"};
 }
 
 bool knownDriverName(std::string_view name) {
   const std::string_view backend = name.substr(0, name.find('/'));
   if (backend == "gl-osmesa") return name == backend;
-  return backend == "vulkan" && name != "vulkan/";
+  return (backend == "vulkan" || backend == "gl-egl") && name.size() != backend.size() + 1;
 }
 
 DriverStart createDriver(std::string_view name, const DriverOptions& options) {
@@ -24,6 +24,14 @@ DriverStart createDriver(std::string_view name, const DriverOptions& options) {
       return {createGlOsmesaDriver(options), ""};
 #else
       return {nullptr, "not compiled in (OSMesa was not found at build time)"};
+#endif
+    }
+    if (backend == "gl-egl" && knownDriverName(name)) {
+#ifdef ENVMAP_HAVE_GL_EGL
+      const std::string_view slug = name == backend ? "" : name.substr(backend.size() + 1);
+      return {createGlEglDriver(options, slug), ""};
+#else
+      return {nullptr, "not compiled in (EGL was not found at build time)"};
 #endif
     }
     if (backend == "vulkan" && knownDriverName(name)) {
@@ -47,6 +55,15 @@ std::vector<DriverOffer> offeredDrivers() {
   offers.push_back({"gl-osmesa", "", ""});
 #else
   offers.push_back({"gl-osmesa", "", "not compiled in (OSMesa was not found at build time)"});
+#endif
+#ifdef ENVMAP_HAVE_GL_EGL
+  try {
+    for (const auto& [name, device] : glEglDriverNames()) offers.push_back({name, device, ""});
+  } catch (const DriverError& e) {
+    offers.push_back({"gl-egl", "", fmt::format("not available here: {}", e.what())});
+  }
+#else
+  offers.push_back({"gl-egl", "", "not compiled in (EGL was not found at build time)"});
 #endif
 #ifdef ENVMAP_HAVE_VULKAN
   try {

@@ -1,10 +1,6 @@
-// gl-osmesa: OpenGL 4.5 core profile through OSMesa. The context renders into its own FBO of
-// RGBA32F textures (fragment stage) or writes an SSBO (compute stage, GL 4.3).
-#define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>  // includes GL/gl.h, which must come before glext.h
-
-#include <GL/glext.h>
-
+// The GL backend: OpenGL 4.5 core on a context from any provider (gl_context.hpp). It renders
+// into its own FBO of RGBA32F textures (fragment stage) or writes an SSBO (compute stage,
+// GL 4.3).
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -13,7 +9,8 @@
 
 #include <fmt/format.h>
 
-#include "backends.hpp"
+#include "gl_context.hpp"
+#include "gl_functions.hpp"
 
 namespace envmap {
 namespace {
@@ -23,89 +20,22 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-void check(const char* what) {
-  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
-    throw DriverError(fmt::format("{}: GL error 0x{:04x}", what, e));
-}
-
-GLuint compile(GLenum type, const std::string& source) {
-  const GLuint s = glCreateShader(type);
-  const char* text = source.c_str();
-  glShaderSource(s, 1, &text, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    throw DriverError(fmt::format("shader compile failed: {}", log));
-  }
-  return s;
-}
-
-GLuint link(std::initializer_list<GLuint> shaders) {
-  const GLuint p = glCreateProgram();
-  for (GLuint s : shaders) glAttachShader(p, s);
-  glLinkProgram(p);
-  for (GLuint s : shaders) glDeleteShader(s);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    glDeleteProgram(p);
-    throw DriverError(fmt::format("program link failed: {}", log));
-  }
-  return p;
-}
-
-OSMesaContext coreContext(int major, int minor) {
-  const int attribs[] = {OSMESA_FORMAT,
-                         OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS,
-                         0,
-                         OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION,
-                         major,
-                         OSMESA_CONTEXT_MINOR_VERSION,
-                         minor,
-                         0};
-  return OSMesaCreateContextAttribs(attribs, nullptr);
-}
-
-// Why no 4.5 core context: what OSMesa does offer, from the newest core version it creates.
-std::string offered() {
-  for (const auto [major, minor] :
-       {std::pair{4, 4}, {4, 3}, {4, 2}, {4, 1}, {4, 0}, {3, 3}, {3, 2}, {3, 1}})
-    if (OSMesaContext ctx = coreContext(major, minor)) {
-      uint32_t pixel = 0;
-      std::string renderer = "?";
-      if (OSMesaMakeCurrent(ctx, &pixel, GL_UNSIGNED_BYTE, 1, 1))
-        renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-      OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
-      OSMesaDestroyContext(ctx);
-      return fmt::format("OSMesa ({}) offers OpenGL {}.{} core, 4.5 core needed", renderer, major,
-                         minor);
-    }
-  return "OSMesa could not create an OpenGL core context (4.5 core needed)";
-}
-
-class GlOsmesaDriver final : public Driver {
+class GlDriver final : public Driver, private GlFunctions {
  public:
-  GlOsmesaDriver() {
-    ctx_ = coreContext(4, 5);
-    if (!ctx_) throw DriverError(offered());
-    if (!OSMesaMakeCurrent(ctx_, &pixel_, GL_UNSIGNED_BYTE, 1, 1)) {
-      OSMesaDestroyContext(ctx_);
-      throw DriverError("OSMesaMakeCurrent failed");
-    }
-    auto str = [](GLenum e) { return std::string(reinterpret_cast<const char*>(glGetString(e))); };
+  GlDriver(std::unique_ptr<GlContext> context, std::string name) : context_(std::move(context)) {
+    context_->makeCurrent();
+    if (const std::string missing = load([&](const char* f) { return context_->proc(f); });
+        !missing.empty())
+      throw DriverError(fmt::format("{} has no {}", context_->platform(), missing));
+    auto str = [&](GLenum e) {
+      const auto* s = reinterpret_cast<const char*>(glGetString(e));
+      return std::string(s ? s : "");
+    };
     const std::string version = str(GL_VERSION);  // "4.5 (Core Profile) Mesa 22.3.6"
     const auto mesa = version.find("Mesa");
-    id_ = {"gl-osmesa", "OpenGL " + version.substr(0, version.find(' ')) + " core",
+    id_ = {std::move(name), "OpenGL " + version.substr(0, version.find(' ')) + " core",
            str(GL_RENDERER), mesa == std::string::npos ? version : version.substr(mesa), 0};
+    glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube_);
     glGenVertexArrays(1, &vao_);
     glGenBuffers(1, &inputs_);
     glGenBuffers(1, &params_);
@@ -114,7 +44,8 @@ class GlOsmesaDriver final : public Driver {
     check("driver setup");
   }
 
-  ~GlOsmesaDriver() override {
+  ~GlDriver() override {
+    context_->makeCurrent();
     for (auto& [key, program] : programs_) glDeleteProgram(program);
     releaseCaseState();
     glDeleteTextures(2, targets_);
@@ -122,17 +53,13 @@ class GlOsmesaDriver final : public Driver {
     const GLuint buffers[] = {inputs_, params_, outputs_};
     glDeleteBuffers(3, buffers);
     glDeleteVertexArrays(1, &vao_);
-    OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
-    OSMesaDestroyContext(ctx_);
   }
 
   const DriverIdentity& identity() const override { return id_; }
 
   std::optional<std::string> unsupported(const ProbeSetup& setup) const override {
-    GLint maxCube = 0;
-    glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube);
-    if (setup.faceSize < 1 || setup.faceSize > maxCube)
-      return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube);
+    if (setup.faceSize < 1 || setup.faceSize > maxCube_)
+      return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube_);
     if (setup.method == Method::Mediump)
       return std::string(
           "desktop GLSL has no relaxed precision: its precision qualifiers do nothing");
@@ -140,6 +67,43 @@ class GlOsmesaDriver final : public Driver {
   }
 
  private:
+  void check(const char* what) {
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+      throw DriverError(fmt::format("{}: GL error 0x{:04x}", what, e));
+  }
+
+  GLuint compile(GLenum type, const std::string& source) {
+    const GLuint s = glCreateShader(type);
+    const char* text = source.c_str();
+    glShaderSource(s, 1, &text, nullptr);
+    glCompileShader(s);
+    GLint ok = 0;
+    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[4096] = {};
+      glGetShaderInfoLog(s, sizeof log, nullptr, log);
+      glDeleteShader(s);
+      throw DriverError(fmt::format("shader compile failed: {}", log));
+    }
+    return s;
+  }
+
+  GLuint link(std::initializer_list<GLuint> shaders) {
+    const GLuint p = glCreateProgram();
+    for (GLuint s : shaders) glAttachShader(p, s);
+    glLinkProgram(p);
+    for (GLuint s : shaders) glDeleteShader(s);
+    GLint ok = 0;
+    glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[4096] = {};
+      glGetProgramInfoLog(p, sizeof log, nullptr, log);
+      glDeleteProgram(p);
+      throw DriverError(fmt::format("program link failed: {}", log));
+    }
+    return p;
+  }
+
   // RGBA32F render targets for chunks of `samples`, rebuilt larger when a run needs more.
   void ensureTargets(uint32_t samples) {
     const uint32_t rows = targetRows(samples);
@@ -159,6 +123,7 @@ class GlOsmesaDriver final : public Driver {
   }
 
   void releaseCaseState() override {
+    context_->makeCurrent();
     for (auto& [key, c] : cubes_) {
       glDeleteTextures(1, &c.layers);
       glDeleteTextures(1, &c.cube);
@@ -167,6 +132,7 @@ class GlOsmesaDriver final : public Driver {
   }
 
   void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {
+    context_->makeCurrent();  // another driver of this process may have made its own current
     if (setup.stage == Stage::Fragment) ensureTargets(chunkSamples);
     // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise.
     if (setup.seamless && filtersLinear(setup.kind))
@@ -244,7 +210,7 @@ class GlOsmesaDriver final : public Driver {
     GLuint cube = 0, layers = 0;
   };
 
-  static void sampling(GLenum target, GLint filter) {
+  void sampling(GLenum target, GLint filter) {
     glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
     glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
     glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
@@ -279,8 +245,8 @@ class GlOsmesaDriver final : public Driver {
     return cubes_[key] = c;
   }
 
-  OSMesaContext ctx_ = nullptr;
-  uint32_t pixel_ = 0;  // the 1x1 default framebuffer OSMesa needs; probes render to fbo_
+  std::unique_ptr<GlContext> context_;
+  GLint maxCube_ = 0;
   DriverIdentity id_;
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
   uint32_t rows_ = 0;  // rows of the render targets now
@@ -291,8 +257,8 @@ class GlOsmesaDriver final : public Driver {
 
 }  // namespace
 
-std::unique_ptr<Driver> createGlOsmesaDriver(const DriverOptions&) {
-  return std::make_unique<GlOsmesaDriver>();
+std::unique_ptr<Driver> createGlDriver(std::unique_ptr<GlContext> context, std::string name) {
+  return std::make_unique<GlDriver>(std::move(context), std::move(name));
 }
 
 }  // namespace envmap

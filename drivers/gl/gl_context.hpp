@@ -1,0 +1,24 @@
+// How the GL backend gets a context: OSMesa (gl_osmesa/) or EGL (gl_egl/). One GL backend
+// (gl_driver.cpp) runs the probes on either; a provider only makes the context current and
+// finds the functions.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "envmap/driver.hpp"
+
+namespace envmap {
+
+class GlContext {
+ public:
+  virtual ~GlContext() = default;
+  virtual void makeCurrent() = 0;                  // throws DriverError
+  virtual void* proc(const char* name) const = 0;  // a GL function of this context
+  virtual std::string platform() const = 0;        // "OSMesa", "EGL device", ...
+};
+
+// The GL 4.5 core backend on `context`, named `name` ("gl-osmesa", "gl-egl/llvmpipe").
+std::unique_ptr<Driver> createGlDriver(std::unique_ptr<GlContext> context, std::string name);
+
+}  // namespace envmap
