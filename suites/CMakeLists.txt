@@ -18,13 +18,16 @@ add_dependencies(oracle_tests envmap-conform)
 gtest_discover_tests(oracle_tests PROPERTIES LABELS oracle)
 
 # The driver suites: the same TEST_P table, one executable (and ctest label) per driver:
-# gl (gl-osmesa), egl (gl-egl: the first EGL device), vulkan (the first Vulkan device).
-foreach(driver gl egl vulkan)
+# gl (gl-osmesa), egl (gl-egl: the first EGL device), gles (gles-egl: OpenGL ES 3.2 on it),
+# vulkan (the first Vulkan device).
+foreach(driver gl egl gles vulkan)
   set(name gl-osmesa)
   if(driver STREQUAL vulkan)
     set(name vulkan)
   elseif(driver STREQUAL egl)
     set(name gl-egl)
+  elseif(driver STREQUAL gles)
+    set(name gles-egl)
   endif()
   add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp
     drivers/hard_case_test.cpp)

@@ -16,9 +16,11 @@ class GlContext {
   virtual void makeCurrent() = 0;                  // throws DriverError
   virtual void* proc(const char* name) const = 0;  // a GL function of this context
   virtual std::string platform() const = 0;        // "OSMesa", "EGL device", ...
+  virtual bool es() const { return false; }        // an OpenGL ES 3.2 context
 };
 
-// The GL 4.5 core backend on `context`, named `name` ("gl-osmesa", "gl-egl/llvmpipe").
+// The GL backend on `context` (OpenGL 4.5 core, or OpenGL ES 3.2 where context->es()), named
+// `name` ("gl-osmesa", "gl-egl/llvmpipe", "gles-egl/llvmpipe").
 std::unique_ptr<Driver> createGlDriver(std::unique_ptr<GlContext> context, std::string name);
 
 }  // namespace envmap

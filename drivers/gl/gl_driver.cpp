@@ -1,6 +1,6 @@
-// The GL backend: OpenGL 4.5 core on a context from any provider (gl_context.hpp). It renders
-// into its own FBO of RGBA32F textures (fragment stage) or writes an SSBO (compute stage,
-// GL 4.3).
+// The GL backend: OpenGL 4.5 core, or OpenGL ES 3.2, on a context from any provider
+// (gl_context.hpp). It renders into its own FBO of RGBA32F textures (fragment stage) or writes
+// an SSBO (compute stage, GL 4.3 / ES 3.1). Where ES differs, the code says so and cites it.
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -22,7 +22,8 @@ double since(Clock::time_point t) {
 
 class GlDriver final : public Driver, private GlFunctions {
  public:
-  GlDriver(std::unique_ptr<GlContext> context, std::string name) : context_(std::move(context)) {
+  GlDriver(std::unique_ptr<GlContext> context, std::string name)
+      : context_(std::move(context)), es_(context_->es()) {
     context_->makeCurrent();
     if (const std::string missing = load([&](const char* f) { return context_->proc(f); });
         !missing.empty())
@@ -31,10 +32,16 @@ class GlDriver final : public Driver, private GlFunctions {
       const auto* s = reinterpret_cast<const char*>(glGetString(e));
       return std::string(s ? s : "");
     };
-    const std::string version = str(GL_VERSION);  // "4.5 (Core Profile) Mesa 22.3.6"
+    // "4.5 (Core Profile) Mesa 22.3.6", "OpenGL ES 3.2 Mesa 22.3.6"
+    std::string version = str(GL_VERSION);
+    if (es_ && version.rfind("OpenGL ES ", 0) == 0) version = version.substr(10);
     const auto mesa = version.find("Mesa");
-    id_ = {std::move(name), "OpenGL " + version.substr(0, version.find(' ')) + " core",
+    id_ = {std::move(name),
+           (es_ ? "OpenGL ES " : "OpenGL ") + version.substr(0, version.find(' ')) +
+               (es_ ? "" : " core"),
            str(GL_RENDERER), mesa == std::string::npos ? version : version.substr(mesa), 0};
+    // ES 3.2 §8.17 (texture completeness): RGBA32F is not filterable without this extension.
+    linearFloat_ = !es_ || hasExtension("GL_OES_texture_float_linear");
     glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube_);
     glGenVertexArrays(1, &vao_);
     glGenBuffers(1, &inputs_);
@@ -60,13 +67,29 @@ class GlDriver final : public Driver, private GlFunctions {
   std::optional<std::string> unsupported(const ProbeSetup& setup) const override {
     if (setup.faceSize < 1 || setup.faceSize > maxCube_)
       return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube_);
-    if (setup.method == Method::Mediump)
+    if (setup.method == Method::Mediump && !es_)
       return std::string(
           "desktop GLSL has no relaxed precision: its precision qualifiers do nothing");
+    if (es_ && filtersLinear(setup.kind) && !setup.seamless)
+      return std::string(
+          "OpenGL ES cube maps are always seamless (ES 3.2 §8.13.1): there is no non-seamless "
+          "filtering to test");
+    if (filtersLinear(setup.kind) && !linearFloat_)
+      return std::string("RGBA32F is not filterable without GL_OES_texture_float_linear");
     return unsupportedMethod(setup);
   }
 
  private:
+  bool hasExtension(const char* name) {
+    GLint n = 0;
+    glGetIntegerv(GL_NUM_EXTENSIONS, &n);
+    auto getStringi = reinterpret_cast<PFNGLGETSTRINGIPROC>(context_->proc("glGetStringi"));
+    for (GLint k = 0; getStringi && k < n; ++k)
+      if (std::string_view(reinterpret_cast<const char*>(getStringi(GL_EXTENSIONS, k))) == name)
+        return true;
+    return false;
+  }
+
   void check(const char* what) {
     if (const GLenum e = glGetError(); e != GL_NO_ERROR)
       throw DriverError(fmt::format("{}: GL error 0x{:04x}", what, e));
@@ -134,10 +157,11 @@ class GlDriver final : public Driver, private GlFunctions {
   void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {
     context_->makeCurrent();  // another driver of this process may have made its own current
     if (setup.stage == Stage::Fragment) ensureTargets(chunkSamples);
-    // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise.
-    if (setup.seamless && filtersLinear(setup.kind))
+    // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise. ES has
+    // no such state: its cube maps are always seamless (ES 3.2 §8.13.1).
+    if (!es_ && setup.seamless && filtersLinear(setup.kind))
       glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
-    else
+    else if (!es_)
       glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     glUseProgram(program(setup));
     const Cube& c = cube(setup);
@@ -187,7 +211,12 @@ class GlDriver final : public Driver, private GlFunctions {
         for (uint32_t s = 0; s < n; ++s) out[s * outVec4s + a] = staging_[s];
       }
     } else {
-      glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, out.size_bytes(), out.data());
+      // Mapped, not glGetBufferSubData, which ES does not have.
+      const void* mapped = glMapBufferRange(GL_SHADER_STORAGE_BUFFER, 0,
+                                            GLsizeiptr(out.size_bytes()), GL_MAP_READ_BIT);
+      if (!mapped) throw DriverError("glMapBufferRange of the outputs failed");
+      std::memcpy(out.data(), mapped, out.size_bytes());
+      glUnmapBuffer(GL_SHADER_STORAGE_BUFFER);
     }
     t.readback += since(start);
     check("run");
@@ -197,9 +226,9 @@ class GlDriver final : public Driver, private GlFunctions {
     const auto key = std::make_tuple(setup.kind, setup.stage, setup.method);
     if (auto it = programs_.find(key); it != programs_.end()) return it->second;
     const GLuint p = setup.stage == Stage::Fragment
-                         ? link({compile(GL_VERTEX_SHADER, probeShaderSource(setup, true)),
-                                 compile(GL_FRAGMENT_SHADER, probeShaderSource(setup))})
-                         : link({compile(GL_COMPUTE_SHADER, probeShaderSource(setup))});
+                         ? link({compile(GL_VERTEX_SHADER, probeShaderSource(setup, true, es_)),
+                                 compile(GL_FRAGMENT_SHADER, probeShaderSource(setup, false, es_))})
+                         : link({compile(GL_COMPUTE_SHADER, probeShaderSource(setup, false, es_))});
     return programs_[key] = p;
   }
 
@@ -238,14 +267,25 @@ class GlDriver final : public Driver, private GlFunctions {
     const GLint filter = filtersLinear(setup.kind) ? GL_LINEAR : GL_NEAREST;
     sampling(GL_TEXTURE_CUBE_MAP, filter);
     glGenTextures(1, &c.layers);
-    glTextureView(c.layers, GL_TEXTURE_2D_ARRAY, c.cube, rgb8 ? GL_RGB8 : GL_RGBA32F, 0, 1, 0, 6);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, c.layers);
+    if (!es_) {
+      glTextureView(c.layers, GL_TEXTURE_2D_ARRAY, c.cube, rgb8 ? GL_RGB8 : GL_RGBA32F, 0, 1, 0, 6);
+      glBindTexture(GL_TEXTURE_2D_ARRAY, c.layers);
+    } else {  // ES 3.2 has no texture views: the same six layers, uploaded once more
+      glBindTexture(GL_TEXTURE_2D_ARRAY, c.layers);
+      glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, rgb8 ? GL_RGB8 : GL_RGBA32F, img.size, img.size, 6);
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, img.size, img.size, 6,
+                      rgb8 ? GL_RGB : GL_RGBA, rgb8 ? GL_UNSIGNED_BYTE : GL_FLOAT,
+                      rgb8 ? static_cast<const void*>(img.rgb8.data())
+                           : static_cast<const void*>(img.rgba32f.data()));
+    }
     sampling(GL_TEXTURE_2D_ARRAY, filter);
     check("cube map upload");
     return cubes_[key] = c;
   }
 
   std::unique_ptr<GlContext> context_;
+  bool es_;                  // an OpenGL ES 3.2 context
+  bool linearFloat_ = true;  // RGBA32F can be filtered
   GLint maxCube_ = 0;
   DriverIdentity id_;
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};

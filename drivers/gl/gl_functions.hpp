@@ -47,6 +47,7 @@ namespace envmap {
   X(PFNGLGETSHADERIVPROC, glGetShaderiv)                       \
   X(PFNGLGETSTRINGPROC, glGetString)                           \
   X(PFNGLLINKPROGRAMPROC, glLinkProgram)                       \
+  X(PFNGLMAPBUFFERRANGEPROC, glMapBufferRange)                 \
   X(PFNGLMEMORYBARRIERPROC, glMemoryBarrier)                   \
   X(PFNGLPIXELSTOREIPROC, glPixelStorei)                       \
   X(PFNGLREADBUFFERPROC, glReadBuffer)                         \
@@ -54,8 +55,11 @@ namespace envmap {
   X(PFNGLSHADERSOURCEPROC, glShaderSource)                     \
   X(PFNGLTEXPARAMETERIPROC, glTexParameteri)                   \
   X(PFNGLTEXSTORAGE2DPROC, glTexStorage2D)                     \
+  X(PFNGLTEXSTORAGE3DPROC, glTexStorage3D)                     \
   X(PFNGLTEXSUBIMAGE2DPROC, glTexSubImage2D)                   \
+  X(PFNGLTEXSUBIMAGE3DPROC, glTexSubImage3D)                   \
   X(PFNGLTEXTUREVIEWPROC, glTextureView)                       \
+  X(PFNGLUNMAPBUFFERPROC, glUnmapBuffer)                       \
   X(PFNGLUSEPROGRAMPROC, glUseProgram)                         \
   X(PFNGLVIEWPORTPROC, glViewport)
 

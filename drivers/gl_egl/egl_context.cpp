@@ -1,6 +1,6 @@
-// gl-egl: an OpenGL 4.5 core context through EGL, headless: each device of
-// EGL_EXT_platform_device (EGL_MESA_device_software is llvmpipe; a GPU's driver lists its own),
-// or, where no device is listed, EGL_MESA_platform_surfaceless. No config
+// gl-egl and gles-egl: an OpenGL 4.5 core or an OpenGL ES 3.2 context through EGL, headless: each
+// device of EGL_EXT_platform_device (EGL_MESA_device_software is llvmpipe; a GPU's driver lists its
+// own), or, where no device is listed, EGL_MESA_platform_surfaceless. No config
 // (EGL_KHR_no_config_context) and no surface (EGL_KHR_surfaceless_context): the GL backend
 // renders into its own FBO. The GL functions come from eglGetProcAddress
 // (EGL_KHR_get_all_proc_addresses).
@@ -66,7 +66,7 @@ std::vector<EglDisplay> eglDisplays(std::string& why) {
 
 class EglContext final : public GlContext {
  public:
-  explicit EglContext(const EglDisplay& d) : display_(d.display), platform_(d.platform) {
+  EglContext(const EglDisplay& d, bool es) : display_(d.display), platform_(d.platform), es_(es) {
     EGLint major = 0, minor = 0;
     if (!eglInitialize(display_, &major, &minor)) throw DriverError(eglError("eglInitialize"));
     initialized_ = true;
@@ -74,17 +74,19 @@ class EglContext final : public GlContext {
     for (const char* need : {"EGL_KHR_no_config_context", "EGL_KHR_surfaceless_context"})
       if (exts.find(need) == std::string::npos)
         throw DriverError(fmt::format("{} has no {}", platform_, need));
-    if (!eglBindAPI(EGL_OPENGL_API)) throw DriverError(eglError("eglBindAPI(EGL_OPENGL_API)"));
-    const EGLint attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
-                              4,
-                              EGL_CONTEXT_MINOR_VERSION,
-                              5,
-                              EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                              EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                              EGL_NONE};
-    context_ = eglCreateContext(display_, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
+    if (!eglBindAPI(api())) throw DriverError(eglError("eglBindAPI"));
+    const EGLint gl[] = {EGL_CONTEXT_MAJOR_VERSION,
+                         4,
+                         EGL_CONTEXT_MINOR_VERSION,
+                         5,
+                         EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                         EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                         EGL_NONE};
+    const EGLint gles[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 2, EGL_NONE};
+    context_ = eglCreateContext(display_, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, es_ ? gles : gl);
     if (context_ == EGL_NO_CONTEXT)
-      throw DriverError(fmt::format("{}: no OpenGL 4.5 core context ({})", platform_,
+      throw DriverError(fmt::format("{}: no {} context ({})", platform_,
+                                    es_ ? "OpenGL ES 3.2" : "OpenGL 4.5 core",
                                     eglError("eglCreateContext")));
   }
   ~EglContext() override {
@@ -96,8 +98,8 @@ class EglContext final : public GlContext {
     if (initialized_) eglTerminate(display_);
   }
   void makeCurrent() override {
-    if (eglGetCurrentContext() == context_) return;
-    eglBindAPI(EGL_OPENGL_API);
+    if (eglGetCurrentContext() == context_ && eglQueryAPI() == api()) return;
+    eglBindAPI(api());
     if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
       throw DriverError(eglError("eglMakeCurrent"));
   }
@@ -105,6 +107,8 @@ class EglContext final : public GlContext {
     return reinterpret_cast<void*>(eglGetProcAddress(name));
   }
   std::string platform() const override { return platform_; }
+  bool es() const override { return es_; }
+  EGLenum api() const { return es_ ? EGL_OPENGL_ES_API : EGL_OPENGL_API; }
 
   // The renderer's name, as the suite's name for the device: "llvmpipe", "nvidia", ...
   std::string slug() {
@@ -120,16 +124,17 @@ class EglContext final : public GlContext {
  private:
   EGLDisplay display_;
   std::string platform_;
+  bool es_;
   bool initialized_ = false;
   EGLContext context_ = EGL_NO_CONTEXT;
 };
 
-// (slug, display) for every display with a GL 4.5 core context; `why` when there is none.
-std::vector<std::pair<std::string, EglDisplay>> eglDevices(std::string& why) {
+// (slug, display) for every display with the context wanted; `why` when there is none.
+std::vector<std::pair<std::string, EglDisplay>> eglDevices(bool es, std::string& why) {
   std::vector<std::pair<std::string, EglDisplay>> out;
   std::vector<std::string> tried;
   for (const EglDisplay& d : eglDisplays(why)) try {
-      out.emplace_back(EglContext(d).slug(), d);
+      out.emplace_back(EglContext(d, es).slug(), d);
     } catch (const DriverError& e) {
       tried.push_back(e.what());
     }
@@ -143,14 +148,16 @@ std::vector<std::pair<std::string, EglDisplay>> eglDevices(std::string& why) {
 
 }  // namespace
 
-std::unique_ptr<Driver> createGlEglDriver(const DriverOptions& options, std::string_view slug) {
+std::unique_ptr<Driver> createEglDriver(const DriverOptions& options, std::string_view slug,
+                                        bool es) {
+  const std::string backend = es ? "gles-egl" : "gl-egl";
   std::string why;
   std::vector<std::string> names;
-  for (const auto& [name, d] : eglDevices(why)) {
+  for (const auto& [name, d] : eglDevices(es, why)) {
     const bool wanted =
         !slug.empty() ? name == slug : options.device.empty() || name == options.device;
-    if (wanted) return createGlDriver(std::make_unique<EglContext>(d), "gl-egl/" + name);
-    names.push_back("gl-egl/" + name);
+    if (wanted) return createGlDriver(std::make_unique<EglContext>(d, es), backend + "/" + name);
+    names.push_back(backend + "/" + name);
   }
   if (names.empty()) throw DriverError(why);
   throw DriverError(
@@ -158,10 +165,11 @@ std::unique_ptr<Driver> createGlEglDriver(const DriverOptions& options, std::str
                   slug.empty() ? options.device : std::string(slug), fmt::join(names, "; ")));
 }
 
-std::vector<std::pair<std::string, std::string>> glEglDriverNames() {
+std::vector<std::pair<std::string, std::string>> eglDriverNames(bool es) {
   std::string why;
   std::vector<std::pair<std::string, std::string>> names;
-  for (const auto& [name, d] : eglDevices(why)) names.emplace_back("gl-egl/" + name, d.platform);
+  for (const auto& [name, d] : eglDevices(es, why))
+    names.emplace_back((es ? "gles-egl/" : "gl-egl/") + name, d.platform);
   if (names.empty()) throw DriverError(why);
   return names;
 }

@@ -7,8 +7,8 @@ void main() {
   if (s >= params.count) return;
   vec4 o0, o1;
   probe(s, o0, o1);
-  outputs[OUT_VEC4S * s] = o0;
+  outputs[uint(OUT_VEC4S) * s] = o0;
 #if OUT_VEC4S > 1
-  outputs[OUT_VEC4S * s + 1u] = o1;
+  outputs[uint(OUT_VEC4S) * s + 1u] = o1;
 #endif
 }

@@ -13,9 +13,12 @@ namespace envmap {
 
 std::unique_ptr<Driver> createGlOsmesaDriver(const DriverOptions& options);
 // `slug`: an EGL device by its suite name ("llvmpipe"); empty: options.device's, or the first.
-std::unique_ptr<Driver> createGlEglDriver(const DriverOptions& options, std::string_view slug);
-// ("gl-egl/<slug>", its EGL platform) for every EGL device here; DriverError when none.
-std::vector<std::pair<std::string, std::string>> glEglDriverNames();
+// OpenGL 4.5 core (gl-egl), or with `es` OpenGL ES 3.2 (gles-egl).
+std::unique_ptr<Driver> createEglDriver(const DriverOptions& options, std::string_view slug,
+                                        bool es);
+// ("gl-egl/<slug>" or "gles-egl/<slug>", its EGL platform) for every EGL device with that
+// context; DriverError when none.
+std::vector<std::pair<std::string, std::string>> eglDriverNames(bool es);
 // `slug`: a device by its suite name ("lavapipe"); empty: the first matching options.device.
 std::unique_ptr<Driver> createVulkanDriver(const DriverOptions& options, std::string_view slug);
 // ("vulkan/<slug>", device name) for every Vulkan device here; throws DriverError when there

@@ -7,13 +7,14 @@
 namespace envmap {
 
 std::vector<std::string> driverNames() {
-  return {"gl-osmesa", "gl-egl", "vulkan"};
+  return {"gl-osmesa", "gl-egl", "gles-egl", "vulkan"};
 }
 
 bool knownDriverName(std::string_view name) {
   const std::string_view backend = name.substr(0, name.find('/'));
   if (backend == "gl-osmesa") return name == backend;
-  return (backend == "vulkan" || backend == "gl-egl") && name.size() != backend.size() + 1;
+  return (backend == "vulkan" || backend == "gl-egl" || backend == "gles-egl") &&
+         name.size() != backend.size() + 1;
 }
 
 DriverStart createDriver(std::string_view name, const DriverOptions& options) {
@@ -26,10 +27,10 @@ DriverStart createDriver(std::string_view name, const DriverOptions& options) {
       return {nullptr, "not compiled in (OSMesa was not found at build time)"};
 #endif
     }
-    if (backend == "gl-egl" && knownDriverName(name)) {
+    if ((backend == "gl-egl" || backend == "gles-egl") && knownDriverName(name)) {
 #ifdef ENVMAP_HAVE_GL_EGL
       const std::string_view slug = name == backend ? "" : name.substr(backend.size() + 1);
-      return {createGlEglDriver(options, slug), ""};
+      return {createEglDriver(options, slug, backend == "gles-egl"), ""};
 #else
       return {nullptr, "not compiled in (EGL was not found at build time)"};
 #endif
@@ -56,15 +57,18 @@ std::vector<DriverOffer> offeredDrivers() {
 #else
   offers.push_back({"gl-osmesa", "", "not compiled in (OSMesa was not found at build time)"});
 #endif
+  for (bool es : {false, true}) {
+    const char* backend = es ? "gles-egl" : "gl-egl";
 #ifdef ENVMAP_HAVE_GL_EGL
-  try {
-    for (const auto& [name, device] : glEglDriverNames()) offers.push_back({name, device, ""});
-  } catch (const DriverError& e) {
-    offers.push_back({"gl-egl", "", fmt::format("not available here: {}", e.what())});
-  }
+    try {
+      for (const auto& [name, device] : eglDriverNames(es)) offers.push_back({name, device, ""});
+    } catch (const DriverError& e) {
+      offers.push_back({backend, "", fmt::format("not available here: {}", e.what())});
+    }
 #else
-  offers.push_back({"gl-egl", "", "not compiled in (EGL was not found at build time)"});
+    offers.push_back({backend, "", "not compiled in (EGL was not found at build time)"});
 #endif
+  }
 #ifdef ENVMAP_HAVE_VULKAN
   try {
     for (const auto& [name, device] : vulkanDriverNames()) offers.push_back({name, device, ""});

@@ -44,8 +44,11 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
   return std::nullopt;
 }
 
-std::string probeShaderSource(const ProbeSetup& setup, bool vertex) {
-  if (vertex) return std::string("#version 450\n") + fullscreen_vert_glsl;
+std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
+  const char* version = es ? "#version 320 es\nprecision highp float;\nprecision highp int;\n"
+                             "precision highp samplerCube;\nprecision highp sampler2DArray;\n"
+                           : "#version 450\n";
+  if (vertex) return std::string(version) + fullscreen_vert_glsl;
   static constexpr const char* kDefines[kProbeKindCount] = {
       "PROBE_LOOKUP",  "PROBE_FACES",          "PROBE_REFLECT",
       "PROBE_REFRACT", "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT",
@@ -56,11 +59,10 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex) {
       "METHOD_EXPLICIT_PRECISE", "METHOD_SEED_PRECISE", "METHOD_HECKBERT",
       "METHOD_MEDIUMP",          "METHOD_LOD",          "METHOD_MANUAL_FACE"};
   const bool fragment = setup.stage == Stage::Fragment;
-  return fmt::format(
-      "#version 450\n#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}",
-      kDefines[int(setup.kind)], kMethods[int(setup.method)],
-      fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind), probe_glsl,
-      fragment ? probe_frag_glsl : probe_comp_glsl);
+  return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}", version,
+                     kDefines[int(setup.kind)], kMethods[int(setup.method)],
+                     fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind),
+                     probe_glsl, fragment ? probe_frag_glsl : probe_comp_glsl);
 }
 
 }  // namespace envmap

@@ -141,10 +141,11 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   return cases;
 }
 
-CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const JudgeOptions& opt,
+CaseResult runCase(Driver& driver, const CaseSpec& spec, Stage stage, const JudgeOptions& base,
                    uint64_t seed) {
   ProbeSetup setup = spec.setup;
   setup.stage = stage;
+  const JudgeOptions opt = base.forSetup(setup);
   driver.freshState();
   if (spec.randomSamples > 0) {
     StreamPlan plan;

@@ -38,7 +38,7 @@ MethodResult measureMethod(Driver& driver, const ProbeSetup& setup, size_t sampl
   m.driverSeconds = times[times.size() / 2];
   m.samplesPerSecond = double(samples) / m.driverSeconds;
 
-  JudgeOptions opt = base;
+  JudgeOptions opt = base.forSetup(setup);  // mediump: the relaxed tier
   opt.quick = false;
   const CaseResult r =
       judgeCase(setup, in, out, opt, 0, std::max(1u, std::thread::hardware_concurrency()));

@@ -58,8 +58,8 @@ TEST_P(GoldenTest, NoRegressionAgainstTheGolden) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Goldens, GoldenTest,
-                         testing::Values("gl-osmesa", "gl-egl/llvmpipe", "vulkan/lavapipe",
-                                         "vulkan/swiftshader"),
+                         testing::Values("gl-osmesa", "gl-egl/llvmpipe", "gles-egl/llvmpipe",
+                                         "vulkan/lavapipe", "vulkan/swiftshader"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)

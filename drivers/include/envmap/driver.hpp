@@ -127,9 +127,12 @@ constexpr uint32_t kTargetWidth = 1024;
 // growing buffers are rebuilt rarely.
 uint32_t targetRows(uint32_t samples);
 
-// The GLSL 4.50 source of a probe's stage, shared by GL and Vulkan: the #version line, the
+// The source of a probe's stage, shared by GL, GLES and Vulkan: the #version line, the
 // probe's defines, drivers/shaders/probe.glsl and the stage's main. `vertex` gives the
-// full-screen triangle that the fragment stage draws with.
-std::string probeShaderSource(const ProbeSetup& setup, bool vertex = false);
+// full-screen triangle that the fragment stage draws with. GLSL 4.50, or with `es` GLSL ES
+// 3.20 with highp defaults for floats, ints and samplers (GLSL ES 3.20 §4.7.4: fragment
+// shaders have no default float precision, samplers default to lowp), so that only the
+// mediump method runs at medium precision.
+std::string probeShaderSource(const ProbeSetup& setup, bool vertex = false, bool es = false);
 
 }  // namespace envmap
