@@ -12,8 +12,8 @@
 #include "compare.hpp"
 #include "envmap/driver.hpp"
 #include "input.hpp"
-#include "options.hpp"
 #include "junit.hpp"
+#include "options.hpp"
 #include "probe_command.hpp"
 #include "render.hpp"
 #include "results.hpp"
@@ -192,7 +192,9 @@ void addBaselineCommands(CLI::App& app) {
   r->add_option("--samples", rec->run.samples, "samples per random case")
       ->check(wholeIn(1, uint64_t(1) << 32))
       ->capture_default_str();
-  r->add_option("--seed", rec->run.seed, "seed of the random cases")->check(wholeIn(0, UINT64_MAX))->capture_default_str();
+  r->add_option("--seed", rec->run.seed, "seed of the random cases")
+      ->check(wholeIn(0, UINT64_MAX))
+      ->capture_default_str();
   r->add_option(
       "--device", rec->run.device,
       "with --driver vulkan: the device named so (e.g. swiftshader) or whose name contains this");

@@ -13,9 +13,9 @@
 
 #include "envmap/driver.hpp"
 #include "input.hpp"
-#include "results.hpp"
 #include "options.hpp"
 #include "probe_command.hpp"
+#include "results.hpp"
 #include "stream.hpp"
 
 namespace envmap::cli {
@@ -146,7 +146,9 @@ void addBenchCommand(CLI::App& app) {
   sub->add_option("--threads", opt->threads, "judging threads (0: one per core)")
       ->check(wholeIn(0, 256))
       ->capture_default_str();
-  sub->add_option("--seed", opt->seed, "sample stream seed")->check(wholeIn(0, UINT64_MAX))->capture_default_str();
+  sub->add_option("--seed", opt->seed, "sample stream seed")
+      ->check(wholeIn(0, UINT64_MAX))
+      ->capture_default_str();
   sub->add_option("--json", opt->json, "also write the records to this file (JSON list)");
   sub->callback([opt] { runBench(*opt); });
 }

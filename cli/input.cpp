@@ -66,8 +66,8 @@ void checkOutDir(const std::filesystem::path& dir, const char* option) {
   for (fs::path p = fs::absolute(dir); !p.empty(); p = p.parent_path()) {
     std::error_code ec;
     if (fs::exists(p, ec) && !fs::is_directory(p, ec))
-      throw InputError(fmt::format("{} {}: {} is a file, not a folder", option, dir.string(),
-                                   p.string()));
+      throw InputError(
+          fmt::format("{} {}: {} is a file, not a folder", option, dir.string(), p.string()));
     if (p == p.parent_path()) break;
   }
 }
@@ -76,7 +76,8 @@ void createOutDir(const std::filesystem::path& dir, const char* option) {
   checkOutDir(dir, option);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) throw InputError(fmt::format("{} {}: cannot create: {}", option, dir.string(), ec.message()));
+  if (ec)
+    throw InputError(fmt::format("{} {}: cannot create: {}", option, dir.string(), ec.message()));
 }
 
 void checkOutFile(const std::filesystem::path& file, const char* option) {
@@ -86,8 +87,8 @@ void checkOutFile(const std::filesystem::path& file, const char* option) {
     throw InputError(fmt::format("{} {}: is a folder, not a file", option, file.string()));
   const fs::path parent = fs::absolute(file).parent_path();
   if (!fs::is_directory(parent))
-    throw InputError(fmt::format("{} {}: the folder {} does not exist", option, file.string(),
-                                 parent.string()));
+    throw InputError(
+        fmt::format("{} {}: the folder {} does not exist", option, file.string(), parent.string()));
 }
 
 void checkInFile(const std::filesystem::path& file, const char* what) {

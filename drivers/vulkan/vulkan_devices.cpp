@@ -115,8 +115,9 @@ VkInstance createVulkanInstance(uint32_t& apiVersion, bool validation) {
     vkEnumerateInstanceLayerProperties(&count, nullptr);
     std::vector<VkLayerProperties> layers(count);
     vkEnumerateInstanceLayerProperties(&count, layers.data());
-    if (std::none_of(layers.begin(), layers.end(),
-                     [&](const VkLayerProperties& l) { return std::string_view(l.layerName) == layer; }))
+    if (std::none_of(layers.begin(), layers.end(), [&](const VkLayerProperties& l) {
+          return std::string_view(l.layerName) == layer;
+        }))
       throw DriverError("validation requested, but VK_LAYER_KHRONOS_validation is not installed");
     info.enabledLayerCount = 1;
     info.ppEnabledLayerNames = &layer;

@@ -153,9 +153,10 @@ class VulkanDriver final : public Driver {
 
   // --- validation (ENVMAP_VULKAN_VALIDATION=1) ---------------------------------------------
 
-  static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(
-      VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
-      const VkDebugUtilsMessengerCallbackDataEXT* data, void* self) {
+  static VKAPI_ATTR VkBool32 VKAPI_CALL onMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                  VkDebugUtilsMessageTypeFlagsEXT,
+                                                  const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                  void* self) {
     if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT)
       static_cast<VulkanDriver*>(self)->validationErrors_.emplace_back(
           data->pMessage ? data->pMessage : "(no message)");
@@ -169,7 +170,8 @@ class VulkanDriver final : public Driver {
     auto submit = reinterpret_cast<PFN_vkSubmitDebugUtilsMessageEXT>(
         vkGetInstanceProcAddr(instance_, "vkSubmitDebugUtilsMessageEXT"));
     if (!create || !submit) throw DriverError("validation: VK_EXT_debug_utils is missing");
-    VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    VkDebugUtilsMessengerCreateInfoEXT info{
+        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
     info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT |
                            VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
     info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |

@@ -177,7 +177,9 @@ TEST(Expectations, ExpectedFailuresAndUnexpectedPasses) {
   std::ofstream(dir / "gl-osmesa-expected.txt") << "random.lookup,Broken\n";
   const test::CliRun bad = tinyRun(dir / "bad", "", fmt::format("--goldens '{}'", dir.string()));
   EXPECT_EQ(bad.status, 2);
-  EXPECT_NE(bad.err.find("gl-osmesa-expected.txt:1: 'random.lookup,Broken': expected 'test,Status'"), std::string::npos)
+  EXPECT_NE(
+      bad.err.find("gl-osmesa-expected.txt:1: 'random.lookup,Broken': expected 'test,Status'"),
+      std::string::npos)
       << bad.err;
 }
 
