@@ -1,7 +1,9 @@
 // Checks shared by the commands' options (CLI11 validators: they see the text as typed).
 #pragma once
 
+#include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 
 #include <fmt/format.h>
@@ -27,15 +29,13 @@ inline CLI::Validator driverNameCheck() {
 inline CLI::Validator wholeIn(uint64_t lo, uint64_t hi) {
   return CLI::Validator(
       [lo, hi](std::string& text) -> std::string {
-        if (text.empty() || text.size() > 20 ||
-            text.find_first_not_of("0123456789") != std::string::npos)
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
           return fmt::format("'{}' is not a whole number (decimal digits only)",
                              text.substr(0, 40));
+        errno = 0;
         const unsigned long long v = std::strtoull(text.c_str(), nullptr, 10);
-        if (errno == ERANGE || v < lo || v > hi) {
-          errno = 0;
-          return fmt::format("{} is not in {}..{}", text, lo, hi);
-        }
+        if (text.size() > 20 || errno == ERANGE || v < lo || v > hi)
+          return fmt::format("{} is not in {}..{}", text.substr(0, 40), lo, hi);
         return "";
       },
       fmt::format("INT in [{} - {}]", lo, hi));

@@ -246,7 +246,7 @@ const std::vector<BadInput> kBad = {
     {"seed-negative", [] { return std::string("run --seed -1 --out OUT"); },
      "--seed: '-1' is not a whole number"},
     {"seed-huge", [] { return std::string("run --seed 99999999999999999999999 --out OUT"); },
-     "is not a whole number"},
+     "--seed: 99999999999999999999999 is not in 0..18446744073709551615"},
     {"shard-junk", [] { return std::string("run --shard 0/1junk --out OUT"); },
      "--shard '0/1junk': expected I/N"},
     {"size-word", [] { return std::string("oracle lookup --size abc -"); },
