@@ -83,11 +83,12 @@ std::string methodsSection(const fs::path& dir, const RunResults& run) {
     const MethodResult& r = m.result;
     rows += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1f}M</td><td>{}</td><td>{}</"
-        "td><td>{}</td>"
+        "td><td>{}</td><td>{}</td><td>{}</td>"
         "<td>{}</td><td>{}</td><td>{}</td></tr>\n",
         esc(r.operation), methodName(r.setup.method), esc(m.driver), stageName(r.setup.stage),
-        r.samplesPerSecond / 1e6, g3(r.maxUlps), g3(r.p999Ulps), g3(r.maxBoundUnits),
-        g3(r.p999BoundUnits), r.operation == "lookup" ? g3(r.mismatchRate) : "&ndash;",
+        r.samplesPerSecond / 1e6, g3(r.p50Ulps), g3(r.p99Ulps), g3(r.p999Ulps), g3(r.maxUlps),
+        g3(r.p999BoundUnits), g3(r.maxBoundUnits),
+        r.operation == "lookup" ? g3(r.mismatchRate) : "&ndash;",
         r.fails             ? fmt::format("<span class=fail>{} fail</span>", r.fails)
         : r.qualityWarnings ? fmt::format("<span class=qw>{} qw</span>", r.qualityWarnings)
                             : "pass");
@@ -95,7 +96,8 @@ std::string methodsSection(const fs::path& dir, const RunResults& run) {
   return out +
          "<table><tr><th>operation</th><th>method</th><th>driver</th><th>stage</th><th>samples/s</"
          "th>"
-         "<th>max ULP</th><th>p99.9 ULP</th><th>max bound units</th><th>p99.9 bound units</th>"
+         "<th>p50 ULP</th><th>p99 ULP</th><th>p99.9 ULP</th><th>max ULP</th>"
+         "<th>p99.9 bound units</th><th>max bound units</th>"
          "<th>texel mismatch</th><th>verdict</th></tr>\n" +
          rows + "</table>\n";
 }

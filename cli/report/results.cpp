@@ -352,10 +352,14 @@ nlohmann::json methodToJson(const MethodRecord& m) {
           {"samples", r.samples},
           {"driver_s", r.driverSeconds},
           {"samples_per_s", r.samplesPerSecond},
-          {"max_ulps", number(r.maxUlps)},
+          {"p50_ulps", number(r.p50Ulps)},
+          {"p99_ulps", number(r.p99Ulps)},
           {"p999_ulps", number(r.p999Ulps)},
-          {"max_bound_units", number(r.maxBoundUnits)},
+          {"max_ulps", number(r.maxUlps)},
+          {"p50_bound_units", number(r.p50BoundUnits)},
+          {"p99_bound_units", number(r.p99BoundUnits)},
           {"p999_bound_units", number(r.p999BoundUnits)},
+          {"max_bound_units", number(r.maxBoundUnits)},
           {"mismatch_rate", r.mismatchRate},
           {"fails", r.fails},
           {"quality_warnings", r.qualityWarnings}};
@@ -377,6 +381,11 @@ MethodRecord methodFromJson(const nlohmann::json& m) {
   r.p999Ulps = numberFrom(m, "p999_ulps");
   r.maxBoundUnits = numberFrom(m, "max_bound_units");
   r.p999BoundUnits = numberFrom(m, "p999_bound_units");
+  // p50 and p99 came with exact order statistics; older files have only p99.9 and max.
+  r.p50Ulps = m.contains("p50_ulps") ? numberFrom(m, "p50_ulps") : NAN;
+  r.p99Ulps = m.contains("p99_ulps") ? numberFrom(m, "p99_ulps") : NAN;
+  r.p50BoundUnits = m.contains("p50_bound_units") ? numberFrom(m, "p50_bound_units") : NAN;
+  r.p99BoundUnits = m.contains("p99_bound_units") ? numberFrom(m, "p99_bound_units") : NAN;
   r.mismatchRate = numberFrom(m, "mismatch_rate");
   r.fails = whole(m, "fails");
   r.qualityWarnings = whole(m, "quality_warnings");

@@ -24,8 +24,10 @@
 //                indices that took another allowed texel or TIR branch], "heat": [[class, face,
 //                t bin, s bin, n], ...]}],
 //     "methods": [{"driver", "operation", "method", "stage", "samples", "driver_s",
-//                  "samples_per_s", "max_ulps", "p999_ulps", "max_bound_units",
-//                  "p999_bound_units", "mismatch_rate", "fails", "quality_warnings"}],
+//                  "samples_per_s", "p50_ulps", "p99_ulps", "p999_ulps", "max_ulps",
+//                  "p50_bound_units", "p99_bound_units", "p999_bound_units",
+//                  "max_bound_units": exact order statistics (nearest rank) over the defined
+//                  samples, "mismatch_rate", "fails", "quality_warnings"}],
 //     "comparisons": [{"baseline", "driver", "baseline_version", "run_version", "counts",
 //                      "cases": [{"id", "kind", "detail"}]}] }   (compare.hpp)
 //   Every floating-point field is a JSON number, or one of the strings "inf", "-inf", "nan"

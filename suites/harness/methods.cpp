@@ -1,6 +1,7 @@
 #include "methods.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "generators.hpp"
@@ -40,17 +41,45 @@ MethodResult measureMethod(Driver& driver, const ProbeSetup& setup, size_t sampl
 
   JudgeOptions opt = base.forSetup(setup);  // mediump: the relaxed tier
   opt.quick = false;
-  const CaseResult r =
-      judgeCase(setup, in, out, opt, 0, std::max(1u, std::thread::hardware_concurrency()));
-  m.maxUlps = r.maxUlps;
-  m.maxBoundUnits = r.maxBoundUnits;
-  m.p999Ulps = quantile(r.ulpHistogram, 0.999, ulpBinTop);
-  m.p999BoundUnits = quantile(r.unitHistogram, 0.999, unitBinTop);
-  m.fails = r.count(Verdict::Fail);
-  m.qualityWarnings = r.count(Verdict::QualityWarning);
+  // Every sample judged in full, on every core; its errors kept for the order statistics.
+  const size_t inPer = inputVec4s(setup.kind), outPer = outputVec4s(setup.kind);
+  std::vector<double> ulps(samples), units(samples);
+  std::vector<uint8_t> verdicts(samples);
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> workers;
+  for (unsigned t = 0; t < threads; ++t)
+    workers.emplace_back([&, t] {
+      for (size_t s = samples * t / threads; s < samples * (t + 1) / threads; ++s) {
+        const SampleVerdict v = judgeSample(setup, &in[s * inPer], &out[s * outPer], opt);
+        verdicts[s] = uint8_t(v.verdict), ulps[s] = v.ulps, units[s] = v.boundUnits;
+      }
+    });
+  for (std::thread& w : workers) w.join();
+  uint64_t exact = 0, defined = 0;
+  for (size_t s = 0; s < samples; ++s) {
+    const Verdict v = Verdict(verdicts[s]);
+    m.fails += v == Verdict::Fail;
+    m.qualityWarnings += v == Verdict::QualityWarning;
+    exact += v == Verdict::Exact;
+    if (v == Verdict::Undefined) continue;
+    ulps[defined] = ulps[s], units[defined] = units[s];  // defined samples only, in place
+    ++defined;
+  }
+  ulps.resize(defined), units.resize(defined);
+  // The nearest-rank q-quantile: the ceil(q n)-th smallest (NaN counts as the largest).
+  auto quantile = [](std::vector<double>& v, double q) {
+    if (v.empty()) return 0.0;
+    const size_t k = std::min(v.size() - 1, size_t(std::ceil(q * double(v.size()))) - 1);
+    auto less = [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; };
+    std::nth_element(v.begin(), v.begin() + ptrdiff_t(k), v.end(), less);
+    return v[k];
+  };
+  m.p50Ulps = quantile(ulps, 0.5), m.p99Ulps = quantile(ulps, 0.99);
+  m.p999Ulps = quantile(ulps, 0.999), m.maxUlps = quantile(ulps, 1.0);
+  m.p50BoundUnits = quantile(units, 0.5), m.p99BoundUnits = quantile(units, 0.99);
+  m.p999BoundUnits = quantile(units, 0.999), m.maxBoundUnits = quantile(units, 1.0);
   if (setup.kind == ProbeKind::Lookup)
-    m.mismatchRate =
-        1.0 - double(r.count(Verdict::Exact)) / double(std::max<uint64_t>(1, r.samples));
+    m.mismatchRate = 1.0 - double(exact) / double(std::max<uint64_t>(1, samples));
   return m;
 }
 

@@ -14,10 +14,12 @@ struct MethodResult {
   std::string operation;  // "reflect", "refract", "lookup"
   ProbeSetup setup;       // the probe, method and stage
   uint64_t samples = 0;
-  double driverSeconds = 0.0;            // median over the runs: upload, draw/dispatch, readback
-  double samplesPerSecond = 0.0;         // samples / driverSeconds
-  double maxUlps = 0.0, p999Ulps = 0.0;  // against the exact double reference
-  double maxBoundUnits = 0.0, p999BoundUnits = 0.0;
+  double driverSeconds = 0.0;     // median over the runs: upload, draw/dispatch, readback
+  double samplesPerSecond = 0.0;  // samples / driverSeconds
+  // Exact order statistics over the defined samples (not histogram bins): the error against
+  // the exact double reference in normwise ULPs, and in the spec tier's bound units.
+  double p50Ulps = 0.0, p99Ulps = 0.0, p999Ulps = 0.0, maxUlps = 0.0;
+  double p50BoundUnits = 0.0, p99BoundUnits = 0.0, p999BoundUnits = 0.0, maxBoundUnits = 0.0;
   double mismatchRate = 0.0;  // lookups: the fraction of texels other than the reference
   uint64_t fails = 0, qualityWarnings = 0;
 };
@@ -27,7 +29,8 @@ std::vector<ProbeSetup> methodSetups();
 std::string operationOf(ProbeKind kind);
 
 // `repeats` timed runs of `samples` random samples after a warm-up, then one judgement with
-// every sample judged in full (so the percentiles are exact).
+// every sample judged in full, its errors kept, so the percentiles are exact order statistics
+// (the nearest-rank value: the smallest error at least a fraction q of the samples reach).
 MethodResult measureMethod(Driver& driver, const ProbeSetup& setup, size_t samples, int repeats,
                            const JudgeOptions& opt);
 

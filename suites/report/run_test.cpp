@@ -103,7 +103,17 @@ void SmallRun::resultsSchema() const {
     }
   }
   EXPECT_EQ(r["methods"].size(), 5 * 2 * r["drivers"].size());  // five reflect methods
-  for (const auto& m : r["methods"]) EXPECT_GT(m["samples_per_s"].get<double>(), 0.0);
+  for (const auto& m : r["methods"]) {
+    EXPECT_GT(m["samples_per_s"].get<double>(), 0.0);
+    // Exact order statistics, in order; reflect's p99.9 is a measured value, not a bin edge.
+    const double p50 = m["p50_ulps"], p99 = m["p99_ulps"], p999 = m["p999_ulps"],
+                 top = m["max_ulps"];
+    EXPECT_LE(p50, p99);
+    EXPECT_LE(p99, p999);
+    EXPECT_LE(p999, top);
+    EXPECT_GT(p999, 0.0);
+    EXPECT_NE(p999, 2.875) << "the histogram bin edge, not the sample";
+  }
 }
 
 void SmallRun::junit() const {
