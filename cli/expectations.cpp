@@ -37,11 +37,6 @@ std::vector<std::string> linesOf(const std::string& text, const std::string& fil
   return lines;
 }
 
-std::string trim(const std::string& s) {
-  const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
-  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
-}
-
 // The file's text, or nothing when it does not exist.
 std::optional<std::string> textOf(const std::filesystem::path& file) {
   if (std::filesystem::is_directory(file))

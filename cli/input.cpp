@@ -22,11 +22,10 @@ std::vector<InputRow> readRows(std::istream& in, const std::string& source, int 
       if (pos == std::string::npos) break;
       const size_t end = line.find_first_of(" \t\r,", pos);
       const std::string token = line.substr(pos, end - pos);
-      char* stop = nullptr;
-      const float value = std::strtof(token.c_str(), &stop);  // correctly rounded to float32
-      if (stop != token.c_str() + token.size())
+      const std::optional<float> value = parseNumber(token);
+      if (!value)
         throw InputError(fmt::format("{}:{}: {} is not a number", source, number, shown(token)));
-      row.values.push_back(value);
+      row.values.push_back(*value);
       pos = end;
     }
     if (row.values.empty()) continue;
@@ -44,6 +43,18 @@ std::vector<InputRow> readRowsFrom(const std::string& path, int columns) {
   std::ifstream file(path);
   if (!file) throw InputError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   return readRows(file, path, columns);
+}
+
+std::string trim(std::string_view s) {
+  const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+  return a == std::string::npos ? "" : std::string(s.substr(a, b - a + 1));
+}
+
+std::optional<float> parseNumber(const std::string& token) {
+  char* stop = nullptr;
+  const float value = std::strtof(token.c_str(), &stop);  // correctly rounded to float32
+  if (token.empty() || stop != token.c_str() + token.size()) return std::nullopt;
+  return value;
 }
 
 std::string shown(std::string_view text) {

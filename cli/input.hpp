@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <istream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -27,6 +28,13 @@ std::vector<InputRow> readRows(std::istream& in, const std::string& source, int 
 
 // Rows from a path, or standard input for "-".
 std::vector<InputRow> readRowsFrom(const std::string& path, int columns);
+
+// `s` without leading and trailing blanks (spaces, tabs, carriage returns).
+std::string trim(std::string_view s);
+
+// A whole token as a float32 (decimal or C99 hex, inf, nan: strtof, correctly rounded), or
+// nothing when the token is empty or is not entirely a number.
+std::optional<float> parseNumber(const std::string& token);
 
 // Text from input as an error message shows it: quoted, at most 40 characters (then "..."),
 // control bytes and non-ASCII bytes as \xNN, so a message stays one short line.

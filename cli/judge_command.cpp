@@ -27,11 +27,6 @@ struct JudgeArgs {
   bool nonSeamless = false, summary = false;
 };
 
-std::string trim(std::string_view s) {
-  const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
-  return a == std::string::npos ? "" : std::string(s.substr(a, b - a + 1));
-}
-
 std::vector<std::string> fields(const std::string& line) {
   std::vector<std::string> out;
   for (size_t start = 0;;) {
@@ -72,12 +67,11 @@ Readbacks readCsv(std::istream& text, const std::string& source, ProbeKind kind,
     if (f.size() != columns)
       throw bad(fmt::format("expected {} columns ({}), found {}", columns, header, f.size()));
     auto number = [&](size_t k) {
-      char* stop = nullptr;
-      const float v = std::strtof(f[k].c_str(), &stop);
-      if (f[k].empty() || stop != f[k].c_str() + f[k].size())
+      const std::optional<float> v = parseNumber(f[k]);
+      if (!v)
         throw bad(fmt::format("column {} ({}): {} is not a number", k + 1, fields(header)[k],
                               shown(f[k])));
-      return v;
+      return *v;
     };
     std::vector<float> v;
     for (size_t k = 0; k < inputs; ++k) v.push_back(number(k));

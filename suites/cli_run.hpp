@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace envmap::test {
 
@@ -43,6 +44,12 @@ inline std::filesystem::path freshDir(const std::string& name) {
       std::filesystem::path(testing::TempDir()) / fmt::format("envmap_{}_{}", name, getpid());
   std::filesystem::remove_all(dir);
   return dir;
+}
+
+// A JSON file the CLI wrote, parsed.
+inline nlohmann::json readJson(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
 }
 
 // build/envmap-conform with `args`; `env` is prepended (e.g. "VK_ICD_FILENAMES=/x.json").

@@ -19,6 +19,7 @@ namespace envmap {
 namespace {
 
 namespace fs = std::filesystem;
+using test::readJson;
 using test::runCli;
 
 const char* kTiny =
@@ -31,11 +32,6 @@ fs::path fresh(const std::string& name) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
-}
-
-nlohmann::json read(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 
 std::map<std::string, nlohmann::json> byId(const nlohmann::json& results) {
@@ -83,7 +79,7 @@ TEST(Baseline, AlterationsAreReportedPrecisely) {
                                (dir / "base/results.json").string(), baseline.string()))
                 .status,
             0);
-  nlohmann::json b = read(baseline);
+  nlohmann::json b = readJson(baseline);
   const std::string digestCase = "vulkan.lavapipe.random.lookup-64.fragment";
   const std::string altCase = "vulkan.lavapipe.lookup.texel-boundary-sweep.compute";
   uint64_t dropped = 0;
@@ -115,7 +111,7 @@ TEST(Baseline, AlterationsAreReportedPrecisely) {
   EXPECT_NE(cmp.out.find("regressed vulkan.lavapipe.random.lookup-64.compute: pass -> fail"),
             std::string::npos)
       << cmp.out;
-  const nlohmann::json written = read(dir / "now/results.json").at("comparisons").at(0);
+  const nlohmann::json written = readJson(dir / "now/results.json").at("comparisons").at(0);
   EXPECT_EQ(written.at("counts").at("regressed"), 1);
   std::ifstream html(dir / "now/report.html");
   EXPECT_NE(std::string(std::istreambuf_iterator<char>(html), {}).find("Against the baselines"),
@@ -127,7 +123,7 @@ TEST(Isolation, ACrashIsRecordedAndTheRestKept) {
   const test::CliRun run =
       tinyRun(dir, "ENVMAP_INJECT_CRASH='gl-osmesa.lookup.texel-boundaries-2.fragment'");
   EXPECT_EQ(run.status, 1);
-  const nlohmann::json r = read(dir / "results.json");
+  const nlohmann::json r = readJson(dir / "results.json");
   EXPECT_EQ(r.at("state"), "complete");
   std::ifstream junit(dir / "junit.xml");
   EXPECT_NE(std::string(std::istreambuf_iterator<char>(junit), {}).find("<failure type=\"crash\""),
@@ -150,7 +146,7 @@ TEST(Isolation, AHangIsATimeout) {
   const test::CliRun run = tinyRun(
       dir, "ENVMAP_INJECT_HANG='vulkan.lavapipe.lookup.texel-boundaries-2.compute'", "--timeout 2");
   EXPECT_EQ(run.status, 1);
-  const auto cases = byId(read(dir / "results.json"));
+  const auto cases = byId(readJson(dir / "results.json"));
   EXPECT_EQ(cases.at("vulkan.lavapipe.lookup.texel-boundaries-2.compute").at("status"), "timeout");
   EXPECT_EQ(cases.at("vulkan.lavapipe.lookup.texel-boundary-sweep.fragment").at("status"), "pass");
 }
@@ -165,13 +161,13 @@ TEST(Expectations, ExpectedFailuresAndUnexpectedPasses) {
   const std::string flags = fmt::format("--driver vulkan/lavapipe --goldens '{}'", dir.string());
   const test::CliRun ok = tinyRun(dir / "ok", env, flags);
   EXPECT_EQ(ok.status, 0) << ok.out;
-  EXPECT_EQ(byId(read(dir / "ok/results.json")).at(failing).at("status"), "expected-fail");
+  EXPECT_EQ(byId(readJson(dir / "ok/results.json")).at(failing).at("status"), "expected-fail");
   std::ofstream(dir / "vulkan-lavapipe-expected.txt", std::ios::app) << "# no longer fails\n"
                                                                      << passing << ",Fail\n";
   const test::CliRun stale =
       tinyRun(dir / "stale", env, fmt::format("--goldens '{}'", dir.string()));
   EXPECT_EQ(stale.status, 1) << "a listed failure that passes fails the run";
-  const auto cases = byId(read(dir / "stale/results.json"));
+  const auto cases = byId(readJson(dir / "stale/results.json"));
   EXPECT_EQ(cases.at(passing).at("status"), "unexpected-pass");
   EXPECT_EQ(cases.at(failing).at("status"), "expected-fail");
   std::ofstream(dir / "gl-osmesa-expected.txt") << "random.lookup,Broken\n";
@@ -190,14 +186,14 @@ TEST(Expectations, AFailureThatPassesWhenRunAgainIsAFlake) {
   const std::string flags = fmt::format("--driver gl-osmesa --goldens '{}'", dir.string());
   const test::CliRun run = tinyRun(dir / "new", env, flags);
   EXPECT_EQ(run.status, 0) << "a flake is reported, not failed";
-  const nlohmann::json c = byId(read(dir / "new/results.json")).at(flaky);
+  const nlohmann::json c = byId(readJson(dir / "new/results.json")).at(flaky);
   EXPECT_EQ(c.at("status"), "flake");
   EXPECT_NE(c.at("notes").dump().find("a new flake"), std::string::npos) << c.at("notes");
   std::ofstream(dir / "gl-osmesa-flakes.txt")
       << "# known\ngl-osmesa\\.lookup\\.texel-boundaries-.*\n";
   ASSERT_EQ(tinyRun(dir / "known", env, flags).status, 0);
   EXPECT_NE(
-      byId(read(dir / "known/results.json")).at(flaky).at("notes").dump().find("a known flake"),
+      byId(readJson(dir / "known/results.json")).at(flaky).at("notes").dump().find("a known flake"),
       std::string::npos);
 }
 
@@ -213,8 +209,8 @@ TEST(Shards, MergedEqualTheUnshardedRun) {
                          (dir / "a/results.json").string(), (dir / "b/results.json").string(),
                          (dir / "c/results.json").string()));
   ASSERT_EQ(merge.status, 0) << merge.err;
-  const auto whole = byId(read(dir / "whole/results.json")),
-             merged = byId(read(dir / "merged/results.json"));
+  const auto whole = byId(readJson(dir / "whole/results.json")),
+             merged = byId(readJson(dir / "merged/results.json"));
   ASSERT_EQ(whole.size(), merged.size());
   for (const auto& [id, c] : whole) {
     ASSERT_TRUE(merged.contains(id)) << id;

@@ -20,15 +20,11 @@ namespace envmap {
 namespace {
 
 namespace fs = std::filesystem;
+using test::readJson;
 using test::runCli;
 
 fs::path tempDir(const std::string& name) {
   return test::freshDir("run_" + name);
-}
-
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 
 const char* kSmall =

@@ -17,15 +17,11 @@ namespace envmap {
 namespace {
 
 namespace fs = std::filesystem;
+using test::readJson;
 using test::runCli;
 
 fs::path fresh(const std::string& name) {
   return test::freshDir("trust_" + name);
-}
-
-nlohmann::json readJson(const fs::path& file) {
-  std::ifstream in(file);
-  return nlohmann::json::parse(in);
 }
 
 // id -> "status digest" of every case that ran.
