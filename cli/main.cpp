@@ -13,6 +13,7 @@
 #include "oracle_command.hpp"
 #include "probe_command.hpp"
 #include "run_command.hpp"
+#include "scene_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"envmap-conform: environment-mapping conformance of GL and Vulkan drivers"};
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   envmap::cli::addRunCommand(app);
   envmap::cli::addBaselineCommands(app);
   envmap::cli::addJudgeCommand(app);
+  envmap::cli::addSceneCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -29,6 +29,7 @@
 #include "probe_command.hpp"
 #include "render.hpp"
 #include "results.hpp"
+#include "scene_command.hpp"
 
 namespace envmap::cli {
 namespace {
@@ -87,11 +88,12 @@ std::pair<size_t, size_t> parseShard(const std::string& s) {
   return {i, n};
 }
 
-// One thing to run on one driver: a case at a stage, or a method measurement.
+// One thing to run on one driver: a case at a stage, a method measurement, or the seed's scene.
 struct Item {
-  const CaseSpec* spec = nullptr;  // null for a method
+  const CaseSpec* spec = nullptr;  // null for a method or the scene
   ProbeSetup setup;                // with the stage
-  std::string name;                // the case's name, or methods/<operation>/<method>
+  std::string name;                // the case's name, methods/<operation>/<method>, scene/seed
+  bool scene = false;              // the default scene study (scene_command.hpp)
   std::string id(const std::string& driver) const {
     CaseRecord r;
     r.driver = driver, r.name = name, r.setup = setup;
@@ -152,6 +154,15 @@ class Worker {
         std::raise(SIGSEGV);
       }
       while (injected("ENVMAP_INJECT_HANG", id)) std::this_thread::sleep_for(std::chrono::hours(1));
+      if (item.scene) {
+        const SceneBudget budget = *parseBudget(opt_.sceneBudget, why_);
+        json records = json::array();
+        for (const report::SceneRecord& r :
+             runSceneStudy(driver, defaultSceneStudy(), budget, opt_.out, judge, 3))
+          records.push_back(report::sceneToJson(r));
+        send({{"event", "scene"}, {"item", k}, {"records", records}});
+        continue;
+      }
       if (!item.spec) {
         json j = {{"event", "method"}, {"item", k}};
         if (auto why = driver.unsupported(item.setup))
@@ -226,6 +237,7 @@ class Worker {
   int fd_;
   const Options& opt_;
   const Expectations& expect_;
+  std::string why_;
 };
 
 // ---- the parent: supervising one worker at a time per driver ------------------------------
@@ -326,6 +338,8 @@ int runAll(const Options& opt) {
                  {"stages", opt.stages},
                  {"samples", opt.samples},
                  {"methods", opt.methods},
+                 {"scenes", opt.scenes},
+                 {"scene_budget", opt.sceneBudget},
                  {"method_samples", opt.methodSamples},
                  {"method_repeats", opt.methodRepeats},
                  {"seed", opt.seed},
@@ -336,6 +350,9 @@ int runAll(const Options& opt) {
   // The work, per driver, in a fixed order: cases by stage, then methods. Shards take every
   // N-th item of the whole list; a worker never starts in this process (see Worker).
   const std::vector<CaseSpec> cases = defaultCases(opt.samples);
+  std::string why;
+  const std::optional<SceneBudget> budget = parseBudget(opt.sceneBudget, why);
+  if (!budget) throw InputError(fmt::format("--scene-budget {}: {}", shown(opt.sceneBudget), why));
   // The drivers by full name: every one offered here, or each one requested, which must be
   // offered (else exit 3 before anything is written: a missing driver is not a pass).
   const std::vector<DriverOffer> offers = discoverDrivers();
@@ -373,6 +390,7 @@ int runAll(const Options& opt) {
         m.stage = *stageFromName(s);
         consider({nullptr, m, fmt::format("methods/{}/{}", operationOf(m.kind), methodLabel(m))});
       }
+    if (opt.scenes) consider({nullptr, ProbeSetup{}, "scene/seed", true});
   }
   if (total == 0)
     throw InputError(fmt::format("no case matches --filter {}", fmt::join(opt.filters, " ")));
@@ -473,6 +491,29 @@ int runAll(const Options& opt) {
         current = kNone;
         next = k + 1;
         ++done;
+        if (event == "scene") {
+          std::vector<SceneResult> results;
+          for (const json& r : e.at("records")) {
+            run.scenes.push_back(report::sceneFromJson(r));
+            results.push_back(run.scenes.back().result);
+          }
+          for (const std::string m : {"mirror", "glass-high"}) {
+            std::vector<SceneResult> mine;
+            for (const SceneResult& r : results)
+              if (r.setup.material == m && !r.setup.seedMap) mine.push_back(r);
+            const auto best = cheapestSetup(mine, *budget);
+            progress.line(best ? fmt::format("{}: {} cheapest meeting {}: {} ({:.3g}, {:.3f} ms)",
+                                             label, m, budget->text(), mine[*best].label,
+                                             budget->measure(mine[*best]),
+                                             1e3 * mine[*best].frameSeconds)
+                               : fmt::format("{}: no {} setup meets {}", label, m, budget->text()));
+          }
+          for (const SceneResult& r : results)
+            if (r.status == "fail")
+              progress.line(fmt::format("{} {}: fail: {}", label, r.label, r.headline()));
+          save();
+          continue;
+        }
         if (event == "method") {
           if (e.contains("skipped")) {
             progress.line(
@@ -543,6 +584,8 @@ int runAll(const Options& opt) {
     failed = failed || report::failsRun(c.status);
   }
   for (const report::MethodRecord& m : run.methods) failed = failed || report::failsRun(m.status);
+  for (const report::SceneRecord& s : run.scenes)
+    failed = failed || report::failsRun(s.result.status);
   run.state = interrupted ? "interrupted" : "complete";
   run.finished = report::nowIso8601();
   save();
@@ -588,6 +631,10 @@ void addRunCommand(CLI::App& app) {
       ->check(wholeIn(1, uint64_t(1) << 32))
       ->capture_default_str();
   sub->add_flag("!--no-methods", opt->methods, "skip the method measurements");
+  sub->add_flag("!--no-scenes", opt->scenes, "skip the seed's scene (scene/seed)");
+  sub->add_option("--scene-budget", opt->sceneBudget,
+                  "the scene's error budget: p50|p99|p99.9|max<=LIMIT deg|texel")
+      ->capture_default_str();
   sub->add_option("--method-samples", opt->methodSamples, "samples per method measurement")
       ->check(wholeIn(1024, uint64_t(1) << 28))
       ->capture_default_str();

@@ -8,13 +8,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scene_command.hpp"
+
 namespace envmap::cli {
 
 struct Options {
   std::vector<std::string> drivers, filters, stages = {"fragment", "compute"};
   std::string device, out = "out", shard = "0/1", goldens = "goldens";
   size_t samples = size_t(1) << 18, methodSamples = size_t(1) << 18;
-  bool methods = true, reverse = false;
+  bool methods = true, scenes = true, reverse = false;
+  std::string sceneBudget = kDefaultBudget;
   int methodRepeats = 3, timeout = 300;
   uint64_t seed = 1;
 };

@@ -2,7 +2,8 @@
 # (built only when its dependency is found), and the factory that knows them all.
 
 # drivers/shaders/*.glsl, embedded as C strings; editing one re-runs the configure step.
-set(ENVMAP_SHADERS probe.glsl fullscreen.vert.glsl probe.frag.glsl probe.comp.glsl)
+set(ENVMAP_SHADERS probe.glsl fullscreen.vert.glsl probe.frag.glsl probe.comp.glsl
+  scene.vert.glsl scene.frag.glsl)
 set(embedded "namespace envmap {\n")
 foreach(shader ${ENVMAP_SHADERS})
   file(READ shaders/${shader} text)

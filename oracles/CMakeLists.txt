@@ -5,6 +5,7 @@ add_library(envmap_oracles STATIC
   src/linear.cpp
   src/materials.cpp
   src/parameterization.cpp
+  src/scene.cpp
   src/vector_acceptance.cpp
   src/verdict.cpp)
 target_include_directories(envmap_oracles PUBLIC include)

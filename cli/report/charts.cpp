@@ -277,4 +277,65 @@ void viewerChart(const std::filesystem::path& svg, const std::string& caseName,
       fmt::format("the budget, one texel of the map ({:.3g} deg)", budgetDegrees));
 }
 
+void sceneChart(const std::filesystem::path& svg, const std::string& material,
+                const std::vector<const SceneRecord*>& scenes, const SceneBudget& budget) {
+  const double floor = 1e-3;
+  std::vector<double> x, y;
+  for (const SceneRecord* s : scenes) {
+    x.push_back(lg(s->result.frameSeconds * 1e3, 1e-3));
+    y.push_back(lg(budget.measure(s->result), floor));
+  }
+  if (x.empty()) return;
+  const Scale xs(x);
+  Scale ys(y);
+  ys.hi = std::max(ys.hi, std::ceil(std::log10(budget.limit) + 0.25));
+  ys.lo = std::min(ys.lo, std::floor(std::log10(budget.limit) - 0.25));
+  Page page(svg);
+  axes(xs.lo, xs.hi, ys.lo, ys.hi);
+  offScaleRow(xs, ys);
+  pllab("",
+        fmt::format("viewer's error, {} {}", budget.quantile, budget.texels ? "texels" : "deg")
+            .c_str(),
+        fmt::format("the seed's scene, {}: error against frame time", material).c_str());
+  plmtex("b", 3.0, 0.5, 0.5, "frame time, ms (the draw, median)");
+  PLFLT lx[2] = {xs.lo, xs.hi}, ly[2] = {std::log10(budget.limit), std::log10(budget.limit)};
+  plcol0(3);
+  pllsty(2);
+  plline(2, lx, ly);
+  pllsty(1);
+  std::map<std::string, std::vector<size_t>> drivers;
+  for (size_t k = 0; k < scenes.size(); ++k) drivers[scenes[k]->driver].push_back(k);
+  size_t d = 0;
+  for (const auto& [name, idx] : drivers) {
+    plcol0(colourOf(d));
+    std::vector<SceneResult> results;
+    for (size_t k : idx) {
+      PLFLT px = xs.at(x[k]), py = ys.at(y[k]);
+      plpoin(1, &px, &py, scenes[k]->result.setup.perVertex ? 4 : 11);  // circle / diamond
+      results.push_back(scenes[k]->result);
+    }
+    // The front: fastest first, each point more accurate than every faster one.
+    std::vector<size_t> order = idx;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return x[a] < x[b]; });
+    std::vector<PLFLT> fx, fy;
+    double best = INFINITY;
+    for (size_t k : order)
+      if (y[k] < best) best = y[k], fx.push_back(xs.at(x[k])), fy.push_back(ys.at(y[k]));
+    pllsty(2);
+    plline(int(fx.size()), fx.data(), fy.data());
+    pllsty(1);
+    if (const auto c = cheapestSetup(results, budget)) {
+      PLFLT px = xs.at(x[idx[*c]]), py = ys.at(y[idx[*c]]);
+      plssym(0.0, 2.5);
+      plpoin(1, &px, &py, 4);
+      plssym(0.0, 1.0);
+    }
+    legend(int(d), colourOf(d),
+           name + ": dashed, its Pareto front; large ring, the cheapest in budget");
+    ++d;
+  }
+  legend(int(d), 1,
+         "circle: per vertex, diamond: per fragment; dashed red: the budget " + budget.text());
+}
+
 }  // namespace envmap::report

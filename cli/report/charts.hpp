@@ -34,4 +34,10 @@ void viewerChart(const std::filesystem::path& svg, const std::string& caseName,
                  const std::string& distanceUnit, const std::vector<const CaseRecord*>& runs,
                  double budgetDegrees);
 
+// The seed's scene, one material: a point per candidate setup and driver, frame time on x, the
+// budget's error on y (log scales), each driver's Pareto front joined, the budget drawn across
+// and the cheapest setup meeting it ringed.
+void sceneChart(const std::filesystem::path& svg, const std::string& material,
+                const std::vector<const SceneRecord*>& scenes, const SceneBudget& budget);
+
 }  // namespace envmap::report

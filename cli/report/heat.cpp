@@ -44,4 +44,20 @@ bool writeHeatMap(const std::filesystem::path& png, const FaceHeat& heat) {
   return true;
 }
 
+void convertToPng(const std::filesystem::path& from, const std::filesystem::path& png) {
+  auto in = OIIO::ImageInput::open(from.string());
+  if (!in) throw std::runtime_error(from.string() + ": " + OIIO::geterror());
+  const OIIO::ImageSpec spec = in->spec();
+  std::vector<uint8_t> px(size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, px.data()))
+    throw std::runtime_error(from.string() + ": " + in->geterror());
+  in->close();
+  auto out = OIIO::ImageOutput::create(png.string());
+  if (!out) throw std::runtime_error(png.string() + ": OpenImageIO cannot write PNG");
+  const OIIO::ImageSpec outSpec(spec.width, spec.height, spec.nchannels, OIIO::TypeDesc::UINT8);
+  if (!out->open(png.string(), outSpec) || !out->write_image(OIIO::TypeDesc::UINT8, px.data()) ||
+      !out->close())
+    throw std::runtime_error(png.string() + ": " + out->geterror());
+}
+
 }  // namespace envmap::report

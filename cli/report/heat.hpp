@@ -16,4 +16,7 @@ namespace envmap::report {
 // outside the spec tier; brighter where more samples fall. False when nothing to draw.
 bool writeHeatMap(const std::filesystem::path& png, const FaceHeat& heat);
 
+// An image file OpenImageIO reads (the scenes' PPM frames) written again as PNG.
+void convertToPng(const std::filesystem::path& from, const std::filesystem::path& png);
+
 }  // namespace envmap::report

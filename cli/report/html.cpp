@@ -249,6 +249,89 @@ window.addEventListener('load', () => {
 });
 )js";
 
+// The seed's scene: per driver and material the cheapest setup meeting the budget, the chart of
+// error against frame time, then each kept frame's three images, and every candidate.
+std::string scenesSection(const fs::path& dir, const RunResults& run) {
+  if (run.scenes.empty()) return "<p>No scene was drawn in this run.</p>\n";
+  std::string why;
+  const std::string text = run.options.value("scene_budget", std::string("p99.9<=1deg"));
+  const SceneBudget budget = parseBudget(text, why).value_or(SceneBudget{});
+  std::map<std::string, std::vector<const SceneRecord*>> byMaterial;
+  for (const SceneRecord& s : run.scenes)
+    if (!s.result.setup.seedMap && s.result.status != "skipped")
+      byMaterial[s.result.setup.material].push_back(&s);
+  std::string rows, charts;
+  for (const auto& [material, recs] : byMaterial) {
+    const std::string file = "charts/scene-" + material + ".svg";
+    sceneChart(dir / file, material, recs, budget);
+    charts += fmt::format("<figure><img src=\"{}\" alt=\"{} error against frame time\"></figure>\n",
+                          file, esc(material));
+    std::map<std::string, std::vector<SceneResult>> byDriver;
+    for (const SceneRecord* r : recs) byDriver[r->driver].push_back(r->result);
+    for (const auto& [driver, results] : byDriver) {
+      const auto best = cheapestSetup(results, budget);
+      if (!best) {
+        rows += fmt::format(
+            "<tr><td>{}</td><td>{}</td><td colspan=8>no candidate meets the "
+            "budget</td></tr>\n",
+            esc(driver), esc(material));
+        continue;
+      }
+      const SceneResult& r = results[*best];
+      const SceneSetup& s = r.setup;
+      rows += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} {} {}</td>"
+          "<td>{}</td><td>{}</td><td>{:.3f} ms</td><td>{}</td></tr>\n",
+          esc(driver), esc(material), r.triangles, s.perVertex ? "per vertex" : "per fragment",
+          esc(r.label), s.mapSize, formatName(s.format), s.linear ? "LINEAR" : "NEAREST",
+          g3(budget.measure(r)), g3(r.degrees.max), 1e3 * r.frameSeconds, esc(r.status));
+    }
+  }
+  std::string gallery, all;
+  for (const SceneRecord& s : run.scenes) {
+    const SceneResult& r = s.result;
+    all += fmt::format(
+        "<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.3f} ms</td><td class={}>{}</td>"
+        "<td>{}</td></tr>\n",
+        esc(s.driver), esc(r.label), r.triangles, 1e3 * r.frameSeconds,
+        r.status == "fail"   ? "fail"
+        : r.status == "pass" ? "pass"
+                             : "qw",
+        esc(r.status), esc(r.headline()));
+    if (s.images.empty()) continue;
+    std::string imgs;
+    for (const char* kind : {"frame", "oracle", "heat"}) {
+      const std::string png = fmt::format("{}-{}.png", s.images, kind);
+      convertToPng(dir / fmt::format("{}-{}.ppm", s.images, kind), dir / png);
+      imgs += fmt::format("<img src=\"{}\" alt=\"{}\" width={}>", esc(png), kind,
+                          2 * r.setup.view.width);
+    }
+    gallery += fmt::format("<tr><td>{}<br>{}<br><small>{}</small></td><td>{}</td></tr>\n",
+                           esc(s.driver), esc(r.label), esc(r.headline()), imgs);
+  }
+  return fmt::format(
+      "<p>The seed's shaders draw a reflective or refractive object (its triangles facing the "
+      "eye), R or T per vertex and interpolated as the seed does, or per fragment; every pixel "
+      "is judged against the exact scene: which triangles may cover it (sub-pixel snapping), "
+      "the vector perspective-correct interpolation allows, and the texel the lookup of the "
+      "driver's own vector may return. The viewer's error: degrees from the exact surface's "
+      "direction (the true sphere) to the texel the driver returned (180 where it shows "
+      "background for the object or the other side of the critical angle).</p>\n"
+      "<h3>The cheapest setup that meets {}</h3>\n<p>Fewest triangles, then per vertex, then "
+      "the smallest map, then NEAREST.</p>\n<table><tr><th>driver</th><th>material</th>"
+      "<th>triangles</th><th>shading</th><th>setup</th><th>map</th><th>{} {}</th>"
+      "<th>max deg</th><th>frame</th><th>verdict</th></tr>\n{}</table>\n{}"
+      "<h3>Frames</h3>\n<p>Left: what the driver drew (the environment at the texel it "
+      "returned); middle: the exact surface; right: the error (green within half a texel, "
+      "yellow at one, red from two; white: background or the other side of the critical "
+      "angle; magenta: outside what the spec allows).</p>\n<table>{}</table>\n"
+      "<details><summary>Every setup drawn ({})</summary><table><tr><th>driver</th>"
+      "<th>setup</th><th>triangles</th><th>frame</th><th>verdict</th><th>headline</th></tr>\n"
+      "{}</table></details>\n",
+      esc(budget.text()), esc(budget.quantile), budget.texels ? "texels" : "deg", rows, charts,
+      gallery, run.scenes.size(), all);
+}
+
 std::string comparisonsSection(const RunResults& run) {
   std::string out;
   for (const nlohmann::json& c : run.comparisons) {
@@ -288,12 +371,14 @@ void writeReport(const fs::path& dir, const RunResults& run) {
       "<p>Run {} &middot; started {} &middot; finished {} &middot; <span id=\"load-check\" "
       "data-ok=\"pending\">loading</span></p>\n"
       "<h2>Summary</h2>\n{}\n{}<h2>Speed against accuracy</h2>\n{}\n"
-      "<h2>Stability where methods fail</h2>\n{}\n<h2>Where on the cube</h2>\n"
+      "<h2>Stability where methods fail</h2>\n{}\n<h2>The seed's scene</h2>\n{}\n"
+      "<h2>Where on the cube</h2>\n"
       "<p>Blue: another texel than the reference (allowed); orange: outside the strict tier; red: "
       "outside the spec tier. Faces unfolded: +Y above; -X, +Z, +X, -Z across; -Y below.</p>\n{}\n"
       "<h2>Cases</h2>\n{}\n<script>{}</script>\n</body></html>\n",
       kStyle, esc(run.state), esc(run.started), esc(run.finished), summaryTable(run),
       comparisonsSection(run), methodsSection(dir, run), stabilitySection(dir, run),
+      scenesSection(dir, run),
       heatmaps.empty() ? "<p>No sample took another texel or left a tier.</p>" : heatmaps, cases,
       kLoadCheck);
   writeAtomically(dir / "report.html", html);

@@ -127,6 +127,8 @@ nlohmann::json toJson(const RunResults& run) {
   for (const CaseRecord& c : run.cases) j["cases"].push_back(caseToJson(c));
   j["methods"] = nlohmann::json::array();
   for (const MethodRecord& m : run.methods) j["methods"].push_back(methodToJson(m));
+  j["scenes"] = nlohmann::json::array();
+  for (const SceneRecord& s : run.scenes) j["scenes"].push_back(sceneToJson(s));
   j["comparisons"] = run.comparisons;
   return j;
 }
@@ -438,6 +440,100 @@ MethodRecord methodFromJson(const nlohmann::json& m) {
   return rec;
 }
 
+// A scene's order statistics, as "<quantile>_<series>" fields.
+constexpr std::pair<const char*, OrderStats SceneResult::*> kSceneStats[] = {
+    {"deg", &SceneResult::degrees}, {"shading_deg", &SceneResult::shadingDegrees}};
+
+nlohmann::json sceneToJson(const SceneRecord& rec) {
+  const SceneResult& r = rec.result;
+  const SceneSetup& s = r.setup;
+  nlohmann::json j = {{"driver", rec.driver},
+                      {"label", r.label},
+                      {"object", objectName(s.object)},
+                      {"level", s.level},
+                      {"per_vertex", s.perVertex},
+                      {"material", s.material},
+                      {"seed_map", s.seedMap},
+                      {"map_size", s.mapSize},
+                      {"format", formatName(s.format)},
+                      {"linear", s.linear},
+                      {"width", s.view.width},
+                      {"height", s.view.height},
+                      {"fov_deg", s.view.fovYDegrees},
+                      {"triangles", r.triangles},
+                      {"drawn_triangles", r.drawnTriangles},
+                      {"pixels", r.pixels},
+                      {"counts", counts(r.counts)},
+                      {"coverage_fails", r.coverageFails},
+                      {"vector_fails", r.vectorFails},
+                      {"lookup_fails", r.lookupFails},
+                      {"worst_vector_units", number(r.worstVectorUnits)},
+                      {"scored", r.scored},
+                      {"texel_deg", number(r.texelDegrees)},
+                      {"wrong_face_rate", r.wrongFaceRate},
+                      {"tir_pixels", r.tirPixels},
+                      {"nondeterministic", r.nondeterministic},
+                      {"frame_s", r.frameSeconds},
+                      {"setup_s", r.setupSeconds},
+                      {"judge_s", r.judgeSeconds},
+                      {"worst", r.worst},
+                      {"status", r.status},
+                      {"reason", r.reason},
+                      {"headline", r.headline()},
+                      {"images", rec.images}};
+  for (const auto& [series, stats] : kSceneStats)
+    for (const Quantile& q : kQuantiles)
+      j[fmt::format("{}_{}", q.name, series)] = number(r.*stats.*q.value);
+  return j;
+}
+
+SceneRecord sceneFromJson(const nlohmann::json& j) {
+  SceneRecord rec;
+  rec.driver = text(j, "driver");
+  rec.images = text(j, "images");
+  SceneResult& r = rec.result;
+  SceneSetup& s = r.setup;
+  s.object = required(objectFromName(text(j, "object")), "object " + text(j, "object"));
+  s.level = int(whole(j, "level", kMaxSphereLevel));
+  s.perVertex = flag(j, "per_vertex");
+  s.material = text(j, "material");
+  if (!shadingOf(s)) throw std::runtime_error("unknown material " + s.material.substr(0, 40));
+  s.seedMap = flag(j, "seed_map");
+  s.mapSize = int(whole(j, "map_size", 1u << 16));
+  s.format = required(formatFromName(text(j, "format")), "format " + text(j, "format"));
+  s.linear = flag(j, "linear");
+  s.view.width = int(whole(j, "width", kTargetWidth));
+  s.view.height = int(whole(j, "height", kTargetWidth));
+  s.view.fovYDegrees = numberFrom(j, "fov_deg");
+  r.label = text(j, "label");
+  r.triangles = whole(j, "triangles");
+  r.drawnTriangles = whole(j, "drawn_triangles");
+  r.pixels = whole(j, "pixels");
+  r.counts = countsFrom(field(j, "counts"));
+  r.coverageFails = whole(j, "coverage_fails");
+  r.vectorFails = whole(j, "vector_fails");
+  r.lookupFails = whole(j, "lookup_fails");
+  r.worstVectorUnits = numberFrom(j, "worst_vector_units");
+  r.scored = whole(j, "scored");
+  r.texelDegrees = numberFrom(j, "texel_deg");
+  r.wrongFaceRate = numberFrom(j, "wrong_face_rate");
+  r.tirPixels = whole(j, "tir_pixels");
+  r.nondeterministic = whole(j, "nondeterministic");
+  r.frameSeconds = seconds(j, "frame_s");
+  r.setupSeconds = seconds(j, "setup_s");
+  r.judgeSeconds = seconds(j, "judge_s");
+  for (const json& w : array(j, "worst")) {
+    if (!w.is_string()) throw std::runtime_error("'worst' holds a non-string");
+    r.worst.push_back(w.get<std::string>());
+  }
+  r.status = text(j, "status");
+  r.reason = text(j, "reason");
+  for (const auto& [series, stats] : kSceneStats)
+    for (const Quantile& q : kQuantiles)
+      (r.*stats).*q.value = numberFrom(j, fmt::format("{}_{}", q.name, series).c_str());
+  return rec;
+}
+
 RunResults fromJson(const nlohmann::json& j) {
   if (!j.is_object() || text(j, "schema", "") != "envmap-conform/results")
     throw std::runtime_error("not an envmap-conform results file");
@@ -471,6 +567,14 @@ RunResults fromJson(const nlohmann::json& j) {
     } catch (const std::exception& e) {
       throw std::runtime_error(fmt::format("methods[{}]: {}", k, e.what()));
     }
+  if (j.contains("scenes")) {  // the scenes came after version 1's first files
+    const json& scenes = array(j, "scenes");
+    for (size_t k = 0; k < scenes.size(); ++k) try {
+        run.scenes.push_back(sceneFromJson(scenes[k]));
+      } catch (const std::exception& e) {
+        throw std::runtime_error(fmt::format("scenes[{}]: {}", k, e.what()));
+      }
+  }
   if (j.contains("comparisons")) {
     run.comparisons = field(j, "comparisons");
     if (!run.comparisons.is_array()) throw std::runtime_error("'comparisons' is not an array");

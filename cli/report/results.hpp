@@ -44,6 +44,7 @@
 #include "envmap/driver.hpp"
 #include "judge.hpp"
 #include "methods.hpp"
+#include "scenes.hpp"
 
 namespace envmap::report {
 
@@ -70,6 +71,14 @@ struct MethodRecord {
   std::string note;  // what the expectations said, if anything
 };
 
+struct SceneRecord {
+  std::string driver;
+  SceneResult result;
+  // Where its images are, relative to the output folder: <images>-frame.ppm, -oracle.ppm and
+  // -heat.ppm (the report shows them as PNG); empty when none were kept.
+  std::string images;
+};
+
 struct RunResults {
   std::string state = "running", started, finished;
   nlohmann::json options = nlohmann::json::object();
@@ -77,6 +86,7 @@ struct RunResults {
   std::vector<std::pair<std::string, std::string>> unavailable;  // driver name, reason
   std::vector<CaseRecord> cases;
   std::vector<MethodRecord> methods;
+  std::vector<SceneRecord> scenes;
   nlohmann::json comparisons = nlohmann::json::array();  // compare.hpp, one per baseline
 };
 
@@ -94,6 +104,8 @@ nlohmann::json caseToJson(const CaseRecord& c);
 CaseRecord caseFromJson(const nlohmann::json& j);
 nlohmann::json methodToJson(const MethodRecord& m);
 MethodRecord methodFromJson(const nlohmann::json& j);
+nlohmann::json sceneToJson(const SceneRecord& s);
+SceneRecord sceneFromJson(const nlohmann::json& j);
 nlohmann::json identityToJson(const DriverIdentity& d);
 DriverIdentity identityFromJson(const nlohmann::json& j);
 // The inverse of toJson (for compare and merge); throws std::runtime_error naming what is wrong.

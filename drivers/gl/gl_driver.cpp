@@ -44,6 +44,7 @@ class GlDriver final : public Driver, private GlFunctions {
     linearFloat_ = !es_ || hasExtension("GL_OES_texture_float_linear");
     glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube_);
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max2d_);
+    glGetIntegerv(GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS, &vertexBlocks_);
     glGenVertexArrays(1, &vao_);
     glGenBuffers(1, &inputs_);
     glGenBuffers(1, &params_);
@@ -55,6 +56,7 @@ class GlDriver final : public Driver, private GlFunctions {
   ~GlDriver() override {
     context_->makeCurrent();
     for (auto& [key, program] : programs_) glDeleteProgram(program);
+    for (auto& [key, program] : scenePrograms_) glDeleteProgram(program);
     releaseCaseState();
     glDeleteTextures(2, targets_);
     glDeleteFramebuffers(1, &fbo_);
@@ -243,6 +245,55 @@ class GlDriver final : public Driver, private GlFunctions {
     check("run");
   }
 
+  // GL 4.6's and ES 3.2's tables of implementation-dependent limits let
+  // GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS be 0.
+  std::optional<std::string> sceneUnsupported() const override {
+    if (vertexBlocks_ < 1)
+      return std::string(
+          "GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS is 0: the scene's vertex shader "
+          "reads its vertices from a storage buffer");
+    return std::nullopt;
+  }
+
+  void drawScene(const SceneDraw& draw, std::span<const glm::vec4> buffer,
+                 std::span<glm::vec4> pixels, DriverTimings& t) override {
+    auto start = Clock::now();
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, inputs_);
+    fill(inputsBytes_, buffer.size_bytes(), buffer.data(), GL_STREAM_DRAW);
+    glFinish();
+    t.upload += since(start);
+
+    start = Clock::now();
+    const auto key = std::make_pair(draw.perVertex, draw.refract);
+    GLuint& program = scenePrograms_[key];
+    if (!program)
+      program = link({compile(GL_VERTEX_SHADER, sceneShaderSource(draw, true, es_)),
+                      compile(GL_FRAGMENT_SHADER, sceneShaderSource(draw, false, es_))});
+    glUseProgram(program);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
+    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    glDrawBuffers(2, bufs);
+    const float clear[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    for (GLint a = 0; a < 2; ++a) glClearBufferfv(GL_COLOR, a, clear);
+    glViewport(0, 0, draw.width, draw.height);
+    glBindVertexArray(vao_);
+    glDrawArrays(GL_TRIANGLES, 0, GLsizei(draw.vertices.size() / 2));
+    glFinish();
+    t.execute += since(start);
+
+    start = Clock::now();
+    const size_t n = size_t(draw.width) * draw.height;
+    staging_.resize(n);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    for (size_t a = 0; a < 2; ++a) {
+      glReadBuffer(GLenum(GL_COLOR_ATTACHMENT0 + a));
+      glReadPixels(0, 0, draw.width, draw.height, GL_RGBA, GL_FLOAT, staging_.data());
+      for (size_t p = 0; p < n; ++p) pixels[p * 2 + a] = staging_[p];
+    }
+    t.readback += since(start);
+    check("scene");
+  }
+
   // The bound shader storage buffer holding `size` bytes (`data`, or what the shader writes):
   // storage made only when it must grow, so chunks after the first reuse it (a new allocation
   // per chunk costs its page faults again).
@@ -334,12 +385,13 @@ class GlDriver final : public Driver, private GlFunctions {
   std::unique_ptr<GlContext> context_;
   bool es_;                  // an OpenGL ES 3.2 context
   bool linearFloat_ = true;  // RGBA32F can be filtered
-  GLint maxCube_ = 0, max2d_ = 0;
+  GLint maxCube_ = 0, max2d_ = 0, vertexBlocks_ = 0;
   DriverIdentity id_;
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
   uint32_t rows_ = 0;                          // rows of the render targets now
   size_t inputsBytes_ = 0, outputsBytes_ = 0;  // the storage buffers' sizes now
   std::map<std::tuple<ProbeKind, Stage, Method>, GLuint> programs_;
+  std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
   // kind, size, parameterization (-1: none), texel format
   std::map<std::tuple<ProbeKind, int, int, TexelFormat>, Cube> cubes_;
   std::vector<glm::vec4> staging_;

@@ -19,6 +19,7 @@ namespace envmap {
   X(PFNGLBUFFERDATAPROC, glBufferData)                         \
   X(PFNGLBUFFERSUBDATAPROC, glBufferSubData)                   \
   X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, glCheckFramebufferStatus) \
+  X(PFNGLCLEARBUFFERFVPROC, glClearBufferfv)                   \
   X(PFNGLCOMPILESHADERPROC, glCompileShader)                   \
   X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                   \
   X(PFNGLCREATESHADERPROC, glCreateShader)                     \

@@ -12,6 +12,8 @@ extern const char* const probe_glsl;
 extern const char* const fullscreen_vert_glsl;
 extern const char* const probe_frag_glsl;
 extern const char* const probe_comp_glsl;
+extern const char* const scene_vert_glsl;
+extern const char* const scene_frag_glsl;
 
 DriverTimings Driver::run(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
                           std::span<glm::vec4> outputs) {
@@ -28,6 +30,42 @@ DriverTimings Driver::run(const ProbeSetup& setup, std::span<const glm::vec4> in
     runChunk(setup, n, inputs.subspan(first * in, n * in), outputs.subspan(first * out, n * out),
              t);
   }
+  return t;
+}
+
+std::optional<std::string> Driver::unsupportedScene(const SceneDraw& draw) const {
+  const int w = int(kTargetWidth);
+  if (draw.width < 1 || draw.width > w || draw.height < 1 || draw.height > w)
+    return fmt::format("a {} x {} frame is outside 1..{} each way", draw.width, draw.height, w);
+  if (draw.lookup.stage != Stage::Fragment)
+    return std::string("a scene samples its cube map in the fragment stage");
+  if (draw.lookup.kind != ProbeKind::Lookup && draw.lookup.kind != ProbeKind::Linear &&
+      draw.lookup.kind != ProbeKind::Faces)
+    return fmt::format("a scene samples the lookup, linear or faces cube, not {}",
+                       probeName(draw.lookup.kind));
+  if (draw.lookup.method != Method::Builtin)
+    return std::string("a scene samples its cube map with the builtin texture()");
+  if (auto why = unsupported(draw.lookup)) return why;
+  return sceneUnsupported();
+}
+
+DriverTimings Driver::renderScene(const SceneDraw& draw, std::span<glm::vec4> pixels) {
+  if (auto why = unsupportedScene(draw)) throw DriverError("scene: " + *why);
+  if (pixels.size() != size_t(draw.width) * draw.height * 2 || draw.vertices.size() % 6 != 0 ||
+      draw.vertices.size() / 2 > kChunkSamples)
+    throw DriverError("renderScene: the pixels or the vertices do not match the draw");
+  std::vector<glm::vec4> buffer;
+  buffer.reserve(kSceneHeaderVec4s + draw.vertices.size());
+  for (const glm::mat4* m : {&draw.modelView, &draw.projection})
+    for (int c = 0; c < 4; ++c) buffer.push_back((*m)[c]);
+  buffer.push_back({draw.eta, 0.0f, 0.0f, 0.0f});
+  buffer.insert(buffer.end(), draw.vertices.begin(), draw.vertices.end());
+  const auto start = std::chrono::steady_clock::now();
+  // The render targets hold at least `height` rows of kTargetWidth.
+  prepare(draw.lookup, uint32_t(draw.height) * kTargetWidth);
+  DriverTimings t;
+  t.setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  drawScene(draw, buffer, pixels, t);
   return t;
 }
 
@@ -55,10 +93,17 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
   return std::nullopt;
 }
 
+namespace {
+// GLSL 4.50, or GLSL ES 3.20 with highp defaults (probeShaderSource says why).
+const char* versionLines(bool es) {
+  return es ? "#version 320 es\nprecision highp float;\nprecision highp int;\n"
+              "precision highp samplerCube;\nprecision highp sampler2DArray;\n"
+            : "#version 450\n";
+}
+}  // namespace
+
 std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
-  const char* version = es ? "#version 320 es\nprecision highp float;\nprecision highp int;\n"
-                             "precision highp samplerCube;\nprecision highp sampler2DArray;\n"
-                           : "#version 450\n";
+  const char* version = versionLines(es);
   if (vertex) return std::string(version) + fullscreen_vert_glsl;
   static constexpr const char* kDefines[kProbeKindCount] = {
       "PROBE_LOOKUP",  "PROBE_FACES",          "PROBE_REFLECT",
@@ -76,6 +121,13 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
                      kDefines[int(setup.kind)], kMethods[int(setup.method)],
                      fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind),
                      probe_glsl, fragment ? probe_frag_glsl : probe_comp_glsl);
+}
+
+std::string sceneShaderSource(const SceneDraw& draw, bool vertex, bool es) {
+  return fmt::format("{}#define {}\n#define {}\n{}", versionLines(es),
+                     draw.perVertex ? "PER_VERTEX" : "PER_FRAGMENT",
+                     draw.refract ? "REFRACT" : "REFLECT",
+                     vertex ? scene_vert_glsl : scene_frag_glsl);
 }
 
 }  // namespace envmap

@@ -105,6 +105,7 @@ class VulkanDriver final : public Driver {
     }
     vkDeviceWaitIdle(device_);
     for (auto& [key, p] : pipelines_) vkDestroyPipeline(device_, p, nullptr);
+    for (auto& [key, p] : scenePipelines_) vkDestroyPipeline(device_, p, nullptr);
     for (auto& [key, c] : cubes_) destroy(c);
     for (auto& [key, m] : maps_) destroy(m);
     for (int a = 0; a < 2; ++a) {
@@ -289,7 +290,7 @@ class VulkanDriver final : public Driver {
     // Bindings as drivers/shaders/probe.glsl declares them.
     const VkShaderStageFlags both = VK_SHADER_STAGE_FRAGMENT_BIT | VK_SHADER_STAGE_COMPUTE_BIT;
     const VkDescriptorSetLayoutBinding bindings[] = {
-        {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr},
+        {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both | VK_SHADER_STAGE_VERTEX_BIT, nullptr},
         {1, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
         {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, both, nullptr},
         {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
@@ -505,21 +506,22 @@ class VulkanDriver final : public Driver {
       vkDestroyShaderModule(device_, info.stage.module, nullptr);
       vk(r, "vkCreateComputePipelines");
     } else {
-      p = graphicsPipeline(setup);
+      p = graphicsPipeline(probeShaderSource(setup, true), probeShaderSource(setup),
+                           uint32_t(outputVec4s(setup.kind)));
     }
     return pipelines_[key] = p;
   }
 
-  VkPipeline graphicsPipeline(const ProbeSetup& setup) {
-    const uint32_t attachments = uint32_t(outputVec4s(setup.kind));
+  VkPipeline graphicsPipeline(const std::string& vertexSource, const std::string& fragmentSource,
+                              uint32_t attachments) {
     VkPipelineShaderStageCreateInfo stages[2] = {
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
     stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-    stages[0].module = shaderModule(probeShaderSource(setup, true), GlslStage::Vertex);
+    stages[0].module = shaderModule(vertexSource, GlslStage::Vertex);
     stages[0].pName = "main";
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-    stages[1].module = shaderModule(probeShaderSource(setup), GlslStage::Fragment);
+    stages[1].module = shaderModule(fragmentSource, GlslStage::Fragment);
     stages[1].pName = "main";
     VkPipelineVertexInputStateCreateInfo vertexInput{
         VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
@@ -771,6 +773,59 @@ class VulkanDriver final : public Driver {
     checkValidation("a run");
   }
 
+  void drawScene(const SceneDraw& draw, std::span<const glm::vec4> buffer,
+                 std::span<glm::vec4> pixels, DriverTimings& t) override {
+    auto start = Clock::now();
+    std::memcpy(inputs_.mapped, buffer.data(), buffer.size_bytes());
+    t.upload += since(start);
+
+    start = Clock::now();
+    const auto key = std::make_pair(draw.perVertex, draw.refract);
+    VkPipeline& pipeline = scenePipelines_[key];
+    if (!pipeline)
+      pipeline = graphicsPipeline(sceneShaderSource(draw, true), sceneShaderSource(draw, false), 2);
+    const uint32_t w = uint32_t(draw.width), h = uint32_t(draw.height);
+    begin();
+    VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    rp.renderPass = renderPasses_[1];
+    rp.framebuffer = framebuffers_[1];
+    rp.renderArea = {{0, 0}, {w, h}};
+    vkCmdBeginRenderPass(cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
+    VkClearAttachment clear[2] = {};
+    for (uint32_t a = 0; a < 2; ++a) clear[a] = {VK_IMAGE_ASPECT_COLOR_BIT, a, {}};
+    const VkClearRect rect{rp.renderArea, 0, 1};
+    vkCmdClearAttachments(cmd_, 2, clear, 1, &rect);
+    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout_, 0, 1, &set_, 0,
+                            nullptr);
+    const VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+    vkCmdSetViewport(cmd_, 0, 1, &vp);
+    vkCmdSetScissor(cmd_, 0, 1, &rp.renderArea);
+    vkCmdDraw(cmd_, uint32_t(draw.vertices.size() / 2), 1, 0, 0);
+    vkCmdEndRenderPass(cmd_);
+    for (uint32_t a = 0; a < 2; ++a) {
+      VkBufferImageCopy copy{};  // tightly packed rows of w
+      copy.bufferOffset = a * targetBytes_;
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.imageExtent = {w, h, 1};
+      vkCmdCopyImageToBuffer(cmd_, targets_[a].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             readback_.buffer, 1, &copy);
+    }
+    hostReadBarrier(VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+    submitAndWait();
+    t.execute += since(start);
+
+    start = Clock::now();
+    const size_t n = size_t(w) * h;
+    for (uint32_t a = 0; a < 2; ++a) {
+      const auto* image = reinterpret_cast<const glm::vec4*>(
+          static_cast<const uint8_t*>(readback_.mapped) + a * targetBytes_);
+      for (size_t p = 0; p < n; ++p) pixels[p * 2 + a] = image[p];
+    }
+    t.readback += since(start);
+    checkValidation("a scene");
+  }
+
   // --- commands -------------------------------------------------------------------------
 
   void begin() {
@@ -837,9 +892,10 @@ class VulkanDriver final : public Driver {
   VkRenderPass renderPasses_[2] = {};  // one and two colour attachments
   VkFramebuffer framebuffers_[2] = {};
   std::map<std::tuple<ProbeKind, Stage, Method>, VkPipeline> pipelines_;
-  VkPipeline pipeline_ = VK_NULL_HANDLE;  // the prepared probe's
-  uint32_t rows_ = 0;                     // render target rows the buffers now hold
-  VkDeviceSize targetBytes_ = 0;          // one attachment of rows_ rows
+  std::map<std::pair<bool, bool>, VkPipeline> scenePipelines_;  // per vertex?, refract?
+  VkPipeline pipeline_ = VK_NULL_HANDLE;                        // the prepared probe's
+  uint32_t rows_ = 0;             // render target rows the buffers now hold
+  VkDeviceSize targetBytes_ = 0;  // one attachment of rows_ rows
   std::map<std::tuple<ProbeKind, int, TexelFormat>, Image> cubes_;
   std::map<std::pair<Parameterization, int>, Image> maps_;
   DriverIdentity id_;

@@ -123,20 +123,15 @@ std::optional<QuickVerdict> quickJudgeRefract(const glm::vec3& I, const glm::vec
   return QuickVerdict{Verdict::Exact, 0.0, worst / ulpF32(largest)};
 }
 
-BallVec reflectBounds(const glm::vec3& I, const glm::vec3& N, const ArithmeticPrecision& p) {
-  const BallArithmetic a(p);
-  const BallVec i = a.in(I.x, I.y, I.z), n = a.in(N.x, N.y, N.z);
+BallVec reflectBall(const BallArithmetic& a, const BallVec& i, const BallVec& n) {
   const Ball d2 = a.twice(a.dot(n, i));  // 2.0 * dot(N, I)
   BallVec r;
   for (int c = 0; c < 3; ++c) r[c] = a.sub(i[c], a.mul(d2, n[c]));  // I - (2 dot) * N
   return r;
 }
 
-RefractBounds refractBounds(const glm::vec3& I, const glm::vec3& N, float eta,
-                            const ArithmeticPrecision& p) {
-  const BallArithmetic a(p);
-  const BallVec i = a.in(I.x, I.y, I.z), n = a.in(N.x, N.y, N.z);
-  const Ball e = a.in(eta), one{1.0, 0.0};
+RefractBounds refractBall(const BallArithmetic& a, const BallVec& i, const BallVec& n, Ball e) {
+  const Ball one{1.0, 0.0};
   const Ball d = a.dot(n, i);
   const Ball sin2 = a.sub(one, a.mul(d, d));  // 1 - dot * dot
   // k = 1 - (eta * eta) * sin2, or 1 - eta * (eta * sin2): the union of both orders.
@@ -145,6 +140,17 @@ RefractBounds refractBounds(const glm::vec3& I, const glm::vec3& N, float eta,
   RefractBounds out{k, {}, k.lo() < 0.0, k.hi() >= 0.0};
   for (int c = 0; c < 3; ++c) out.t[c] = a.sub(a.mul(e, i[c]), a.mul(v, n[c]));
   return out;
+}
+
+BallVec reflectBounds(const glm::vec3& I, const glm::vec3& N, const ArithmeticPrecision& p) {
+  const BallArithmetic a(p);
+  return reflectBall(a, a.in(I.x, I.y, I.z), a.in(N.x, N.y, N.z));
+}
+
+RefractBounds refractBounds(const glm::vec3& I, const glm::vec3& N, float eta,
+                            const ArithmeticPrecision& p) {
+  const BallArithmetic a(p);
+  return refractBall(a, a.in(I.x, I.y, I.z), a.in(N.x, N.y, N.z), a.in(eta));
 }
 
 bool isDefinedVectorInput(const glm::vec3& I, const glm::vec3& N, float eta) {

@@ -37,6 +37,18 @@ std::string operationOf(ProbeKind kind) {
                                                                 : std::string(probeName(kind));
 }
 
+OrderStats orderStats(std::vector<double>& v) {
+  // The nearest-rank q-quantile: the ceil(q n)-th smallest (NaN counts as the largest).
+  auto quantile = [&v](double q) {
+    if (v.empty()) return 0.0;
+    const size_t k = std::min(v.size() - 1, size_t(std::ceil(q * double(v.size()))) - 1);
+    auto less = [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; };
+    std::nth_element(v.begin(), v.begin() + ptrdiff_t(k), v.end(), less);
+    return v[k];
+  };
+  return OrderStats{quantile(0.5), quantile(0.99), quantile(0.999), quantile(1.0)};
+}
+
 MethodResult measureMethod(Driver& driver, const ProbeSetup& setup, size_t samples, int repeats,
                            const JudgeOptions& base) {
   driver.freshState();
@@ -84,18 +96,7 @@ MethodResult measureMethod(Driver& driver, const ProbeSetup& setup, size_t sampl
     ++defined;
   }
   ulps.resize(defined), units.resize(defined), degrees.resize(scored);
-  // The nearest-rank q-quantile: the ceil(q n)-th smallest (NaN counts as the largest).
-  auto stats = [](std::vector<double>& v) {
-    auto quantile = [&v](double q) {
-      if (v.empty()) return 0.0;
-      const size_t k = std::min(v.size() - 1, size_t(std::ceil(q * double(v.size()))) - 1);
-      auto less = [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; };
-      std::nth_element(v.begin(), v.begin() + ptrdiff_t(k), v.end(), less);
-      return v[k];
-    };
-    return OrderStats{quantile(0.5), quantile(0.99), quantile(0.999), quantile(1.0)};
-  };
-  m.ulps = stats(ulps), m.boundUnits = stats(units), m.degrees = stats(degrees);
+  m.ulps = orderStats(ulps), m.boundUnits = orderStats(units), m.degrees = orderStats(degrees);
   m.texelDegrees = setupTexelDegrees(setup);
   if (setup.kind == ProbeKind::Lookup)
     m.mismatchRate = 1.0 - double(exact) / double(std::max<uint64_t>(1, samples));

@@ -14,6 +14,9 @@ namespace envmap {
 struct OrderStats {
   double p50 = 0.0, p99 = 0.0, p999 = 0.0, max = 0.0;
 };
+// The nearest-rank quantiles of v (the smallest value at least a fraction q of v reaches; NaN
+// counts as the largest); all 0 when v is empty. Reorders v.
+OrderStats orderStats(std::vector<double>& v);
 
 struct MethodResult {
   std::string operation;  // "reflect", "refract", "lookup"

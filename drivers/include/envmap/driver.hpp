@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 
 #include "envmap/probe.hpp"
@@ -54,6 +55,25 @@ struct DriverTimings {
   }
 };
 
+// One frame of the seed's scene (suites/harness/scene.hpp): triangles drawn with the seed's
+// shaders (drivers/shaders/scene.vert.glsl and scene.frag.glsl) into a width x height frame,
+// no depth test and no culling (the scene sends only the triangles that face the eye, of a
+// convex object, so none overlap).
+struct SceneDraw {
+  // The cube map and its filter, at the fragment stage: kind Lookup (texel ids, NEAREST, in
+  // lookup.format), Linear (texel ids, LINEAR, seamless) or Faces (the seed's 1x1 colours).
+  ProbeSetup lookup;
+  bool perVertex = true;  // R or T per vertex and interpolated, as the seed does; else per pixel
+  bool refract = false;   // refract(I, N, eta), else reflect(I, N)
+  float eta = 1.0f;
+  int width = 0, height = 0;  // each 1 .. kTargetWidth
+  glm::mat4 modelView{1.0f}, projection{1.0f};
+  std::span<const glm::vec4> vertices;  // per vertex: position (w = 1), normal (w = 0)
+};
+// The storage buffer the scene's vertex shader reads: ModelView's four columns, Projection's,
+// (eta, 0, 0, 0), then the vertices.
+constexpr size_t kSceneHeaderVec4s = 9;
+
 class Driver {
  public:
   virtual ~Driver() = default;
@@ -68,6 +88,14 @@ class Driver {
   // Releases the images and samplers of earlier runs; the next run makes its own.
   void freshState() { releaseCaseState(); }
 
+  // Why this driver cannot draw `draw`, or nothing when it can.
+  std::optional<std::string> unsupportedScene(const SceneDraw& draw) const;
+  // Draws one frame. pixels.size() == width * height * 2, row after row from window y = 0
+  // (NDC y = -1 on both APIs): per pixel [0] the vector the fragment looked up with (w = 1),
+  // [1] the texel sampled; both (0, 0, 0, 0) where no fragment was written. execute is the
+  // draw, to completion.
+  DriverTimings renderScene(const SceneDraw& draw, std::span<glm::vec4> pixels);
+
  protected:
   // Makes setup's shaders and cube map current, building them on first use, with room for
   // chunks of `chunkSamples` (<= kChunkSamples; buffers grow on demand, so small runs stay small).
@@ -77,6 +105,12 @@ class Driver {
                         std::span<glm::vec4> out, DriverTimings& t) = 0;
   // Destroys every cube image and sampler made so far.
   virtual void releaseCaseState() = 0;
+  // The backend's own reasons it cannot draw a scene.
+  virtual std::optional<std::string> sceneUnsupported() const { return std::nullopt; }
+  // Draws the scene after prepare(draw.lookup, ...): `buffer` is the vertex shader's storage
+  // buffer (kSceneHeaderVec4s, then the vertices).
+  virtual void drawScene(const SceneDraw& draw, std::span<const glm::vec4> buffer,
+                         std::span<glm::vec4> pixels, DriverTimings& t) = 0;
 };
 
 struct DriverOptions {
@@ -140,5 +174,7 @@ uint32_t targetRows(uint32_t samples);
 // shaders have no default float precision, samplers default to lowp), so that only the
 // mediump method runs at medium precision.
 std::string probeShaderSource(const ProbeSetup& setup, bool vertex = false, bool es = false);
+// The scene's vertex or fragment shader for `draw`, with the same #version lines.
+std::string sceneShaderSource(const SceneDraw& draw, bool vertex, bool es = false);
 
 }  // namespace envmap

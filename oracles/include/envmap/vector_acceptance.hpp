@@ -29,6 +29,9 @@ struct RefractBounds {
 };
 RefractBounds refractBounds(const glm::vec3& I, const glm::vec3& N, float eta,
                             const ArithmeticPrecision& p);
+// The same formulas over inputs that are themselves balls (a scene's interpolated vectors).
+BallVec reflectBall(const BallArithmetic& a, const BallVec& I, const BallVec& N);
+RefractBounds refractBall(const BallArithmetic& a, const BallVec& I, const BallVec& N, Ball eta);
 
 // Reflect and refract are defined for finite inputs of any length (GLSL 4.60 §8.5 asks for
 // unit vectors only for the physical meaning); Inf and NaN inputs are undefined, and so are

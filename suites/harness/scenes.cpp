@@ -1,0 +1,444 @@
+#include "scenes.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <tuple>
+
+#include <fmt/format.h>
+
+#include "envmap/materials.hpp"
+
+namespace envmap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+glm::vec3 xyz(const glm::vec4& v) {
+  return {v.x, v.y, v.z};
+}
+
+bool isZero(const glm::vec3& v) {
+  return v.x == 0.0f && v.y == 0.0f && v.z == 0.0f;
+}
+
+Mesh meshOf(const SceneSetup& s) {
+  return s.object == SceneObject::Cube ? seedCube() : octasphere(s.level);
+}
+
+// The heat image's colour for an error of `texels` (green within half a texel, yellow at one,
+// red from two), white for the other side of the critical angle or coverage, magenta where
+// the driver fails.
+std::array<uint8_t, 3> heatColour(double texels, bool fail) {
+  if (fail) return {255, 0, 255};
+  if (std::isnan(texels)) return {90, 90, 90};
+  if (texels >= 1e6) return {255, 255, 255};
+  const double t = std::clamp(texels / 2.0, 0.0, 1.0);
+  return {uint8_t(255 * std::min(1.0, 2.0 * t)),
+          uint8_t(255 * std::min(1.0, 2.0 - 2.0 * t) * 0.8 + 40), 30};
+}
+
+// The environment colour a returned texel stands for: the seed's colour as read back, the
+// texel's centre, or LINEAR's blend of ids (the footprint's centre, on the nearest face).
+std::array<uint8_t, 3> returnedColour(const SceneSetup& s, const glm::vec4& t) {
+  if (s.seedMap)
+    return {uint8_t(std::lround(std::clamp(t.x, 0.0f, 1.0f) * 255)),
+            uint8_t(std::lround(std::clamp(t.y, 0.0f, 1.0f) * 255)),
+            uint8_t(std::lround(std::clamp(t.z, 0.0f, 1.0f) * 255))};
+  const glm::vec4 id = canonicalTexel(t, s.linear ? TexelFormat::Rgba32f : s.format);
+  if (!std::isfinite(id.x) || !std::isfinite(id.y) || !std::isfinite(id.z)) return {0, 0, 0};
+  const int f = std::clamp(int(std::lround(id.x)), 0, kFaceCount - 1);
+  return environmentColour(Face(f), (id.y + 0.5) / s.mapSize, (id.z + 0.5) / s.mapSize);
+}
+
+std::array<uint8_t, 3> exactColour(const SceneSetup& s, const glm::dvec3& d) {
+  if (d == glm::dvec3(0.0)) return {0, 0, 0};
+  const glm::vec3 r(d);
+  const Face f = selectFace(r);
+  if (s.seedMap) {
+    const glm::vec4 c = encodeTexel(ProbeKind::Faces, {f, 0, 0}, 1);
+    return {uint8_t(c.x * 255), uint8_t(c.y * 255), uint8_t(c.z * 255)};
+  }
+  const FaceCoord st = faceCoord(r, f);
+  return environmentColour(f, st.s, st.t);
+}
+
+void put(std::vector<uint8_t>& img, const SceneImages& im, int x, int y,
+         const std::array<uint8_t, 3>& c) {
+  const size_t row = size_t(im.height - 1 - y);  // top row first; window y = 0 is the bottom
+  std::copy(c.begin(), c.end(), img.begin() + ptrdiff_t((row * im.width + x) * 3));
+}
+
+// Whether the exact surface's outline passes within `m` pixels of (x, y): then coverage is
+// the snapping's to decide, not an error a viewer sees.
+bool nearOutline(const SceneGeometry& g, double x, double y, double m, const SceneShading& sh) {
+  const bool here = exactSurface(g, x, y, sh).has_value();
+  for (const auto& [dx, dy] : {std::pair{m, 0.0}, {-m, 0.0}, {0.0, m}, {0.0, -m}})
+    if (exactSurface(g, x + dx, y + dy, sh).has_value() != here) return true;
+  return false;
+}
+
+// LINEAR: degrees from `exact` to the footprint's centre that the blend of texel ids reveals,
+// scored where the driver's vector `got` puts all four taps on its own face (NaN where they
+// straddle an edge: blended ids of two faces say nothing); 180 for a blend that is no texel of
+// that face. (judge.hpp's viewerDegrees scores footprints on the exact direction's face; a
+// scene's lookup direction is the driver's own vector.)
+double footprintDegrees(const glm::dvec3& exact, const glm::vec3& got, const glm::vec4& b, int n) {
+  const Face f = selectFace(got);
+  const FaceCoord st = faceCoord(got, f);
+  const double u = st.s * n, v = st.t * n;
+  if (u < 0.5 || u > n - 0.5 || v < 0.5 || v > n - 0.5) return NAN;
+  if (!(std::fabs(b.x - float(int(f))) < 1e-3f) || !(std::fabs(b.w - 1.0f) < 1e-3f) ||
+      !std::isfinite(b.y) || !std::isfinite(b.z))
+    return 180.0;
+  return degreesBetween(exact, directionOnFace(f, 2.0 * (double(b.y) + 0.5) / n - 1.0,
+                                               2.0 * (double(b.z) + 0.5) / n - 1.0));
+}
+
+Verdict worse(Verdict a, Verdict b) {
+  if (a == Verdict::Undefined) return b;
+  if (b == Verdict::Undefined) return a;
+  return std::max(a, b);
+}
+
+}  // namespace
+
+std::optional<SceneShading> shadingOf(const SceneSetup& s) {
+  SceneShading sh;
+  sh.perVertex = s.perVertex;
+  if (s.material == "mirror") return sh;
+  const std::optional<Material> air = materialByName("air");
+  const std::string_view bubble = "bubble-in-";
+  const bool inside = s.material.rfind(bubble, 0) == 0;
+  const std::optional<Material> m =
+      materialByName(inside ? s.material.substr(bubble.size()) : s.material);
+  if (!m || !air) return std::nullopt;
+  sh.refract = true;
+  sh.eta = float(inside ? eta(*m, *air) : eta(*air, *m));
+  return sh;
+}
+
+std::string sceneLabel(const SceneSetup& s) {
+  const std::string object =
+      s.object == SceneObject::Cube ? "cube" : fmt::format("sphere-{}", sceneTriangles(s));
+  const std::string map = s.seedMap ? "seed-map"
+                                    : fmt::format("{}-{}-{}", s.mapSize, formatName(s.format),
+                                                  s.linear ? "linear" : "nearest");
+  return fmt::format("{}.{}.{}.{}", object, s.perVertex ? "per-vertex" : "per-fragment", s.material,
+                     map);
+}
+
+size_t sceneTriangles(const SceneSetup& s) {
+  return s.object == SceneObject::Cube ? 12 : size_t(8) << (2 * s.level);
+}
+
+size_t mapBytes(const SceneSetup& s) {
+  if (s.seedMap) return 6 * 3;
+  static constexpr size_t kBytes[kTexelFormatCount] = {16, 8, 4, 4};
+  return size_t(6) * s.mapSize * s.mapSize * kBytes[int(s.format)];
+}
+
+ProbeSetup lookupOf(const SceneSetup& s) {
+  ProbeSetup p;
+  p.stage = Stage::Fragment;
+  p.kind = s.seedMap ? ProbeKind::Faces : s.linear ? ProbeKind::Linear : ProbeKind::Lookup;
+  p.faceSize = s.seedMap ? 1 : s.mapSize;
+  p.format = s.linear || s.seedMap ? TexelFormat::Rgba32f : s.format;
+  p.seamless = true;
+  return p;
+}
+
+std::array<uint8_t, 3> environmentColour(Face f, double s, double t) {
+  static constexpr uint8_t kBase[kFaceCount][3] = {{220, 60, 50},  {60, 190, 80},  {70, 110, 230},
+                                                   {60, 200, 210}, {210, 80, 200}, {230, 210, 60}};
+  const int cs = std::clamp(int(s * 8.0), 0, 7), ct = std::clamp(int(t * 8.0), 0, 7);
+  const double k = (cs + ct) % 2 ? 1.0 : 0.55;
+  const auto& b = kBase[int(f)];
+  return {uint8_t(b[0] * k), uint8_t(b[1] * k), uint8_t(b[2] * k)};
+}
+
+SceneGeometry geometryOf(const SceneSetup& s) {
+  return sceneGeometry(s.object, meshOf(s), s.view);
+}
+
+SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<const glm::vec4> px,
+                       const JudgeOptions& opt, SceneImages* images) {
+  const auto start = Clock::now();
+  SceneResult r;
+  r.setup = s;
+  r.label = sceneLabel(s);
+  r.triangles = sceneTriangles(s);
+  r.drawnTriangles = g.front.triangles();
+  const std::optional<SceneShading> sh = shadingOf(s);
+  if (!sh) throw std::invalid_argument("unknown scene material " + s.material);
+  const int W = s.view.width, H = s.view.height;
+  const RasterPrecision raster;
+  const std::vector<PixelCover> cover = coverFrame(g, raster);
+  const double margin = raster.margin(W, H);
+  const ProbeSetup lookup = lookupOf(s);
+  const JudgeOptions lookupOpt = opt.forSetup(lookup);
+  r.texelDegrees = s.seedMap ? 0.0 : setupTexelDegrees(lookup);
+  if (images) {
+    images->width = W, images->height = H;
+    for (auto* img : {&images->frame, &images->oracle, &images->heat})
+      img->assign(size_t(W) * H * 3, 0);
+  }
+  std::vector<double> degrees, shading;
+  uint64_t wrongFaces = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t p = size_t(y) * W + x;
+      const double cx = x + 0.5, cy = y + 0.5;
+      const PixelCover& pc = cover[p];
+      const glm::vec4 vec = px[2 * p], texel = px[2 * p + 1];
+      const bool drawn = vec.w != 0.0f;
+      const std::optional<SurfaceHit> hit = exactSurface(g, cx, cy, *sh);
+      if (images) {
+        if (drawn) put(images->frame, *images, x, y, returnedColour(s, texel));
+        if (hit) put(images->oracle, *images, x, y, exactColour(s, hit->direction));
+      }
+      if (!drawn && !hit && pc.count == 0) continue;
+      ++r.pixels;
+      Verdict v = Verdict::Exact;
+      std::string why;
+      // Coverage.
+      if (drawn ? pc.count == 0 : !pc.backgroundAllowed) {
+        v = Verdict::Fail;
+        ++r.coverageFails;
+        why = drawn ? "drawn where no triangle may draw" : "left empty inside the object";
+      }
+      // The vector, against every triangle that may have drawn the pixel.
+      const glm::vec3 got = xyz(vec);
+      if (drawn && pc.count > 0) {
+        bool strictOk = false, specOk = false;
+        double units = INFINITY;
+        glm::dvec3 centre(0.0);
+        for (int k = 0; k < pc.count && !strictOk; ++k) {
+          const VectorSet spec =
+              acceptShading(g, pc.tris[size_t(k)], cx, cy, *sh, opt.arithmetic.spec, raster);
+          if (k == 0) centre = spec.centre;
+          units = std::min(units, spec.boundUnits(got));
+          if (!spec.contains(got)) continue;
+          specOk = true;
+          strictOk =
+              acceptShading(g, pc.tris[size_t(k)], cx, cy, *sh, opt.arithmetic.strict, raster)
+                  .contains(got);
+        }
+        const Verdict vv = classify(false, strictOk, specOk);
+        if (vv == Verdict::Fail) {
+          ++r.vectorFails;
+          r.worstVectorUnits = std::max(r.worstVectorUnits, units);
+          why = fmt::format(
+              "vector ({:.9g}, {:.9g}, {:.9g}) {:.3g} bound units from the "
+              "nearest allowed (exact ({:.9g}, {:.9g}, {:.9g}))",
+              got.x, got.y, got.z, units, centre.x, centre.y, centre.z);
+        }
+        v = worse(v, vv == Verdict::Allowed ? Verdict::Exact : vv);
+        // The texel, as the lookup of the driver's own vector may return it.
+        if (!isZero(got) && std::isfinite(got.x + got.y + got.z)) {
+          const glm::vec4 in(got, 0.0f);
+          const SampleVerdict sv = judgeSample(lookup, &in, &texel, lookupOpt);
+          if (sv.verdict == Verdict::Fail) {
+            ++r.lookupFails;
+            if (why.empty()) why = describeSample(lookup, &in, &texel, lookupOpt);
+          }
+          v = worse(v, sv.verdict == Verdict::Allowed ? Verdict::Exact : sv.verdict);
+        }
+      }
+      ++r.counts[int(v)];
+      if (v == Verdict::Fail && r.worst.size() < 8)
+        r.worst.push_back(fmt::format("pixel ({}, {}): {}", x, y, why));
+
+      // The viewer's error, against the exact surface.
+      double err = NAN;
+      bool wrongFace = false;
+      if (hit && hit->direction == glm::dvec3(0.0)) ++r.tirPixels;
+      if (drawn && hit) {
+        const bool zeroExact = hit->direction == glm::dvec3(0.0), zeroGot = isZero(got);
+        if (zeroExact || zeroGot) {
+          err = zeroExact && zeroGot ? 0.0 : 180.0;
+        } else if (s.seedMap) {
+          const std::optional<Texel> face = decodeFaceColour(texel);
+          wrongFace = !face || !tiedFaces(glm::vec3(hit->direction)).has(face->face);
+          wrongFaces += wrongFace;
+          ++r.scored;
+        } else if (s.linear) {
+          err = footprintDegrees(hit->direction, got, texel, s.mapSize);
+        } else {
+          const glm::vec4 in(glm::vec3(hit->direction), 0.0f);
+          err = viewerDegrees(lookup, &in, &texel, lookupOpt);
+        }
+        if (!zeroExact && !zeroGot)
+          shading.push_back(degreesBetween(hit->direction, glm::dvec3(got)));
+      } else if (drawn != hit.has_value() && !nearOutline(g, cx, cy, margin, *sh)) {
+        err = 180.0;  // the tessellation shows background where the surface is, or the reverse
+      }
+      if (!std::isnan(err)) {
+        degrees.push_back(err);
+        ++r.scored;
+      }
+      if (images && (drawn || hit)) {
+        const double texels = err >= 180.0 ? 1e9
+                              : s.seedMap  ? (wrongFace         ? 2.0
+                                              : std::isnan(err) ? 0.0
+                                                                : err)
+                                           : err / r.texelDegrees;
+        put(images->heat, *images, x, y, heatColour(texels, v == Verdict::Fail));
+      }
+    }
+  r.degrees = orderStats(degrees);
+  r.shadingDegrees = orderStats(shading);
+  r.wrongFaceRate = s.seedMap ? double(wrongFaces) / double(std::max<uint64_t>(1, r.scored)) : 0.0;
+  r.status = r.fails()                                ? "fail"
+             : r.counts[int(Verdict::QualityWarning)] ? "quality-warning"
+                                                      : "pass";
+  r.judgeSeconds = since(start);
+  return r;
+}
+
+SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& opt, int repeats,
+                     SceneImages* images) {
+  const SceneGeometry g = geometryOf(s);
+  const std::optional<SceneShading> sh = shadingOf(s);
+  if (!sh) throw std::invalid_argument("unknown scene material " + s.material);
+  std::vector<glm::vec4> vertices;
+  vertices.reserve(g.front.positions.size() * 2);
+  for (size_t v = 0; v < g.front.positions.size(); ++v) {
+    vertices.emplace_back(g.front.positions[v], 1.0f);
+    vertices.emplace_back(g.front.normals[v], 0.0f);
+  }
+  SceneDraw draw;
+  draw.lookup = lookupOf(s);
+  draw.perVertex = s.perVertex;
+  draw.refract = sh->refract;
+  draw.eta = sh->eta;
+  draw.width = s.view.width, draw.height = s.view.height;
+  draw.modelView = g.camera.modelView, draw.projection = g.camera.projection;
+  draw.vertices = vertices;
+  if (auto why = driver.unsupportedScene(draw)) {
+    SceneResult r;
+    r.setup = s, r.label = sceneLabel(s), r.status = "skipped", r.reason = *why;
+    return r;
+  }
+  driver.freshState();  // its own cube and sampler, like every case
+  const size_t n = size_t(draw.width) * draw.height * 2;
+  std::vector<glm::vec4> first(n), again(n);
+  std::vector<double> frames;
+  double setup = 0.0;
+  uint64_t changed = 0;
+  for (int k = 0; k < std::max(1, repeats); ++k) {
+    const DriverTimings t = driver.renderScene(draw, k == 0 ? first : again);
+    if (k == 0) setup = t.setup;
+    frames.push_back(t.execute);
+    if (k > 0)
+      for (size_t i = 0; i < n; ++i)
+        changed += std::memcmp(&first[i], &again[i], sizeof(glm::vec4)) != 0;
+  }
+  SceneResult r = judgeScene(s, g, first, opt, images);
+  std::nth_element(frames.begin(), frames.begin() + ptrdiff_t(frames.size() / 2), frames.end());
+  r.frameSeconds = frames[frames.size() / 2];
+  r.setupSeconds = setup;
+  r.nondeterministic = changed;
+  if (changed && r.status != "fail") r.status = "quality-warning";
+  return r;
+}
+
+std::string SceneResult::headline() const {
+  if (status == "skipped") return "skipped: " + reason;
+  std::string error =
+      setup.seedMap ? fmt::format("{:.2f} % of pixels show another face", 100.0 * wrongFaceRate)
+                    : fmt::format("viewer's error p99.9 {:.3g} deg ({:.3g} texels), max {:.3g} deg",
+                                  degrees.p999, degrees.p999 / texelDegrees, degrees.max);
+  if (!fails()) return fmt::format("{} pixels conform; {}", pixels, error);
+  std::vector<std::string> parts;
+  if (coverageFails) parts.push_back(fmt::format("{} coverage", coverageFails));
+  if (vectorFails)
+    parts.push_back(fmt::format("{} vectors beyond the bound (worst {:.3g} bound units)",
+                                vectorFails, worstVectorUnits));
+  if (lookupFails) parts.push_back(fmt::format("{} lookups", lookupFails));
+  return fmt::format("{} of {} pixels fail: {}; {}", fails(), pixels, fmt::join(parts, ", "),
+                     error);
+}
+
+std::string SceneBudget::text() const {
+  return fmt::format("{}<={:g}{}", quantile, limit, texels ? "texel" : "deg");
+}
+
+double SceneBudget::measure(const SceneResult& r) const {
+  const double d = quantile == "p50"   ? r.degrees.p50
+                   : quantile == "p99" ? r.degrees.p99
+                   : quantile == "max" ? r.degrees.max
+                                       : r.degrees.p999;
+  return texels ? d / r.texelDegrees : d;
+}
+
+bool SceneBudget::meets(const SceneResult& r) const {
+  return r.status != "fail" && r.status != "skipped" && !r.setup.seedMap && r.scored > 0 &&
+         measure(r) <= limit;
+}
+
+std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why) {
+  SceneBudget b;
+  const size_t le = text.find("<=");
+  if (le == std::string_view::npos) {
+    why = "expected QUANTILE<=LIMIT UNIT, e.g. p99.9<=0.5deg";
+    return std::nullopt;
+  }
+  b.quantile = std::string(text.substr(0, le));
+  if (b.quantile != "p50" && b.quantile != "p99" && b.quantile != "p99.9" && b.quantile != "max") {
+    why = "the quantile is p50, p99, p99.9 or max";
+    return std::nullopt;
+  }
+  std::string rest(text.substr(le + 2));
+  for (const auto& [unit, texels] : {std::pair{"texels", true}, {"texel", true}, {"deg", false}})
+    if (rest.size() > std::strlen(unit) &&
+        rest.compare(rest.size() - std::strlen(unit), std::string::npos, unit) == 0) {
+      b.texels = texels;
+      rest.resize(rest.size() - std::strlen(unit));
+      char* end = nullptr;
+      b.limit = std::strtod(rest.c_str(), &end);
+      if (end != rest.c_str() + rest.size() || rest.empty() || !(b.limit >= 0.0) ||
+          !std::isfinite(b.limit)) {
+        why = fmt::format("the limit '{}' is not a number >= 0", rest);
+        return std::nullopt;
+      }
+      return b;
+    }
+  why = "the unit is deg or texel";
+  return std::nullopt;
+}
+
+std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid& grid) {
+  std::vector<SceneSetup> out;
+  const std::vector<int> cubeLevel{0};
+  for (int level : base.object == SceneObject::Cube ? cubeLevel : grid.levels)
+    for (bool perVertex : grid.perVertex)
+      for (int size : grid.mapSizes)
+        for (TexelFormat f : grid.formats)
+          for (bool linear : grid.linear) {
+            if (size > formatMaxSize(f) || (linear && f != grid.formats.front())) continue;
+            SceneSetup s = base;
+            s.level = level, s.perVertex = perVertex, s.seedMap = false, s.mapSize = size;
+            s.format = linear ? TexelFormat::Rgba32f : f, s.linear = linear;
+            out.push_back(s);
+          }
+  return out;
+}
+
+std::optional<size_t> cheapestSetup(const std::vector<SceneResult>& results,
+                                    const SceneBudget& budget) {
+  std::optional<size_t> best;
+  auto cost = [&](size_t i) {
+    const SceneSetup& s = results[i].setup;
+    return std::make_tuple(sceneTriangles(s), !s.perVertex, mapBytes(s), s.linear);
+  };
+  for (size_t i = 0; i < results.size(); ++i)
+    if (budget.meets(results[i]) && (!best || cost(i) < cost(*best))) best = i;
+  return best;
+}
+
+}  // namespace envmap

@@ -1,0 +1,127 @@
+// The seed's scene end to end: a frame drawn by a driver with the seed's shaders, judged pixel
+// by pixel against the exact scene (oracles/include/envmap/scene.hpp), the error a viewer
+// sees, and the search for the cheapest setup that meets an error budget.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "envmap/driver.hpp"
+#include "envmap/scene.hpp"
+#include "judge.hpp"
+#include "methods.hpp"
+
+namespace envmap {
+
+// One way to draw the scene: the object and its tessellation, where R or T is computed, the
+// material, and the environment map.
+struct SceneSetup {
+  SceneObject object = SceneObject::Sphere;
+  int level = 3;          // the sphere's tessellation: 8 * 4^level triangles (the cube: 12)
+  bool perVertex = true;  // the seed's shaders; else per fragment
+  // "mirror" (reflect), a material of materials.hpp seen from air (refract into it, e.g.
+  // "glass-high", "water", "diamond"), or "bubble-in-<material>": an air bubble inside it, so
+  // eta > 1 and rays beyond the critical angle refract nowhere.
+  std::string material = "mirror";
+  bool seedMap = false;  // the seed's 1x1 six-colour cube; else a texel-id cube of mapSize
+  int mapSize = 256;
+  TexelFormat format = TexelFormat::Rgba8;
+  bool linear = false;  // LINEAR (seamless), else NEAREST
+  SceneView view;
+  bool operator==(const SceneSetup&) const = default;
+};
+// Whether refract() and with which eta, or nothing for an unknown material name.
+std::optional<SceneShading> shadingOf(const SceneSetup& s);
+// "sphere-512.per-vertex.mirror.256-rgba8-nearest", "cube.per-fragment.water.seed-map": unique
+// per setup but for the view, and a file name.
+std::string sceneLabel(const SceneSetup& s);
+size_t sceneTriangles(const SceneSetup& s);  // of the whole mesh
+// The map's bytes: 6 size^2 texels of the format (the seed's map: 6 RGB texels).
+size_t mapBytes(const SceneSetup& s);
+// The probe whose cube map and filter the scene samples (SceneDraw::lookup).
+ProbeSetup lookupOf(const SceneSetup& s);
+
+// Pictures of one frame, RGB8, top row first: what the driver drew (the environment's colour
+// at the texel it returned), what the exact surface shows, and where they differ.
+struct SceneImages {
+  int width = 0, height = 0;
+  std::vector<uint8_t> frame, oracle, heat;
+};
+// The environment's picture: each face the seed's colour, in a checkerboard of 8 x 8 cells, so
+// the images read as a room; at face coordinates (s, t) in [0, 1].
+std::array<uint8_t, 3> environmentColour(Face f, double s, double t);
+
+struct SceneResult {
+  SceneSetup setup;
+  std::string label;
+  size_t triangles = 0, drawnTriangles = 0;  // the mesh's, and those facing the eye
+  uint64_t pixels = 0;                       // judged: drawn by the driver or by the oracle
+  std::array<uint64_t, kVerdictCount> counts{};
+  // Failing pixels by what failed: drawn where nothing may draw (or left empty where
+  // something must), a vector outside what the shading allows, a texel the lookup of the
+  // driver's own vector may not return.
+  uint64_t coverageFails = 0, vectorFails = 0, lookupFails = 0;
+  double worstVectorUnits = 0.0;  // the largest bound units of a failing vector
+  // The viewer's error, over pixels the exact surface and the driver both show or where they
+  // differ beyond snapping (those count 180): degrees between the exact surface's direction
+  // and the direction the returned colour stands for (judge.hpp viewerDegrees); 180 for the
+  // other side of the critical angle. Not scored: LINEAR footprints across a face edge, the
+  // seed's map (wrongFaceRate instead).
+  OrderStats degrees;
+  uint64_t scored = 0;
+  double texelDegrees = 0.0;  // one texel of the map, so degrees / texelDegrees are texels
+  // The shading alone: degrees between the driver's vector and the exact surface's.
+  OrderStats shadingDegrees;
+  double wrongFaceRate = 0.0;     // of scored pixels, another face than the exact surface's
+  uint64_t tirPixels = 0;         // where the exact surface refracts nowhere
+  uint64_t nondeterministic = 0;  // pixels whose bits changed between the timed frames
+  double frameSeconds = 0.0;      // the draw, median of the timed frames
+  double setupSeconds = 0.0;      // the first frame's set-up (shaders, cube upload)
+  double judgeSeconds = 0.0;
+  std::vector<std::string> worst;  // a few failing pixels, described
+  std::string status = "pass";     // pass, quality-warning, fail, skipped
+  std::string reason;              // why skipped
+  std::string headline() const;
+  uint64_t fails() const { return counts[int(Verdict::Fail)]; }
+};
+
+// Draws the frame `repeats` times (timed; the first is judged, the others compared bit for
+// bit), judges every pixel, and fills `images` if given.
+SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& opt, int repeats,
+                     SceneImages* images = nullptr);
+// The judging alone, of a frame drawn for s (as renderScene returns it): for the tests.
+SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<const glm::vec4> px,
+                       const JudgeOptions& opt, SceneImages* images = nullptr);
+SceneGeometry geometryOf(const SceneSetup& s);
+
+// An error budget: "p99.9<=0.5deg", "p99<=1texel", "max<=2deg" (p50, p99, p99.9 or max; deg
+// or texel, a texel of each candidate's own map).
+struct SceneBudget {
+  std::string quantile = "p99.9";
+  double limit = 0.5;
+  bool texels = false;
+  std::string text() const;
+  double measure(const SceneResult& r) const;  // the result's error in the budget's terms
+  bool meets(const SceneResult& r) const;      // passes, and measure <= limit
+};
+std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why);
+
+// The candidates to search: every combination, each format only where it holds the size.
+struct SceneGrid {
+  std::vector<int> levels{0, 1, 2, 3, 4, 5};
+  std::vector<bool> perVertex{true, false};
+  std::vector<int> mapSizes{32, 64, 128, 256, 512};
+  std::vector<TexelFormat> formats{TexelFormat::Rgba8, TexelFormat::Rgb10a2};
+  std::vector<bool> linear{false, true};
+};
+std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid& grid);
+// The cheapest of `results` that meets the budget: fewest triangles, then per vertex before
+// per fragment, then the fewest map bytes, then NEAREST before LINEAR; nothing when none does.
+std::optional<size_t> cheapestSetup(const std::vector<SceneResult>& results,
+                                    const SceneBudget& budget);
+
+}  // namespace envmap
