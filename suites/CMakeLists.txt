@@ -9,7 +9,8 @@ add_executable(oracle_tests
   oracle/harness_test.cpp
   oracle/fast_path_test.cpp
   oracle/linear_test.cpp
-  oracle/parameterization_test.cpp)
+  oracle/parameterization_test.cpp
+  oracle/scene_test.cpp)
 target_link_libraries(oracle_tests PRIVATE envmap_harness fmt::fmt GTest::gtest_main)
 target_include_directories(oracle_tests PRIVATE .)
 target_compile_definitions(oracle_tests PRIVATE
@@ -31,7 +32,7 @@ foreach(driver gl egl gles vulkan)
     set(name gles-egl)
   endif()
   add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp
-    drivers/hard_case_test.cpp)
+    drivers/hard_case_test.cpp drivers/scene_test.cpp)
   if(driver STREQUAL vulkan)
     target_sources(${driver}_tests PRIVATE drivers/vulkan_loader_test.cpp)
   endif()

@@ -34,21 +34,37 @@ BallVec matVec(const ArithmeticPrecision& p, const glm::mat4& m, const glm::vec4
   return out;
 }
 
-// Interpolation of per-vertex balls at barycentrics b, each within db.
-BallVec blend(const std::array<BallVec, 3>& v, const glm::dvec3& b, const glm::dvec3& db,
-              const RasterPrecision& p) {
+// The weights a driver may interpolate with at a pixel centre p: snapping moves each vertex by
+// at most `snap`, so the point whose exact weights the driver uses is within snap * sum |a_k|
+// of p (a convex combination of the vertices' moves), and the float32 edge functions move it
+// by their own error. Sampled on the circle of that radius; kCurvature covers the weights'
+// curvature between the samples (they are nearly affine over a fraction of a pixel).
+constexpr int kWeightSamples = 8;
+constexpr double kCurvature = 1.25;
+struct Weights {
+  glm::dvec3 b;
+  std::array<glm::dvec3, kWeightSamples> moved;
+};
+
+// Interpolation of per-vertex balls with the weights: the exact centre, the spread the moved
+// weights give, the vertices' own radii, and the sum's rounding.
+BallVec blend(const std::array<BallVec, 3>& v, const Weights& w, const RasterPrecision& p) {
   BallVec out;
   for (int c = 0; c < 3; ++c) {
-    const double lo = std::min({v[0][c].c, v[1][c].c, v[2][c].c});
-    const double hi = std::max({v[0][c].c, v[1][c].c, v[2][c].c});
-    const double mid = 0.5 * (lo + hi);
-    double centre = 0.0, r = 0.0, mag = 0.0;
+    double centre = 0.0, r = 0.0, mag = 0.0, spread = 0.0, reach = 0.0;
     for (int k = 0; k < 3; ++k) {
-      centre += b[k] * v[k][c].c;
-      mag += std::fabs(b[k] * v[k][c].c);
-      r += (std::fabs(b[k]) + db[k]) * v[k][c].r + db[k] * std::fabs(v[k][c].c - mid);
+      centre += w.b[k] * v[k][c].c;
+      mag += std::fabs(w.b[k] * v[k][c].c);
     }
-    out[c] = {centre, r + p.blendUlps * kEps * mag + 0x1p-52 * mag};
+    for (const glm::dvec3& m : w.moved) {
+      double moved = 0.0;
+      for (int k = 0; k < 3; ++k) moved += m[k] * v[k][c].c;
+      spread = std::max(spread, std::fabs(moved - centre));
+      for (int k = 0; k < 3; ++k) reach = std::max(reach, std::fabs(m[k] - w.b[k]));
+    }
+    for (int k = 0; k < 3; ++k) r += (std::fabs(w.b[k]) + kCurvature * reach) * v[k][c].r;
+    const double total = r + kCurvature * spread + p.blendUlps * kEps * mag + 0x1p-52 * mag;
+    out[c] = {centre, std::isfinite(total) ? total : INFINITY};
   }
   return out;
 }
@@ -271,37 +287,21 @@ VectorSet acceptShading(const SceneGeometry& g, uint32_t t, double x, double y,
                         const RasterPrecision& p) {
   const BallArithmetic a(ap);
   const Ball eta = a.in(s.eta);
-  // How far the driver's barycentrics may be from the exact ones (scene.hpp).
+  // The weights the driver may use (Weights).
+  const int W = g.view.width, H = g.view.height;
+  Weights wt;
+  wt.b = perspectiveBarycentrics(g, t, x, y);
   const glm::dvec2* v = &g.window[3 * t];
   const glm::dvec2 c(x, y);
-  const int W = g.view.width, H = g.view.height;
-  const double delta = p.snap(W, H);
-  const double area = std::fabs(cross2(v[1] - v[0], v[2] - v[0]));
-  double len[3], far[3], lmax = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    len[k] = glm::length(v[(k + 1) % 3] - v[k]);
-    far[k] = glm::length(c - v[k]);
-    lmax = std::max({lmax, len[k], far[k]});
-  }
-  const double floatErr = p.edgeUlps * kEps * double(std::max(W, H)) * lmax;
-  const double dArea = delta * (len[0] + len[1] + len[2]) + 3.0 * delta * delta + floatErr;
-  const glm::dvec3 b = perspectiveBarycentrics(g, t, x, y);
-  glm::dvec3 db(INFINITY);
-  if (area - dArea > 0.0) {
-    glm::dvec3 lambda, dq, q;
-    double S = 0.0, dS = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const int i = (k + 1) % 3, j = (k + 2) % 3;  // the sub-triangle (p, v_i, v_j)
-      lambda[k] = cross2(v[i] - c, v[j] - c) / cross2(v[1] - v[0], v[2] - v[0]);
-      const double dSub = delta * (len[i] + far[i] + far[j]) + 3.0 * delta * delta + floatErr;
-      const double dLambda = (dSub + std::fabs(lambda[k]) * dArea) / (area - dArea);
-      q[k] = lambda[k] / g.w[3 * t + k];
-      dq[k] = dLambda / g.w[3 * t + k];
-      S += q[k];
-      dS += dq[k];
-    }
-    if (S - dS > 0.0)
-      for (int k = 0; k < 3; ++k) db[k] = (dq[k] + std::fabs(b[k]) * dS) / (S - dS);
+  const double area = cross2(v[1] - v[0], v[2] - v[0]);
+  double sumLambda = 0.0;
+  for (int k = 0; k < 3; ++k)
+    sumLambda += std::fabs(cross2(v[(k + 1) % 3] - c, v[(k + 2) % 3] - c) / area);
+  const double reach = p.snap(W, H) * sumLambda + p.edgeUlps * kEps * double(std::max(W, H));
+  for (int k = 0; k < kWeightSamples; ++k) {
+    const double a = 2.0 * M_PI * k / kWeightSamples;
+    wt.moved[size_t(k)] =
+        perspectiveBarycentrics(g, t, x + reach * std::cos(a), y + reach * std::sin(a));
   }
 
   // The vertex shader's values at the triangle's three vertices.
@@ -312,8 +312,8 @@ VectorSet acceptShading(const SceneGeometry& g, uint32_t t, double x, double y,
   }
   VectorSet out;
   if (!s.perVertex) {  // interpolated position and normal, shaded per pixel
-    const BallVec I = a.normalize(blend(eyePos, b, db, p));
-    const BallVec N = a.normalize(blend(eyeNormal, b, db, p));
+    const BallVec I = a.normalize(blend(eyePos, wt, p));
+    const BallVec N = a.normalize(blend(eyeNormal, wt, p));
     if (!s.refract) {
       out.balls.push_back(reflectBall(a, I, N));
       out.centre = centreOf(out.balls[0]);
@@ -344,8 +344,8 @@ VectorSet acceptShading(const SceneGeometry& g, uint32_t t, double x, double y,
   }
   for (const BallVec& o0 : options[0])
     for (const BallVec& o1 : options[1])
-      for (const BallVec& o2 : options[2]) out.balls.push_back(blend({o0, o1, o2}, b, db, p));
-  out.centre = centreOf(blend(exact, b, glm::dvec3(0.0), p));
+      for (const BallVec& o2 : options[2]) out.balls.push_back(blend({o0, o1, o2}, wt, p));
+  out.centre = centreOf(blend(exact, wt, p));
   return out;
 }
 

@@ -300,12 +300,10 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
   return r;
 }
 
-SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& opt, int repeats,
-                     SceneImages* images) {
-  const SceneGeometry g = geometryOf(s);
+SceneDraw sceneDraw(const SceneSetup& s, const SceneGeometry& g, std::vector<glm::vec4>& vertices) {
   const std::optional<SceneShading> sh = shadingOf(s);
   if (!sh) throw std::invalid_argument("unknown scene material " + s.material);
-  std::vector<glm::vec4> vertices;
+  vertices.clear();
   vertices.reserve(g.front.positions.size() * 2);
   for (size_t v = 0; v < g.front.positions.size(); ++v) {
     vertices.emplace_back(g.front.positions[v], 1.0f);
@@ -319,6 +317,14 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
   draw.width = s.view.width, draw.height = s.view.height;
   draw.modelView = g.camera.modelView, draw.projection = g.camera.projection;
   draw.vertices = vertices;
+  return draw;
+}
+
+SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& opt, int repeats,
+                     SceneImages* images) {
+  const SceneGeometry g = geometryOf(s);
+  std::vector<glm::vec4> vertices;
+  const SceneDraw draw = sceneDraw(s, g, vertices);
   if (auto why = driver.unsupportedScene(draw)) {
     SceneResult r;
     r.setup = s, r.label = sceneLabel(s), r.status = "skipped", r.reason = *why;

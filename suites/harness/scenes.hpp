@@ -97,6 +97,8 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
 SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<const glm::vec4> px,
                        const JudgeOptions& opt, SceneImages* images = nullptr);
 SceneGeometry geometryOf(const SceneSetup& s);
+// The draw of s's front triangles, its vertices kept in `vertices`.
+SceneDraw sceneDraw(const SceneSetup& s, const SceneGeometry& g, std::vector<glm::vec4>& vertices);
 
 // An error budget: "p99.9<=0.5deg", "p99<=1texel", "max<=2deg" (p50, p99, p99.9 or max; deg
 // or texel, a texel of each candidate's own map).

@@ -67,7 +67,8 @@ struct RasterPrecision {
   int subPixelBits = 4;        // the least both APIs allow
   double positionUlps = 16.0;  // float32 error of the vertex transform and viewport, in ULPs of
                                // the frame size
-  double edgeUlps = 8.0;       // of the edge functions, in ULPs of (frame size x edge length)
+  double edgeUlps = 8.0;       // of the edge functions, as a move of the pixel centre in ULPs
+                               // of the frame size
   double blendUlps = 8.0;      // of the interpolated sum, in ULPs of sum |a_i f_i|
   // How far a snapped vertex may be from the exact one, in pixels: half a sub-pixel step on
   // each axis, and the float error of the transform.

@@ -1,0 +1,264 @@
+// The scene oracle against independent evaluations on small frames: the meshes' shape, the
+// perspective-correct weights against ray casting, coverage against a brute-force ray cast over
+// every triangle, the shading acceptance against a float32 emulation of the seed's shaders, and
+// the frame judge catching broken frames.
+#include <cmath>
+#include <map>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "envmap/scene.hpp"
+#include "scenes.hpp"
+
+namespace envmap {
+namespace {
+
+SceneView smallView(int w = 32, int h = 24) {
+  SceneView v;
+  v.width = w, v.height = h;
+  return v;
+}
+
+TEST(SceneMesh, SeedCubeHasTheSeedsFlatOutwardNormals) {
+  const Mesh m = seedCube();
+  ASSERT_EQ(m.triangles(), 12u);
+  for (size_t t = 0; t < 12; ++t) {
+    const glm::vec3 n = m.normals[3 * t];
+    EXPECT_FLOAT_EQ(glm::length(n), 1.0f);
+    const glm::vec3 centroid =
+        (m.positions[3 * t] + m.positions[3 * t + 1] + m.positions[3 * t + 2]) / 3.0f;
+    EXPECT_GT(glm::dot(n, centroid), 0.0f) << "triangle " << t;
+    const glm::vec3 c = glm::cross(m.positions[3 * t + 1] - m.positions[3 * t],
+                                   m.positions[3 * t + 2] - m.positions[3 * t]);
+    EXPECT_GT(glm::dot(c, n), 0.0f) << "wound counter-clockwise seen from outside";
+  }
+}
+
+TEST(SceneMesh, OctasphereIsClosedUnitAndOutward) {
+  for (int level = 0; level <= 3; ++level) {
+    const Mesh m = octasphere(level);
+    ASSERT_EQ(m.triangles(), size_t(8) << (2 * level));
+    std::map<std::pair<std::array<float, 3>, std::array<float, 3>>, int> edges;
+    for (size_t t = 0; t < m.triangles(); ++t) {
+      const glm::vec3* p = &m.positions[3 * t];
+      EXPECT_GT(glm::dot(glm::cross(p[1] - p[0], p[2] - p[0]), p[0] + p[1] + p[2]), 0.0f);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(glm::length(p[k]), 1.0f, 1e-6f);
+        EXPECT_EQ(m.normals[3 * t + k], p[k]);
+        // Directed edges: in a closed, consistently wound mesh each appears once, and its
+        // reverse once.
+        ++edges[{{p[k].x, p[k].y, p[k].z}, {p[(k + 1) % 3].x, p[(k + 1) % 3].y, p[(k + 1) % 3].z}}];
+      }
+    }
+    for (const auto& [e, n] : edges) {
+      EXPECT_EQ(n, 1);
+      EXPECT_EQ(edges.count({e.second, e.first}), 1u) << "level " << level << ": an open edge";
+    }
+  }
+}
+
+// Eq. 14.9's weights from window coordinates, against the eye ray meeting the triangle's plane.
+TEST(SceneOracle, PerspectiveWeightsMatchRayCasting) {
+  for (SceneObject object : {SceneObject::Cube, SceneObject::Sphere}) {
+    const SceneGeometry g = sceneGeometry(
+        object, object == SceneObject::Cube ? seedCube() : octasphere(2), smallView());
+    int checked = 0;
+    for (uint32_t t = 0; t < g.front.triangles(); ++t)
+      for (int y = 0; y < g.view.height; ++y)
+        for (int x = 0; x < g.view.width; ++x) {
+          const glm::dvec3 ray = rayBarycentrics(g, t, x + 0.5, y + 0.5);
+          if (ray.x < 0 || ray.y < 0 || ray.z < 0) continue;
+          const glm::dvec3 b = perspectiveBarycentrics(g, t, x + 0.5, y + 0.5);
+          for (int k = 0; k < 3; ++k) EXPECT_NEAR(b[k], ray[k], 1e-9);
+          ++checked;
+        }
+    EXPECT_GT(checked, 100) << objectName(object);
+  }
+}
+
+// coverFrame (each triangle's bounds, window-space edge distances) against casting the eye ray
+// of every pixel at every front triangle.
+TEST(SceneOracle, CoverageMatchesBruteForceRayCasting) {
+  const RasterPrecision p;
+  for (SceneObject object : {SceneObject::Cube, SceneObject::Sphere}) {
+    const SceneGeometry g = sceneGeometry(
+        object, object == SceneObject::Cube ? seedCube() : octasphere(3), smallView(40, 36));
+    const std::vector<PixelCover> cover = coverFrame(g, p);
+    int inside = 0, outside = 0;
+    for (int y = 0; y < g.view.height; ++y)
+      for (int x = 0; x < g.view.width; ++x) {
+        const PixelCover& pc = cover[size_t(y) * g.view.width + x];
+        bool hit = false;
+        for (uint32_t t = 0; t < g.front.triangles(); ++t) {
+          const glm::dvec3 b = rayBarycentrics(g, t, x + 0.5, y + 0.5);
+          if (b.x < 0 || b.y < 0 || b.z < 0) continue;
+          hit = true;
+          bool listed = false;
+          for (int k = 0; k < pc.count; ++k) listed = listed || pc.tris[size_t(k)] == t;
+          EXPECT_TRUE(listed) << "pixel " << x << "," << y << " triangle " << t;
+        }
+        if (pc.count == 0) EXPECT_FALSE(hit) << "pixel " << x << "," << y;
+        if (!hit) EXPECT_TRUE(pc.backgroundAllowed) << "pixel " << x << "," << y;
+        if (pc.certain) EXPECT_TRUE(hit);
+        inside += pc.certain, outside += pc.count == 0;
+      }
+    EXPECT_GT(inside, 300) << objectName(object);
+    EXPECT_GT(outside, 300) << objectName(object);
+  }
+}
+
+// The seed's shaders in float32, as a conformant driver could run them: the vertex shader at
+// the three vertices, then the interpolation at weights rounded to float.
+glm::vec3 emulate(const SceneGeometry& g, uint32_t t, double x, double y, const SceneShading& s) {
+  const glm::dvec3 bd = perspectiveBarycentrics(g, t, x, y);
+  const glm::vec3 b(bd);
+  const glm::mat4& mv = g.camera.modelView;
+  glm::vec3 eye[3], nn[3], out[3];
+  for (int k = 0; k < 3; ++k) {
+    eye[k] = glm::vec3(mv * glm::vec4(g.front.positions[3 * t + k], 1.0f));
+    nn[k] = glm::vec3(mv * glm::vec4(g.front.normals[3 * t + k], 0.0f));
+    const glm::vec3 I = glm::normalize(eye[k]), N = glm::normalize(nn[k]);
+    out[k] = s.refract ? glm::refract(I, N, s.eta) : glm::reflect(I, N);
+  }
+  if (s.perVertex) return b.x * out[0] + b.y * out[1] + b.z * out[2];
+  const glm::vec3 I = glm::normalize(b.x * eye[0] + b.y * eye[1] + b.z * eye[2]);
+  const glm::vec3 N = glm::normalize(b.x * nn[0] + b.y * nn[1] + b.z * nn[2]);
+  return s.refract ? glm::refract(I, N, s.eta) : glm::reflect(I, N);
+}
+
+TEST(SceneOracle, ShadingAcceptsAFloat32EmulationAndRejectsATurnedVector) {
+  const RasterPrecision p;
+  const ArithmeticPrecision strict = ArithmeticPrecision::strict();
+  const SceneGeometry g = sceneGeometry(SceneObject::Sphere, octasphere(2), smallView(48, 48));
+  const std::vector<PixelCover> cover = coverFrame(g, p);
+  for (const float eta : {1.0f, 0.59f, 1.33f})
+    for (bool perVertex : {true, false}) {
+      const SceneShading s{perVertex, eta != 1.0f, eta};
+      int judged = 0, tir = 0, rejected = 0, rejected3 = 0;
+      for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+          const PixelCover& pc = cover[size_t(y) * 48 + x];
+          if (!pc.certain) continue;
+          const VectorSet set = acceptShading(g, pc.tris[0], x + 0.5, y + 0.5, s, strict, p);
+          const glm::vec3 v = emulate(g, pc.tris[0], x + 0.5, y + 0.5, s);
+          EXPECT_TRUE(set.contains(v)) << "pixel " << x << "," << y << " eta " << eta
+                                       << (perVertex ? " per vertex" : " per fragment");
+          if (v == glm::vec3(0.0f)) {
+            ++tir;
+            continue;
+          }
+          // One and three degrees off, about an axis across the vector.
+          const glm::vec3 axis = glm::normalize(glm::cross(v, glm::vec3(0.3f, 0.9f, 0.1f)));
+          auto turned = [&](float degrees) {
+            const float a = glm::radians(degrees);
+            return v * std::cos(a) + glm::cross(axis, v) * std::sin(a);
+          };
+          rejected += !set.contains(turned(1.0f));
+          rejected3 += !set.contains(turned(3.0f));
+          ++judged;
+        }
+      EXPECT_GT(judged, 500);
+      // Not vacuous: a turn of a degree is refused at most pixels, three nearly everywhere;
+      // what is left are slivers at the outline, whose weights snapping moves by percents, and
+      // per fragment the ball arithmetic of normalize() and reflect() over interpolated inputs.
+      EXPECT_GT(rejected, 0.75 * judged) << "eta " << eta;
+      EXPECT_GT(rejected3, 0.95 * judged) << "eta " << eta;
+      if (eta > 1.0f) EXPECT_GT(tir, 0) << "an air bubble in water refracts nowhere near its rim";
+    }
+}
+
+TEST(SceneOracle, ExactSurfaceIsTheTrueSphere) {
+  const SceneGeometry g = sceneGeometry(SceneObject::Sphere, octasphere(1), smallView(64, 64));
+  const std::optional<SurfaceHit> hit = exactSurface(g, 32.0, 32.0, {});
+  ASSERT_TRUE(hit);
+  // The centre pixel's ray meets the sphere facing the eye: it comes straight back.
+  const glm::dvec3 ray = glm::normalize(eyeRay(g, 32.0, 32.0));
+  EXPECT_NEAR(glm::dot(hit->normal, -ray), 1.0, 1e-9);
+  EXPECT_NEAR(glm::dot(glm::normalize(hit->direction), -ray), 1.0, 1e-9);
+  EXPECT_FALSE(exactSurface(g, 0.5, 0.5, {}));
+}
+
+// A frame the scene's oracle itself would accept (the float32 emulation, texels looked up
+// exactly), then broken in one pixel each way: each break fails that pixel, and only it.
+TEST(SceneJudge, CatchesAHoleAWrongVectorAndAWrongTexel) {
+  SceneSetup s;
+  s.level = 2, s.view = smallView(40, 40), s.mapSize = 16, s.format = TexelFormat::Rgba32f;
+  const SceneGeometry g = geometryOf(s);
+  const std::vector<PixelCover> cover = coverFrame(g, RasterPrecision{});
+  std::vector<glm::vec4> px(size_t(40) * 40 * 2, glm::vec4(0.0f));
+  size_t interior = 0;
+  for (size_t p = 0; p < cover.size(); ++p) {
+    if (cover[p].count == 0 || (!cover[p].certain && cover[p].backgroundAllowed)) continue;
+    const glm::vec3 v =
+        emulate(g, cover[p].tris[0], double(p % 40) + 0.5, double(p / 40) + 0.5, *shadingOf(s));
+    px[2 * p] = glm::vec4(v, 1.0f);
+    px[2 * p + 1] = encodeTexel(ProbeKind::Lookup, nearestTexel(v, s.mapSize), s.mapSize);
+    if (!interior && cover[p].certain && p % 40 == 20) interior = p;
+  }
+  ASSERT_NE(interior, 0u);
+  const JudgeOptions opt;
+  const SceneResult good = judgeScene(s, g, px, opt);
+  EXPECT_EQ(good.fails(), 0u) << good.headline();
+  EXPECT_GT(good.pixels, 600u);
+
+  std::vector<glm::vec4> hole = px;
+  hole[2 * interior] = hole[2 * interior + 1] = glm::vec4(0.0f);
+  const SceneResult h = judgeScene(s, g, hole, opt);
+  EXPECT_EQ(h.fails(), 1u);
+  EXPECT_EQ(h.coverageFails, 1u);
+
+  std::vector<glm::vec4> bent = px;
+  bent[2 * interior].x += 0.01f;
+  const SceneResult b = judgeScene(s, g, bent, opt);
+  EXPECT_EQ(b.vectorFails, 1u) << b.headline();
+
+  std::vector<glm::vec4> texel = px;
+  const std::optional<Texel> t = decodeTexelId(texel[2 * interior + 1], s.mapSize);
+  ASSERT_TRUE(t);
+  texel[2 * interior + 1] =
+      encodeTexel(ProbeKind::Lookup, {t->face, (t->i + 3) % s.mapSize, t->j}, s.mapSize);
+  const SceneResult w = judgeScene(s, g, texel, opt);
+  EXPECT_EQ(w.lookupFails, 1u) << w.headline();
+  EXPECT_EQ(w.fails(), 1u);
+}
+
+TEST(SceneBudget, ParsesAndRefuses) {
+  std::string why;
+  const auto b = parseBudget("p99.9<=0.5texel", why);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->quantile, "p99.9");
+  EXPECT_EQ(b->limit, 0.5);
+  EXPECT_TRUE(b->texels);
+  EXPECT_TRUE(parseBudget("max<=2deg", why));
+  for (const char* bad : {"", "p98<=1deg", "p99<1deg", "p99<=deg", "p99<=-1deg", "p99<=1rad",
+                          "p99<=1e999deg", "p99<=nandeg"})
+    EXPECT_FALSE(parseBudget(bad, why)) << bad;
+}
+
+TEST(SceneBudget, CheapestIsFewestTrianglesThenPerVertexThenSmallestMapThenNearest) {
+  auto result = [](int level, bool perVertex, int size, bool linear, double p99) {
+    SceneResult r;
+    r.setup.level = level, r.setup.perVertex = perVertex, r.setup.mapSize = size;
+    r.setup.linear = linear, r.setup.format = linear ? TexelFormat::Rgba32f : TexelFormat::Rgba8;
+    r.degrees.p99 = p99, r.scored = 100, r.texelDegrees = 1.0;
+    return r;
+  };
+  std::string why;
+  const SceneBudget budget = *parseBudget("p99<=1deg", why);
+  const std::vector<SceneResult> rs = {
+      result(5, true, 64, false, 0.5), result(4, false, 64, false, 0.9),
+      result(4, true, 256, false, 0.8), result(4, true, 64, true, 0.7),
+      result(3, true, 64, false, 1.5)};
+  // Level 3 misses the budget; of level 4, per vertex beats per fragment, and LINEAR at 64
+  // (6 x 64^2 x 16 bytes) is smaller than NEAREST at 256 (6 x 256^2 x 4).
+  EXPECT_EQ(cheapestSetup(rs, budget), std::optional<size_t>(3));
+  std::vector<SceneResult> failing = rs;
+  failing[3].status = "fail";
+  EXPECT_EQ(cheapestSetup(failing, budget), std::optional<size_t>(2));
+}
+
+}  // namespace
+}  // namespace envmap
