@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -172,6 +173,17 @@ SceneStudy defaultSceneStudy() {
         s.object = object, s.level = 2, s.perVertex = perVertex, s.material = m, s.seedMap = true;
         study.gallery.push_back(s);
       }
+  // The sweeps: toward the outline (a mirror), toward the critical angle (a bubble, whose rim
+  // refracts nowhere) and across cube edges inside the cube's triangles, all per vertex.
+  for (const auto& [sweep, object, material] :
+       {std::tuple{SceneSweep::Silhouette, SceneObject::Sphere, "mirror"},
+        {SceneSweep::Critical, SceneObject::Sphere, "bubble-in-water"},
+        {SceneSweep::CubeEdge, SceneObject::Cube, "mirror"}}) {
+    SceneSetup s;
+    s.sweep = sweep, s.object = object, s.level = 3, s.material = material;
+    s.view.width = s.view.height = 192;
+    study.gallery.push_back(s);
+  }
   return study;
 }
 

@@ -154,6 +154,23 @@ std::string stabilitySection(const fs::path& dir, const RunResults& run) {
   std::map<std::string, std::vector<const CaseRecord*>> sweeps;
   for (const CaseRecord& c : run.cases)
     if (!c.result.series.empty()) sweeps[c.name].push_back(&c);
+  // The scene's sweeps, charted as cases are: scene/<sweep>-sweep, the viewer's error against
+  // the one-texel budget of its map.
+  std::vector<CaseRecord> scene;
+  scene.reserve(run.scenes.size());
+  for (const SceneRecord& s : run.scenes) {
+    if (s.result.series.empty()) continue;
+    CaseRecord c;
+    c.driver = s.driver;
+    c.name = fmt::format("scene/{}-sweep", sweepName(s.result.setup.sweep));
+    c.what = s.result.label + ": its pixels by distance to where the method fails";
+    c.distanceUnit = std::string(sweepUnit(s.result.setup.sweep));
+    c.setup = lookupOf(s.result.setup);
+    c.result.setup = c.setup;
+    c.result.series = s.result.series;
+    scene.push_back(std::move(c));
+  }
+  for (const CaseRecord& c : scene) sweeps[c.name].push_back(&c);
   std::string out;
   for (const auto& [name, runs] : sweeps) {
     std::string file = "charts/stability-" + name + ".svg";
@@ -164,7 +181,7 @@ std::string stabilitySection(const fs::path& dir, const RunResults& run) {
                        file, esc(name), esc(runs.front()->what));
     // Lookups: where the viewer's error leaves the budget of one texel of the map.
     const ProbeSetup& setup = runs.front()->result.setup;
-    if (setup.kind != ProbeKind::Lookup) continue;
+    if (setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear) continue;
     const double budget = setupTexelDegrees(setup);
     double leaves = 0.0, worst = 0.0;  // the farthest step beyond the budget, on any run
     for (const CaseRecord* c : runs)

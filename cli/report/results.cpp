@@ -23,6 +23,19 @@ nlohmann::json number(double x) {
   return x;
 }
 
+nlohmann::json seriesToJson(const std::vector<StepResult>& series) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const StepResult& s : series)
+    j.push_back({{"distance", number(s.distance)},
+                 {"samples", s.samples},
+                 {"counts", counts(s.counts)},
+                 {"max_bound_units", number(s.maxBoundUnits)},
+                 {"max_ulps", number(s.maxUlps)},
+                 {"nan_or_inf", s.nanOrInf},
+                 {"max_deg", number(s.maxDegrees)}});
+  return j;
+}
+
 nlohmann::json caseJsonImpl(const CaseRecord& c) {
   const CaseResult& r = c.result;
   nlohmann::json j = {{"id", c.id()},
@@ -77,15 +90,7 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
                           {"bound_units", number(w.verdict.boundUnits)},
                           {"ulps", number(w.verdict.ulps)},
                           {"detail", w.detail}});
-  j["series"] = nlohmann::json::array();
-  for (const StepResult& s : r.series)
-    j["series"].push_back({{"distance", number(s.distance)},
-                           {"samples", s.samples},
-                           {"counts", counts(s.counts)},
-                           {"max_bound_units", number(s.maxBoundUnits)},
-                           {"max_ulps", number(s.maxUlps)},
-                           {"nan_or_inf", s.nanOrInf},
-                           {"max_deg", number(s.maxDegrees)}});
+  j["series"] = seriesToJson(r.series);
   return j;
 }
 
@@ -240,6 +245,16 @@ double numberFrom(const json& j, const char* key) {
   }
 }
 
+std::vector<StepResult> seriesFrom(const json& j) {
+  std::vector<StepResult> out;
+  for (const json& s : array(j, "series"))  // max_deg came with the viewer's error
+    out.push_back({numberFrom(s, "distance"), whole(s, "samples"), countsFrom(field(s, "counts")),
+                   numberFrom(s, "max_bound_units"), numberFrom(s, "max_ulps"),
+                   whole(s, "nan_or_inf"), s.contains("max_deg") ? numberFrom(s, "max_deg") : NAN});
+  return out;
+}
+
+
 template <typename T>
 T required(std::optional<T> v, const std::string& what) {
   if (!v) throw std::runtime_error("unknown " + what.substr(0, 60));
@@ -295,11 +310,7 @@ CaseRecord caseFromImpl(const json& j) {
         {whole(w, "index"),
          {verdictFromName(text(w, "verdict")), numberFrom(w, "bound_units"), numberFrom(w, "ulps")},
          text(w, "detail")});
-  for (const json& s : array(j, "series"))  // max_deg came with the viewer's error
-    r.series.push_back({numberFrom(s, "distance"), whole(s, "samples"),
-                        countsFrom(field(s, "counts")), numberFrom(s, "max_bound_units"),
-                        numberFrom(s, "max_ulps"), whole(s, "nan_or_inf"),
-                        s.contains("max_deg") ? numberFrom(s, "max_deg") : NAN});
+  r.series = seriesFrom(j);
   for (const json& n : array(j, "notes")) {
     if (!n.is_string()) throw std::runtime_error("'notes' holds a value that is not a string");
     r.notes.push_back(n.get<std::string>());
@@ -480,7 +491,9 @@ nlohmann::json sceneToJson(const SceneRecord& rec) {
                       {"status", r.status},
                       {"reason", r.reason},
                       {"headline", r.headline()},
-                      {"images", rec.images}};
+                      {"images", rec.images},
+                      {"sweep", sweepName(s.sweep)},
+                      {"series", seriesToJson(r.series)}};
   for (const auto& [series, stats] : kSceneStats)
     for (const Quantile& q : kQuantiles)
       j[fmt::format("{}_{}", q.name, series)] = number(r.*stats.*q.value);
@@ -528,6 +541,8 @@ SceneRecord sceneFromJson(const nlohmann::json& j) {
   }
   r.status = text(j, "status");
   r.reason = text(j, "reason");
+  s.sweep = required(sweepFromName(text(j, "sweep")), "sweep " + text(j, "sweep"));
+  r.series = seriesFrom(j);
   for (const auto& [series, stats] : kSceneStats)
     for (const Quantile& q : kQuantiles)
       (r.*stats).*q.value = numberFrom(j, fmt::format("{}_{}", q.name, series).c_str());

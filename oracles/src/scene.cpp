@@ -216,16 +216,26 @@ std::vector<PixelCover> coverFrame(const SceneGeometry& g, const RasterPrecision
     for (int y = py0; y <= py1; ++y)
       for (int x = px0; x <= px1; ++x) {
         const glm::dvec2 c(x + 0.5, y + 0.5);
-        double dmin = INFINITY;
+        // Inside: the depth, the least distance to an edge's line. Outside: the distance to the
+        // triangle, the least distance to an edge's segment (beyond a sharp vertex the lines
+        // pass near points the triangle does not). Snapping moves the triangle by <= m.
+        double depth = INFINITY, away = INFINITY;
         bool outlineNear = false;
         for (int k = 0; k < 3; ++k) {
-          const double d = s * cross2(v[(k + 1) % 3] - v[k], c - v[k]) / len[k];
-          dmin = std::min(dmin, d);
-          outlineNear = outlineNear || (std::fabs(d) < m && g.outline[t][k]);
+          const glm::dvec2 a = v[k], e = v[(k + 1) % 3] - a;
+          depth = std::min(depth, s * cross2(e, c - a) / len[k]);
+          const double u = std::clamp(glm::dot(c - a, e) / glm::dot(e, e), 0.0, 1.0);
+          const double seg = glm::length(c - (a + u * e));
+          away = std::min(away, seg);
+          outlineNear = outlineNear || (seg < m && g.outline[t][k]);
         }
-        if (dmin < -m) continue;
+        if (depth < 0.0 && away > m) continue;
         PixelCover& pc = cover[size_t(y) * W + x];
-        if (pc.count < int(pc.tris.size())) pc.tris[size_t(pc.count++)] = t;
+        if (pc.count < int(pc.tris.size()))
+          pc.tris[size_t(pc.count++)] = t;
+        else
+          pc.crowded = true;
+        const double dmin = depth >= 0.0 ? depth : -away;
         if (dmin >= m) {
           pc.certain = true;
           std::swap(pc.tris[0], pc.tris[size_t(pc.count - 1)]);

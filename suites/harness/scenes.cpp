@@ -99,6 +99,29 @@ double footprintDegrees(const glm::dvec3& exact, const glm::vec3& got, const glm
                                                2.0 * (double(b.z) + 0.5) / n - 1.0));
 }
 
+// How far the exact surface at this pixel is from where the sweep's methods fail (SceneSweep).
+double sweepDistance(SceneSweep sweep, const SceneGeometry& g, double x, double y,
+                     const SurfaceHit& hit, const SceneShading& sh) {
+  const double c = std::fabs(glm::dot(glm::normalize(eyeRay(g, x, y)), hit.normal));
+  switch (sweep) {
+    case SceneSweep::Silhouette:
+      return std::asin(std::min(1.0, c));  // the ray's angle to the tangent plane
+    case SceneSweep::Critical: {
+      const double critical = sh.eta > 1.0f ? std::asin(1.0 / sh.eta) : M_PI / 2;
+      return std::fabs(std::acos(std::min(1.0, c)) - critical);
+    }
+    case SceneSweep::CubeEdge: {
+      glm::dvec3 a = glm::abs(hit.direction);
+      std::sort(&a[0], &a[0] + 3);
+      const double len = glm::length(hit.direction);
+      return len > 0.0 ? (a[2] - a[1]) / len : NAN;
+    }
+    case SceneSweep::None:
+      break;
+  }
+  return NAN;
+}
+
 Verdict worse(Verdict a, Verdict b) {
   if (a == Verdict::Undefined) return b;
   if (b == Verdict::Undefined) return a;
@@ -106,6 +129,25 @@ Verdict worse(Verdict a, Verdict b) {
 }
 
 }  // namespace
+
+std::string_view sweepName(SceneSweep s) {
+  static constexpr std::string_view kNames[] = {"", "silhouette", "critical", "cube-edge"};
+  return kNames[int(s)];
+}
+
+std::optional<SceneSweep> sweepFromName(std::string_view name) {
+  for (SceneSweep s :
+       {SceneSweep::None, SceneSweep::Silhouette, SceneSweep::Critical, SceneSweep::CubeEdge})
+    if (sweepName(s) == name) return s;
+  return std::nullopt;
+}
+
+std::string_view sweepUnit(SceneSweep s) {
+  static constexpr std::string_view kUnits[] = {
+      "", "rad between the eye ray and the surface", "rad from the critical angle",
+      "(major - second |component|) / |R| of the exact direction"};
+  return kUnits[int(s)];
+}
 
 std::optional<SceneShading> shadingOf(const SceneSetup& s) {
   SceneShading sh;
@@ -189,6 +231,10 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
   }
   std::vector<double> degrees, shading;
   uint64_t wrongFaces = 0;
+  if (s.sweep != SceneSweep::None) {
+    r.series.resize(kSweepSteps);
+    for (int k = 0; k < kSweepSteps; ++k) r.series[size_t(k)].distance = std::ldexp(1.0, -k);
+  }
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const size_t p = size_t(y) * W + x;
@@ -204,6 +250,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
       if (!drawn && !hit && pc.count == 0) continue;
       ++r.pixels;
       Verdict v = Verdict::Exact;
+      double pixelUnits = 0.0;  // the worst bound units of the pixel's checks
       std::string why;
       // Coverage.
       if (drawn ? pc.count == 0 : !pc.backgroundAllowed) {
@@ -213,9 +260,9 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
       }
       // The vector, against every triangle that may have drawn the pixel.
       const glm::vec3 got = xyz(vec);
-      if (drawn && pc.count > 0) {
+      if (drawn && pc.count > 0 && !pc.crowded) {
         bool strictOk = false, specOk = false;
-        double units = INFINITY;
+        double units = INFINITY;  // pixelUnits, below, for the sweeps
         glm::dvec3 centre(0.0);
         for (int k = 0; k < pc.count && !strictOk; ++k) {
           const VectorSet spec =
@@ -229,6 +276,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
                   .contains(got);
         }
         const Verdict vv = classify(false, strictOk, specOk);
+        pixelUnits = std::max(pixelUnits, units);
         if (vv == Verdict::Fail) {
           ++r.vectorFails;
           r.worstVectorUnits = std::max(r.worstVectorUnits, units);
@@ -242,6 +290,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
         if (!isZero(got) && std::isfinite(got.x + got.y + got.z)) {
           const glm::vec4 in(got, 0.0f);
           const SampleVerdict sv = judgeSample(lookup, &in, &texel, lookupOpt);
+          pixelUnits = std::max(pixelUnits, sv.boundUnits);
           if (sv.verdict == Verdict::Fail) {
             ++r.lookupFails;
             if (why.empty()) why = describeSample(lookup, &in, &texel, lookupOpt);
@@ -281,6 +330,19 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
         degrees.push_back(err);
         ++r.scored;
       }
+      if (!r.series.empty() && hit && drawn) {
+        const double d = sweepDistance(s.sweep, g, cx, cy, *hit, *sh);
+        if (std::isfinite(d)) {
+          const int k =
+              std::clamp(int(std::floor(-std::log2(std::max(d, 1e-30)))), 0, kSweepSteps - 1);
+          StepResult& st = r.series[size_t(k)];
+          ++st.samples;
+          ++st.counts[int(v)];
+          st.maxBoundUnits = std::max(st.maxBoundUnits, pixelUnits);
+          if (!std::isnan(err))
+            st.maxDegrees = std::isnan(st.maxDegrees) ? err : std::max(st.maxDegrees, err);
+        }
+      }
       if (images && (drawn || hit)) {
         const double texels = err >= 180.0 ? 1e9
                               : s.seedMap  ? (wrongFace         ? 2.0
@@ -290,6 +352,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
         put(images->heat, *images, x, y, heatColour(texels, v == Verdict::Fail));
       }
     }
+  std::erase_if(r.series, [](const StepResult& st) { return st.samples == 0; });
   r.degrees = orderStats(degrees);
   r.shadingDegrees = orderStats(shading);
   r.wrongFaceRate = s.seedMap ? double(wrongFaces) / double(std::max<uint64_t>(1, r.scored)) : 0.0;

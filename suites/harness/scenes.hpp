@@ -17,6 +17,17 @@
 
 namespace envmap {
 
+// A sweep inside one frame: its pixels binned by their distance to where methods fail, in
+// steps of 2^-k (SceneResult::series), measured at the exact surface: toward the outline (the
+// eye ray's angle to the surface, radians), toward the critical angle (radians between the
+// incidence angle and it), toward a cube edge ((major - second largest |component|) / |R| of
+// the exact direction).
+enum class SceneSweep : uint8_t { None, Silhouette, Critical, CubeEdge };
+std::string_view sweepName(SceneSweep s);  // "", "silhouette", "critical", "cube-edge"
+std::optional<SceneSweep> sweepFromName(std::string_view name);
+std::string_view sweepUnit(SceneSweep s);
+constexpr int kSweepSteps = 20;
+
 // One way to draw the scene: the object and its tessellation, where R or T is computed, the
 // material, and the environment map.
 struct SceneSetup {
@@ -32,12 +43,14 @@ struct SceneSetup {
   TexelFormat format = TexelFormat::Rgba8;
   bool linear = false;  // LINEAR (seamless), else NEAREST
   SceneView view;
+  SceneSweep sweep = SceneSweep::None;
   bool operator==(const SceneSetup&) const = default;
 };
 // Whether refract() and with which eta, or nothing for an unknown material name.
 std::optional<SceneShading> shadingOf(const SceneSetup& s);
-// "sphere-512.per-vertex.mirror.256-rgba8-nearest", "cube.per-fragment.water.seed-map": unique
-// per setup but for the view, and a file name.
+// "sphere-512.per-vertex.mirror.256-rgba8-nearest", "cube.per-fragment.water.seed-map", a
+// sweep's name first ("silhouette-sweep.sphere-512..."): unique per setup but for the view, and
+// a file name.
 std::string sceneLabel(const SceneSetup& s);
 size_t sceneTriangles(const SceneSetup& s);  // of the whole mesh
 // The map's bytes: 6 size^2 texels of the format (the seed's map: 6 RGB texels).
@@ -83,6 +96,7 @@ struct SceneResult {
   double setupSeconds = 0.0;      // the first frame's set-up (shaders, cube upload)
   double judgeSeconds = 0.0;
   std::vector<std::string> worst;  // a few failing pixels, described
+  std::vector<StepResult> series;  // a sweep's steps, farthest first (SceneSweep)
   std::string status = "pass";     // pass, quality-warning, fail, skipped
   std::string reason;              // why skipped
   std::string headline() const;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>

@@ -95,8 +95,9 @@ SceneGeometry sceneGeometry(SceneObject object, const Mesh& mesh, const SceneVie
 
 // What may draw one pixel.
 struct PixelCover {
-  std::array<uint32_t, 6> tris{};  // front triangles that may draw it
+  std::array<uint32_t, 8> tris{};  // front triangles that may draw it
   int count = 0;
+  bool crowded = false;            // more than tris holds: which one drew it is not judged
   bool backgroundAllowed = false;  // no fragment may be written here
   bool certain = false;            // tris[0] holds the centre beyond any snapping
 };
