@@ -275,7 +275,8 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
   const SceneBudget budget = parseBudget(text, why).value_or(SceneBudget{});
   std::map<std::string, std::vector<const SceneRecord*>> byMaterial;
   for (const SceneRecord& s : run.scenes)
-    if (!s.result.setup.seedMap && s.result.status != "skipped")
+    if (!s.result.setup.seedMap && s.result.setup.sweep == SceneSweep::None &&
+        s.result.status != "skipped")
       byMaterial[s.result.setup.material].push_back(&s);
   std::string rows, charts;
   for (const auto& [material, recs] : byMaterial) {

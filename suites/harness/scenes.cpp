@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <thread>
 #include <tuple>
 
 #include <fmt/format.h>
@@ -229,129 +230,175 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
     for (auto* img : {&images->frame, &images->oracle, &images->heat})
       img->assign(size_t(W) * H * 3, 0);
   }
+  // Rows in contiguous blocks, one per thread, each into its own part; merged in row order,
+  // so the result does not depend on the number of threads.
+  struct Part {
+    SceneResult r;
+    std::vector<double> degrees, shading;
+    uint64_t wrongFaces = 0;
+  };
+  const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  std::vector<Part> parts(threads);
+  for (Part& part : parts) {
+    part.r.texelDegrees = r.texelDegrees;
+    if (s.sweep == SceneSweep::None) continue;
+    part.r.series.resize(kSweepSteps);
+    for (int k = 0; k < kSweepSteps; ++k) part.r.series[size_t(k)].distance = std::ldexp(1.0, -k);
+  }
+  auto judgeRows = [&](int y0, int y1, Part& part) {
+    SceneResult& r = part.r;
+    std::vector<double>& degrees = part.degrees;
+    std::vector<double>& shading = part.shading;
+    uint64_t& wrongFaces = part.wrongFaces;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < W; ++x) {
+        const size_t p = size_t(y) * W + x;
+        const double cx = x + 0.5, cy = y + 0.5;
+        const PixelCover& pc = cover[p];
+        const glm::vec4 vec = px[2 * p], texel = px[2 * p + 1];
+        const bool drawn = vec.w != 0.0f;
+        const std::optional<SurfaceHit> hit = exactSurface(g, cx, cy, *sh);
+        if (images) {
+          if (drawn) put(images->frame, *images, x, y, returnedColour(s, texel));
+          if (hit) put(images->oracle, *images, x, y, exactColour(s, hit->direction));
+        }
+        if (!drawn && !hit && pc.count == 0) continue;
+        ++r.pixels;
+        Verdict v = Verdict::Exact;
+        double pixelUnits = 0.0;  // the worst bound units of the pixel's checks
+        std::string why;
+        // Coverage.
+        if (drawn ? pc.count == 0 : !pc.backgroundAllowed) {
+          v = Verdict::Fail;
+          ++r.coverageFails;
+          why = drawn ? "drawn where no triangle may draw" : "left empty inside the object";
+        }
+        // The vector, against every triangle that may have drawn the pixel.
+        const glm::vec3 got = xyz(vec);
+        if (drawn && pc.count > 0 && !pc.crowded) {
+          bool strictOk = false, specOk = false;
+          double units = INFINITY;  // pixelUnits, below, for the sweeps
+          glm::dvec3 centre(0.0);
+          for (int k = 0; k < pc.count && !strictOk; ++k) {
+            const VectorSet spec =
+                acceptShading(g, pc.tris[size_t(k)], cx, cy, *sh, opt.arithmetic.spec, raster);
+            if (k == 0) centre = spec.centre;
+            units = std::min(units, spec.boundUnits(got));
+            if (!spec.contains(got)) continue;
+            specOk = true;
+            strictOk =
+                acceptShading(g, pc.tris[size_t(k)], cx, cy, *sh, opt.arithmetic.strict, raster)
+                    .contains(got);
+          }
+          const Verdict vv = classify(false, strictOk, specOk);
+          pixelUnits = std::max(pixelUnits, units);
+          if (vv == Verdict::Fail) {
+            ++r.vectorFails;
+            r.worstVectorUnits = std::max(r.worstVectorUnits, units);
+            why = fmt::format(
+                "vector ({:.9g}, {:.9g}, {:.9g}) {:.3g} bound units from the "
+                "nearest allowed (exact ({:.9g}, {:.9g}, {:.9g}))",
+                got.x, got.y, got.z, units, centre.x, centre.y, centre.z);
+          }
+          v = worse(v, vv == Verdict::Allowed ? Verdict::Exact : vv);
+          // The texel, as the lookup of the driver's own vector may return it.
+          if (!isZero(got) && std::isfinite(got.x + got.y + got.z)) {
+            const glm::vec4 in(got, 0.0f);
+            const SampleVerdict sv = judgeSample(lookup, &in, &texel, lookupOpt);
+            pixelUnits = std::max(pixelUnits, sv.boundUnits);
+            if (sv.verdict == Verdict::Fail) {
+              ++r.lookupFails;
+              if (why.empty()) why = describeSample(lookup, &in, &texel, lookupOpt);
+            }
+            v = worse(v, sv.verdict == Verdict::Allowed ? Verdict::Exact : sv.verdict);
+          }
+        }
+        ++r.counts[int(v)];
+        if (v == Verdict::Fail && r.worst.size() < 8)
+          r.worst.push_back(fmt::format("pixel ({}, {}): {}", x, y, why));
+
+        // The viewer's error, against the exact surface.
+        double err = NAN;
+        bool wrongFace = false;
+        if (hit && hit->direction == glm::dvec3(0.0)) ++r.tirPixels;
+        if (drawn && hit) {
+          const bool zeroExact = hit->direction == glm::dvec3(0.0), zeroGot = isZero(got);
+          if (zeroExact || zeroGot) {
+            err = zeroExact && zeroGot ? 0.0 : 180.0;
+          } else if (s.seedMap) {
+            const std::optional<Texel> face = decodeFaceColour(texel);
+            wrongFace = !face || !tiedFaces(glm::vec3(hit->direction)).has(face->face);
+            wrongFaces += wrongFace;
+            ++r.scored;
+          } else if (s.linear) {
+            err = footprintDegrees(hit->direction, got, texel, s.mapSize);
+          } else {
+            const glm::vec4 in(glm::vec3(hit->direction), 0.0f);
+            err = viewerDegrees(lookup, &in, &texel, lookupOpt);
+          }
+          if (!zeroExact && !zeroGot)
+            shading.push_back(degreesBetween(hit->direction, glm::dvec3(got)));
+        } else if (drawn != hit.has_value() && !nearOutline(g, cx, cy, margin, *sh)) {
+          err = 180.0;  // the tessellation shows background where the surface is, or the reverse
+        }
+        if (!std::isnan(err)) {
+          degrees.push_back(err);
+          ++r.scored;
+        }
+        if (!r.series.empty() && hit && drawn) {
+          const double d = sweepDistance(s.sweep, g, cx, cy, *hit, *sh);
+          if (std::isfinite(d)) {
+            const int k =
+                std::clamp(int(std::floor(-std::log2(std::max(d, 1e-30)))), 0, kSweepSteps - 1);
+            StepResult& st = r.series[size_t(k)];
+            ++st.samples;
+            ++st.counts[int(v)];
+            st.maxBoundUnits = std::max(st.maxBoundUnits, pixelUnits);
+            if (!std::isnan(err))
+              st.maxDegrees = std::isnan(st.maxDegrees) ? err : std::max(st.maxDegrees, err);
+          }
+        }
+        if (images && (drawn || hit)) {
+          const double texels = err >= 180.0 ? 1e9
+                                : s.seedMap  ? (wrongFace         ? 2.0
+                                                : std::isnan(err) ? 0.0
+                                                                  : err)
+                                             : err / r.texelDegrees;
+          put(images->heat, *images, x, y, heatColour(texels, v == Verdict::Fail));
+        }
+      }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned k = 0; k < threads; ++k)
+    pool.emplace_back(judgeRows, int(H * k / threads), int(H * (k + 1) / threads),
+                      std::ref(parts[k]));
+  for (std::thread& t : pool) t.join();
   std::vector<double> degrees, shading;
   uint64_t wrongFaces = 0;
-  if (s.sweep != SceneSweep::None) {
-    r.series.resize(kSweepSteps);
-    for (int k = 0; k < kSweepSteps; ++k) r.series[size_t(k)].distance = std::ldexp(1.0, -k);
-  }
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const size_t p = size_t(y) * W + x;
-      const double cx = x + 0.5, cy = y + 0.5;
-      const PixelCover& pc = cover[p];
-      const glm::vec4 vec = px[2 * p], texel = px[2 * p + 1];
-      const bool drawn = vec.w != 0.0f;
-      const std::optional<SurfaceHit> hit = exactSurface(g, cx, cy, *sh);
-      if (images) {
-        if (drawn) put(images->frame, *images, x, y, returnedColour(s, texel));
-        if (hit) put(images->oracle, *images, x, y, exactColour(s, hit->direction));
-      }
-      if (!drawn && !hit && pc.count == 0) continue;
-      ++r.pixels;
-      Verdict v = Verdict::Exact;
-      double pixelUnits = 0.0;  // the worst bound units of the pixel's checks
-      std::string why;
-      // Coverage.
-      if (drawn ? pc.count == 0 : !pc.backgroundAllowed) {
-        v = Verdict::Fail;
-        ++r.coverageFails;
-        why = drawn ? "drawn where no triangle may draw" : "left empty inside the object";
-      }
-      // The vector, against every triangle that may have drawn the pixel.
-      const glm::vec3 got = xyz(vec);
-      if (drawn && pc.count > 0 && !pc.crowded) {
-        bool strictOk = false, specOk = false;
-        double units = INFINITY;  // pixelUnits, below, for the sweeps
-        glm::dvec3 centre(0.0);
-        for (int k = 0; k < pc.count && !strictOk; ++k) {
-          const VectorSet spec =
-              acceptShading(g, pc.tris[size_t(k)], cx, cy, *sh, opt.arithmetic.spec, raster);
-          if (k == 0) centre = spec.centre;
-          units = std::min(units, spec.boundUnits(got));
-          if (!spec.contains(got)) continue;
-          specOk = true;
-          strictOk =
-              acceptShading(g, pc.tris[size_t(k)], cx, cy, *sh, opt.arithmetic.strict, raster)
-                  .contains(got);
-        }
-        const Verdict vv = classify(false, strictOk, specOk);
-        pixelUnits = std::max(pixelUnits, units);
-        if (vv == Verdict::Fail) {
-          ++r.vectorFails;
-          r.worstVectorUnits = std::max(r.worstVectorUnits, units);
-          why = fmt::format(
-              "vector ({:.9g}, {:.9g}, {:.9g}) {:.3g} bound units from the "
-              "nearest allowed (exact ({:.9g}, {:.9g}, {:.9g}))",
-              got.x, got.y, got.z, units, centre.x, centre.y, centre.z);
-        }
-        v = worse(v, vv == Verdict::Allowed ? Verdict::Exact : vv);
-        // The texel, as the lookup of the driver's own vector may return it.
-        if (!isZero(got) && std::isfinite(got.x + got.y + got.z)) {
-          const glm::vec4 in(got, 0.0f);
-          const SampleVerdict sv = judgeSample(lookup, &in, &texel, lookupOpt);
-          pixelUnits = std::max(pixelUnits, sv.boundUnits);
-          if (sv.verdict == Verdict::Fail) {
-            ++r.lookupFails;
-            if (why.empty()) why = describeSample(lookup, &in, &texel, lookupOpt);
-          }
-          v = worse(v, sv.verdict == Verdict::Allowed ? Verdict::Exact : sv.verdict);
-        }
-      }
-      ++r.counts[int(v)];
-      if (v == Verdict::Fail && r.worst.size() < 8)
-        r.worst.push_back(fmt::format("pixel ({}, {}): {}", x, y, why));
-
-      // The viewer's error, against the exact surface.
-      double err = NAN;
-      bool wrongFace = false;
-      if (hit && hit->direction == glm::dvec3(0.0)) ++r.tirPixels;
-      if (drawn && hit) {
-        const bool zeroExact = hit->direction == glm::dvec3(0.0), zeroGot = isZero(got);
-        if (zeroExact || zeroGot) {
-          err = zeroExact && zeroGot ? 0.0 : 180.0;
-        } else if (s.seedMap) {
-          const std::optional<Texel> face = decodeFaceColour(texel);
-          wrongFace = !face || !tiedFaces(glm::vec3(hit->direction)).has(face->face);
-          wrongFaces += wrongFace;
-          ++r.scored;
-        } else if (s.linear) {
-          err = footprintDegrees(hit->direction, got, texel, s.mapSize);
-        } else {
-          const glm::vec4 in(glm::vec3(hit->direction), 0.0f);
-          err = viewerDegrees(lookup, &in, &texel, lookupOpt);
-        }
-        if (!zeroExact && !zeroGot)
-          shading.push_back(degreesBetween(hit->direction, glm::dvec3(got)));
-      } else if (drawn != hit.has_value() && !nearOutline(g, cx, cy, margin, *sh)) {
-        err = 180.0;  // the tessellation shows background where the surface is, or the reverse
-      }
-      if (!std::isnan(err)) {
-        degrees.push_back(err);
-        ++r.scored;
-      }
-      if (!r.series.empty() && hit && drawn) {
-        const double d = sweepDistance(s.sweep, g, cx, cy, *hit, *sh);
-        if (std::isfinite(d)) {
-          const int k =
-              std::clamp(int(std::floor(-std::log2(std::max(d, 1e-30)))), 0, kSweepSteps - 1);
-          StepResult& st = r.series[size_t(k)];
-          ++st.samples;
-          ++st.counts[int(v)];
-          st.maxBoundUnits = std::max(st.maxBoundUnits, pixelUnits);
-          if (!std::isnan(err))
-            st.maxDegrees = std::isnan(st.maxDegrees) ? err : std::max(st.maxDegrees, err);
-        }
-      }
-      if (images && (drawn || hit)) {
-        const double texels = err >= 180.0 ? 1e9
-                              : s.seedMap  ? (wrongFace         ? 2.0
-                                              : std::isnan(err) ? 0.0
-                                                                : err)
-                                           : err / r.texelDegrees;
-        put(images->heat, *images, x, y, heatColour(texels, v == Verdict::Fail));
-      }
+  r.series = parts[0].r.series;
+  for (StepResult& st : r.series) st = StepResult{st.distance};
+  for (Part& part : parts) {
+    const SceneResult& q = part.r;
+    r.pixels += q.pixels, r.coverageFails += q.coverageFails, r.vectorFails += q.vectorFails;
+    r.lookupFails += q.lookupFails, r.scored += q.scored, r.tirPixels += q.tirPixels;
+    r.worstVectorUnits = std::max(r.worstVectorUnits, q.worstVectorUnits);
+    for (int v = 0; v < kVerdictCount; ++v) r.counts[size_t(v)] += q.counts[size_t(v)];
+    for (const std::string& w : q.worst)
+      if (r.worst.size() < 8) r.worst.push_back(w);
+    for (size_t k = 0; k < r.series.size(); ++k) {
+      StepResult& a = r.series[k];
+      const StepResult& b = q.series[k];
+      a.samples += b.samples;
+      for (int v = 0; v < kVerdictCount; ++v) a.counts[size_t(v)] += b.counts[size_t(v)];
+      a.maxBoundUnits = std::max(a.maxBoundUnits, b.maxBoundUnits);
+      if (!std::isnan(b.maxDegrees))
+        a.maxDegrees =
+            std::isnan(a.maxDegrees) ? b.maxDegrees : std::max(a.maxDegrees, b.maxDegrees);
     }
+    degrees.insert(degrees.end(), part.degrees.begin(), part.degrees.end());
+    shading.insert(shading.end(), part.shading.begin(), part.shading.end());
+    wrongFaces += part.wrongFaces;
+  }
   std::erase_if(r.series, [](const StepResult& st) { return st.samples == 0; });
   r.degrees = orderStats(degrees);
   r.shadingDegrees = orderStats(shading);
@@ -446,8 +493,8 @@ double SceneBudget::measure(const SceneResult& r) const {
 }
 
 bool SceneBudget::meets(const SceneResult& r) const {
-  return r.status != "fail" && r.status != "skipped" && !r.setup.seedMap && r.scored > 0 &&
-         measure(r) <= limit;
+  return r.status != "fail" && r.status != "skipped" && !r.setup.seedMap &&
+         r.setup.sweep == SceneSweep::None && r.scored > 0 && measure(r) <= limit;
 }
 
 std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why) {
@@ -484,17 +531,19 @@ std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why) 
 std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid& grid) {
   std::vector<SceneSetup> out;
   const std::vector<int> cubeLevel{0};
-  for (int level : base.object == SceneObject::Cube ? cubeLevel : grid.levels)
-    for (bool perVertex : grid.perVertex)
-      for (int size : grid.mapSizes)
-        for (TexelFormat f : grid.formats)
-          for (bool linear : grid.linear) {
-            if (size > formatMaxSize(f) || (linear && f != grid.formats.front())) continue;
+  // The map outermost, so frames in a row share its host image (hostCubeImage keeps two).
+  for (int size : grid.mapSizes)
+    for (TexelFormat f : grid.formats)
+      for (bool linear : grid.linear) {
+        if (size > formatMaxSize(f) || (linear && f != grid.formats.front())) continue;
+        for (int level : base.object == SceneObject::Cube ? cubeLevel : grid.levels)
+          for (bool perVertex : grid.perVertex) {
             SceneSetup s = base;
             s.level = level, s.perVertex = perVertex, s.seedMap = false, s.mapSize = size;
             s.format = linear ? TexelFormat::Rgba32f : f, s.linear = linear;
             out.push_back(s);
           }
+      }
   return out;
 }
 

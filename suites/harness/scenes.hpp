@@ -122,7 +122,8 @@ struct SceneBudget {
   bool texels = false;
   std::string text() const;
   double measure(const SceneResult& r) const;  // the result's error in the budget's terms
-  bool meets(const SceneResult& r) const;      // passes, and measure <= limit
+  // A candidate (not the seed's map, not a sweep) that passes, and measure <= limit.
+  bool meets(const SceneResult& r) const;
 };
 std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why);
 
