@@ -28,6 +28,15 @@
 //                  "p50_bound_units", "p99_bound_units", "p999_bound_units",
 //                  "max_bound_units": exact order statistics (nearest rank) over the defined
 //                  samples, "mismatch_rate", "fails", "quality_warnings"}],
+//     "scenes": [{"driver", "label", "object", "level", "per_vertex", "material", "seed_map",
+//                 "map_size", "format", "linear", "width", "height", "fov_deg", "sweep",
+//                 "triangles", "drawn_triangles", "pixels", "counts", "coverage_fails",
+//                 "vector_fails", "lookup_fails", "worst_vector_units", "scored", "texel_deg",
+//                 "p50_deg" .. "max_deg" (the viewer's error), "p50_shading_deg" ..
+//                 "max_shading_deg", "wrong_face_rate", "tir_pixels", "nondeterministic",
+//                 "frame_s", "setup_s", "judge_s", "worst", "status", "reason", "headline",
+//                 "images": the frames' path stem under the output folder, "series"}]
+//                 (scenes.hpp; absent in files written before the scene)
 //     "comparisons": [{"baseline", "driver", "baseline_version", "run_version", "counts",
 //                      "cases": [{"id", "kind", "detail"}]}] }   (compare.hpp)
 //   Every floating-point field is a JSON number, or one of the strings "inf", "-inf", "nan"
