@@ -714,6 +714,50 @@ class VulkanDriver final : public Driver {
     checkValidation("preparing the probe");
   }
 
+  // Records a draw of `vertices` vertices with `pipeline` into the first `attachments` render
+  // targets over w x h (cleared first when `clear`), then their copy to the host buffer, rows
+  // of w packed tightly, attachment after attachment.
+  void recordDraw(VkPipeline pipeline, uint32_t attachments, uint32_t w, uint32_t h,
+                  uint32_t vertices, bool clear) {
+    VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    rp.renderPass = renderPasses_[attachments - 1];
+    rp.framebuffer = framebuffers_[attachments - 1];
+    rp.renderArea = {{0, 0}, {w, h}};
+    vkCmdBeginRenderPass(cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
+    if (clear) {
+      VkClearAttachment clears[2] = {};
+      for (uint32_t a = 0; a < attachments; ++a) clears[a] = {VK_IMAGE_ASPECT_COLOR_BIT, a, {}};
+      const VkClearRect rect{rp.renderArea, 0, 1};
+      vkCmdClearAttachments(cmd_, attachments, clears, 1, &rect);
+    }
+    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout_, 0, 1, &set_, 0,
+                            nullptr);
+    const VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
+    vkCmdSetViewport(cmd_, 0, 1, &vp);
+    vkCmdSetScissor(cmd_, 0, 1, &rp.renderArea);
+    vkCmdDraw(cmd_, vertices, 1, 0, 0);
+    vkCmdEndRenderPass(cmd_);
+    for (uint32_t a = 0; a < attachments; ++a) {
+      VkBufferImageCopy copy{};
+      copy.bufferOffset = a * targetBytes_;
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      copy.imageExtent = {w, h, 1};
+      vkCmdCopyImageToBuffer(cmd_, targets_[a].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                             readback_.buffer, 1, &copy);
+    }
+    hostReadBarrier(VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+  }
+
+  // The first n texels of each of `attachments` copied targets, interleaved per sample.
+  void unpack(uint32_t attachments, size_t n, std::span<glm::vec4> out) {
+    for (uint32_t a = 0; a < attachments; ++a) {
+      const auto* image = reinterpret_cast<const glm::vec4*>(
+          static_cast<const uint8_t*>(readback_.mapped) + a * targetBytes_);
+      for (size_t s = 0; s < n; ++s) out[s * attachments + a] = image[s];
+    }
+  }
+
   void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
                 std::span<glm::vec4> out, DriverTimings& t) override {
     const uint32_t outVec4s = uint32_t(outputVec4s(setup.kind));
@@ -725,30 +769,9 @@ class VulkanDriver final : public Driver {
 
     start = Clock::now();
     begin();
-    const uint32_t rows = (n + kTargetWidth - 1) / kTargetWidth;
     if (setup.stage == Stage::Fragment) {
-      VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-      rp.renderPass = renderPasses_[outVec4s - 1];
-      rp.framebuffer = framebuffers_[outVec4s - 1];
-      rp.renderArea = {{0, 0}, {kTargetWidth, rows}};
-      vkCmdBeginRenderPass(cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
-      vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_);
-      vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout_, 0, 1, &set_,
-                              0, nullptr);
-      const VkViewport vp{0.0f, 0.0f, float(kTargetWidth), float(rows), 0.0f, 1.0f};
-      vkCmdSetViewport(cmd_, 0, 1, &vp);
-      vkCmdSetScissor(cmd_, 0, 1, &rp.renderArea);
-      vkCmdDraw(cmd_, 3, 1, 0, 0);
-      vkCmdEndRenderPass(cmd_);
-      for (uint32_t a = 0; a < outVec4s; ++a) {
-        VkBufferImageCopy copy{};
-        copy.bufferOffset = a * targetBytes_;
-        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        copy.imageExtent = {kTargetWidth, rows, 1};
-        vkCmdCopyImageToBuffer(cmd_, targets_[a].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               readback_.buffer, 1, &copy);
-      }
-      hostReadBarrier(VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+      recordDraw(pipeline_, outVec4s, kTargetWidth, (n + kTargetWidth - 1) / kTargetWidth, 3,
+                 false);
     } else {
       vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
       vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout_, 0, 1, &set_, 0,
@@ -760,15 +783,10 @@ class VulkanDriver final : public Driver {
     t.execute += since(start);
 
     start = Clock::now();
-    if (setup.stage == Stage::Fragment) {
-      for (uint32_t a = 0; a < outVec4s; ++a) {
-        const auto* image = reinterpret_cast<const glm::vec4*>(
-            static_cast<const uint8_t*>(readback_.mapped) + a * targetBytes_);
-        for (uint32_t s = 0; s < n; ++s) out[size_t(s) * outVec4s + a] = image[s];
-      }
-    } else {
+    if (setup.stage == Stage::Fragment)
+      unpack(outVec4s, n, out);
+    else
       std::memcpy(out.data(), outputs_.mapped, out.size_bytes());
-    }
     t.readback += since(start);
     checkValidation("a run");
   }
@@ -786,42 +804,12 @@ class VulkanDriver final : public Driver {
       pipeline = graphicsPipeline(sceneShaderSource(draw, true), sceneShaderSource(draw, false), 2);
     const uint32_t w = uint32_t(draw.width), h = uint32_t(draw.height);
     begin();
-    VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    rp.renderPass = renderPasses_[1];
-    rp.framebuffer = framebuffers_[1];
-    rp.renderArea = {{0, 0}, {w, h}};
-    vkCmdBeginRenderPass(cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
-    VkClearAttachment clear[2] = {};
-    for (uint32_t a = 0; a < 2; ++a) clear[a] = {VK_IMAGE_ASPECT_COLOR_BIT, a, {}};
-    const VkClearRect rect{rp.renderArea, 0, 1};
-    vkCmdClearAttachments(cmd_, 2, clear, 1, &rect);
-    vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-    vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineLayout_, 0, 1, &set_, 0,
-                            nullptr);
-    const VkViewport vp{0.0f, 0.0f, float(w), float(h), 0.0f, 1.0f};
-    vkCmdSetViewport(cmd_, 0, 1, &vp);
-    vkCmdSetScissor(cmd_, 0, 1, &rp.renderArea);
-    vkCmdDraw(cmd_, uint32_t(draw.vertices.size() / 2), 1, 0, 0);
-    vkCmdEndRenderPass(cmd_);
-    for (uint32_t a = 0; a < 2; ++a) {
-      VkBufferImageCopy copy{};  // tightly packed rows of w
-      copy.bufferOffset = a * targetBytes_;
-      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-      copy.imageExtent = {w, h, 1};
-      vkCmdCopyImageToBuffer(cmd_, targets_[a].image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                             readback_.buffer, 1, &copy);
-    }
-    hostReadBarrier(VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT);
+    recordDraw(pipeline, 2, w, h, uint32_t(draw.vertices.size() / 2), true);
     submitAndWait();
     t.execute += since(start);
 
     start = Clock::now();
-    const size_t n = size_t(w) * h;
-    for (uint32_t a = 0; a < 2; ++a) {
-      const auto* image = reinterpret_cast<const glm::vec4*>(
-          static_cast<const uint8_t*>(readback_.mapped) + a * targetBytes_);
-      for (size_t p = 0; p < n; ++p) pixels[p * 2 + a] = image[p];
-    }
+    unpack(2, size_t(w) * h, pixels);
     t.readback += since(start);
     checkValidation("a scene");
   }

@@ -447,7 +447,15 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
   double setup = 0.0;
   uint64_t changed = 0;
   for (int k = 0; k < std::max(1, repeats); ++k) {
-    const DriverTimings t = driver.renderScene(draw, k == 0 ? first : again);
+    DriverTimings t;
+    try {
+      t = driver.renderScene(draw, k == 0 ? first : again);
+    } catch (const DriverError& e) {  // the frame fails; the study goes on with the next
+      SceneResult r;
+      r.setup = s, r.label = sceneLabel(s), r.status = "fail";
+      r.reason = fmt::format("driver error: {}", e.what());
+      return r;
+    }
     if (k == 0) setup = t.setup;
     frames.push_back(t.execute);
     if (k > 0)
@@ -465,6 +473,7 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
 
 std::string SceneResult::headline() const {
   if (status == "skipped") return "skipped: " + reason;
+  if (!reason.empty()) return reason;
   std::string error =
       setup.seedMap ? fmt::format("{:.2f} % of pixels show another face", 100.0 * wrongFaceRate)
                     : fmt::format("viewer's error p99.9 {:.3g} deg ({:.3g} texels), max {:.3g} deg",

@@ -28,11 +28,12 @@ TEST_P(Validation, EveryProbeAndStageRunsWithoutAnError) {
     if (!start.driver) GTEST_SKIP() << "driver " << driver << ": " << start.reason;
   }
   const fs::path out = fs::path(testing::TempDir()) / fmt::format("envmap_validation_{}", getpid());
-  // The random case of every probe, LINEAR seamless and not, the corner cube, every method.
+  // The random case of every probe, LINEAR seamless and not, the corner cube, every method,
+  // the seed's scene.
   const test::CliRun run = test::runCli(
       fmt::format("run --driver {} --samples 4096 --method-samples 4096 --method-repeats 1 "
                   "--filter 'random/*' --filter 'linear/*-random' --filter 'linear-corners/*' "
-                  "--filter 'methods/*' --goldens '{}' --out '{}'",
+                  "--filter 'methods/*' --filter 'scene/*' --goldens '{}' --out '{}'",
                   driver, ENVMAP_GOLDENS, out.string()),
       "", "ENVMAP_VULKAN_VALIDATION=1");
   EXPECT_EQ(run.status, 0) << run.out << run.err;
@@ -46,6 +47,9 @@ TEST_P(Validation, EveryProbeAndStageRunsWithoutAnError) {
   }
   EXPECT_GE(ran, 20u) << "every probe on both stages";
   EXPECT_FALSE(results.at("methods").empty());
+  EXPECT_GT(results.at("scenes").size(), 50u) << "the seed's scene, every frame";
+  for (const auto& s : results.at("scenes"))
+    EXPECT_EQ(s.at("reason"), "") << s.at("label");
   fs::remove_all(out);
 }
 
