@@ -101,26 +101,87 @@ std::optional<QuickVerdict> quickJudgeReflect(const glm::vec3& I, const glm::vec
   return QuickVerdict{Verdict::Allowed, units, ulps};
 }
 
+namespace {
+
+// refractBounds' centres, in its order of operations: dot, k = 1 - (eta eta)(1 - dot dot),
+// v = eta dot + sqrt(k), t = eta I - v N.
+struct RefractCentre {
+  double e, d, k, root, v;
+  std::array<double, 3> t;
+};
+RefractCentre refractCentre(const glm::vec3& I, const glm::vec3& N, float eta) {
+  RefractCentre r;
+  r.e = eta;
+  r.d = (double(N.x) * I.x + double(N.y) * I.y) + double(N.z) * I.z;
+  r.k = 1.0 - (r.e * r.e) * (1.0 - r.d * r.d);
+  r.root = std::sqrt(std::max(r.k, 0.0));
+  r.v = r.e * r.d + r.root;
+  for (int i = 0; i < 3; ++i) r.t[i] = r.e * double(I[i]) - r.v * double(N[i]);
+  return r;
+}
+
+// A floor under each component's radius of refractBounds' t for k >= 0, taken from terms its
+// ball surely holds (each at a magnitude no larger than the ball's): the roundings of eta I_i,
+// v N_i and their difference, the rounding of v carried through N_i, and sqrt(k)'s own
+// relative error (1.0 / inversesqrt: the ball's upper end is at least sqrt(k) (1 + d2) /
+// (1 - d1)), carried through N_i. It shrinks with sqrt(k) at the critical angle, and stays a
+// floor there.
+std::array<double, 3> refractFloor(const RefractCentre& r, const glm::vec3& I, const glm::vec3& N,
+                                   const ArithmeticPrecision& p) {
+  const double d1 = p.invSqrtUlps * p.ulpScale * 0x1p-23, d2 = p.divUlps * p.ulpScale * 0x1p-23;
+  const double root = r.root * ((1.0 + d2) / (1.0 - d1) - 1.0);
+  std::array<double, 3> f;
+  for (int i = 0; i < 3; ++i) {
+    const double n = std::fabs(double(N[i]));
+    f[i] = p.roundUlps * (ulpF32(std::fabs(r.e * double(I[i]))) + ulpF32(std::fabs(r.v * n)) +
+                          ulpF32(std::fabs(r.t[i])) + n * ulpF32(std::fabs(r.v))) +
+           n * root;
+  }
+  return f;
+}
+
+}  // namespace
+
+std::array<double, 3> refractRadiusFloor(const glm::vec3& I, const glm::vec3& N, float eta,
+                                         const ArithmeticPrecision& p) {
+  return refractFloor(refractCentre(I, N, eta), I, N, p);
+}
+
 std::optional<QuickVerdict> quickJudgeRefract(const glm::vec3& I, const glm::vec3& N, float eta,
-                                              const glm::vec3& got) {
-  if (!isDefinedVectorInput(I, N, eta)) return std::nullopt;
-  // refractBounds' centres: dot, sin2 = 1 - d d, k = 1 - (eta eta) sin2, v = eta d + sqrt(k).
-  const double e = eta;
-  const double d = (double(N.x) * I.x + double(N.y) * I.y) + double(N.z) * I.z;
-  const double k = 1.0 - (e * e) * (1.0 - d * d);
-  if (k < 0.0) {
+                                              const glm::vec3& got,
+                                              const Tiers<ArithmeticPrecision>& tiers) {
+  if (!isDefinedVectorInput(I, N, eta) || !finite(got)) return std::nullopt;
+  // Float32 tiers, and inputs small enough that no intermediate of the balls can overflow
+  // (then the full judgement calls the sample undefined; binary16's range is far smaller).
+  if (tiers.strict.ulpScale != 1.0 || tiers.spec.ulpScale != 1.0) return std::nullopt;
+  constexpr float kLimit = 0x1p20f;
+  for (int i = 0; i < 3; ++i)
+    if (!(std::fabs(I[i]) <= kLimit) || !(std::fabs(N[i]) <= kLimit)) return std::nullopt;
+  if (!(std::fabs(eta) <= kLimit)) return std::nullopt;
+  const RefractCentre r = refractCentre(I, N, eta);
+  if (r.k < 0.0) {
     if (!isZero(got)) return std::nullopt;
     return QuickVerdict{Verdict::Exact, 0.0, 0.0};
   }
-  const double v = e * d + std::sqrt(k);
-  double worst = 0.0, largest = 0.0;
+  if (isZero(got)) return std::nullopt;  // the other side of the critical angle, or a failure
+  double err[3], worst = 0.0, largest = 0.0;
+  bool exact = true;
   for (int i = 0; i < 3; ++i) {
-    const double c = e * double(I[i]) - v * double(N[i]);
-    if (float(c) != got[i]) return std::nullopt;
-    worst = std::max(worst, std::fabs(double(got[i]) - c));
-    largest = std::max(largest, std::fabs(c));
+    err[i] = std::fabs(double(got[i]) - r.t[i]);
+    worst = std::max(worst, err[i]);
+    largest = std::max(largest, std::fabs(r.t[i]));
+    exact = exact && float(r.t[i]) == got[i];
   }
-  return QuickVerdict{Verdict::Exact, 0.0, worst / ulpF32(largest)};
+  const double ulps = worst / ulpF32(largest);
+  if (exact) return QuickVerdict{Verdict::Exact, 0.0, ulps};
+  const std::array<double, 3> strict = refractFloor(r, I, N, tiers.strict),
+                              spec = refractFloor(r, I, N, tiers.spec);
+  double units = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (!(err[i] <= strict[i])) return std::nullopt;
+    units = std::max(units, err[i] / spec[i]);
+  }
+  return QuickVerdict{Verdict::Allowed, units, ulps};
 }
 
 BallVec reflectBall(const BallArithmetic& a, const BallVec& i, const BallVec& n) {

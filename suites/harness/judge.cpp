@@ -245,7 +245,7 @@ std::optional<SampleVerdict> quickVector(ProbeKind kind, const glm::vec4* in, co
                                          const JudgeOptions& opt) {
   const glm::vec3 I = xyz(in[0]), N = xyz(in[1]);
   const std::optional<QuickVerdict> q = refracts(kind)
-                                            ? quickJudgeRefract(I, N, in[0].w, got)
+                                            ? quickJudgeRefract(I, N, in[0].w, got, opt.arithmetic)
                                             : quickJudgeReflect(I, N, got, opt.arithmetic);
   if (!q) return std::nullopt;
   return SampleVerdict{q->verdict, q->boundUnitsAtMost, q->ulps};

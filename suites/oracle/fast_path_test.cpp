@@ -75,6 +75,104 @@ TEST(FastPaths, QuickAndBatchReflectVerdictsAgreeWithTheFullOnes) {
   EXPECT_GT(settled[2], 0);
 }
 
+void expectSameResult(const CaseResult& a, const CaseResult& b) {
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.counts, b.counts);
+  EXPECT_EQ(a.maxBoundUnits, b.maxBoundUnits);
+  EXPECT_EQ(a.maxUlps, b.maxUlps);
+  ASSERT_EQ(a.worst.size(), b.worst.size());
+  for (size_t w = 0; w < a.worst.size(); ++w) {
+    EXPECT_EQ(a.worst[w].index, b.worst[w].index);
+    EXPECT_EQ(a.worst[w].verdict.boundUnits, b.worst[w].verdict.boundUnits);
+    EXPECT_EQ(a.worst[w].detail, b.worst[w].detail);
+  }
+}
+
+// Refract inputs of every scale and eta, and rays at the critical angle (k ~ 0), with results
+// exact, a few ULPs off, far off, and the zero vector.
+struct RefractSamples {
+  std::vector<glm::vec4> in, got;
+  explicit RefractSamples(size_t n) : in(randomInputs(ProbeKind::Refract, n, 31)) {
+    for (size_t s = 0; s < n; ++s) {
+      glm::vec4& I = in[2 * s];
+      glm::vec4& N = in[2 * s + 1];
+      if (s % 3 == 0) {  // at the critical angle of eta = 1.33, within 2^-(s % 40) rad
+        const float eta = 1.33f;
+        const double critical = std::asin(1.0 / eta);
+        const double a = critical + std::ldexp(s % 2 ? 1.0 : -1.0, -int(s % 40));
+        I = glm::vec4(float(std::sin(a)), 0.0f, float(-std::cos(a)), eta);
+        N = glm::vec4(0.0f, 0.0f, 1.0f, 0.0f);
+      } else {
+        I = glm::vec4(xyz(I) * std::ldexp(1.0f, int(s % 11) - 5), I.w);
+      }
+      const Refraction<double> t = refract(widen(xyz(I)), widen(xyz(N)), double(I.w));
+      glm::vec3 r(float(t.t.x), float(t.t.y), float(t.t.z));
+      if (!t.tir) r.x = stepUlps(r.x, int64_t(s % 5) - 2);  // -2 .. +2 ULPs
+      if (s % 17 == 0) r.z = stepUlps(r.z, 5000);
+      if (s % 23 == 0) r = glm::vec3(0.0f);
+      got.emplace_back(r, 0.0f);
+    }
+  }
+};
+
+TEST(FastPaths, RefractFloorsLieUnderTheBallsAtTheCriticalAngleToo) {
+  const RefractSamples samples(30000);
+  for (const ArithmeticPrecision& p : {ArithmeticPrecision::strict(), ArithmeticPrecision::spec()})
+    for (size_t s = 0; s < 30000; ++s) {
+      const glm::vec3 I = xyz(samples.in[2 * s]), N = xyz(samples.in[2 * s + 1]);
+      const float eta = samples.in[2 * s].w;
+      const RefractBounds b = refractBounds(I, N, eta, p);
+      if (b.k.c < 0.0) continue;
+      const std::array<double, 3> f = refractRadiusFloor(I, N, eta, p);
+      for (int c = 0; c < 3; ++c) ASSERT_LE(f[c], b.t[c].r) << "sample " << s << " component " << c;
+    }
+}
+
+TEST(FastPaths, QuickRefractVerdictsAgreeWithTheFullOnes) {
+  const size_t n = 30000;
+  const RefractSamples samples(n);
+  const Tiers<ArithmeticPrecision> tiers;
+  int settled[kVerdictCount] = {}, critical = 0;
+  for (size_t s = 0; s < n; ++s) {
+    const glm::vec3 I = xyz(samples.in[2 * s]), N = xyz(samples.in[2 * s + 1]);
+    const float eta = samples.in[2 * s].w;
+    const glm::vec3 got = xyz(samples.got[s]);
+    const VectorVerdict full = judgeRefract(I, N, eta, got, tiers);
+    const std::optional<QuickVerdict> quick = quickJudgeRefract(I, N, eta, got, tiers);
+    if (!quick) continue;
+    ++settled[int(quick->verdict)];
+    critical += s % 3 == 0 && quick->verdict == Verdict::Allowed;
+    ASSERT_EQ(quick->verdict, full.verdict) << "sample " << s;
+    ASSERT_FALSE(full.otherBranch) << "sample " << s;
+    const double fullUnits = std::max({full.boundUnits[0], full.boundUnits[1], full.boundUnits[2]});
+    if (quick->verdict == Verdict::Allowed) ASSERT_GE(quick->boundUnitsAtMost, fullUnits);
+    ASSERT_EQ(quick->ulps, full.normUlps) << "sample " << s;
+  }
+  EXPECT_GT(settled[int(Verdict::Exact)], 1000);
+  EXPECT_GT(settled[int(Verdict::Allowed)], 5000);
+  EXPECT_GT(critical, 500) << "settled near the critical angle too";
+}
+
+TEST(FastPaths, RefractCaseIsTheSameWithOrWithoutThem) {
+  const size_t n = 30000;
+  const RefractSamples samples(n);
+  for (const ProbeKind kind : {ProbeKind::Refract}) {
+    const ProbeSetup setup{kind, Stage::Compute, 64};
+    JudgeOptions slow;
+    slow.quick = false;
+    const CaseResult reference = judgeCase(setup, samples.in, samples.got, slow);
+    EXPECT_GT(reference.count(Verdict::Fail), 0u);
+    EXPECT_GT(reference.count(Verdict::Allowed), 0u);
+    for (unsigned threads : {1u, 2u}) {
+      const CaseResult quick =
+          judgeCase(setup, samples.in, samples.got, JudgeOptions{}, 0, threads);
+      expectSameResult(quick, reference);
+      EXPECT_EQ(quick.alternatives, reference.alternatives);
+      EXPECT_EQ(quick.failures, reference.failures);
+    }
+  }
+}
+
 TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
   // Random directions, face edges and corners, texel boundaries, signed zeros, undefined ones.
   std::vector<glm::vec4> dirs = randomInputs(ProbeKind::Lookup, 20000, 22);
@@ -103,19 +201,6 @@ TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
                         texels[s] == glm::vec4(float(ref.face), float(ref.i), float(ref.j), 1.0f);
       ASSERT_EQ(bool(exact[s]), want) << "size " << size << " sample " << s;
     }
-  }
-}
-
-void expectSameResult(const CaseResult& a, const CaseResult& b) {
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.counts, b.counts);
-  EXPECT_EQ(a.maxBoundUnits, b.maxBoundUnits);
-  EXPECT_EQ(a.maxUlps, b.maxUlps);
-  ASSERT_EQ(a.worst.size(), b.worst.size());
-  for (size_t w = 0; w < a.worst.size(); ++w) {
-    EXPECT_EQ(a.worst[w].index, b.worst[w].index);
-    EXPECT_EQ(a.worst[w].verdict.boundUnits, b.worst[w].verdict.boundUnits);
-    EXPECT_EQ(a.worst[w].detail, b.worst[w].detail);
   }
 }
 

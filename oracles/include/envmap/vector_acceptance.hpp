@@ -71,12 +71,18 @@ struct QuickVerdict {
 std::optional<QuickVerdict> quickJudgeReflect(const glm::vec3& I, const glm::vec3& N,
                                               const glm::vec3& got,
                                               const Tiers<ArithmeticPrecision>& tiers = {});
-// Refract: exact results only (the zero vector where the exact k < 0).
+// Refract: where the exact k < 0, the zero vector (exact); where k >= 0, a vector within a
+// floor under each tier's radius of the refracted ball (refractRadiusFloor). That floor holds
+// at the critical angle too (its sqrt(k) term shrinks to 0 there); the zero vector where
+// k >= 0, the other side, is left to the full judgement.
 std::optional<QuickVerdict> quickJudgeRefract(const glm::vec3& I, const glm::vec3& N, float eta,
-                                              const glm::vec3& got);
+                                              const glm::vec3& got,
+                                              const Tiers<ArithmeticPrecision>& tiers = {});
 
 // The floors themselves, per component, for the tests that hold them under the balls.
 std::array<double, 3> reflectRadiusFloor(const glm::vec3& I, const glm::vec3& N,
+                                         const ArithmeticPrecision& p);
+std::array<double, 3> refractRadiusFloor(const glm::vec3& I, const glm::vec3& N, float eta,
                                          const ArithmeticPrecision& p);
 
 }  // namespace envmap
