@@ -157,9 +157,11 @@ class Worker {
       if (item.scene) {
         const SceneBudget budget = *parseBudget(opt_.sceneBudget, why_);
         json records = json::array();
-        for (const report::SceneRecord& r :
-             runSceneStudy(driver, defaultSceneStudy(), budget, opt_.out, judge, 3))
+        for (report::SceneRecord& r :
+             runSceneStudy(driver, defaultSceneStudy(), budget, opt_.out, judge, 3)) {
+          r.result.status = expect_.apply(r.id(), r.result.status, r.note);
           records.push_back(report::sceneToJson(r));
+        }
         send({{"event", "scene"}, {"item", k}, {"records", records}});
         continue;
       }
@@ -509,8 +511,8 @@ int runAll(const Options& opt) {
                                : fmt::format("{}: no {} setup meets {}", label, m, budget->text()));
           }
           for (const SceneResult& r : results)
-            if (r.status == "fail")
-              progress.line(fmt::format("{} {}: fail: {}", label, r.label, r.headline()));
+            if (report::failsRun(r.status) || r.status == "expected-fail")
+              progress.line(fmt::format("{} {}: {}: {}", label, r.label, r.status, r.headline()));
           save();
           continue;
         }

@@ -173,6 +173,13 @@ SceneStudy defaultSceneStudy() {
         s.object = object, s.level = 2, s.perVertex = perVertex, s.material = m, s.seedMap = true;
         study.gallery.push_back(s);
       }
+  // The rest of the seed's table, the sphere per vertex: air, the low end of glass, water,
+  // sapphire, diamond.
+  for (const char* m : {"air", "glass-low", "water", "sapphire", "diamond"}) {
+    SceneSetup s;
+    s.level = 2, s.material = m, s.seedMap = true;
+    study.gallery.push_back(s);
+  }
   // The sweeps: toward the outline (a mirror), toward the critical angle (a bubble, whose rim
   // refracts nowhere) and across cube edges inside the cube's triangles, all per vertex.
   for (const auto& [sweep, object, material] :
@@ -196,7 +203,7 @@ std::vector<report::SceneRecord> runSceneStudy(Driver& driver, const SceneStudy&
   std::vector<SceneImages> images;
   auto run = [&](const SceneSetup& s, bool keep) {
     SceneImages im;
-    report::SceneRecord r{driver.identity().name, runScene(driver, s, opt, repeats, &im), ""};
+    report::SceneRecord r{driver.identity().name, runScene(driver, s, opt, repeats, &im), "", ""};
     if (keep && r.result.status != "skipped") r.images = keepImages(im, out, stem, r.result.label);
     recs.push_back(std::move(r));
     images.push_back(std::move(im));

@@ -254,7 +254,6 @@ std::vector<StepResult> seriesFrom(const json& j) {
   return out;
 }
 
-
 template <typename T>
 T required(std::optional<T> v, const std::string& what) {
   if (!v) throw std::runtime_error("unknown " + what.substr(0, 60));
@@ -492,6 +491,8 @@ nlohmann::json sceneToJson(const SceneRecord& rec) {
                       {"reason", r.reason},
                       {"headline", r.headline()},
                       {"images", rec.images},
+                      {"id", rec.id()},
+                      {"note", rec.note},
                       {"sweep", sweepName(s.sweep)},
                       {"series", seriesToJson(r.series)}};
   for (const auto& [series, stats] : kSceneStats)
@@ -500,10 +501,18 @@ nlohmann::json sceneToJson(const SceneRecord& rec) {
   return j;
 }
 
+std::string SceneRecord::id() const {
+  std::string name = driver;
+  for (char& c : name)
+    if (c == '/') c = '.';
+  return name + ".scene." + result.label;
+}
+
 SceneRecord sceneFromJson(const nlohmann::json& j) {
   SceneRecord rec;
   rec.driver = text(j, "driver");
   rec.images = text(j, "images");
+  rec.note = text(j, "note", "");
   SceneResult& r = rec.result;
   SceneSetup& s = r.setup;
   s.object = required(objectFromName(text(j, "object")), "object " + text(j, "object"));

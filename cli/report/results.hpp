@@ -86,6 +86,9 @@ struct SceneRecord {
   // Where its images are, relative to the output folder: <images>-frame.ppm, -oracle.ppm and
   // -heat.ppm (the report shows them as PNG); empty when none were kept.
   std::string images;
+  std::string note;  // what the driver's expectations said of it, if anything
+  // "vulkan.swiftshader.scene.<label>": the test name its expectations use.
+  std::string id() const;
 };
 
 struct RunResults {
