@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
 #include <glm/common.hpp>
 
@@ -49,6 +50,26 @@ Quad fetchQuad(Face f, int i0, int j0, int size, bool seamless, TexelValue value
 
 glm::dvec4 blend(const Quad& q, double a, double b) {
   return lerp(lerp(q.t[0], q.t[1], a), lerp(q.t[2], q.t[3], a), b);
+}
+
+// The verdict on `got` from the exact blend and each tier's box (the exact blend does not
+// depend on the tier).
+LinearVerdict verdictFrom(const glm::dvec4& exactBlend, const glm::dvec4& strictLo,
+                          const glm::dvec4& strictHi, const glm::dvec4& specLo,
+                          const glm::dvec4& specHi, const glm::vec4& got) {
+  bool exact = true, inStrict = true, inSpec = true;
+  double units = 0.0;
+  for (int c = 0; c < 4; ++c) {
+    const double g = got[c];
+    exact = exact && float(exactBlend[c]) == got[c];
+    inStrict = inStrict && g >= strictLo[c] && g <= strictHi[c];
+    inSpec = inSpec && g >= specLo[c] && g <= specHi[c];
+    const double err = std::fabs(g - exactBlend[c]);
+    const double half = std::max(specHi[c] - exactBlend[c], exactBlend[c] - specLo[c]);
+    units = std::max(units, err == 0.0 ? 0.0 : (std::isnan(g) ? INFINITY : err / half));
+  }
+  const double texels = std::max(std::fabs(got.y - exactBlend.y), std::fabs(got.z - exactBlend.z));
+  return {classify(exact, inStrict, inSpec), units, texels};
 }
 
 }  // namespace
@@ -146,20 +167,46 @@ LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValu
   const LinearAcceptance strict = acceptLinear(r, size, seamless, value, tiers.strict);
   if (!strict.defined) return {Verdict::Undefined, 0.0, 0.0};
   const LinearAcceptance spec = acceptLinear(r, size, seamless, value, tiers.spec);
-  bool exact = true, inStrict = true, inSpec = true;
-  double units = 0.0;
-  for (int c = 0; c < 4; ++c) {
-    const double g = got[c];
-    exact = exact && float(strict.exact[c]) == got[c];
-    inStrict = inStrict && g >= strict.lo[c] && g <= strict.hi[c];
-    inSpec = inSpec && g >= spec.lo[c] && g <= spec.hi[c];
-    const double err = std::fabs(g - spec.exact[c]);
-    const double half = std::max(spec.hi[c] - spec.exact[c], spec.exact[c] - spec.lo[c]);
-    units = std::max(units, err == 0.0 ? 0.0 : (std::isnan(g) ? INFINITY : err / half));
+  return verdictFrom(strict.exact, strict.lo, strict.hi, spec.lo, spec.hi, got);
+}
+
+std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,
+                                              const Tiers<LinearPrecision>& tiers) {
+  if (!isDefinedDirection(r)) return std::nullopt;
+  const Face f = selectFace(r);
+  const double ma =
+      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
+  for (int axis = 0; axis < 3; ++axis)  // no other face within either tier's tie
+    if (axis != axisOf(f) && !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.spec.faceTie)) &&
+        !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.strict.faceTie)))
+      return std::nullopt;
+  const FaceCoord st = faceCoord(r, f);
+  const double u = st.s * size - 0.5, v = st.t * size - 0.5;
+  const int i0 = floorToInt(u), j0 = floorToInt(v);
+  if (i0 < 0 || j0 < 0 || i0 + 1 >= size || j0 + 1 >= size) return std::nullopt;
+  // On an inner quad of texel ids, blend() is (f, i0 + alpha, j0 + beta, 1), each sum rounded
+  // once (lerp: a + (b - a) t), so every box acceptLinear would build is computed here as it
+  // computes it.
+  const double largest = std::max({double(int(f)), double(i0 + 1), double(j0 + 1), 1.0});
+  const glm::dvec4 exact(double(int(f)), i0 + (u - i0), j0 + (v - j0), 1.0);
+  glm::dvec4 box[2][2];  // [tier][lo, hi]
+  for (int k = 0; k < 2; ++k) {
+    const LinearPrecision& p = k == 0 ? tiers.strict : tiers.spec;
+    const double e = p.coordError * size;
+    if (floorToInt(u - e) != i0 || floorToInt(u + e) != i0 || floorToInt(v - e) != j0 ||
+        floorToInt(v + e) != j0)
+      return std::nullopt;
+    const double a0 = std::clamp(u - e - i0, 0.0, 1.0), a1 = std::clamp(u + e - i0, 0.0, 1.0);
+    const double b0 = std::clamp(v - e - j0, 0.0, 1.0), b1 = std::clamp(v + e - j0, 0.0, 1.0);
+    const double slack = p.valueUlps * ulpF32(largest);
+    box[k][0] = glm::dvec4(exact.x, i0 + std::max(0.0, a0 - p.weightError),
+                           j0 + std::max(0.0, b0 - p.weightError), 1.0) -
+                slack;
+    box[k][1] = glm::dvec4(exact.x, i0 + std::min(1.0, a1 + p.weightError),
+                           j0 + std::min(1.0, b1 + p.weightError), 1.0) +
+                slack;
   }
-  const double texels =
-      std::max(std::fabs(got.y - strict.exact.y), std::fabs(got.z - strict.exact.z));
-  return {classify(exact, inStrict, inSpec), units, texels};
+  return verdictFrom(exact, box[0][0], box[0][1], box[1][0], box[1][1], got);
 }
 
 }  // namespace envmap

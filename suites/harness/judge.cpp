@@ -256,7 +256,12 @@ std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec
   const int size = cubeSize(setup.kind, setup.faceSize);
   if (!hasQuickPath(setup)) return std::nullopt;
   if (!samplesCube(setup.kind)) return quickVector(setup.kind, in, xyz(out[0]), opt);
-  if (filtersLinear(setup.kind)) return std::nullopt;  // always the full acceptance
+  if (filtersLinear(setup.kind)) {  // texel ids on an inner quad; else the full acceptance
+    if (setup.kind != ProbeKind::Linear) return std::nullopt;
+    const auto q = quickJudgeLinear(xyz(in[0]), size, out[0], opt.linear);
+    if (!q || (q->verdict != Verdict::Exact && q->verdict != Verdict::Allowed)) return std::nullopt;
+    return SampleVerdict{q->verdict, q->boundUnits, 0.0, q->texelError};
+  }
   if (inputVec4s(setup.kind) == 1) return quickTexel(setup.kind, size, xyz(in[0]), out[0]);
   const auto v = quickVector(setup.kind, in, xyz(out[0]), opt);
   const auto t = quickTexel(setup.kind, size, xyz(out[0]), out[1]);
@@ -272,11 +277,11 @@ constexpr uint8_t kUnsettled = 0xff;
 struct QuickBlock {
   uint8_t verdict[kQuickBlock];
   uint8_t texel[kQuickBlock];  // the batch texel check
-  double units[kQuickBlock], ulps[kQuickBlock];
+  double units[kQuickBlock], ulps[kQuickBlock], texels[kQuickBlock];
 
   void settle(int k, const std::optional<SampleVerdict>& v) {
     verdict[k] = v ? uint8_t(v->verdict) : kUnsettled;
-    if (v) units[k] = v->boundUnits, ulps[k] = v->ulps;
+    if (v) units[k] = v->boundUnits, ulps[k] = v->ulps, texels[k] = v->texels;
   }
 
   void fill(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
@@ -284,6 +289,7 @@ struct QuickBlock {
     const size_t in = inputVec4s(setup.kind), out = outputVec4s(setup.kind);
     const int size = cubeSize(setup.kind, setup.faceSize);
     const ProbeKind kind = setup.kind;
+    std::fill(texels, texels + m, 0.0);  // only LINEAR's quick verdicts measure texels
     if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) {
       classifyReflects(&inputs[b * in], &outputs[b * out], out, size_t(m),
                        opt.arithmetic.strict.roundUlps, opt.arithmetic.spec.roundUlps, verdict,
@@ -349,7 +355,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
     if (opt.quick && k == 0)
       quick->fill(setup, inputs, outputs, opt, s, int(std::min<size_t>(kQuickBlock, end - s)));
     if (const uint8_t q = quick->verdict[k]; q != kUnsettled) {
-      const SampleVerdict v{Verdict(q), quick->units[k], quick->ulps[k]};
+      const SampleVerdict v{Verdict(q), quick->units[k], quick->ulps[k], quick->texels[k]};
       if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) {
         ++r.counts[q];  // certain, and unable to move the maxima or the worst list
         if (v.verdict == Verdict::Exact) ++r.ulpHistogram[0], ++r.unitHistogram[0];
@@ -358,6 +364,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       if (v.boundUnits <= r.maxBoundUnits && !couldEnterWorst(v)) {
         ++r.counts[q];
         r.maxUlps = std::max(r.maxUlps, v.ulps);
+        r.maxTexels = std::max(r.maxTexels, v.texels);  // Allowed: a verdict that passed
         ++r.ulpHistogram[ulpBin(v.ulps)];
         ++r.unitHistogram[unitBin(v.boundUnits)];  // an upper bound
         continue;

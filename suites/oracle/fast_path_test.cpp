@@ -6,6 +6,7 @@
 
 #include "envmap/batch.hpp"
 #include "envmap/float_bits.hpp"
+#include "envmap/linear.hpp"
 #include "envmap/reference.hpp"
 #include "envmap/vector_acceptance.hpp"
 #include "generators.hpp"
@@ -169,6 +170,69 @@ TEST(FastPaths, RefractCaseIsTheSameWithOrWithoutThem) {
       expectSameResult(quick, reference);
       EXPECT_EQ(quick.alternatives, reference.alternatives);
       EXPECT_EQ(quick.failures, reference.failures);
+    }
+  }
+}
+
+// LINEAR lookups of the texel-id cube: directions anywhere (face edges and corners included),
+// results at the exact blend, a sub-texel step off, far off, NaN.
+struct LinearSamples {
+  std::vector<glm::vec4> in, got;
+  LinearSamples(size_t n, int size) : in(randomInputs(ProbeKind::Linear, n, 41)) {
+    for (size_t s = 0; s < n; ++s) {
+      const LinearAcceptance a =
+          acceptLinear(xyz(in[s]), size, true, texelIdValue, LinearPrecision::strict());
+      glm::vec4 g(a.exact);
+      if (s % 3 == 1) g.y += std::ldexp(1.0f, -int(s % 24));  // up to half a texel off
+      if (s % 7 == 0) g.z -= 0.75f;
+      if (s % 101 == 0) g.x = NAN;
+      got.push_back(g);
+    }
+  }
+};
+
+TEST(FastPaths, QuickLinearVerdictsEqualTheFullOnes) {
+  const size_t n = 40000;
+  for (int size : {2, 16, 64}) {
+    const LinearSamples samples(n, size);
+    const Tiers<LinearPrecision> tiers;
+    int settled[kVerdictCount] = {};
+    for (size_t s = 0; s < n; ++s) {
+      const glm::vec3 r = xyz(samples.in[s]);
+      const std::optional<LinearVerdict> quick = quickJudgeLinear(r, size, samples.got[s], tiers);
+      if (!quick) continue;
+      ++settled[int(quick->verdict)];
+      for (bool seamless : {true, false}) {
+        const LinearVerdict full =
+            judgeLinear(r, size, seamless, texelIdValue, samples.got[s], tiers);
+        ASSERT_EQ(quick->verdict, full.verdict) << "size " << size << " sample " << s;
+        ASSERT_EQ(quick->boundUnits, full.boundUnits) << "size " << size << " sample " << s;
+        ASSERT_EQ(quick->texelError, full.texelError) << "size " << size << " sample " << s;
+      }
+    }
+    if (size == 2) continue;  // a 2 x 2 face has one inner quad, touching every edge
+    EXPECT_GT(settled[int(Verdict::Exact)] + settled[int(Verdict::Allowed)], int(n / 3));
+    EXPECT_GT(settled[int(Verdict::Fail)], 100);
+  }
+}
+
+TEST(FastPaths, LinearCaseIsTheSameWithOrWithoutThem) {
+  const size_t n = 30000;
+  for (bool seamless : {true, false}) {
+    const ProbeSetup setup{ProbeKind::Linear, Stage::Fragment, 16, seamless};
+    const LinearSamples samples(n, 16);
+    JudgeOptions slow;
+    slow.quick = false;
+    const CaseResult reference = judgeCase(setup, samples.in, samples.got, slow);
+    EXPECT_GT(reference.count(Verdict::Fail), 0u);
+    EXPECT_GT(reference.count(Verdict::Allowed), 0u);
+    for (unsigned threads : {1u, 2u}) {
+      const CaseResult quick =
+          judgeCase(setup, samples.in, samples.got, JudgeOptions{}, 0, threads);
+      expectSameResult(quick, reference);
+      EXPECT_EQ(quick.maxTexels, reference.maxTexels);
+      EXPECT_EQ(quick.failures, reference.failures);
+      EXPECT_EQ(quick.unitHistogram, reference.unitHistogram);
     }
   }
 }

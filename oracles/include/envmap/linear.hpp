@@ -66,4 +66,11 @@ struct LinearVerdict {
 LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
                           const glm::vec4& got, const Tiers<LinearPrecision>& tiers = {});
 
+// judgeLinear's verdict for the texel-id cube (texelIdValue), computed directly where the
+// direction lies clearly on one face (no other within either tier's tie) and every tier's
+// footprint inside one inner quad of it: the same boxes, so the same verdict, bound units and
+// texel error. Seamless or not makes no difference there. Nothing elsewhere.
+std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,
+                                              const Tiers<LinearPrecision>& tiers = {});
+
 }  // namespace envmap
