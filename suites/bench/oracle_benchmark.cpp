@@ -6,6 +6,7 @@
 #include <map>
 
 #include "envmap/cube.hpp"
+#include "envmap/linear.hpp"
 #include "envmap/reference.hpp"
 #include "envmap/vector_acceptance.hpp"
 #include "generators.hpp"
@@ -36,6 +37,10 @@ std::vector<glm::vec4> readback(ProbeKind kind, int size) {
     if (kind == ProbeKind::Lookup) {
       const Texel t = nearestTexel(xyz(in[s]), size);
       out.emplace_back(float(t.face), float(t.i), float(t.j), 1.0f);
+      continue;
+    }
+    if (kind == ProbeKind::Linear) {  // the exact blend, rounded
+      out.emplace_back(acceptLinear(xyz(in[s]), size, true, texelIdValue, {}).exact);
       continue;
     }
     const glm::vec3 I = xyz(in[2 * s]), N = xyz(in[2 * s + 1]);
@@ -108,6 +113,7 @@ BENCHMARK(BM_RefractBounds)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_JudgeCase, lookup, ProbeKind::Lookup)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_JudgeCase, reflect, ProbeKind::Reflect)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_JudgeCase, refract, ProbeKind::Refract)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_JudgeCase, linear, ProbeKind::Linear)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace envmap
