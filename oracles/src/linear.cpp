@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include <glm/common.hpp>
 
@@ -46,6 +47,39 @@ Quad fetchQuad(Face f, int i0, int j0, int size, bool seamless, TexelValue value
     q.t[q.missing] = sum / 3.0;
   }
   return q;
+}
+
+// fetchQuad, remembered per thread for every quad of faces up to kCachedSize (i0, j0 in
+// [-1, size - 1], where a lookup's own face puts them), for the last few cubes asked for: the
+// seamless neighbours and the texel values are the same for every sample of a cube. Other quads
+// are fetched each time.
+constexpr int kCachedSize = 64, kCachedCubes = 4;
+Quad quadAt(Face f, int i0, int j0, int size, bool seamless, TexelValue value) {
+  struct Cube {
+    int size = 0;
+    bool seamless = false;
+    TexelValue value = nullptr;
+    std::vector<Quad> quads;  // [face][j0 + 1][i0 + 1]
+  };
+  thread_local std::array<Cube, kCachedCubes> cubes;
+  thread_local int next = 0;  // the one replaced next
+  if (size > kCachedSize || i0 < -1 || j0 < -1 || i0 >= size || j0 >= size)
+    return fetchQuad(f, i0, j0, size, seamless, value);
+  Cube* c = nullptr;
+  for (Cube& k : cubes)
+    if (k.size == size && k.seamless == seamless && k.value == value) c = &k;
+  if (!c) {
+    c = &cubes[size_t(next)];
+    next = (next + 1) % kCachedCubes;
+    c->quads.clear();
+    for (int face = 0; face < kFaceCount; ++face)
+      for (int j = -1; j < size; ++j)
+        for (int i = -1; i < size; ++i)
+          c->quads.push_back(fetchQuad(Face(face), i, j, size, seamless, value));
+    c->size = size, c->seamless = seamless, c->value = value;
+  }
+  const size_t n = size_t(size) + 1;
+  return c->quads[(size_t(f) * n + size_t(j0 + 1)) * n + size_t(i0 + 1)];
 }
 
 glm::dvec4 blend(const Quad& q, double a, double b) {
@@ -111,7 +145,7 @@ LinearAcceptance acceptLinear(const glm::vec3& r, int size, bool seamless, Texel
     const FaceCoord st = faceCoord(r, f);
     const double u = st.s * size - 0.5, v = st.t * size - 0.5;
     const int i0 = floorToInt(u), j0 = floorToInt(v);
-    acc.exact = blend(fetchQuad(f, i0, j0, size, seamless, value), u - i0, v - j0);
+    acc.exact = blend(quadAt(f, i0, j0, size, seamless, value), u - i0, v - j0);
   }
   acc.lo = glm::dvec4(INFINITY);
   acc.hi = glm::dvec4(-INFINITY);
@@ -132,7 +166,7 @@ LinearAcceptance acceptLinear(const glm::vec3& r, int size, bool seamless, Texel
         const double b0 = std::clamp(v - e - j0, 0.0, 1.0), b1 = std::clamp(v + e - j0, 0.0, 1.0);
         const double as[2] = {std::max(0.0, a0 - p.weightError), std::min(1.0, a1 + p.weightError)};
         const double bs[2] = {std::max(0.0, b0 - p.weightError), std::min(1.0, b1 + p.weightError)};
-        Quad q = fetchQuad(f, i0, j0, size, seamless, value);
+        Quad q = quadAt(f, i0, j0, size, seamless, value);
         // The blend is bilinear in (alpha, beta) and linear in the missing texel: its extremes
         // lie at the corners of the weight box, with the missing texel at an end of its range.
         std::array<glm::dvec4, 2> missing = {q.t[std::max(q.missing, 0)],
