@@ -1,6 +1,7 @@
 // The fast paths change nothing: the floors lie under the balls, the batch kernels agree with
 // the scalar functions, and a case judged with them equals the case judged without them.
 #include <cmath>
+#include <span>
 
 #include <gtest/gtest.h>
 
@@ -154,24 +155,30 @@ TEST(FastPaths, QuickRefractVerdictsAgreeWithTheFullOnes) {
   EXPECT_GT(critical, 500) << "settled near the critical angle too";
 }
 
-TEST(FastPaths, RefractCaseIsTheSameWithOrWithoutThem) {
-  const size_t n = 30000;
-  const RefractSamples samples(n);
-  for (const ProbeKind kind : {ProbeKind::Refract}) {
-    const ProbeSetup setup{kind, Stage::Compute, 64};
-    JudgeOptions slow;
-    slow.quick = false;
-    const CaseResult reference = judgeCase(setup, samples.in, samples.got, slow);
-    EXPECT_GT(reference.count(Verdict::Fail), 0u);
-    EXPECT_GT(reference.count(Verdict::Allowed), 0u);
-    for (unsigned threads : {1u, 2u}) {
-      const CaseResult quick =
-          judgeCase(setup, samples.in, samples.got, JudgeOptions{}, 0, threads);
-      expectSameResult(quick, reference);
-      EXPECT_EQ(quick.alternatives, reference.alternatives);
-      EXPECT_EQ(quick.failures, reference.failures);
-    }
+// A case judged with the fast paths, on one thread and on two, against the case judged
+// without them: every count, maximum, worst sample, failure and alternative, and with
+// `exactUnits` the bound-unit histogram too (where a quick verdict gives only an upper bound of
+// a sample's bound units, judge.hpp, that histogram errs high).
+void expectSameWithOrWithout(const ProbeSetup& setup, std::span<const glm::vec4> in,
+                             std::span<const glm::vec4> got, bool exactUnits) {
+  JudgeOptions slow;
+  slow.quick = false;
+  const CaseResult reference = judgeCase(setup, in, got, slow);
+  EXPECT_GT(reference.count(Verdict::Fail), 0u);
+  EXPECT_GT(reference.count(Verdict::Allowed), 0u);
+  for (unsigned threads : {1u, 2u}) {
+    const CaseResult quick = judgeCase(setup, in, got, JudgeOptions{}, 0, threads);
+    expectSameResult(quick, reference);
+    EXPECT_EQ(quick.maxTexels, reference.maxTexels);
+    EXPECT_EQ(quick.failures, reference.failures);
+    EXPECT_EQ(quick.alternatives, reference.alternatives);
+    if (exactUnits) EXPECT_EQ(quick.unitHistogram, reference.unitHistogram);
   }
+}
+
+TEST(FastPaths, RefractCaseIsTheSameWithOrWithoutThem) {
+  const RefractSamples samples(30000);
+  expectSameWithOrWithout({ProbeKind::Refract, Stage::Compute, 64}, samples.in, samples.got, false);
 }
 
 // LINEAR lookups of the texel-id cube: directions anywhere (face edges and corners included),
@@ -217,24 +224,10 @@ TEST(FastPaths, QuickLinearVerdictsEqualTheFullOnes) {
 }
 
 TEST(FastPaths, LinearCaseIsTheSameWithOrWithoutThem) {
-  const size_t n = 30000;
-  for (bool seamless : {true, false}) {
-    const ProbeSetup setup{ProbeKind::Linear, Stage::Fragment, 16, seamless};
-    const LinearSamples samples(n, 16);
-    JudgeOptions slow;
-    slow.quick = false;
-    const CaseResult reference = judgeCase(setup, samples.in, samples.got, slow);
-    EXPECT_GT(reference.count(Verdict::Fail), 0u);
-    EXPECT_GT(reference.count(Verdict::Allowed), 0u);
-    for (unsigned threads : {1u, 2u}) {
-      const CaseResult quick =
-          judgeCase(setup, samples.in, samples.got, JudgeOptions{}, 0, threads);
-      expectSameResult(quick, reference);
-      EXPECT_EQ(quick.maxTexels, reference.maxTexels);
-      EXPECT_EQ(quick.failures, reference.failures);
-      EXPECT_EQ(quick.unitHistogram, reference.unitHistogram);
-    }
-  }
+  const LinearSamples samples(30000, 16);
+  for (bool seamless : {true, false})
+    expectSameWithOrWithout({ProbeKind::Linear, Stage::Fragment, 16, seamless}, samples.in,
+                            samples.got, true);
 }
 
 TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
