@@ -48,8 +48,7 @@ TEST_P(Validation, EveryProbeAndStageRunsWithoutAnError) {
   EXPECT_GE(ran, 20u) << "every probe on both stages";
   EXPECT_FALSE(results.at("methods").empty());
   EXPECT_GT(results.at("scenes").size(), 50u) << "the seed's scene, every frame";
-  for (const auto& s : results.at("scenes"))
-    EXPECT_EQ(s.at("reason"), "") << s.at("label");
+  for (const auto& s : results.at("scenes")) EXPECT_EQ(s.at("reason"), "") << s.at("label");
   fs::remove_all(out);
 }
 
