@@ -123,6 +123,20 @@ double sweepDistance(SceneSweep sweep, const SceneGeometry& g, double x, double 
   return NAN;
 }
 
+// shadingOf, for a setup whose material was checked where it came in (CLI, results.json).
+SceneShading shadingOrThrow(const SceneSetup& s) {
+  const std::optional<SceneShading> sh = shadingOf(s);
+  if (!sh) throw std::invalid_argument("unknown scene material " + s.material);
+  return *sh;
+}
+
+// A frame that was not judged: skipped, or failed by a driver error.
+SceneResult unjudged(const SceneSetup& s, const char* status, std::string reason) {
+  SceneResult r;
+  r.setup = s, r.label = sceneLabel(s), r.status = status, r.reason = std::move(reason);
+  return r;
+}
+
 Verdict worse(Verdict a, Verdict b) {
   if (a == Verdict::Undefined) return b;
   if (b == Verdict::Undefined) return a;
@@ -216,8 +230,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
   r.label = sceneLabel(s);
   r.triangles = sceneTriangles(s);
   r.drawnTriangles = g.front.triangles();
-  const std::optional<SceneShading> sh = shadingOf(s);
-  if (!sh) throw std::invalid_argument("unknown scene material " + s.material);
+  const SceneShading sh = shadingOrThrow(s);
   const int W = s.view.width, H = s.view.height;
   const RasterPrecision raster;
   const std::vector<PixelCover> cover = coverFrame(g, raster);
@@ -257,7 +270,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
         const PixelCover& pc = cover[p];
         const glm::vec4 vec = px[2 * p], texel = px[2 * p + 1];
         const bool drawn = vec.w != 0.0f;
-        const std::optional<SurfaceHit> hit = exactSurface(g, cx, cy, *sh);
+        const std::optional<SurfaceHit> hit = exactSurface(g, cx, cy, sh);
         if (images) {
           if (drawn) put(images->frame, *images, x, y, returnedColour(s, texel));
           if (hit) put(images->oracle, *images, x, y, exactColour(s, hit->direction));
@@ -281,13 +294,13 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
           glm::dvec3 centre(0.0);
           for (int k = 0; k < pc.count && !strictOk; ++k) {
             const VectorSet spec =
-                acceptShading(g, pc.tris[size_t(k)], cx, cy, *sh, opt.arithmetic.spec, raster);
+                acceptShading(g, pc.tris[size_t(k)], cx, cy, sh, opt.arithmetic.spec, raster);
             if (k == 0) centre = spec.centre;
             units = std::min(units, spec.boundUnits(got));
             if (!spec.contains(got)) continue;
             specOk = true;
             strictOk =
-                acceptShading(g, pc.tris[size_t(k)], cx, cy, *sh, opt.arithmetic.strict, raster)
+                acceptShading(g, pc.tris[size_t(k)], cx, cy, sh, opt.arithmetic.strict, raster)
                     .contains(got);
           }
           const Verdict vv = classify(false, strictOk, specOk);
@@ -338,7 +351,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
           }
           if (!zeroExact && !zeroGot)
             shading.push_back(degreesBetween(hit->direction, glm::dvec3(got)));
-        } else if (drawn != hit.has_value() && !nearOutline(g, cx, cy, margin, *sh)) {
+        } else if (drawn != hit.has_value() && !nearOutline(g, cx, cy, margin, sh)) {
           err = 180.0;  // the tessellation shows background where the surface is, or the reverse
         }
         if (!std::isnan(err)) {
@@ -346,7 +359,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
           ++r.scored;
         }
         if (!r.series.empty() && hit && drawn) {
-          const double d = sweepDistance(s.sweep, g, cx, cy, *hit, *sh);
+          const double d = sweepDistance(s.sweep, g, cx, cy, *hit, sh);
           if (std::isfinite(d)) {
             const int k =
                 std::clamp(int(std::floor(-std::log2(std::max(d, 1e-30)))), 0, kSweepSteps - 1);
@@ -411,8 +424,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
 }
 
 SceneDraw sceneDraw(const SceneSetup& s, const SceneGeometry& g, std::vector<glm::vec4>& vertices) {
-  const std::optional<SceneShading> sh = shadingOf(s);
-  if (!sh) throw std::invalid_argument("unknown scene material " + s.material);
+  const SceneShading sh = shadingOrThrow(s);
   vertices.clear();
   vertices.reserve(g.front.positions.size() * 2);
   for (size_t v = 0; v < g.front.positions.size(); ++v) {
@@ -422,8 +434,8 @@ SceneDraw sceneDraw(const SceneSetup& s, const SceneGeometry& g, std::vector<glm
   SceneDraw draw;
   draw.lookup = lookupOf(s);
   draw.perVertex = s.perVertex;
-  draw.refract = sh->refract;
-  draw.eta = sh->eta;
+  draw.refract = sh.refract;
+  draw.eta = sh.eta;
   draw.width = s.view.width, draw.height = s.view.height;
   draw.modelView = g.camera.modelView, draw.projection = g.camera.projection;
   draw.vertices = vertices;
@@ -435,11 +447,7 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
   const SceneGeometry g = geometryOf(s);
   std::vector<glm::vec4> vertices;
   const SceneDraw draw = sceneDraw(s, g, vertices);
-  if (auto why = driver.unsupportedScene(draw)) {
-    SceneResult r;
-    r.setup = s, r.label = sceneLabel(s), r.status = "skipped", r.reason = *why;
-    return r;
-  }
+  if (auto why = driver.unsupportedScene(draw)) return unjudged(s, "skipped", *why);
   driver.freshState();  // its own cube and sampler, like every case
   const size_t n = size_t(draw.width) * draw.height * 2;
   std::vector<glm::vec4> first(n), again(n);
@@ -451,10 +459,7 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
     try {
       t = driver.renderScene(draw, k == 0 ? first : again);
     } catch (const DriverError& e) {  // the frame fails; the study goes on with the next
-      SceneResult r;
-      r.setup = s, r.label = sceneLabel(s), r.status = "fail";
-      r.reason = fmt::format("driver error: {}", e.what());
-      return r;
+      return unjudged(s, "fail", fmt::format("driver error: {}", e.what()));
     }
     if (k == 0) setup = t.setup;
     frames.push_back(t.execute);
