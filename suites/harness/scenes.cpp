@@ -185,8 +185,10 @@ std::string sceneLabel(const SceneSetup& s) {
   const std::string map = s.seedMap ? "seed-map"
                                     : fmt::format("{}-{}-{}", s.mapSize, formatName(s.format),
                                                   s.linear ? "linear" : "nearest");
-  return fmt::format("{}.{}.{}.{}", object, s.perVertex ? "per-vertex" : "per-fragment", s.material,
-                     map);
+  const std::string sweep =
+      s.sweep == SceneSweep::None ? "" : fmt::format("{}-sweep.", sweepName(s.sweep));
+  return fmt::format("{}{}.{}.{}.{}", sweep, object, s.perVertex ? "per-vertex" : "per-fragment",
+                     s.material, map);
 }
 
 size_t sceneTriangles(const SceneSetup& s) {

@@ -263,3 +263,19 @@ TEST(SceneBudget, CheapestIsFewestTrianglesThenPerVertexThenSmallestMapThenNeare
 
 }  // namespace
 }  // namespace envmap
+
+namespace envmap {
+namespace {
+
+// A label names one frame: its images and its test name are keyed by it.
+TEST(SceneLabel, SweepsAndCandidatesDiffer) {
+  SceneSetup candidate;
+  candidate.level = 3;
+  SceneSetup sweep = candidate;
+  sweep.sweep = SceneSweep::Silhouette;
+  EXPECT_EQ(sceneLabel(candidate), "sphere-512.per-vertex.mirror.256-rgba8-nearest");
+  EXPECT_EQ(sceneLabel(sweep), "silhouette-sweep.sphere-512.per-vertex.mirror.256-rgba8-nearest");
+}
+
+}  // namespace
+}  // namespace envmap
