@@ -290,15 +290,23 @@ struct QuickBlock {
     const int size = cubeSize(setup.kind, setup.faceSize);
     const ProbeKind kind = setup.kind;
     std::fill(texels, texels + m, 0.0);  // only LINEAR's quick verdicts measure texels
-    if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) {
+    const bool reflects = kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect;
+    // Refract's kernel holds for float32 tiers (quickJudgeRefract settles nothing else).
+    const bool refractKernel = (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) &&
+                               opt.arithmetic.strict.ulpScale == 1.0 &&
+                               opt.arithmetic.spec.ulpScale == 1.0;
+    if (reflects)
       classifyReflects(&inputs[b * in], &outputs[b * out], out, size_t(m),
                        opt.arithmetic.strict.roundUlps, opt.arithmetic.spec.roundUlps, verdict,
                        units, ulps);
+    if (refractKernel)
+      classifyRefracts(&inputs[b * in], &outputs[b * out], out, size_t(m), opt.arithmetic.strict,
+                       opt.arithmetic.spec, verdict, units, ulps);
+    if (reflects || refractKernel)
       for (int k = 0; k < m; ++k)  // kernel classes 0, 1, 2: unsettled, exact, allowed
         verdict[k] = verdict[k] == 1   ? uint8_t(Verdict::Exact)
                      : verdict[k] == 2 ? uint8_t(Verdict::Allowed)
                                        : kUnsettled;
-    }
     if (kind == ProbeKind::Lookup && hasQuickPath(setup))
       markExactTexels(&inputs[b], 1, &outputs[b], 1, size_t(m), size, texel);
     if (kind == ProbeKind::Faces) {  // the seed colours as texel ids of the 1x1 faces
@@ -309,17 +317,20 @@ struct QuickBlock {
       }
       markExactTexels(&inputs[b], 1, ids, 1, size_t(m), 1, texel);
     }
-    if (kind == ProbeKind::EnvmapReflect)  // the texel looked up with the driver's vector
+    const bool envmap = kind == ProbeKind::EnvmapReflect || kind == ProbeKind::EnvmapRefract;
+    if (envmap)  // the texel looked up with the driver's vector
       markExactTexels(&outputs[b * 2], 2, &outputs[b * 2 + 1], 2, size_t(m), size, texel);
     for (int k = 0; k < m; ++k) {
       const size_t s = b + k;
-      if (kind == ProbeKind::Reflect) continue;  // the kernel settles all the scalar look would
+      // The kernels settle all the scalar look would.
+      if (kind == ProbeKind::Reflect || (kind == ProbeKind::Refract && refractKernel)) continue;
       if ((kind == ProbeKind::Lookup || kind == ProbeKind::Faces) && texel[k]) {
         verdict[k] = uint8_t(Verdict::Exact), units[k] = ulps[k] = 0.0;
         continue;
       }
-      if (kind == ProbeKind::EnvmapReflect && texel[k]) continue;  // the vector's verdict stands
-      if (kind == ProbeKind::EnvmapReflect) verdict[k] = kUnsettled;
+      // An exact texel: the vector's verdict stands.
+      if (envmap && texel[k] && (kind == ProbeKind::EnvmapReflect || refractKernel)) continue;
+      if (envmap) verdict[k] = kUnsettled;
       settle(k, quickSample(setup, &inputs[s * in], &outputs[s * out], opt));
     }
   }
@@ -348,6 +359,9 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
   };
   auto quick = std::make_unique<QuickBlock>();
   std::fill(std::begin(quick->verdict), std::end(quick->verdict), kUnsettled);
+  // Exact and undefined samples the quick look settled: certain, and unable to move the maxima
+  // or the worst list, so only counted (added to r at the end).
+  uint64_t exact = 0, undefined = 0;
   for (size_t s = begin; s < end; ++s) {
     const glm::vec4* i = &inputs[s * in];
     const glm::vec4* o = &outputs[s * out];
@@ -355,12 +369,10 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
     if (opt.quick && k == 0)
       quick->fill(setup, inputs, outputs, opt, s, int(std::min<size_t>(kQuickBlock, end - s)));
     if (const uint8_t q = quick->verdict[k]; q != kUnsettled) {
+      exact += q == uint8_t(Verdict::Exact);
+      undefined += q == uint8_t(Verdict::Undefined);
+      if (q == uint8_t(Verdict::Exact) || q == uint8_t(Verdict::Undefined)) continue;
       const SampleVerdict v{Verdict(q), quick->units[k], quick->ulps[k], quick->texels[k]};
-      if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) {
-        ++r.counts[q];  // certain, and unable to move the maxima or the worst list
-        if (v.verdict == Verdict::Exact) ++r.ulpHistogram[0], ++r.unitHistogram[0];
-        continue;
-      }
       if (v.boundUnits <= r.maxBoundUnits && !couldEnterWorst(v)) {
         ++r.counts[q];
         r.maxUlps = std::max(r.maxUlps, v.ulps);
@@ -400,6 +412,8 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       r.worst.pop_back();
     }
   }
+  r.counts[int(Verdict::Exact)] += exact, r.counts[int(Verdict::Undefined)] += undefined;
+  r.ulpHistogram[0] += exact, r.unitHistogram[0] += exact;
   std::sort_heap(r.worst.begin(), r.worst.end(), lessBad);
   for (WorstSample& w : r.worst) {
     const size_t s = w.index - firstIndex;

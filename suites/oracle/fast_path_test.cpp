@@ -155,6 +155,42 @@ TEST(FastPaths, QuickRefractVerdictsAgreeWithTheFullOnes) {
   EXPECT_GT(critical, 500) << "settled near the critical angle too";
 }
 
+TEST(FastPaths, BatchRefractClassesEqualTheQuickVerdicts) {
+  RefractSamples samples(30000);
+  // Inputs the quick look must refuse: not numbers, infinite, over its 2^20 bound; and results
+  // that are not numbers or infinite.
+  const float bad[] = {NAN, INFINITY, -INFINITY, 0x1p21f, -0x1p20f};
+  for (size_t s = 0; s < 3000; s += 3) {
+    const size_t c = s / 3 % 3;
+    if (s % 2)
+      samples.in[2 * s + (s / 2) % 2][int(c)] = bad[s / 7 % 5];
+    else if (s % 4 == 0)
+      samples.in[2 * s].w = bad[s / 5 % 5];
+    else
+      samples.got[s][int(c)] = bad[s / 11 % 3];
+  }
+  const size_t n = samples.got.size();
+  const Tiers<ArithmeticPrecision> tiers;
+  std::vector<uint8_t> cls(n);
+  std::vector<double> units(n), ulps(n);
+  classifyRefracts(samples.in.data(), samples.got.data(), 1, n, tiers.strict, tiers.spec,
+                   cls.data(), units.data(), ulps.data());
+  int settled[3] = {};
+  for (size_t s = 0; s < n; ++s) {
+    const glm::vec3 I = xyz(samples.in[2 * s]), N = xyz(samples.in[2 * s + 1]);
+    const std::optional<QuickVerdict> quick =
+        quickJudgeRefract(I, N, samples.in[2 * s].w, xyz(samples.got[s]), tiers);
+    ++settled[cls[s]];
+    ASSERT_EQ(cls[s], !quick ? 0 : quick->verdict == Verdict::Exact ? 1 : 2) << "sample " << s;
+    if (!quick) continue;
+    if (cls[s] == 2) ASSERT_EQ(units[s], quick->boundUnitsAtMost) << "sample " << s;
+    ASSERT_EQ(ulps[s], quick->ulps) << "sample " << s;
+  }
+  EXPECT_GT(settled[0], 1000);  // each class occurs
+  EXPECT_GT(settled[1], 1000);
+  EXPECT_GT(settled[2], 5000);
+}
+
 // A case judged with the fast paths, on one thread and on two, against the case judged
 // without them: every count, maximum, worst sample, failure and alternative, and with
 // `exactUnits` the bound-unit histogram too (where a quick verdict gives only an upper bound of
@@ -179,6 +215,29 @@ void expectSameWithOrWithout(const ProbeSetup& setup, std::span<const glm::vec4>
 TEST(FastPaths, RefractCaseIsTheSameWithOrWithoutThem) {
   const RefractSamples samples(30000);
   expectSameWithOrWithout({ProbeKind::Refract, Stage::Compute, 64}, samples.in, samples.got, false);
+}
+
+// The environment-mapped probes: each readback is the vector and the texel it looked up, here
+// the nearest texel of the vector, some of them one texel off (and for the zero vector of
+// total internal reflection, whatever texel).
+std::vector<glm::vec4> withTexels(std::span<const glm::vec4> vectors, int size) {
+  std::vector<glm::vec4> out;
+  for (size_t s = 0; s < vectors.size(); ++s) {
+    Texel t = nearestTexel(xyz(vectors[s]), size);
+    if (s % 13 == 0) t.j = (t.j + 1) % size;
+    out.push_back(vectors[s]);
+    out.emplace_back(float(t.face), float(t.i), float(t.j), 1.0f);
+  }
+  return out;
+}
+
+TEST(FastPaths, EnvmapCasesAreTheSameWithOrWithoutThem) {
+  const RefractSamples refracts(30000);
+  expectSameWithOrWithout({ProbeKind::EnvmapRefract, Stage::Compute, 64}, refracts.in,
+                          withTexels(refracts.got, 64), false);
+  const ReflectSamples reflects(30000);
+  expectSameWithOrWithout({ProbeKind::EnvmapReflect, Stage::Fragment, 64}, reflects.in,
+                          withTexels(reflects.got, 64), false);
 }
 
 // LINEAR lookups of the texel-id cube: directions anywhere (face edges and corners included),
@@ -242,12 +301,27 @@ TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
   dirs.emplace_back(0.0f, 0.0f, -0.0f, 0.0f);
   dirs.emplace_back(NAN, 1.0f, 0.0f, 0.0f);
   dirs.emplace_back(1e-40f, 0.0f, 0.0f, 0.0f);
+  dirs.emplace_back(INFINITY, 1.0f, 0.0f, 0.0f);
+  // On texel boundaries of 64 (and 2) texel faces, and one float either side of them.
+  for (int k = 0; k <= 64; ++k) {
+    const float b = 2.0f * float(k) / 64.0f - 1.0f, c = 0.6f * b;
+    for (float e : {b, std::nextafter(b, -2.0f), std::nextafter(b, 2.0f)}) {
+      dirs.emplace_back(1.0f, c, e, 0.0f);
+      dirs.emplace_back(-e, -0.75f, c, 0.0f);
+      dirs.emplace_back(c, -e, 1.0f, 0.0f);
+      dirs.emplace_back(3.0f * e, 3.0f * b, -3.0f, 0.0f);
+    }
+  }
   for (int size : {1, 2, 7, 64}) {
     std::vector<glm::vec4> texels;
     for (size_t s = 0; s < dirs.size(); ++s) {
       Texel t = nearestTexel(xyz(dirs[s]), size);
       if (s % 5 == 0) t.i = (t.i + 1) % size;  // some wrong (or, at size 1, still right)
-      texels.emplace_back(float(t.face), float(t.i), float(t.j), 1.0f);
+      glm::vec4 id(float(t.face), float(t.i), float(t.j), 1.0f);
+      // Not texel ids at all: between two, off the face, not a number.
+      const float odd[] = {id.y + 0.5f, -1.0f, float(size), NAN, id.y - 0.25f};
+      if (s % 7 == 3) id[1 + s % 2] = odd[s / 7 % 5];
+      texels.push_back(id);
     }
     std::vector<uint8_t> exact(dirs.size());
     markExactTexels(dirs.data(), 1, texels.data(), 1, dirs.size(), size, exact.data());

@@ -10,6 +10,8 @@
 
 #include <glm/vec4.hpp>
 
+#include "envmap/ball.hpp"
+
 namespace envmap {
 
 // exact[s] = 1 when texels[s * texelStride] is the texel id (face, i, j, 1) of
@@ -25,5 +27,12 @@ void markExactTexels(const glm::vec4* dirs, size_t dirStride, const glm::vec4* t
 void classifyReflects(const glm::vec4* in, const glm::vec4* got, size_t gotStride, size_t n,
                       double strictRoundUlps, double specRoundUlps, uint8_t* cls, double* units,
                       double* ulps);
+
+// The same for refract samples (eta in I's w): cls[s] = 1 or 2 where quickJudgeRefract says
+// Exact or Allowed, with its bound units and ULPs, else 0. For float32 tiers only (ulpScale 1:
+// the caller checks).
+void classifyRefracts(const glm::vec4* in, const glm::vec4* got, size_t gotStride, size_t n,
+                      const ArithmeticPrecision& strict, const ArithmeticPrecision& spec,
+                      uint8_t* cls, double* units, double* ulps);
 
 }  // namespace envmap
