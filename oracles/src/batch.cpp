@@ -6,6 +6,7 @@
 #include "envmap/ball.hpp"
 #include "envmap/cube.hpp"
 #include "envmap/float_bits.hpp"
+#include "envmap/linear.hpp"
 
 namespace envmap {
 
@@ -222,6 +223,124 @@ void classifyRefracts(const glm::vec4* in, const glm::vec4* got, size_t gotStrid
     }
     classifyRefractBlock(I, N, E, G, m, FloorScale(strict), FloorScale(spec), classes,
                          units + first, ulps + first);
+    for (int s = 0; s < m; ++s) cls[first + s] = uint8_t(classes[s]);
+  }
+}
+
+namespace {
+
+// quickJudgeLinear's constants for one tier.
+struct LinearScale {
+  double e, weight, tie, valueUlps;
+  LinearScale(const LinearPrecision& p, int size)
+      : e(p.coordError * size),
+        weight(p.weightError),
+        tie(1.0 - p.faceTie),
+        valueUlps(p.valueUlps) {}
+};
+
+// floor(u), the value floorToInt gives for |u| < 2^31: one instruction from SSE4.1 on, which
+// the AVX2 build vectorizes (a truncation and a correction defeat its if-conversion).
+inline double floorOf(double u) {
+  return std::floor(u);
+}
+inline double maxOf(double a, double b) {  // std::max and std::min, by value
+  return a < b ? b : a;
+}
+inline double minOf(double a, double b) {
+  return b < a ? b : a;
+}
+
+// One tier's box on an inner quad (quickJudgeLinear): the footprint inside the quad, the
+// weights' snapping, the blend's slack; ok = 0 where the footprint leaves the quad.
+struct TierBox {
+  double ok, slack, loI, hiI, loJ, hiJ;
+};
+inline TierBox tierBox(LinearScale p, double u, double v, double i0, double j0, double largest) {
+  const double ok = flag((floorOf(u - p.e) == i0) & (floorOf(u + p.e) == i0) &
+                         (floorOf(v - p.e) == j0) & (floorOf(v + p.e) == j0));
+  const double a0 = minOf(maxOf(u - p.e - i0, 0.0), 1.0), a1 = minOf(maxOf(u + p.e - i0, 0.0), 1.0);
+  const double b0 = minOf(maxOf(v - p.e - j0, 0.0), 1.0), b1 = minOf(maxOf(v + p.e - j0, 0.0), 1.0);
+  const double slack = p.valueUlps * ulpF32(largest);
+  return {ok,
+          slack,
+          (i0 + maxOf(0.0, a0 - p.weight)) - slack,
+          (i0 + minOf(1.0, a1 + p.weight)) + slack,
+          (j0 + maxOf(0.0, b0 - p.weight)) - slack,
+          (j0 + minOf(1.0, b1 + p.weight)) + slack};
+}
+
+// One channel of verdictFrom (linear.cpp): the exact blend x, the strict box [sLo, sHi] and
+// the spec box [pLo, pHi] against the value g returned; the flags and units accumulate.
+struct ChannelVerdict {
+  double exact, inStrict, units;
+};
+inline ChannelVerdict addChannel(ChannelVerdict c, double g, double x, double sLo, double sHi,
+                                 double pLo, double pHi) {
+  const double err = std::fabs(g - x), half = maxOf(pHi - x, x - pLo);
+  return {c.exact * flag(double(float(x)) == g), c.inStrict * flag((g >= sLo) & (g <= sHi)),
+          maxOf(c.units, err / half)};  // 0 where err is: half > 0 (the slack)
+}
+
+// One block of LINEAR lookups of the texel-id cube in columns of doubles (D: direction, G: the
+// blend returned), computing what quickJudgeLinear (linear.cpp) computes, in its order.
+ENVMAP_KERNEL
+void classifyLinearBlock(const double (*D)[kBlock], const double (*G)[kBlock], int n, int size,
+                         LinearScale strict, LinearScale spec, double* __restrict cls,
+                         double* __restrict units, double* __restrict texels) {
+  const double n1 = double(size);
+  for (int s = 0; s < n; ++s) {
+    const double x = D[0][s], y = D[1][s], z = D[2][s];
+    const double ax = std::fabs(x), ay = std::fabs(y), az = std::fabs(z);
+    // selectFace, and Table 8.19 as faceCoord evaluates it (markExactTexelBlock, above).
+    // Selects as arithmetic on 0/1 flags (exact: one term is the value, the others zero).
+    const double fz = flag((az >= ax) & (az >= ay)), fy = (1.0 - fz) * flag(ay >= ax);
+    const double fx = 1.0 - fz - fy;
+    const double m = maxOf(maxOf(ax, ay), az), major = fz * z + fy * y + fx * x;
+    const double fneg = flag(major < 0.0);  // the sign bit, for every defined direction (m > 0)
+    const double sign = 1.0 - 2.0 * fneg, face = 4.0 * fz + 2.0 * fy + fneg;
+    const double sc = fx * (-sign * z) + fy * x + fz * (sign * x);
+    const double tc = fy * (sign * z) + (1.0 - fy) * -y;
+    // isDefinedDirection; no other face within either tier's tie.
+    const double o1 = fz * ax + (1.0 - fz) * az, o2 = fy * ax + (1.0 - fy) * ay;  // the others
+    double ok = flag((ax <= kFloatMax) & (ay <= kFloatMax) & (az <= kFloatMax) & (m >= kFloatMin));
+    ok *= flag((o1 < m * spec.tie) & (o1 < m * strict.tie) & (o2 < m * spec.tie) &
+               (o2 < m * strict.tie));
+    const double u = 0.5 * (sc / m + 1.0) * n1 - 0.5, v = 0.5 * (tc / m + 1.0) * n1 - 0.5;
+    const double i0 = floorOf(u), j0 = floorOf(v);  // NaN fails the comparisons below
+    ok *= flag((i0 >= 0.0) & (j0 >= 0.0) & (i0 + 1.0 < n1) & (j0 + 1.0 < n1));
+    const double largest = maxOf(maxOf(maxOf(face, i0 + 1.0), j0 + 1.0), 1.0);
+    const double exI = i0 + (u - i0), exJ = j0 + (v - j0);
+    const TierBox bs = tierBox(strict, u, v, i0, j0, largest),
+                  bp = tierBox(spec, u, v, i0, j0, largest);
+    ok *= bs.ok * bp.ok;
+    // verdictFrom; a NaN fails every comparison, so it is never settled.
+    ChannelVerdict c{1.0, 1.0, 0.0};
+    c = addChannel(c, G[0][s], face, face - bs.slack, face + bs.slack, face - bp.slack,
+                   face + bp.slack);
+    c = addChannel(c, G[1][s], exI, bs.loI, bs.hiI, bp.loI, bp.hiI);
+    c = addChannel(c, G[2][s], exJ, bs.loJ, bs.hiJ, bp.loJ, bp.hiJ);
+    c = addChannel(c, G[3][s], 1.0, 1.0 - bs.slack, 1.0 + bs.slack, 1.0 - bp.slack, 1.0 + bp.slack);
+    cls[s] = ok * (c.exact + 2.0 * (1.0 - c.exact) * c.inStrict);
+    units[s] = c.units;
+    texels[s] = maxOf(std::fabs(G[1][s] - exI), std::fabs(G[2][s] - exJ));
+  }
+}
+
+}  // namespace
+
+void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size,
+                     const LinearPrecision& strict, const LinearPrecision& spec, uint8_t* cls,
+                     double* units, double* texels) {
+  double D[3][kBlock], G[4][kBlock], classes[kBlock];
+  for (size_t first = 0; first < n; first += kBlock) {
+    const int m = int(std::min<size_t>(kBlock, n - first));
+    for (int s = 0; s < m; ++s) {
+      for (int k = 0; k < 3; ++k) D[k][s] = dirs[first + s][k];
+      for (int k = 0; k < 4; ++k) G[k][s] = got[first + s][k];
+    }
+    classifyLinearBlock(D, G, m, size, LinearScale(strict, size), LinearScale(spec, size), classes,
+                        units + first, texels + first);
     for (int s = 0; s < m; ++s) cls[first + s] = uint8_t(classes[s]);
   }
 }

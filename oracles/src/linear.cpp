@@ -211,8 +211,8 @@ std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, cons
   const double ma =
       std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
   for (int axis = 0; axis < 3; ++axis)  // no other face within either tier's tie
-    if (axis != axisOf(f) && !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.spec.faceTie)) &&
-        !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.strict.faceTie)))
+    if (axis != axisOf(f) && (!(std::fabs(double(r[axis])) < ma * (1.0 - tiers.spec.faceTie)) ||
+                              !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.strict.faceTie))))
       return std::nullopt;
   const FaceCoord st = faceCoord(r, f);
   const double u = st.s * size - 0.5, v = st.t * size - 0.5;

@@ -256,12 +256,7 @@ std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec
   const int size = cubeSize(setup.kind, setup.faceSize);
   if (!hasQuickPath(setup)) return std::nullopt;
   if (!samplesCube(setup.kind)) return quickVector(setup.kind, in, xyz(out[0]), opt);
-  if (filtersLinear(setup.kind)) {  // texel ids on an inner quad; else the full acceptance
-    if (setup.kind != ProbeKind::Linear) return std::nullopt;
-    const auto q = quickJudgeLinear(xyz(in[0]), size, out[0], opt.linear);
-    if (!q || (q->verdict != Verdict::Exact && q->verdict != Verdict::Allowed)) return std::nullopt;
-    return SampleVerdict{q->verdict, q->boundUnits, 0.0, q->texelError};
-  }
+  if (filtersLinear(setup.kind)) return std::nullopt;  // LINEAR's kernel looked (QuickBlock)
   if (inputVec4s(setup.kind) == 1) return quickTexel(setup.kind, size, xyz(in[0]), out[0]);
   const auto v = quickVector(setup.kind, in, xyz(out[0]), opt);
   const auto t = quickTexel(setup.kind, size, xyz(out[0]), out[1]);
@@ -302,7 +297,13 @@ struct QuickBlock {
     if (refractKernel)
       classifyRefracts(&inputs[b * in], &outputs[b * out], out, size_t(m), opt.arithmetic.strict,
                        opt.arithmetic.spec, verdict, units, ulps);
-    if (reflects || refractKernel)
+    const bool linearKernel = kind == ProbeKind::Linear && hasQuickPath(setup);
+    if (linearKernel) {
+      classifyLinears(&inputs[b], &outputs[b], size_t(m), size, opt.linear.strict, opt.linear.spec,
+                      verdict, units, texels);
+      std::fill(ulps, ulps + m, 0.0);
+    }
+    if (reflects || refractKernel || linearKernel)
       for (int k = 0; k < m; ++k)  // kernel classes 0, 1, 2: unsettled, exact, allowed
         verdict[k] = verdict[k] == 1   ? uint8_t(Verdict::Exact)
                      : verdict[k] == 2 ? uint8_t(Verdict::Allowed)
@@ -323,7 +324,9 @@ struct QuickBlock {
     for (int k = 0; k < m; ++k) {
       const size_t s = b + k;
       // The kernels settle all the scalar look would.
-      if (kind == ProbeKind::Reflect || (kind == ProbeKind::Refract && refractKernel)) continue;
+      if (kind == ProbeKind::Reflect || (kind == ProbeKind::Refract && refractKernel) ||
+          linearKernel)
+        continue;
       if ((kind == ProbeKind::Lookup || kind == ProbeKind::Faces) && texel[k]) {
         verdict[k] = uint8_t(Verdict::Exact), units[k] = ulps[k] = 0.0;
         continue;

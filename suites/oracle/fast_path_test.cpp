@@ -147,7 +147,9 @@ TEST(FastPaths, QuickRefractVerdictsAgreeWithTheFullOnes) {
     ASSERT_EQ(quick->verdict, full.verdict) << "sample " << s;
     ASSERT_FALSE(full.otherBranch) << "sample " << s;
     const double fullUnits = std::max({full.boundUnits[0], full.boundUnits[1], full.boundUnits[2]});
-    if (quick->verdict == Verdict::Allowed) ASSERT_GE(quick->boundUnitsAtMost, fullUnits);
+    if (quick->verdict == Verdict::Allowed) {
+      ASSERT_GE(quick->boundUnitsAtMost, fullUnits);
+    }
     ASSERT_EQ(quick->ulps, full.normUlps) << "sample " << s;
   }
   EXPECT_GT(settled[int(Verdict::Exact)], 1000);
@@ -183,7 +185,9 @@ TEST(FastPaths, BatchRefractClassesEqualTheQuickVerdicts) {
     ++settled[cls[s]];
     ASSERT_EQ(cls[s], !quick ? 0 : quick->verdict == Verdict::Exact ? 1 : 2) << "sample " << s;
     if (!quick) continue;
-    if (cls[s] == 2) ASSERT_EQ(units[s], quick->boundUnitsAtMost) << "sample " << s;
+    if (cls[s] == 2) {
+      ASSERT_EQ(units[s], quick->boundUnitsAtMost) << "sample " << s;
+    }
     ASSERT_EQ(ulps[s], quick->ulps) << "sample " << s;
   }
   EXPECT_GT(settled[0], 1000);  // each class occurs
@@ -208,7 +212,9 @@ void expectSameWithOrWithout(const ProbeSetup& setup, std::span<const glm::vec4>
     EXPECT_EQ(quick.maxTexels, reference.maxTexels);
     EXPECT_EQ(quick.failures, reference.failures);
     EXPECT_EQ(quick.alternatives, reference.alternatives);
-    if (exactUnits) EXPECT_EQ(quick.unitHistogram, reference.unitHistogram);
+    if (exactUnits) {
+      EXPECT_EQ(quick.unitHistogram, reference.unitHistogram);
+    }
   }
 }
 
@@ -249,7 +255,8 @@ struct LinearSamples {
       const LinearAcceptance a =
           acceptLinear(xyz(in[s]), size, true, texelIdValue, LinearPrecision::strict());
       glm::vec4 g(a.exact);
-      if (s % 3 == 1) g.y += std::ldexp(1.0f, -int(s % 24));  // up to half a texel off
+      if (s % 3 == 1) g.y += std::ldexp(s % 2 ? 1.0f : -1.0f, -int(s % 24));  // to 1/2 texel off
+      if (s % 11 == 4) g.z -= std::ldexp(1.0f, -int(s % 24));
       if (s % 7 == 0) g.z -= 0.75f;
       if (s % 101 == 0) g.x = NAN;
       got.push_back(g);
@@ -279,6 +286,58 @@ TEST(FastPaths, QuickLinearVerdictsEqualTheFullOnes) {
     if (size == 2) continue;  // a 2 x 2 face has one inner quad, touching every edge
     EXPECT_GT(settled[int(Verdict::Exact)] + settled[int(Verdict::Allowed)], int(n / 3));
     EXPECT_GT(settled[int(Verdict::Fail)], 100);
+  }
+}
+
+TEST(FastPaths, BatchLinearClassesEqualTheQuickVerdicts) {
+  for (int size : {2, 7, 16, 64}) {
+    LinearSamples samples(20000, size);
+    // Undefined directions, faces within a tier's tie, texel centres and quad edges (where the
+    // footprint leaves the quad), and results that are not numbers.
+    for (size_t s = 0; s < 2000; ++s) {
+      glm::vec4& d = samples.in[s];
+      const float edge = 2.0f * float(s % (size + 1)) / float(size) - 1.0f;
+      switch (s % 5) {
+        case 0:
+          d = glm::vec4(s % 2 ? NAN : INFINITY, 0.5f, 0.25f, 0.0f);
+          break;
+        case 1:
+          d = glm::vec4(1.0f, stepUlps(1.0f, -int64_t(s % 9)), 0.3f, 0.0f);
+          break;
+        case 2:
+          d = glm::vec4(0.2f, edge, -1.0f, 0.0f);
+          break;
+        case 3:
+          d = glm::vec4(stepUlps(edge, int64_t(s % 7) - 3), -1.0f, 0.1f, 0.0f);
+          break;
+        default:
+          samples.got[s].w = NAN;
+      }
+    }
+    const size_t n = samples.in.size();
+    const Tiers<LinearPrecision> tiers;
+    std::vector<uint8_t> cls(n);
+    std::vector<double> units(n), texels(n);
+    classifyLinears(samples.in.data(), samples.got.data(), n, size, tiers.strict, tiers.spec,
+                    cls.data(), units.data(), texels.data());
+    int settled[3] = {};
+    for (size_t s = 0; s < n; ++s) {
+      const std::optional<LinearVerdict> q =
+          quickJudgeLinear(xyz(samples.in[s]), size, samples.got[s], tiers);
+      const bool certain = q && (q->verdict == Verdict::Exact || q->verdict == Verdict::Allowed);
+      ++settled[cls[s]];
+      ASSERT_EQ(cls[s], !certain                       ? 0
+                        : q->verdict == Verdict::Exact ? 1
+                                                       : 2)
+          << "size " << size << " sample " << s;
+      if (!certain) continue;
+      ASSERT_EQ(units[s], q->boundUnits) << "size " << size << " sample " << s;
+      ASSERT_EQ(texels[s], q->texelError) << "size " << size << " sample " << s;
+    }
+    EXPECT_GT(settled[0], 2000);
+    if (size == 2) continue;  // one inner quad, touching every edge
+    EXPECT_GT(settled[1], 100);
+    EXPECT_GT(settled[2], 2000);
   }
 }
 

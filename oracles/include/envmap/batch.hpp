@@ -11,6 +11,7 @@
 #include <glm/vec4.hpp>
 
 #include "envmap/ball.hpp"
+#include "envmap/linear.hpp"
 
 namespace envmap {
 
@@ -34,5 +35,12 @@ void classifyReflects(const glm::vec4* in, const glm::vec4* got, size_t gotStrid
 void classifyRefracts(const glm::vec4* in, const glm::vec4* got, size_t gotStride, size_t n,
                       const ArithmeticPrecision& strict, const ArithmeticPrecision& spec,
                       uint8_t* cls, double* units, double* ulps);
+
+// For LINEAR lookups of the texel-id cube (dirs: the directions, got: the blends returned, a
+// face of `size` texels): cls[s] = 1 or 2 where quickJudgeLinear says Exact or Allowed, with its
+// bound units and texel error, else 0 (its other verdicts are left to the full judgement).
+void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size,
+                     const LinearPrecision& strict, const LinearPrecision& spec, uint8_t* cls,
+                     double* units, double* texels);
 
 }  // namespace envmap
