@@ -23,6 +23,7 @@ glm::dvec4 lerp(const glm::dvec4& a, const glm::dvec4& b, double t) {
 struct Quad {
   std::array<glm::dvec4, 4> t;
   int missing = -1;
+  bool uniform = false;  // all four hold one value
 };
 
 Quad fetchQuad(Face f, int i0, int j0, int size, bool seamless, TexelValue value) {
@@ -46,6 +47,9 @@ Quad fetchQuad(Face f, int i0, int j0, int size, bool seamless, TexelValue value
       if (k != q.missing) sum += q.t[k];
     q.t[q.missing] = sum / 3.0;
   }
+  // A missing corner counts as its average: equal to the others only where they are equal (and
+  // then their range, which the spec tier takes for it, is that value too).
+  q.uniform = q.t[1] == q.t[0] && q.t[2] == q.t[0] && q.t[3] == q.t[0];
   return q;
 }
 
@@ -84,6 +88,42 @@ Quad quadAt(Face f, int i0, int j0, int size, bool seamless, TexelValue value) {
 
 glm::dvec4 blend(const Quad& q, double a, double b) {
   return lerp(lerp(q.t[0], q.t[1], a), lerp(q.t[2], q.t[3], a), b);
+}
+
+// The weights quad (i0, j0) can take for the coordinate (u, v) within e of it: the interval
+// within the quad, widened by the weights' snapping.
+struct WeightBox {
+  double as[2], bs[2];
+};
+WeightBox weightBox(double u, double v, int i0, int j0, double e, const LinearPrecision& p) {
+  const double a0 = std::clamp(u - e - i0, 0.0, 1.0), a1 = std::clamp(u + e - i0, 0.0, 1.0);
+  const double b0 = std::clamp(v - e - j0, 0.0, 1.0), b1 = std::clamp(v + e - j0, 0.0, 1.0);
+  return {{std::max(0.0, a0 - p.weightError), std::min(1.0, a1 + p.weightError)},
+          {std::max(0.0, b0 - p.weightError), std::min(1.0, b1 + p.weightError)}};
+}
+
+// Folds the blends quad q can give over the weights w into [lo, hi], and its largest |texel|
+// into `largest`. The blend is bilinear in (alpha, beta) and linear in the missing texel: its
+// extremes lie at the corners of the weight box, with the missing texel at an end of its range.
+void foldQuad(Quad q, const WeightBox& w, bool cornerAverage, glm::dvec4& lo, glm::dvec4& hi,
+              double& largest) {
+  std::array<glm::dvec4, 2> missing = {q.t[std::max(q.missing, 0)], q.t[std::max(q.missing, 0)]};
+  if (q.missing >= 0 && !cornerAverage) {
+    missing = {glm::dvec4(INFINITY), glm::dvec4(-INFINITY)};
+    for (int k = 0; k < 4; ++k)
+      if (k != q.missing) missing = {glm::min(missing[0], q.t[k]), glm::max(missing[1], q.t[k])};
+  }
+  for (const glm::dvec4& m : missing) {
+    if (q.missing >= 0) q.t[q.missing] = m;
+    for (const glm::dvec4& t : q.t)
+      for (int c = 0; c < 4; ++c) largest = std::max(largest, std::fabs(t[c]));
+    for (double a : w.as)
+      for (double b : w.bs) {
+        const glm::dvec4 x = blend(q, a, b);
+        lo = glm::min(lo, x);
+        hi = glm::max(hi, x);
+      }
+  }
 }
 
 // The verdict on `got` from the exact blend and each tier's box (the exact blend does not
@@ -160,35 +200,9 @@ LinearAcceptance acceptLinear(const glm::vec3& r, int size, bool seamless, Texel
     const FaceCoord st = faceCoord(r, f);
     const double u = st.s * size - 0.5, v = st.t * size - 0.5;
     for (int i0 = floorToInt(u - e); i0 <= floorToInt(u + e); ++i0)
-      for (int j0 = floorToInt(v - e); j0 <= floorToInt(v + e); ++j0) {
-        // The weights this quad can take: the coordinate's interval within it, then snapping.
-        const double a0 = std::clamp(u - e - i0, 0.0, 1.0), a1 = std::clamp(u + e - i0, 0.0, 1.0);
-        const double b0 = std::clamp(v - e - j0, 0.0, 1.0), b1 = std::clamp(v + e - j0, 0.0, 1.0);
-        const double as[2] = {std::max(0.0, a0 - p.weightError), std::min(1.0, a1 + p.weightError)};
-        const double bs[2] = {std::max(0.0, b0 - p.weightError), std::min(1.0, b1 + p.weightError)};
-        Quad q = quadAt(f, i0, j0, size, seamless, value);
-        // The blend is bilinear in (alpha, beta) and linear in the missing texel: its extremes
-        // lie at the corners of the weight box, with the missing texel at an end of its range.
-        std::array<glm::dvec4, 2> missing = {q.t[std::max(q.missing, 0)],
-                                             q.t[std::max(q.missing, 0)]};
-        if (q.missing >= 0 && !p.cornerAverage) {
-          missing = {glm::dvec4(INFINITY), glm::dvec4(-INFINITY)};
-          for (int k = 0; k < 4; ++k)
-            if (k != q.missing)
-              missing = {glm::min(missing[0], q.t[k]), glm::max(missing[1], q.t[k])};
-        }
-        for (const glm::dvec4& m : missing) {
-          if (q.missing >= 0) q.t[q.missing] = m;
-          for (const glm::dvec4& t : q.t)
-            for (int c = 0; c < 4; ++c) largest = std::max(largest, std::fabs(t[c]));
-          for (double a : as)
-            for (double b : bs) {
-              const glm::dvec4 x = blend(q, a, b);
-              acc.lo = glm::min(acc.lo, x);
-              acc.hi = glm::max(acc.hi, x);
-            }
-        }
-      }
+      for (int j0 = floorToInt(v - e); j0 <= floorToInt(v + e); ++j0)
+        foldQuad(quadAt(f, i0, j0, size, seamless, value), weightBox(u, v, i0, j0, e, p),
+                 p.cornerAverage, acc.lo, acc.hi, largest);
   }
   const double slack = p.valueUlps * ulpF32(largest);  // the blend's own float arithmetic
   acc.lo -= slack;
@@ -202,6 +216,73 @@ LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValu
   if (!strict.defined) return {Verdict::Undefined, 0.0, 0.0};
   const LinearAcceptance spec = acceptLinear(r, size, seamless, value, tiers.spec);
   return verdictFrom(strict.exact, strict.lo, strict.hi, spec.lo, spec.hi, got);
+}
+
+std::optional<LinearVerdict> quickJudgeUniform(const glm::vec3& r, int size, bool seamless,
+                                               TexelValue value, const glm::vec4& got,
+                                               const Tiers<LinearPrecision>& tiers) {
+  if (!isDefinedDirection(r)) return std::nullopt;
+  // The quads acceptLinear visits for the spec tier, which hold the strict tier's (its faces
+  // tie within 2^-20, its footprint is the wider), all holding the one value t.
+  const LinearPrecision& p = tiers.spec;
+  const double ma =
+      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
+  const double e = p.coordError * size;
+  std::optional<glm::dvec4> t;
+  for (int axis = 0; axis < 3; ++axis) {
+    const float c = r[axis];
+    if (std::fabs(double(c)) < ma * (1.0 - p.faceTie)) continue;
+    const Face f = faceOn(axis, std::signbit(c));
+    const FaceCoord st = faceCoord(r, f);
+    const double u = st.s * size - 0.5, v = st.t * size - 0.5;
+    for (int i0 = floorToInt(u - e); i0 <= floorToInt(u + e); ++i0)
+      for (int j0 = floorToInt(v - e); j0 <= floorToInt(v + e); ++j0) {
+        const Quad q = quadAt(f, i0, j0, size, seamless, value);
+        if (!q.uniform || (t && *t != q.t[0])) return std::nullopt;
+        t = q.t[0];
+      }
+  }
+  if (!t || tiers.strict.coordError > p.coordError || tiers.strict.faceTie > p.faceTie)
+    return std::nullopt;
+  // Every blend of four equal values is that value (lerp: t + (t - t) a), so each tier's box
+  // is t widened by its slack, as acceptLinear widens it.
+  const double largest =
+      std::max({std::fabs(t->x), std::fabs(t->y), std::fabs(t->z), std::fabs(t->w)});
+  const double strict = tiers.strict.valueUlps * ulpF32(largest),
+               spec = p.valueUlps * ulpF32(largest);
+  return verdictFrom(*t, *t - strict, *t + strict, *t - spec, *t + spec, got);
+}
+
+std::optional<LinearVerdict> quickJudgeQuad(const glm::vec3& r, int size, bool seamless,
+                                            TexelValue value, const glm::vec4& got,
+                                            const Tiers<LinearPrecision>& tiers) {
+  if (!isDefinedDirection(r)) return std::nullopt;
+  const Face f = selectFace(r);
+  const double ma =
+      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
+  for (int axis = 0; axis < 3; ++axis)  // no other face within either tier's tie
+    if (axis != axisOf(f) && (!(std::fabs(double(r[axis])) < ma * (1.0 - tiers.spec.faceTie)) ||
+                              !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.strict.faceTie))))
+      return std::nullopt;
+  const FaceCoord st = faceCoord(r, f);
+  const double u = st.s * size - 0.5, v = st.t * size - 0.5;
+  const int i0 = floorToInt(u), j0 = floorToInt(v);
+  const Quad q = quadAt(f, i0, j0, size, seamless, value);
+  glm::dvec4 box[2][2];  // [tier][lo, hi], as acceptLinear builds them from this one quad
+  for (int k = 0; k < 2; ++k) {
+    const LinearPrecision& p = k == 0 ? tiers.strict : tiers.spec;
+    const double e = p.coordError * size;
+    if (floorToInt(u - e) != i0 || floorToInt(u + e) != i0 || floorToInt(v - e) != j0 ||
+        floorToInt(v + e) != j0)
+      return std::nullopt;
+    box[k][0] = glm::dvec4(INFINITY), box[k][1] = glm::dvec4(-INFINITY);
+    double largest = 0.0;
+    foldQuad(q, weightBox(u, v, i0, j0, e, p), p.cornerAverage, box[k][0], box[k][1], largest);
+    const double slack = p.valueUlps * ulpF32(largest);
+    box[k][0] -= slack;
+    box[k][1] += slack;
+  }
+  return verdictFrom(blend(q, u - i0, v - j0), box[0][0], box[0][1], box[1][0], box[1][1], got);
 }
 
 std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,

@@ -256,7 +256,16 @@ std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec
   const int size = cubeSize(setup.kind, setup.faceSize);
   if (!hasQuickPath(setup)) return std::nullopt;
   if (!samplesCube(setup.kind)) return quickVector(setup.kind, in, xyz(out[0]), opt);
-  if (filtersLinear(setup.kind)) return std::nullopt;  // LINEAR's kernel looked (QuickBlock)
+  if (filtersLinear(setup.kind)) {  // quads of one value, or one quad; else the full acceptance
+    const glm::vec3 r = xyz(in[0]);
+    const TexelValue value = cubeValues(setup.kind);
+    auto q = setup.kind == ProbeKind::LinearCorners
+                 ? quickJudgeUniform(r, size, setup.seamless, value, out[0], opt.linear)
+                 : std::nullopt;
+    if (!q) q = quickJudgeQuad(r, size, setup.seamless, value, out[0], opt.linear);
+    if (!q || (q->verdict != Verdict::Exact && q->verdict != Verdict::Allowed)) return std::nullopt;
+    return SampleVerdict{q->verdict, q->boundUnits, 0.0, q->texelError};
+  }
   if (inputVec4s(setup.kind) == 1) return quickTexel(setup.kind, size, xyz(in[0]), out[0]);
   const auto v = quickVector(setup.kind, in, xyz(out[0]), opt);
   const auto t = quickTexel(setup.kind, size, xyz(out[0]), out[1]);
@@ -325,7 +334,7 @@ struct QuickBlock {
       const size_t s = b + k;
       // The kernels settle all the scalar look would.
       if (kind == ProbeKind::Reflect || (kind == ProbeKind::Refract && refractKernel) ||
-          linearKernel)
+          (linearKernel && verdict[k] != kUnsettled))
         continue;
       if ((kind == ProbeKind::Lookup || kind == ProbeKind::Faces) && texel[k]) {
         verdict[k] = uint8_t(Verdict::Exact), units[k] = ulps[k] = 0.0;

@@ -37,6 +37,7 @@ CaseResult StreamVerifier::run(Driver& driver, const StreamPlan& plan) {
   const size_t outPer = outputVec4s(plan.setup.kind);
 
   std::future<CaseResult> judged[2];
+  std::shared_future<void> hashed;  // the last chunk's digest is in
   Digest digest;
   CaseResult total;
   total.setup = plan.setup;
@@ -52,11 +53,20 @@ CaseResult StreamVerifier::run(Driver& driver, const StreamPlan& plan) {
     slot.out.resize(n * outPer);
     total.harnessSeconds += std::chrono::duration<double>(Clock::now() - generating).count();
     const DriverTimings t = driver.run(plan.setup, slot.in, slot.out);
-    digest.update(slot.out);
     total.driver.add(t);
-    judged[c % 2] = std::async(std::launch::async, [&plan, &slot, first, threads] {
-      return judgeCase(plan.setup, slot.in, slot.out, plan.judge, first, threads);
-    });
+    // The digest takes the chunks in order, off the driver's path: each job hashes its chunk
+    // once the one before has.
+    std::promise<void> done;
+    std::shared_future<void> next = done.get_future().share();
+    judged[c % 2] = std::async(
+        std::launch::async,
+        [&plan, &slot, &digest, first, threads, prev = hashed, done = std::move(done)]() mutable {
+          if (prev.valid()) prev.wait();
+          digest.update(slot.out);
+          done.set_value();
+          return judgeCase(plan.setup, slot.in, slot.out, plan.judge, first, threads);
+        });
+    hashed = std::move(next);
   }
   collect(0);
   collect(1);

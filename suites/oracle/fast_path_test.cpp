@@ -272,6 +272,15 @@ TEST(FastPaths, QuickLinearVerdictsEqualTheFullOnes) {
     int settled[kVerdictCount] = {};
     for (size_t s = 0; s < n; ++s) {
       const glm::vec3 r = xyz(samples.in[s]);
+      for (bool seamless : {true, false}) {  // any quad, outer ones too
+        const auto one = quickJudgeQuad(r, size, seamless, texelIdValue, samples.got[s], tiers);
+        if (!one) continue;
+        const LinearVerdict full =
+            judgeLinear(r, size, seamless, texelIdValue, samples.got[s], tiers);
+        ASSERT_EQ(one->verdict, full.verdict) << "size " << size << " sample " << s;
+        ASSERT_EQ(one->boundUnits, full.boundUnits) << "size " << size << " sample " << s;
+        ASSERT_EQ(one->texelError, full.texelError) << "size " << size << " sample " << s;
+      }
       const std::optional<LinearVerdict> quick = quickJudgeLinear(r, size, samples.got[s], tiers);
       if (!quick) continue;
       ++settled[int(quick->verdict)];
@@ -341,11 +350,56 @@ TEST(FastPaths, BatchLinearClassesEqualTheQuickVerdicts) {
   }
 }
 
+TEST(FastPaths, UniformAndOneQuadVerdictsEqualTheFullOnes) {
+  // The corner cube (2 x 2 faces, each texel the signs of its centre), random directions and
+  // ones at its corners, edges and face centres; results exact, a little off, far off.
+  std::vector<glm::vec4> dirs = randomInputs(ProbeKind::LinearCorners, 30000, 43);
+  for (size_t s = 0; s < 3000; ++s) {
+    const float a = std::ldexp(1.0f, -int(s % 30)), b = s % 2 ? 1.0f : -1.0f;
+    dirs[s] = s % 3 == 0   ? glm::vec4(b, 1.0f - a, -1.0f, 0.0f)  // a corner
+              : s % 3 == 1 ? glm::vec4(1.0f, a * b, 0.5f, 0.0f)   // a face centre's line
+                           : glm::vec4(a, 1.0f, b * 0.999f, 0.0f);
+  }
+  const Tiers<LinearPrecision> tiers;
+  int settled[2] = {};  // quickJudgeUniform, quickJudgeQuad
+  for (bool seamless : {true, false})
+    for (size_t s = 0; s < dirs.size(); ++s) {
+      const glm::vec3 r = xyz(dirs[s]);
+      glm::vec4 got(acceptLinear(r, 2, seamless, cornerIdValue, tiers.strict).exact);
+      if (s % 4 == 1) got.y = stepUlps(got.y, int64_t(s % 40) - 20);
+      if (s % 4 == 2) got.z *= 0.75f;
+      const LinearVerdict full = judgeLinear(r, 2, seamless, cornerIdValue, got, tiers);
+      for (int path = 0; path < 2; ++path) {
+        const auto quick = path == 0 ? quickJudgeUniform(r, 2, seamless, cornerIdValue, got, tiers)
+                                     : quickJudgeQuad(r, 2, seamless, cornerIdValue, got, tiers);
+        if (!quick) continue;
+        ++settled[path];
+        ASSERT_EQ(quick->verdict, full.verdict) << "path " << path << " sample " << s;
+        ASSERT_EQ(quick->boundUnits, full.boundUnits) << "path " << path << " sample " << s;
+        ASSERT_EQ(quick->texelError, full.texelError) << "path " << path << " sample " << s;
+      }
+    }
+  EXPECT_GT(settled[0], 10000);
+  EXPECT_GT(settled[1], 30000);
+  // The texel-id cube has no quad of one value.
+  EXPECT_FALSE(quickJudgeUniform({1.0f, 0.3f, 0.2f}, 16, true, texelIdValue, {}, tiers));
+}
+
 TEST(FastPaths, LinearCaseIsTheSameWithOrWithoutThem) {
   const LinearSamples samples(30000, 16);
   for (bool seamless : {true, false})
     expectSameWithOrWithout({ProbeKind::Linear, Stage::Fragment, 16, seamless}, samples.in,
                             samples.got, true);
+  // The corner cube: its exact blends, some off by a little or a lot.
+  const std::vector<glm::vec4> in = randomInputs(ProbeKind::LinearCorners, 30000, 44);
+  std::vector<glm::vec4> got;
+  for (size_t s = 0; s < in.size(); ++s) {
+    glm::vec4 g(acceptLinear(xyz(in[s]), 2, true, cornerIdValue, LinearPrecision::strict()).exact);
+    if (s % 3 == 1) g.x += std::ldexp(s % 2 ? 1.0f : -1.0f, -int(s % 24));
+    got.push_back(g);
+  }
+  for (bool seamless : {true, false})
+    expectSameWithOrWithout({ProbeKind::LinearCorners, Stage::Compute, 2, seamless}, in, got, true);
 }
 
 TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {

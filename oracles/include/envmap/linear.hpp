@@ -73,4 +73,19 @@ LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValu
 std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,
                                               const Tiers<LinearPrecision>& tiers = {});
 
+// judgeLinear's verdict for any cube where the direction lies clearly on one face and every
+// tier's footprint inside one quad of it (an outer one too, seamless or not): the boxes
+// acceptLinear builds from that quad, computed once for both tiers. Nothing elsewhere.
+std::optional<LinearVerdict> quickJudgeQuad(const glm::vec3& r, int size, bool seamless,
+                                            TexelValue value, const glm::vec4& got,
+                                            const Tiers<LinearPrecision>& tiers = {});
+
+// judgeLinear's verdict where every quad its footprints touch, on every face within the tie,
+// holds one value in all four texels (the corner cube, linear-corners, away from its faces'
+// centres): every blend is that value, so the boxes are the value widened by each tier's
+// slack. The same verdict, bound units and texel error; nothing elsewhere.
+std::optional<LinearVerdict> quickJudgeUniform(const glm::vec3& r, int size, bool seamless,
+                                               TexelValue value, const glm::vec4& got,
+                                               const Tiers<LinearPrecision>& tiers = {});
+
 }  // namespace envmap
