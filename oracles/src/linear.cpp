@@ -218,6 +218,38 @@ LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValu
   return verdictFrom(strict.exact, strict.lo, strict.hi, spec.lo, spec.hi, got);
 }
 
+namespace {
+
+// Where a defined direction lands on the face it selects, when no other face lies within
+// either tier's tie: texel coordinates (u, v) less the half texel, and their quad (i0, j0).
+struct OnFace {
+  Face f;
+  double u, v;
+  int i0, j0;
+};
+std::optional<OnFace> onClearFace(const glm::vec3& r, int size,
+                                  const Tiers<LinearPrecision>& tiers) {
+  if (!isDefinedDirection(r)) return std::nullopt;
+  const Face f = selectFace(r);
+  const double ma =
+      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
+  for (int axis = 0; axis < 3; ++axis)
+    if (axis != axisOf(f) && (!(std::fabs(double(r[axis])) < ma * (1.0 - tiers.spec.faceTie)) ||
+                              !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.strict.faceTie))))
+      return std::nullopt;
+  const FaceCoord st = faceCoord(r, f);
+  const double u = st.s * size - 0.5, v = st.t * size - 0.5;
+  return OnFace{f, u, v, floorToInt(u), floorToInt(v)};
+}
+
+// Whether the footprint (u, v) +- e lies in quad (i0, j0), as acceptLinear's loops bound it.
+bool withinQuad(double u, double v, double e, int i0, int j0) {
+  return floorToInt(u - e) == i0 && floorToInt(u + e) == i0 && floorToInt(v - e) == j0 &&
+         floorToInt(v + e) == j0;
+}
+
+}  // namespace
+
 std::optional<LinearVerdict> quickJudgeUniform(const glm::vec3& r, int size, bool seamless,
                                                TexelValue value, const glm::vec4& got,
                                                const Tiers<LinearPrecision>& tiers) {
@@ -256,25 +288,15 @@ std::optional<LinearVerdict> quickJudgeUniform(const glm::vec3& r, int size, boo
 std::optional<LinearVerdict> quickJudgeQuad(const glm::vec3& r, int size, bool seamless,
                                             TexelValue value, const glm::vec4& got,
                                             const Tiers<LinearPrecision>& tiers) {
-  if (!isDefinedDirection(r)) return std::nullopt;
-  const Face f = selectFace(r);
-  const double ma =
-      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
-  for (int axis = 0; axis < 3; ++axis)  // no other face within either tier's tie
-    if (axis != axisOf(f) && (!(std::fabs(double(r[axis])) < ma * (1.0 - tiers.spec.faceTie)) ||
-                              !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.strict.faceTie))))
-      return std::nullopt;
-  const FaceCoord st = faceCoord(r, f);
-  const double u = st.s * size - 0.5, v = st.t * size - 0.5;
-  const int i0 = floorToInt(u), j0 = floorToInt(v);
+  const std::optional<OnFace> at = onClearFace(r, size, tiers);
+  if (!at) return std::nullopt;
+  const auto [f, u, v, i0, j0] = *at;
   const Quad q = quadAt(f, i0, j0, size, seamless, value);
   glm::dvec4 box[2][2];  // [tier][lo, hi], as acceptLinear builds them from this one quad
   for (int k = 0; k < 2; ++k) {
     const LinearPrecision& p = k == 0 ? tiers.strict : tiers.spec;
     const double e = p.coordError * size;
-    if (floorToInt(u - e) != i0 || floorToInt(u + e) != i0 || floorToInt(v - e) != j0 ||
-        floorToInt(v + e) != j0)
-      return std::nullopt;
+    if (!withinQuad(u, v, e, i0, j0)) return std::nullopt;
     box[k][0] = glm::dvec4(INFINITY), box[k][1] = glm::dvec4(-INFINITY);
     double largest = 0.0;
     foldQuad(q, weightBox(u, v, i0, j0, e, p), p.cornerAverage, box[k][0], box[k][1], largest);
@@ -287,17 +309,9 @@ std::optional<LinearVerdict> quickJudgeQuad(const glm::vec3& r, int size, bool s
 
 std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,
                                               const Tiers<LinearPrecision>& tiers) {
-  if (!isDefinedDirection(r)) return std::nullopt;
-  const Face f = selectFace(r);
-  const double ma =
-      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
-  for (int axis = 0; axis < 3; ++axis)  // no other face within either tier's tie
-    if (axis != axisOf(f) && (!(std::fabs(double(r[axis])) < ma * (1.0 - tiers.spec.faceTie)) ||
-                              !(std::fabs(double(r[axis])) < ma * (1.0 - tiers.strict.faceTie))))
-      return std::nullopt;
-  const FaceCoord st = faceCoord(r, f);
-  const double u = st.s * size - 0.5, v = st.t * size - 0.5;
-  const int i0 = floorToInt(u), j0 = floorToInt(v);
+  const std::optional<OnFace> at = onClearFace(r, size, tiers);
+  if (!at) return std::nullopt;
+  const auto [f, u, v, i0, j0] = *at;
   if (i0 < 0 || j0 < 0 || i0 + 1 >= size || j0 + 1 >= size) return std::nullopt;
   // On an inner quad of texel ids, blend() is (f, i0 + alpha, j0 + beta, 1), each sum rounded
   // once (lerp: a + (b - a) t), so every box acceptLinear would build is computed here as it
@@ -308,9 +322,7 @@ std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, cons
   for (int k = 0; k < 2; ++k) {
     const LinearPrecision& p = k == 0 ? tiers.strict : tiers.spec;
     const double e = p.coordError * size;
-    if (floorToInt(u - e) != i0 || floorToInt(u + e) != i0 || floorToInt(v - e) != j0 ||
-        floorToInt(v + e) != j0)
-      return std::nullopt;
+    if (!withinQuad(u, v, e, i0, j0)) return std::nullopt;
     const double a0 = std::clamp(u - e - i0, 0.0, 1.0), a1 = std::clamp(u + e - i0, 0.0, 1.0);
     const double b0 = std::clamp(v - e - j0, 0.0, 1.0), b1 = std::clamp(v + e - j0, 0.0, 1.0);
     const double slack = p.valueUlps * ulpF32(largest);
