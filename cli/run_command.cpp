@@ -419,6 +419,14 @@ int runAll(const Options& opt) {
     report::writeAtomically(out / "results.json", report::toJson(run).dump(1) + "\n");
   };
   save();
+  // While items finish, results.json is rewritten at most once a second: whole, it grows with
+  // every case (megabytes by the end), and writing it per case cost more than the cases.
+  auto lastSave = std::chrono::steady_clock::now();
+  auto saveSoon = [&] {
+    if (std::chrono::steady_clock::now() - lastSave < std::chrono::seconds(1)) return;
+    save();
+    lastSave = std::chrono::steady_clock::now();
+  };
 
   Progress progress(total);
   // Ctrl-C or SIGTERM: the worker is stopped at once, the rest is marked interrupted, and
@@ -513,7 +521,7 @@ int runAll(const Options& opt) {
           for (const SceneResult& r : results)
             if (report::failsRun(r.status) || r.status == "expected-fail")
               progress.line(fmt::format("{} {}: {}: {}", label, r.label, r.status, r.headline()));
-          save();
+          saveSoon();
           continue;
         }
         if (event == "method") {
@@ -539,7 +547,7 @@ int runAll(const Options& opt) {
                 ? fmt::format(" - {} samples, {:.1f}M samples/s, {}", r.samples,
                               r.seconds() > 0 ? r.samples / r.seconds() / 1e6 : 0.0, r.headline())
                 : ""));
-        save();
+        saveSoon();
       }
       close(fds[0]);
       if (!identified && next < work[d].size()) {  // died starting the driver: nothing can run
