@@ -348,7 +348,15 @@ class GlDriver final : public Driver, private GlFunctions {
     const GLenum internal = rgb8 ? GL_RGB8 : kInternal[int(setup.format)];
     const GLenum layout = rgb8 ? GL_RGB : GL_RGBA;
     const GLenum type = rgb8 ? GL_UNSIGNED_BYTE : kType[int(setup.format)];
-    const std::vector<uint8_t> bytes = rgb8 ? img.rgb8 : packTexels(img.rgba32f, setup.format);
+    // RGBA32F straight from the host image (up to 96 MiB at 1024 x 1024: no copy of it).
+    const std::vector<uint8_t> packed = rgb8 || setup.format == TexelFormat::Rgba32f
+                                            ? std::vector<uint8_t>{}
+                                            : packTexels(img.rgba32f, setup.format);
+    const std::span<const uint8_t> bytes =
+        rgb8             ? std::span<const uint8_t>(img.rgb8)
+        : packed.empty() ? std::span(reinterpret_cast<const uint8_t*>(img.rgba32f.data()),
+                                     img.rgba32f.size() * 4)
+                         : std::span<const uint8_t>(packed);
     Cube c;
     glGenTextures(1, &c.cube);
     glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
