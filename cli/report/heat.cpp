@@ -7,6 +7,23 @@
 #include <stdexcept>
 
 namespace envmap::report {
+namespace {
+
+// 8-bit pixels as PNG, with zlib's fastest level and no row filters: the report writes
+// hundreds of these, and the defaults spent most of its time on them for a few percent of size.
+void writePng(const std::filesystem::path& png, int width, int height, int channels,
+              const uint8_t* px) {
+  auto out = OIIO::ImageOutput::create(png.string());
+  if (!out) throw std::runtime_error(png.string() + ": OpenImageIO cannot write PNG");
+  OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+  spec.attribute("png:compressionLevel", 1);
+  spec.attribute("png:filter", 8);  // PNG_FILTER_NONE: no per-row filter search
+  if (!out->open(png.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, px) ||
+      !out->close())
+    throw std::runtime_error(png.string() + ": " + out->geterror());
+}
+
+}  // namespace
 
 bool writeHeatMap(const std::filesystem::path& png, const FaceHeat& heat) {
   if (heat.cells.empty()) return false;
@@ -35,12 +52,7 @@ bool writeHeatMap(const std::filesystem::path& png, const FaceHeat& heat) {
             std::copy(rgb, rgb + 3, &px[(size_t(y) * kW + x) * 3]);
           }
       }
-  auto out = OIIO::ImageOutput::create(png.string());
-  if (!out) throw std::runtime_error(png.string() + ": OpenImageIO cannot write PNG");
-  const OIIO::ImageSpec spec(kW, kH, 3, OIIO::TypeDesc::UINT8);
-  if (!out->open(png.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, px.data()) ||
-      !out->close())
-    throw std::runtime_error(png.string() + ": " + out->geterror());
+  writePng(png, kW, kH, 3, px.data());
   return true;
 }
 
@@ -52,12 +64,7 @@ void convertToPng(const std::filesystem::path& from, const std::filesystem::path
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, px.data()))
     throw std::runtime_error(from.string() + ": " + in->geterror());
   in->close();
-  auto out = OIIO::ImageOutput::create(png.string());
-  if (!out) throw std::runtime_error(png.string() + ": OpenImageIO cannot write PNG");
-  const OIIO::ImageSpec outSpec(spec.width, spec.height, spec.nchannels, OIIO::TypeDesc::UINT8);
-  if (!out->open(png.string(), outSpec) || !out->write_image(OIIO::TypeDesc::UINT8, px.data()) ||
-      !out->close())
-    throw std::runtime_error(png.string() + ": " + out->geterror());
+  writePng(png, spec.width, spec.height, spec.nchannels, px.data());
 }
 
 }  // namespace envmap::report

@@ -1,9 +1,12 @@
 #include "html.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <set>
+#include <thread>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -268,6 +271,28 @@ window.addEventListener('load', () => {
 
 // The seed's scene: per driver and material the cheapest setup meeting the budget, the chart of
 // error against frame time, then each kept frame's three images, and every candidate.
+// The scene images as PNG, on every core (each conversion has its own file and OpenImageIO
+// objects); the first error is rethrown.
+void convertAll(const std::vector<std::pair<fs::path, fs::path>>& work) {
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex mutex;
+  auto convert = [&] {
+    for (size_t k; (k = next++) < work.size();) try {
+        convertToPng(work[k].first, work[k].second);
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+  };
+  std::vector<std::thread> threads;
+  for (unsigned t = 1; t < std::max(1u, std::thread::hardware_concurrency()); ++t)
+    threads.emplace_back(convert);
+  convert();
+  for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
 std::string scenesSection(const fs::path& dir, const RunResults& run) {
   if (run.scenes.empty()) return "<p>No scene was drawn in this run.</p>\n";
   std::string why;
@@ -306,6 +331,7 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
     }
   }
   std::string gallery, all;
+  std::vector<std::pair<fs::path, fs::path>> conversions;  // ppm, png
   for (const SceneRecord& s : run.scenes) {
     const SceneResult& r = s.result;
     all += fmt::format(
@@ -320,13 +346,14 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
     std::string imgs;
     for (const char* kind : {"frame", "oracle", "heat"}) {
       const std::string png = fmt::format("{}-{}.png", s.images, kind);
-      convertToPng(dir / fmt::format("{}-{}.ppm", s.images, kind), dir / png);
+      conversions.emplace_back(dir / fmt::format("{}-{}.ppm", s.images, kind), dir / png);
       imgs += fmt::format("<img src=\"{}\" alt=\"{}\" width={}>", esc(png), kind,
                           2 * r.setup.view.width);
     }
     gallery += fmt::format("<tr><td>{}<br>{}<br><small>{}</small></td><td>{}</td></tr>\n",
                            esc(s.driver), esc(r.label), esc(r.headline()), imgs);
   }
+  convertAll(conversions);
   return fmt::format(
       "<p>The seed's shaders draw a reflective or refractive object (its triangles facing the "
       "eye), R or T per vertex and interpolated as the seed does, or per fragment; every pixel "
