@@ -38,13 +38,19 @@ std::string operationOf(ProbeKind kind) {
 }
 
 OrderStats orderStats(std::vector<double>& v) {
-  // The nearest-rank q-quantile: the ceil(q n)-th smallest (NaN counts as the largest).
-  auto quantile = [&v](double q) {
+  // The nearest-rank q-quantile: the ceil(q n)-th smallest (NaN counts as the largest). NaNs go
+  // to the end first; each rank, larger than the one before, is then selected among the
+  // numbers past the last one chosen.
+  const auto numbers = std::partition(v.begin(), v.end(), [](double x) { return !std::isnan(x); });
+  auto from = v.begin();
+  auto quantile = [&](double q) {
     if (v.empty()) return 0.0;
-    const size_t k = std::min(v.size() - 1, size_t(std::ceil(q * double(v.size()))) - 1);
-    auto less = [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; };
-    std::nth_element(v.begin(), v.begin() + ptrdiff_t(k), v.end(), less);
-    return v[k];
+    const auto k =
+        v.begin() + ptrdiff_t(std::min(v.size() - 1, size_t(std::ceil(q * double(v.size()))) - 1));
+    if (k >= numbers) return double(NAN);
+    std::nth_element(from, k, numbers);
+    from = k;
+    return *k;
   };
   return OrderStats{quantile(0.5), quantile(0.99), quantile(0.999), quantile(1.0)};
 }

@@ -1,6 +1,8 @@
 // The harness without a GPU: generators, cube map encodings and the judging of readbacks,
 // fed with readbacks built on the CPU so that every verdict class is reached on purpose.
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -8,6 +10,7 @@
 #include "envmap/reference.hpp"
 #include "generators.hpp"
 #include "judge.hpp"
+#include "methods.hpp"
 
 namespace envmap {
 namespace {
@@ -130,6 +133,33 @@ TEST(Judge, EnvmapKeepsTheTwoErrorsApart) {
   EXPECT_EQ(bad.worst[0].verdict.verdict, Verdict::Fail);
   EXPECT_NE(bad.worst[0].detail.find("reflect I="), std::string::npos);
   EXPECT_NE(bad.worst[0].detail.find("; lookup dir="), std::string::npos);
+}
+
+TEST(OrderStats, NearestRankQuantilesWithNaNAsTheLargest) {
+  std::mt19937 rng(7);
+  for (size_t n : {1u, 2u, 3u, 999u, 1000u, 1001u, 20000u}) {
+    std::vector<double> v(n);
+    for (size_t k = 0; k < n; ++k)
+      v[k] = k % 97 == 5 ? NAN : double(rng() % 1000) * (k % 3 ? 1.0 : 1e-3);
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end(),
+              [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; });
+    auto rank = [&](double q) {  // the ceil(q n)-th smallest
+      return sorted[std::min(n - 1, size_t(std::ceil(q * double(n))) - 1)];
+    };
+    const OrderStats o = orderStats(v);
+    const double want[] = {rank(0.5), rank(0.99), rank(0.999), rank(1.0)};
+    const double got[] = {o.p50, o.p99, o.p999, o.max};
+    for (int q = 0; q < 4; ++q) {
+      if (std::isnan(want[q])) {
+        EXPECT_TRUE(std::isnan(got[q])) << n << " " << q;
+      } else {
+        EXPECT_EQ(got[q], want[q]) << n << " " << q;
+      }
+    }
+  }
+  std::vector<double> none;
+  EXPECT_EQ(orderStats(none).max, 0.0);
 }
 
 }  // namespace
