@@ -155,8 +155,15 @@ TexelValue cubeValues(ProbeKind kind) {
 
 SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
                             const JudgeOptions& opt) {
-  const LinearVerdict v = judgeLinear(dir, cubeSize(setup.kind, setup.faceSize), setup.seamless,
-                                      cubeValues(setup.kind), got, opt.linear);
+  // The quick verdicts give the full one's verdict, bound units and texel error, where they
+  // apply (linear.hpp); else the full acceptance.
+  const int size = cubeSize(setup.kind, setup.faceSize);
+  const TexelValue value = cubeValues(setup.kind);
+  std::optional<LinearVerdict> q;
+  if (opt.quick && setup.kind == ProbeKind::LinearCorners)
+    q = quickJudgeUniform(dir, size, setup.seamless, value, got, opt.linear);
+  if (opt.quick && !q) q = quickJudgeQuad(dir, size, setup.seamless, value, got, opt.linear);
+  const LinearVerdict v = q ? *q : judgeLinear(dir, size, setup.seamless, value, got, opt.linear);
   SampleVerdict s{v.verdict, v.boundUnits, 0.0, v.texelError};
   if (v.verdict == Verdict::Fail) {
     s.failure = finite(got) ? Failure::BeyondBound : Failure::NanInf;
@@ -256,16 +263,7 @@ std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec
   const int size = cubeSize(setup.kind, setup.faceSize);
   if (!hasQuickPath(setup)) return std::nullopt;
   if (!samplesCube(setup.kind)) return quickVector(setup.kind, in, xyz(out[0]), opt);
-  if (filtersLinear(setup.kind)) {  // quads of one value, or one quad; else the full acceptance
-    const glm::vec3 r = xyz(in[0]);
-    const TexelValue value = cubeValues(setup.kind);
-    auto q = setup.kind == ProbeKind::LinearCorners
-                 ? quickJudgeUniform(r, size, setup.seamless, value, out[0], opt.linear)
-                 : std::nullopt;
-    if (!q) q = quickJudgeQuad(r, size, setup.seamless, value, out[0], opt.linear);
-    if (!q || (q->verdict != Verdict::Exact && q->verdict != Verdict::Allowed)) return std::nullopt;
-    return SampleVerdict{q->verdict, q->boundUnits, 0.0, q->texelError};
-  }
+  if (filtersLinear(setup.kind)) return std::nullopt;  // judgeFiltered looks quickly itself
   if (inputVec4s(setup.kind) == 1) return quickTexel(setup.kind, size, xyz(in[0]), out[0]);
   const auto v = quickVector(setup.kind, in, xyz(out[0]), opt);
   const auto t = quickTexel(setup.kind, size, xyz(out[0]), out[1]);

@@ -73,9 +73,9 @@ MethodResult measureMethod(Driver& driver, const ProbeSetup& setup, size_t sampl
   m.driverSeconds = times[times.size() / 2];
   m.samplesPerSecond = double(samples) / m.driverSeconds;
 
-  JudgeOptions opt = base.forSetup(setup);  // mediump: the relaxed tier
-  opt.quick = false;
-  // Every sample judged in full, on every core; its errors kept for the order statistics.
+  const JudgeOptions opt = base.forSetup(setup);  // mediump: the relaxed tier
+  // Every sample judged by judgeSample (exact bound units, no upper bounds), on every core; its
+  // errors kept for the order statistics.
   const size_t inPer = inputVec4s(setup.kind), outPer = outputVec4s(setup.kind);
   std::vector<double> ulps(samples), units(samples), degrees(samples);
   std::vector<uint8_t> verdicts(samples);
