@@ -292,11 +292,51 @@ double VectorSet::boundUnits(const glm::vec3& v) const {
   return best;
 }
 
+VertexStage vertexStage(const SceneGeometry& g, uint32_t t, const SceneShading& s,
+                        const ArithmeticPrecision& ap) {
+  const BallArithmetic a(ap);
+  VertexStage v;
+  for (int k = 0; k < 3; ++k) {
+    v.eyePos[k] = matVec(ap, g.camera.modelView, glm::vec4(g.front.positions[3 * t + k], 1.0f));
+    v.eyeNormal[k] = matVec(ap, g.camera.modelView, glm::vec4(g.front.normals[3 * t + k], 0.0f));
+  }
+  if (!s.perVertex) return v;
+  v.zeroAllowed = s.refract;  // where every vertex may refract nowhere: zero interpolated
+  for (int k = 0; k < 3; ++k) {
+    const BallVec I = a.normalize(v.eyePos[k]), N = a.normalize(v.eyeNormal[k]);
+    int& n = v.count[k];
+    if (!s.refract) {
+      v.options[k][n++] = v.exact[k] = reflectBall(a, I, N);
+      continue;
+    }
+    const RefractBounds r = refractBall(a, I, N, a.in(s.eta));
+    if (r.refractedAllowed) v.options[k][n++] = r.t;
+    if (r.zeroAllowed) v.options[k][n++] = BallVec{};
+    v.zeroAllowed = v.zeroAllowed && r.zeroAllowed;
+    v.exact[k] = r.k.c < 0.0 ? BallVec{} : r.t;
+  }
+  return v;
+}
+
+std::vector<VertexStage> vertexStages(const SceneGeometry& g, const SceneShading& s,
+                                      const ArithmeticPrecision& a) {
+  std::vector<VertexStage> out;
+  const uint32_t n = uint32_t(g.front.positions.size() / 3);
+  out.reserve(n);
+  for (uint32_t t = 0; t < n; ++t) out.push_back(vertexStage(g, t, s, a));
+  return out;
+}
+
 VectorSet acceptShading(const SceneGeometry& g, uint32_t t, double x, double y,
                         const SceneShading& s, const ArithmeticPrecision& ap,
                         const RasterPrecision& p) {
+  return acceptShading(g, vertexStage(g, t, s, ap), t, x, y, s, ap, p);
+}
+
+VectorSet acceptShading(const SceneGeometry& g, const VertexStage& vs, uint32_t t, double x,
+                        double y, const SceneShading& s, const ArithmeticPrecision& ap,
+                        const RasterPrecision& p) {
   const BallArithmetic a(ap);
-  const Ball eta = a.in(s.eta);
   // The weights the driver may use (Weights).
   const int W = g.view.width, H = g.view.height;
   Weights wt;
@@ -313,49 +353,28 @@ VectorSet acceptShading(const SceneGeometry& g, uint32_t t, double x, double y,
     wt.moved[size_t(k)] =
         perspectiveBarycentrics(g, t, x + reach * std::cos(a), y + reach * std::sin(a));
   }
-
-  // The vertex shader's values at the triangle's three vertices.
-  std::array<BallVec, 3> eyePos, eyeNormal;
-  for (int k = 0; k < 3; ++k) {
-    eyePos[k] = matVec(ap, g.camera.modelView, glm::vec4(g.front.positions[3 * t + k], 1.0f));
-    eyeNormal[k] = matVec(ap, g.camera.modelView, glm::vec4(g.front.normals[3 * t + k], 0.0f));
-  }
   VectorSet out;
   if (!s.perVertex) {  // interpolated position and normal, shaded per pixel
-    const BallVec I = a.normalize(blend(eyePos, wt, p));
-    const BallVec N = a.normalize(blend(eyeNormal, wt, p));
+    const BallVec I = a.normalize(blend(vs.eyePos, wt, p));
+    const BallVec N = a.normalize(blend(vs.eyeNormal, wt, p));
     if (!s.refract) {
       out.balls.push_back(reflectBall(a, I, N));
       out.centre = centreOf(out.balls[0]);
       return out;
     }
-    const RefractBounds r = refractBall(a, I, N, eta);
+    const RefractBounds r = refractBall(a, I, N, a.in(s.eta));
     if (r.refractedAllowed) out.balls.push_back(r.t);
     out.zeroAllowed = r.zeroAllowed;
     out.centre = r.k.c < 0.0 ? glm::dvec3(0.0) : centreOf(r.t);
     return out;
   }
-  // Per vertex: each vertex's R or T (for T, the zero vector or the refracted ball where its
-  // k may fall either side), interpolated.
-  std::array<std::vector<BallVec>, 3> options;
-  std::array<BallVec, 3> exact;
-  out.zeroAllowed = s.refract;  // where every vertex may refract nowhere: zero interpolated
-  for (int k = 0; k < 3; ++k) {
-    const BallVec I = a.normalize(eyePos[k]), N = a.normalize(eyeNormal[k]);
-    if (!s.refract) {
-      options[k].push_back(exact[k] = reflectBall(a, I, N));
-      continue;
-    }
-    const RefractBounds r = refractBall(a, I, N, eta);
-    if (r.refractedAllowed) options[k].push_back(r.t);
-    if (r.zeroAllowed) options[k].push_back(BallVec{});
-    out.zeroAllowed = out.zeroAllowed && r.zeroAllowed;
-    exact[k] = r.k.c < 0.0 ? BallVec{} : r.t;
-  }
-  for (const BallVec& o0 : options[0])
-    for (const BallVec& o1 : options[1])
-      for (const BallVec& o2 : options[2]) out.balls.push_back(blend({o0, o1, o2}, wt, p));
-  out.centre = centreOf(blend(exact, wt, p));
+  // Per vertex: each vertex's options (vertexStage), interpolated.
+  out.zeroAllowed = vs.zeroAllowed;
+  for (int i = 0; i < vs.count[0]; ++i)
+    for (int j = 0; j < vs.count[1]; ++j)
+      for (int k = 0; k < vs.count[2]; ++k)
+        out.balls.push_back(blend({vs.options[0][i], vs.options[1][j], vs.options[2][k]}, wt, p));
+  out.centre = centreOf(blend(vs.exact, wt, p));
   return out;
 }
 

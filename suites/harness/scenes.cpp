@@ -260,6 +260,9 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
     part.r.series.resize(kSweepSteps);
     for (int k = 0; k < kSweepSteps; ++k) part.r.series[size_t(k)].distance = std::ldexp(1.0, -k);
   }
+  // Each triangle's vertex stage, per tier: the same at every pixel it may draw.
+  const std::vector<VertexStage> specStages = vertexStages(g, sh, opt.arithmetic.spec),
+                                 strictStages = vertexStages(g, sh, opt.arithmetic.strict);
   auto judgeRows = [&](int y0, int y1, Part& part) {
     SceneResult& r = part.r;
     std::vector<double>& degrees = part.degrees;
@@ -295,14 +298,15 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
           double units = INFINITY;  // pixelUnits, below, for the sweeps
           glm::dvec3 centre(0.0);
           for (int k = 0; k < pc.count && !strictOk; ++k) {
+            const uint32_t t = pc.tris[size_t(k)];
             const VectorSet spec =
-                acceptShading(g, pc.tris[size_t(k)], cx, cy, sh, opt.arithmetic.spec, raster);
+                acceptShading(g, specStages[t], t, cx, cy, sh, opt.arithmetic.spec, raster);
             if (k == 0) centre = spec.centre;
             units = std::min(units, spec.boundUnits(got));
             if (!spec.contains(got)) continue;
             specOk = true;
             strictOk =
-                acceptShading(g, pc.tris[size_t(k)], cx, cy, sh, opt.arithmetic.strict, raster)
+                acceptShading(g, strictStages[t], t, cx, cy, sh, opt.arithmetic.strict, raster)
                     .contains(got);
           }
           const Verdict vv = classify(false, strictOk, specOk);

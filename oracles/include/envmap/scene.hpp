@@ -127,6 +127,25 @@ struct VectorSet {
   // How far v is outside, in radii (<= 1 inside): the least over the balls.
   double boundUnits(const glm::vec3& v) const;
 };
+// The vertex stage of triangle t, the same at every pixel: each vertex's eye-space position
+// and normal, and per vertex (SceneShading::perVertex) the R or T it may give (for T the
+// refracted ball, the zero vector, or either where its k may fall either side).
+struct VertexStage {
+  std::array<BallVec, 3> eyePos, eyeNormal;
+  std::array<std::array<BallVec, 2>, 3> options;  // per vertex, the first `count` of them
+  std::array<int, 3> count{};
+  std::array<BallVec, 3> exact{};  // the exact R or T (the zero vector past the critical angle)
+  bool zeroAllowed = false;        // every vertex may refract nowhere
+};
+VertexStage vertexStage(const SceneGeometry& g, uint32_t t, const SceneShading& s,
+                        const ArithmeticPrecision& a);
+// Every front triangle's, in order (what judging a frame computes once per tier).
+std::vector<VertexStage> vertexStages(const SceneGeometry& g, const SceneShading& s,
+                                      const ArithmeticPrecision& a);
+VectorSet acceptShading(const SceneGeometry& g, const VertexStage& v, uint32_t t, double x,
+                        double y, const SceneShading& s, const ArithmeticPrecision& a,
+                        const RasterPrecision& p);
+// The same, computing triangle t's vertex stage first.
 VectorSet acceptShading(const SceneGeometry& g, uint32_t t, double x, double y,
                         const SceneShading& s, const ArithmeticPrecision& a,
                         const RasterPrecision& p);
