@@ -183,7 +183,10 @@ glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f) {
 std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f) {
   std::vector<uint8_t> out;
   const size_t texels = rgba32f.size() / 4;
-  auto unorm = [](float id, double scale) { return uint32_t(std::lround(id)) & uint32_t(scale); };
+  // The nearest whole number (lround's, for ids >= 0 without its library call), masked.
+  auto unorm = [](float id, double scale) {
+    return uint32_t(id >= 0.0f ? int64_t(double(id) + 0.5) : std::lround(id)) & uint32_t(scale);
+  };
   switch (f) {
     case TexelFormat::Rgba32f:
       out.resize(rgba32f.size() * 4);
