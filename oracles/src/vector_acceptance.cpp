@@ -23,6 +23,10 @@ bool equalsRounded(const BallVec& b, const glm::vec3& v) {
   return true;
 }
 
+std::array<double, 3> centres(const BallVec& b) {
+  return {b[0].c, b[1].c, b[2].c};
+}
+
 // Errors of `got` against the exact value `exact` (centres), the spec tier's radii `spec`.
 VectorVerdict measure(Verdict v, const glm::vec3& got, const std::array<double, 3>& exact,
                       const BallVec& spec) {
@@ -223,10 +227,15 @@ bool canOverflow(const BallVec& b) {
 }
 
 VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::vec3& got,
-                           const Tiers<ArithmeticPrecision>& tiers) {
+                           const Tiers<ArithmeticPrecision>& tiers, bool quick) {
+  // Both tiers' balls have the same centres (the tiers change only the radii).
+  if (const auto q = quick ? quickJudgeReflect(I, N, got, tiers) : std::nullopt) {
+    const BallVec spec = reflectBounds(I, N, tiers.spec);
+    if (!canOverflow(spec)) return measure(q->verdict, got, centres(spec), spec);
+  }
   const BallVec strict = reflectBounds(I, N, tiers.strict);
   const BallVec spec = reflectBounds(I, N, tiers.spec);
-  const std::array<double, 3> exact = {strict[0].c, strict[1].c, strict[2].c};
+  const std::array<double, 3> exact = centres(strict);
   if (!isDefinedVectorInput(I, N) || canOverflow(spec))
     return measure(Verdict::Undefined, got, exact, spec);
   const Verdict v = classify(equalsRounded(strict, got), inside(strict, got), inside(spec, got));
@@ -234,11 +243,18 @@ VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::ve
 }
 
 VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, const glm::vec3& got,
-                           const Tiers<ArithmeticPrecision>& tiers) {
+                           const Tiers<ArithmeticPrecision>& tiers, bool quick) {
+  // Settled: a vector where k >= 0, or the zero vector where k < 0 (on its own branch).
+  if (const auto q = quick ? quickJudgeRefract(I, N, eta, got, tiers) : std::nullopt) {
+    const RefractBounds spec = refractBounds(I, N, eta, tiers.spec);
+    if (!canOverflow(spec.t) && std::isfinite(spec.k.r))
+      return measure(q->verdict, got,
+                     isZero(got) ? std::array<double, 3>{0.0, 0.0, 0.0} : centres(spec.t), spec.t);
+  }
   const RefractBounds strict = refractBounds(I, N, eta, tiers.strict);
   const RefractBounds spec = refractBounds(I, N, eta, tiers.spec);
   const bool exactTir = strict.k.c < 0.0;
-  const std::array<double, 3> refracted = {spec.t[0].c, spec.t[1].c, spec.t[2].c};
+  const std::array<double, 3> refracted = centres(spec.t);
   if (!isDefinedVectorInput(I, N, eta) || canOverflow(spec.t) || !std::isfinite(spec.k.r))
     return measure(Verdict::Undefined, got, refracted, spec.t);
 

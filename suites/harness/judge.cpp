@@ -190,8 +190,8 @@ std::string describeFiltered(const ProbeSetup& setup, const glm::vec3& dir, cons
 VectorVerdict judgeVector(ProbeKind kind, const glm::vec4* in, const glm::vec3& got,
                           const JudgeOptions& opt) {
   const glm::vec3 I = xyz(in[0]), N = xyz(in[1]);
-  return refracts(kind) ? judgeRefract(I, N, in[0].w, got, opt.arithmetic)
-                        : judgeReflect(I, N, got, opt.arithmetic);
+  return refracts(kind) ? judgeRefract(I, N, in[0].w, got, opt.arithmetic, opt.quick)
+                        : judgeReflect(I, N, got, opt.arithmetic, opt.quick);
 }
 
 std::string describeRange(const LookupAcceptance& a) {

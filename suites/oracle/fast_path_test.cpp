@@ -195,6 +195,38 @@ TEST(FastPaths, BatchRefractClassesEqualTheQuickVerdicts) {
   EXPECT_GT(settled[2], 5000);
 }
 
+void expectSameVector(const VectorVerdict& a, const VectorVerdict& b, size_t s) {
+  auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
+  ASSERT_EQ(a.verdict, b.verdict) << "sample " << s;
+  for (int c = 0; c < 3; ++c) {
+    ASSERT_TRUE(same(a.boundUnits[c], b.boundUnits[c])) << "sample " << s;
+    ASSERT_TRUE(same(a.ulps[c], b.ulps[c])) << "sample " << s;
+  }
+  ASSERT_TRUE(same(a.normUlps, b.normUlps)) << "sample " << s;
+  ASSERT_EQ(a.nan, b.nan) << "sample " << s;
+  ASSERT_EQ(a.otherBranch, b.otherBranch) << "sample " << s;
+}
+
+TEST(FastPaths, FullVerdictsAreTheSameWhereTheQuickLookSettlesThem) {
+  RefractSamples refracts(30000);
+  const float bad[] = {NAN, INFINITY, 0x1p21f, 1e-40f, 70000.0f};
+  for (size_t s = 0; s < 2000; s += 5) refracts.in[2 * s + s % 2][int(s % 3)] = bad[s / 5 % 5];
+  const ReflectSamples reflects(30000);
+  for (const Tiers<ArithmeticPrecision>& tiers :
+       {Tiers<ArithmeticPrecision>{},
+        Tiers<ArithmeticPrecision>{ArithmeticPrecision::relaxed(), ArithmeticPrecision::relaxed()}})
+    for (size_t s = 0; s < 30000; ++s) {
+      const glm::vec3 I = xyz(refracts.in[2 * s]), N = xyz(refracts.in[2 * s + 1]);
+      const float eta = refracts.in[2 * s].w;
+      const glm::vec3 got = xyz(refracts.got[s]);
+      expectSameVector(judgeRefract(I, N, eta, got, tiers, true),
+                       judgeRefract(I, N, eta, got, tiers, false), s);
+      const glm::vec3 rI = xyz(reflects.in[2 * s]), rN = xyz(reflects.in[2 * s + 1]);
+      expectSameVector(judgeReflect(rI, rN, xyz(reflects.got[s]), tiers, true),
+                       judgeReflect(rI, rN, xyz(reflects.got[s]), tiers, false), s);
+    }
+}
+
 // A case judged with the fast paths, on one thread and on two, against the case judged
 // without them: every count, maximum, worst sample, failure and alternative, and with
 // `exactUnits` the bound-unit histogram too (where a quick verdict gives only an upper bound of

@@ -53,10 +53,13 @@ struct VectorVerdict {
   bool otherBranch = false;
 };
 
+// With `quick`, a sample the quick look below settles builds only the spec ball, for its
+// measures (the verdict is the quick one, which is the full one: tested); the same result,
+// about half the work. Without, both balls, always (the reference the tests hold it to).
 VectorVerdict judgeReflect(const glm::vec3& I, const glm::vec3& N, const glm::vec3& got,
-                           const Tiers<ArithmeticPrecision>& tiers = {});
+                           const Tiers<ArithmeticPrecision>& tiers = {}, bool quick = false);
 VectorVerdict judgeRefract(const glm::vec3& I, const glm::vec3& N, float eta, const glm::vec3& got,
-                           const Tiers<ArithmeticPrecision>& tiers = {});
+                           const Tiers<ArithmeticPrecision>& tiers = {}, bool quick = false);
 
 // A cheap first look, for judging millions of samples: the exact centre (computed as the bounds
 // functions compute it) and, for reflect, a floor under each tier's radius: the sum of the
