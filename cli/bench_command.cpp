@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -36,6 +37,15 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// User plus system CPU seconds of the whole process so far, every thread (a software driver's
+// too).
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+  return sec(u.ru_utime) + sec(u.ru_stime);
 }
 
 double peakRssMiB() {
@@ -105,9 +115,12 @@ void runBench(const Options& opt) {
   const auto probes = parseAll<ProbeKind>(opt.probes, probeFromName);
   const auto stages = parseAll<Stage>(opt.stages, stageFromName);
   nlohmann::json records = nlohmann::json::array();
-  fmt::print("{:<10} {:<15} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>12} {:>8} {:>6} {:>9} {:>7}\n",
-             "driver", "probe", "stage", "samples", "driver_s", "oracle_s", "harness_s", "total_s",
-             "verified/s", "rss_MiB", "fails", "bare_s", "alone÷bare");
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  fmt::print(
+      "{:<10} {:<15} {:<8} {:>9} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7} {:>12} {:>8} {:>6} {:>9} "
+      "{:>7}\n",
+      "driver", "probe", "stage", "samples", "driver_s", "oracle_s", "harness_s", "total_s",
+      "tot÷drv", "cpu_s", "verified/s", "rss_MiB", "fails", "bare_s", "alone÷bare");
   for (const std::string& name : drivers) {
     DriverStart start = createDriver(name, {opt.device});
     if (!start.driver) {
@@ -133,10 +146,12 @@ void runBench(const Options& opt) {
         plan.samples = std::min<size_t>(opt.samples, 2 * kChunkSamples);  // warm-up: compile
         verifier.run(driver, plan);  // the shaders, build the cube map, fault in the buffers
         plan.samples = opt.samples;
-        std::vector<double> drv, ora, har, tot;
+        std::vector<double> drv, ora, har, tot, cpu;
         uint64_t fails = 0;
         for (int r = 0; r < opt.repeats; ++r) {
+          const double cpu0 = cpuSeconds();
           const CaseResult res = verifier.run(driver, plan);
+          cpu.push_back(cpuSeconds() - cpu0);
           drv.push_back(res.driver.total());
           ora.push_back(res.oracleSeconds);
           har.push_back(res.harnessSeconds);
@@ -154,6 +169,9 @@ void runBench(const Options& opt) {
                               {"harness_s", median(har)},
                               {"total_s", median(tot)},
                               {"verified_per_s", double(opt.samples) / median(tot)},
+                              {"total_over_driver", median(tot) / median(drv)},
+                              {"cpu_s", median(cpu)},
+                              {"cores", cores},
                               {"peak_rss_mib", peakRssMiB()},
                               {"fails", fails}};
         // The bare program's time for the same lookups, and the suite's driver path over it:
@@ -182,11 +200,11 @@ void runBench(const Options& opt) {
           }
         }
         fmt::print(
-            "{:<10} {:<15} {:<8} {:>9} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>11.1f}M {:>8.0f} "
-            "{:>6} {:>9} {:>7}\n",
+            "{:<10} {:<15} {:<8} {:>9} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>7.2f} {:>7.3f} "
+            "{:>11.1f}M {:>8.0f} {:>6} {:>9} {:>7}\n",
             name, probeName(kind), stageName(stage), opt.samples, median(drv), median(ora),
-            median(har), median(tot), double(opt.samples) / median(tot) / 1e6, peakRssMiB(), fails,
-            bareText, ratioText);
+            median(har), median(tot), median(tot) / median(drv), median(cpu),
+            double(opt.samples) / median(tot) / 1e6, peakRssMiB(), fails, bareText, ratioText);
         std::fflush(stdout);
         records.push_back(rec);
       }
