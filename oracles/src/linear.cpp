@@ -117,12 +117,14 @@ void foldQuad(Quad q, const WeightBox& w, bool cornerAverage, glm::dvec4& lo, gl
     if (q.missing >= 0) q.t[q.missing] = m;
     for (const glm::dvec4& t : q.t)
       for (int c = 0; c < 4; ++c) largest = std::max(largest, std::fabs(t[c]));
-    for (double a : w.as)
+    for (double a : w.as) {  // blend(q, a, b), its inner lerps shared by both b
+      const glm::dvec4 top = lerp(q.t[0], q.t[1], a), bottom = lerp(q.t[2], q.t[3], a);
       for (double b : w.bs) {
-        const glm::dvec4 x = blend(q, a, b);
+        const glm::dvec4 x = lerp(top, bottom, b);
         lo = glm::min(lo, x);
         hi = glm::max(hi, x);
       }
+    }
   }
 }
 

@@ -160,9 +160,9 @@ SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const
   const int size = cubeSize(setup.kind, setup.faceSize);
   const TexelValue value = cubeValues(setup.kind);
   std::optional<LinearVerdict> q;
-  if (opt.quick && setup.kind == ProbeKind::LinearCorners)
+  if (opt.quick) q = quickJudgeQuad(dir, size, setup.seamless, value, got, opt.linear);
+  if (opt.quick && !q && setup.kind == ProbeKind::LinearCorners)  // across quads or faces
     q = quickJudgeUniform(dir, size, setup.seamless, value, got, opt.linear);
-  if (opt.quick && !q) q = quickJudgeQuad(dir, size, setup.seamless, value, got, opt.linear);
   const LinearVerdict v = q ? *q : judgeLinear(dir, size, setup.seamless, value, got, opt.linear);
   SampleVerdict s{v.verdict, v.boundUnits, 0.0, v.texelError};
   if (v.verdict == Verdict::Fail) {
