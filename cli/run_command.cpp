@@ -386,13 +386,13 @@ int runAll(const Options& opt) {
         setup.stage = *stageFromName(s);
         consider({&c, setup, c.name});
       }
-    if (!opt.methods) continue;
-    for (ProbeSetup m : methodSetups())
-      for (const std::string& s : opt.stages) {
-        m.stage = *stageFromName(s);
-        consider({nullptr, m, fmt::format("methods/{}/{}", operationOf(m.kind), methodLabel(m))});
-      }
-    if (opt.scenes) consider({nullptr, ProbeSetup{}, "scene/seed", true});
+    if (opt.methods)
+      for (ProbeSetup m : methodSetups())
+        for (const std::string& s : opt.stages) {
+          m.stage = *stageFromName(s);
+          consider({nullptr, m, fmt::format("methods/{}/{}", operationOf(m.kind), methodLabel(m))});
+        }
+    if (opt.scenes) consider({nullptr, ProbeSetup{}, "scene/seed", true});  // --no-methods too
   }
   if (total == 0)
     throw InputError(fmt::format("no case matches --filter {}", fmt::join(opt.filters, " ")));

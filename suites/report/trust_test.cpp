@@ -101,6 +101,19 @@ TEST(MissingDriver, ARequestedDriverThatCannotStartIsNotAPass) {
   fs::remove_all(dir);
 }
 
+// --no-methods leaves the scene to --no-scenes: the scene alone, by its name.
+TEST(Selection, TheSceneRunsWithoutTheMethodsAndByItsName) {
+  const fs::path dir = fresh("scene");
+  const test::CliRun r = runCli(fmt::format(
+      "run --driver gl-osmesa --no-methods --filter 'scene/*' --out '{}'", dir.string()));
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const nlohmann::json all = readJson(dir / "results.json");
+  EXPECT_GT(all.at("scenes").size(), 10u);
+  EXPECT_TRUE(all.at("methods").empty());
+  EXPECT_TRUE(all.at("cases").empty());
+  fs::remove_all(dir);
+}
+
 // Every chart input that has no finite log: inf, -inf, NaN, null, a sweep infinite throughout.
 void poison(nlohmann::json& results) {
   bool allInfinite = false;
