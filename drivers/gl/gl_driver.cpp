@@ -339,7 +339,7 @@ class GlDriver final : public Driver, private GlFunctions {
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
     // The internal format and the client type of its texels: the seed's 8-bit RGB as the seed
-    // uploads it, else the texel format's own bytes (packTexels).
+    // uploads it, else the texel format's own bytes (texelBytes).
     static constexpr GLenum kInternal[kTexelFormatCount] = {GL_RGBA32F, GL_RGBA16F, GL_RGB10_A2,
                                                             GL_RGBA8};
     static constexpr GLenum kType[kTexelFormatCount] = {
@@ -348,15 +348,9 @@ class GlDriver final : public Driver, private GlFunctions {
     const GLenum internal = rgb8 ? GL_RGB8 : kInternal[int(setup.format)];
     const GLenum layout = rgb8 ? GL_RGB : GL_RGBA;
     const GLenum type = rgb8 ? GL_UNSIGNED_BYTE : kType[int(setup.format)];
-    // RGBA32F straight from the host image (up to 96 MiB at 1024 x 1024: no copy of it).
-    const std::vector<uint8_t> packed = rgb8 || setup.format == TexelFormat::Rgba32f
-                                            ? std::vector<uint8_t>{}
-                                            : packTexels(img.rgba32f, setup.format);
+    std::vector<uint8_t> packed;
     const std::span<const uint8_t> bytes =
-        rgb8             ? std::span<const uint8_t>(img.rgb8)
-        : packed.empty() ? std::span(reinterpret_cast<const uint8_t*>(img.rgba32f.data()),
-                                     img.rgba32f.size() * 4)
-                         : std::span<const uint8_t>(packed);
+        rgb8 ? std::span<const uint8_t>(img.rgb8) : texelBytes(img.rgba32f, setup.format, packed);
     Cube c;
     glGenTextures(1, &c.cube);
     glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);

@@ -223,6 +223,14 @@ std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f
   return out;
 }
 
+std::span<const uint8_t> texelBytes(const std::vector<float>& rgba32f, TexelFormat f,
+                                    std::vector<uint8_t>& packed) {
+  if (f == TexelFormat::Rgba32f)
+    return {reinterpret_cast<const uint8_t*>(rgba32f.data()), rgba32f.size() * sizeof(float)};
+  packed = packTexels(rgba32f, f);
+  return packed;
+}
+
 std::shared_ptr<const CubeImage> hostCubeImage(ProbeKind k, int faceSize) {
   using Key = std::pair<ProbeKind, int>;
   static std::mutex mutex;

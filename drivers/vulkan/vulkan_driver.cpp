@@ -583,29 +583,28 @@ class VulkanDriver final : public Driver {
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
-    // The texel format's own bytes (packTexels); the seed's 8-bit RGB as rgb8Format() takes it.
+    // The texel format's own bytes (texelBytes); the seed's 8-bit RGB as rgb8Format() takes it.
     static constexpr VkFormat kFormats[kTexelFormatCount] = {
         VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
         VK_FORMAT_A2B10G10R10_UNORM_PACK32, VK_FORMAT_R8G8B8A8_UNORM};
     VkFormat format = kFormats[int(setup.format)];
-    std::vector<uint8_t> bytes;
+    std::vector<uint8_t> packed;
+    std::span<const uint8_t> bytes;
     if (img.format == CubeImage::Format::Rgb8) {
       format = rgb8Format();
       bytes = img.rgb8;
       if (format == VK_FORMAT_R8G8B8A8_UNORM) {
-        bytes.clear();
         for (size_t t = 0; t < img.rgb8.size(); t += 3)
-          bytes.insert(bytes.end(), {img.rgb8[t], img.rgb8[t + 1], img.rgb8[t + 2], 255});
+          packed.insert(packed.end(), {img.rgb8[t], img.rgb8[t + 1], img.rgb8[t + 2], 255});
+        bytes = packed;
       }
-    } else if (setup.format != TexelFormat::Rgba32f) {
-      bytes = packTexels(img.rgba32f, setup.format);
+    } else {
+      bytes = texelBytes(img.rgba32f, setup.format, packed);
     }
-    const void* data = bytes.empty() ? static_cast<const void*>(img.rgba32f.data()) : bytes.data();
-    const size_t size8 = bytes.empty() ? img.rgba32f.size() * sizeof(float) : bytes.size();
     const uint32_t size = uint32_t(img.size);
     Image cube = createImage(format, size, size, 6,
                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-    upload(cube, data, size8, size, size, 6);
+    upload(cube, bytes.data(), bytes.size(), size, size, 6);
     return cubes_[key] = cube;
   }
 

@@ -88,6 +88,26 @@ void markExactTexels(const glm::vec4* dirs, size_t dirStride, const glm::vec4* t
 
 namespace {
 
+// One block of vector samples, from first on, in columns of doubles: I, N and eta (I's w) as
+// probe.hpp lays them out, and the result returned. load() gives the block's sample count.
+struct VectorColumns {
+  double I[3][kBlock], N[3][kBlock], E[kBlock], G[3][kBlock];
+  int load(const glm::vec4* in, const glm::vec4* got, size_t gotStride, size_t first, size_t n) {
+    const int m = int(std::min<size_t>(kBlock, n - first));
+    const float* inF = &in[0].x;
+    const float* gotF = &got[0].x;
+    for (int s = 0; s < m; ++s) {
+      for (int k = 0; k < 3; ++k) {
+        I[k][s] = inF[8 * (first + s) + k];
+        N[k][s] = inF[8 * (first + s) + 4 + k];
+        G[k][s] = gotF[4 * gotStride * (first + s) + k];
+      }
+      E[s] = inF[8 * (first + s) + 3];
+    }
+    return m;
+  }
+};
+
 // One block of reflect samples in columns of doubles (the vectorizer wants unit strides and no
 // bools: flags are computed as numbers).
 ENVMAP_KERNEL
@@ -125,19 +145,11 @@ void classifyReflectBlock(const double (*I)[kBlock], const double (*N)[kBlock],
 void classifyReflects(const glm::vec4* in, const glm::vec4* got, size_t gotStride, size_t n,
                       double strictRoundUlps, double specRoundUlps, uint8_t* cls, double* units,
                       double* ulps) {
-  double I[3][kBlock], N[3][kBlock], G[3][kBlock];
+  VectorColumns v;
   int64_t classes[kBlock];
-  const float* inF = &in[0].x;
-  const float* gotF = &got[0].x;
   for (size_t first = 0; first < n; first += kBlock) {
-    const int m = int(std::min<size_t>(kBlock, n - first));
-    for (int s = 0; s < m; ++s)
-      for (int k = 0; k < 3; ++k) {
-        I[k][s] = inF[8 * (first + s) + k];
-        N[k][s] = inF[8 * (first + s) + 4 + k];
-        G[k][s] = gotF[4 * gotStride * (first + s) + k];
-      }
-    classifyReflectBlock(I, N, G, m, strictRoundUlps, specRoundUlps, classes, units + first,
+    const int m = v.load(in, got, gotStride, first, n);
+    classifyReflectBlock(v.I, v.N, v.G, m, strictRoundUlps, specRoundUlps, classes, units + first,
                          ulps + first);
     std::copy(classes, classes + m, cls + first);
   }
@@ -208,22 +220,13 @@ void classifyRefractBlock(const double (*I)[kBlock], const double (*N)[kBlock], 
 void classifyRefracts(const glm::vec4* in, const glm::vec4* got, size_t gotStride, size_t n,
                       const ArithmeticPrecision& strict, const ArithmeticPrecision& spec,
                       uint8_t* cls, double* units, double* ulps) {
-  double I[3][kBlock], N[3][kBlock], E[kBlock], G[3][kBlock], classes[kBlock];
-  const float* inF = &in[0].x;
-  const float* gotF = &got[0].x;
+  VectorColumns v;
+  double classes[kBlock];
+  const FloorScale s(strict), p(spec);
   for (size_t first = 0; first < n; first += kBlock) {
-    const int m = int(std::min<size_t>(kBlock, n - first));
-    for (int s = 0; s < m; ++s) {
-      for (int k = 0; k < 3; ++k) {
-        I[k][s] = inF[8 * (first + s) + k];
-        N[k][s] = inF[8 * (first + s) + 4 + k];
-        G[k][s] = gotF[4 * gotStride * (first + s) + k];
-      }
-      E[s] = inF[8 * (first + s) + 3];
-    }
-    classifyRefractBlock(I, N, E, G, m, FloorScale(strict), FloorScale(spec), classes,
-                         units + first, ulps + first);
-    for (int s = 0; s < m; ++s) cls[first + s] = uint8_t(classes[s]);
+    const int m = v.load(in, got, gotStride, first, n);
+    classifyRefractBlock(v.I, v.N, v.E, v.G, m, s, p, classes, units + first, ulps + first);
+    for (int k = 0; k < m; ++k) cls[first + k] = uint8_t(classes[k]);
   }
 }
 

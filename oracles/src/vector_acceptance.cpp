@@ -43,6 +43,26 @@ VectorVerdict measure(Verdict v, const glm::vec3& got, const std::array<double, 
   return out;
 }
 
+// `got` against an exact centre c, for the quick looks: |got - c| per component, the normwise
+// ULPs (as measure() gives them), and whether got is c rounded to float32.
+struct CentreError {
+  std::array<double, 3> err;
+  double ulps;
+  bool exact;
+};
+CentreError centreError(const std::array<double, 3>& c, const glm::vec3& got) {
+  CentreError e{{}, 0.0, true};
+  double worst = 0.0, largest = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    e.err[i] = std::fabs(double(got[i]) - c[i]);
+    worst = std::max(worst, e.err[i]);
+    largest = std::max(largest, std::fabs(c[i]));
+    e.exact = e.exact && float(c[i]) == got[i];
+  }
+  e.ulps = worst / ulpF32(largest);
+  return e;
+}
+
 // reflect's exact centre, in the order of operations reflectBounds uses, so the doubles agree.
 struct ReflectCentre {
   std::array<double, 3> p;  // N_j * I_j
@@ -86,15 +106,7 @@ std::optional<QuickVerdict> quickJudgeReflect(const glm::vec3& I, const glm::vec
                                               const Tiers<ArithmeticPrecision>& tiers) {
   if (!isDefinedVectorInput(I, N) || !finite(got)) return std::nullopt;
   const ReflectCentre r = reflectCentre(I, N);
-  double err[3], worst = 0.0, largest = 0.0;
-  bool exact = true;
-  for (int i = 0; i < 3; ++i) {
-    err[i] = std::fabs(double(got[i]) - r.c[i]);
-    worst = std::max(worst, err[i]);
-    largest = std::max(largest, std::fabs(r.c[i]));
-    exact = exact && float(r.c[i]) == got[i];
-  }
-  const double ulps = worst / ulpF32(largest);
+  const auto [err, ulps, exact] = centreError(r.c, got);
   if (exact) return QuickVerdict{Verdict::Exact, 0.0, ulps};
   const std::array<double, 3> f = floorUlps(r, N);
   double units = 0.0;
@@ -168,15 +180,7 @@ std::optional<QuickVerdict> quickJudgeRefract(const glm::vec3& I, const glm::vec
     return QuickVerdict{Verdict::Exact, 0.0, 0.0};
   }
   if (isZero(got)) return std::nullopt;  // the other side of the critical angle, or a failure
-  double err[3], worst = 0.0, largest = 0.0;
-  bool exact = true;
-  for (int i = 0; i < 3; ++i) {
-    err[i] = std::fabs(double(got[i]) - r.t[i]);
-    worst = std::max(worst, err[i]);
-    largest = std::max(largest, std::fabs(r.t[i]));
-    exact = exact && float(r.t[i]) == got[i];
-  }
-  const double ulps = worst / ulpF32(largest);
+  const auto [err, ulps, exact] = centreError(r.t, got);
   if (exact) return QuickVerdict{Verdict::Exact, 0.0, ulps};
   const std::array<double, 3> strict = refractFloor(r, I, N, tiers.strict),
                               spec = refractFloor(r, I, N, tiers.spec);

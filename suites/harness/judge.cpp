@@ -310,7 +310,8 @@ struct QuickBlock {
                       verdict, units, texels);
       std::fill(ulps, ulps + m, 0.0);
     }
-    if (reflects || refractKernel || linearKernel)
+    const bool kernel = reflects || refractKernel || linearKernel;
+    if (kernel)
       for (int k = 0; k < m; ++k)  // kernel classes 0, 1, 2: unsettled, exact, allowed
         verdict[k] = verdict[k] == 1   ? uint8_t(Verdict::Exact)
                      : verdict[k] == 2 ? uint8_t(Verdict::Allowed)
@@ -330,16 +331,12 @@ struct QuickBlock {
       markExactTexels(&outputs[b * 2], 2, &outputs[b * 2 + 1], 2, size_t(m), size, texel);
     for (int k = 0; k < m; ++k) {
       const size_t s = b + k;
-      // The kernels settle all the scalar look would.
-      if (kind == ProbeKind::Reflect || (kind == ProbeKind::Refract && refractKernel) ||
-          (linearKernel && verdict[k] != kUnsettled))
-        continue;
+      if (kernel && !envmap) continue;  // the kernels settle all the scalar look would
       if ((kind == ProbeKind::Lookup || kind == ProbeKind::Faces) && texel[k]) {
         verdict[k] = uint8_t(Verdict::Exact), units[k] = ulps[k] = 0.0;
         continue;
       }
-      // An exact texel: the vector's verdict stands.
-      if (envmap && texel[k] && (kind == ProbeKind::EnvmapReflect || refractKernel)) continue;
+      if (envmap && texel[k] && kernel) continue;  // an exact texel: the vector's verdict stands
       if (envmap) verdict[k] = kUnsettled;
       settle(k, quickSample(setup, &inputs[s * in], &outputs[s * out], opt));
     }

@@ -121,6 +121,10 @@ glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f);
 // The cube's RGBA32F ids packed as format f's bytes (RGBA8, RGB10A2 as
 // A2B10G10R10_UNORM_PACK32 / GL_UNSIGNED_INT_2_10_10_10_REV, RGBA16F as binary16 halves).
 std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f);
+// The bytes to upload for format f: RGBA32F's own, uncopied (up to 96 MiB at 1024 x 1024), or
+// packTexels' into `packed`.
+std::span<const uint8_t> texelBytes(const std::vector<float>& rgba32f, TexelFormat f,
+                                    std::vector<uint8_t>& packed);
 
 // What to run: which probe, on which stage, with which cube face size, and for LINEAR
 // filtering whether the cube is seamless (Vulkan's default; GL's only with
