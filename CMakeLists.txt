@@ -16,6 +16,11 @@ if(ENVMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Every executable keeps the libraries it opens at run time loaded until it exits, so
+  # LeakSanitizer names a driver library's leaks after the library is closed
+  # (suites/sanitizer/keep_loaded.cpp).
+  add_library(envmap_keep_loaded OBJECT suites/sanitizer/keep_loaded.cpp)
+  link_libraries($<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:envmap_keep_loaded>)
 endif()
 
 # Every layer's dependencies are found here, once.

@@ -90,3 +90,7 @@ envmap_driver_cli_suite(validation_tests validation validation/validation_test.c
 if(ENVMAP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_subdirectory(fuzz)
 endif()
+# The sanitizer configuration's leak check: only there.
+if(ENVMAP_SANITIZE)
+  add_subdirectory(sanitizer)
+endif()
