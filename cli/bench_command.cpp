@@ -243,7 +243,8 @@ void addBenchCommand(CLI::App& app) {
   sub->add_option("--seed", opt->seed, "sample stream seed")
       ->check(wholeIn(0, UINT64_MAX))
       ->capture_default_str();
-  sub->add_option("--json", opt->json, "also write the records to this file (JSON list)");
+  sub->add_option("--json", opt->json, "also write the records to this file (JSON list)")
+      ->check(nonEmptyPath("file"));
   sub->callback([opt] { runBench(*opt); });
 }
 

@@ -1,5 +1,6 @@
 #include "judge_command.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -37,6 +38,15 @@ std::vector<std::string> fields(const std::string& line) {
   }
 }
 
+// A CSV field as RFC 4180 writes it: quoted, inner quotes doubled, where it holds a comma, a
+// quote or a line break (the detail column's vectors hold commas).
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 // The rows of a probe CSV as the probe's inputs and the readback they stand for.
 struct Readbacks {
   std::vector<glm::vec4> in, out;
@@ -68,9 +78,11 @@ Readbacks readCsv(std::istream& text, const std::string& source, const ProbeSetu
       sawHeader = true;
       continue;
     }
+    // Counted before splitting: a line of a million commas is one error, not a million fields.
+    const size_t found = size_t(std::count(line.begin(), line.end(), ',')) + 1;
+    if (found != columns)
+      throw bad(fmt::format("expected {} columns ({}), found {}", columns, header, found));
     const std::vector<std::string> f = fields(line);
-    if (f.size() != columns)
-      throw bad(fmt::format("expected {} columns ({}), found {}", columns, header, f.size()));
     auto number = [&](size_t k) {
       const std::optional<float> v = parseNumber(f[k]);
       if (!v)
@@ -149,8 +161,9 @@ void judgeFile(const JudgeArgs& opt) {
     for (size_t s = 0; s < r.lines.size(); ++s) {
       const SampleVerdict v = judgeSample(setup, &r.in[s * in], &r.out[s * out], judge);
       const bool plain = v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined;
-      csv += fmt::format("{},{},{:.3g},{}\n", r.lines[s], verdictName(v.verdict), v.boundUnits,
-                         plain ? "" : describeSample(setup, &r.in[s * in], &r.out[s * out], judge));
+      csv += fmt::format(
+          "{},{},{:.3g},{}\n", r.lines[s], verdictName(v.verdict), v.boundUnits,
+          csvField(plain ? "" : describeSample(setup, &r.in[s * in], &r.out[s * out], judge)));
     }
     std::fwrite(csv.data(), 1, csv.size(), stdout);
   }
@@ -194,6 +207,7 @@ void addJudgeCommand(CLI::App& app) {
       ->check(CLI::IsMember(stageNames()))
       ->capture_default_str();
   sub->add_option("--method", opt->method, "how the shader wrote it (mediump: relaxed tier)")
+      ->check(CLI::IsMember(methodNames()))
       ->capture_default_str();
   sub->add_flag("--non-seamless", opt->nonSeamless, "linear probes: judge as clamped at edges");
   sub->add_option("--sub-texel-bits", opt->subTexelBits,
@@ -203,7 +217,8 @@ void addJudgeCommand(CLI::App& app) {
   sub->add_option("--name", opt->name, "the implementation's name in results")
       ->capture_default_str();
   sub->add_flag("--summary", opt->summary, "one line, not a verdict per row");
-  sub->add_option("--out", opt->out, "write results.json, junit.xml and report.html here");
+  sub->add_option("--out", opt->out, "write results.json, junit.xml and report.html here")
+      ->check(nonEmptyPath("folder"));
   sub->add_option("input", opt->input, "the CSV (default: standard input)")->capture_default_str();
   sub->callback([opt] { judgeFile(*opt); });
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
@@ -39,6 +40,32 @@ inline CLI::Validator wholeIn(uint64_t lo, uint64_t hi) {
         return "";
       },
       fmt::format("INT in [{} - {}]", lo, hi));
+}
+
+// A finite decimal number in [lo, hi] and nothing after it: "nan", "inf", "1x" and "" are
+// refused (NaN compares false with every bound, so a plain range check lets it through).
+inline CLI::Validator numberIn(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) ||
+            text.find_first_not_of("0123456789.+-eE") != std::string::npos)
+          return fmt::format("'{}' is not a finite decimal number", text.substr(0, 40));
+        if (v < lo || v > hi) return fmt::format("{} is not in {}..{}", text.substr(0, 40), lo, hi);
+        return "";
+      },
+      fmt::format("NUMBER in [{} - {}]", lo, hi));
+}
+
+// An option whose value names a file or folder: given empty, it names nothing (CLI11 would
+// take '' as "not given", and the command would silently write nothing).
+inline CLI::Validator nonEmptyPath(const char* what) {
+  return CLI::Validator(
+      [what](std::string& text) -> std::string {
+        return text.empty() ? fmt::format("an empty path is not a {}", what) : "";
+      },
+      "PATH");
 }
 
 }  // namespace envmap::cli

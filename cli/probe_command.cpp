@@ -106,10 +106,8 @@ void addProbeCommand(CLI::App& app) {
   sub->add_option("--size", opt->size, "cube face size N (N x N); faces is always 1x1")
       ->check(wholeIn(1, 1 << 14))
       ->capture_default_str();
-  std::vector<std::string> methods;
-  for (int m = 0; m < kMethodCount; ++m) methods.emplace_back(methodName(Method(m)));
   sub->add_option("--method", opt->method, "how the shader writes the operation (probe.hpp)")
-      ->check(CLI::IsMember(methods))
+      ->check(CLI::IsMember(methodNames()))
       ->capture_default_str();
   std::vector<std::string> formats;
   for (int f = 0; f < kTexelFormatCount; ++f) formats.emplace_back(formatName(TexelFormat(f)));

@@ -19,10 +19,9 @@ namespace {
 
 // A binary PPM (P6): the simplest image file every viewer and OpenImageIO read.
 void writePpm(const std::filesystem::path& path, int w, int h, const std::vector<uint8_t>& rgb) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << "P6\n" << w << ' ' << h << "\n255\n";
-  out.write(reinterpret_cast<const char*>(rgb.data()), std::streamsize(rgb.size()));
-  if (!out.flush()) throw std::runtime_error(path.string() + ": cannot write");
+  std::string file = fmt::format("P6\n{} {}\n255\n", w, h);
+  file.append(reinterpret_cast<const char*>(rgb.data()), rgb.size());
+  report::writeAtomically(path, file);  // whole or not at all; DiskError with the OS's reason
 }
 
 std::string keepImages(const SceneImages& im, const std::filesystem::path& out,
@@ -102,14 +101,16 @@ void runCommand(const SceneOptions& o) {
       if (d.reason.empty()) names.push_back(d.name);
 
   const std::filesystem::path out = o.out;
-  std::filesystem::create_directories(out);
+  createOutDir(out, "--out");
   report::RunResults run;
   run.started = report::nowIso8601();
   run.options = {{"command", "scene"}, {"scene_budget", budget->text()}};
-  bool failed = false;
+  bool failed = false, missing = false;
   for (const std::string& name : names) {
     DriverStart start = createDriver(name, {o.device});
     if (!start.driver) {
+      // As in run: a requested driver that cannot start is not a pass (exit 3).
+      missing = missing || !o.drivers.empty();
       run.unavailable.emplace_back(name, start.reason);
       fmt::print("{}: unavailable: {}\n", name, start.reason);
       continue;
@@ -149,6 +150,7 @@ void runCommand(const SceneOptions& o) {
     fmt::print(stderr, "envmap-conform: no report.html: {}\n", *unrendered);
   fmt::print("envmap-conform scene: results in {}\n", (out / "results.json").string());
   if (failed) throw RunFailed{1};
+  if (missing) throw RunFailed{kNotSupported};
 }
 
 }  // namespace
@@ -243,25 +245,26 @@ void addSceneCommand(CLI::App& app) {
                   "mirror, a material seen from air (glass-high, water, diamond, ...) or "
                   "bubble-in-<material> (default: mirror)");
   sub->add_option("--levels", opt->levels, "sphere tessellation levels: 8 * 4^level triangles")
-      ->check(CLI::Range(0, kMaxSphereLevel))
+      ->check(wholeIn(0, kMaxSphereLevel))
       ->delimiter(',');
   sub->add_option("--shading", opt->shading, "per-vertex, per-fragment")->delimiter(',');
   sub->add_option("--sizes", opt->sizes, "cube map face sizes")
-      ->check(CLI::Range(1, 2048))
+      ->check(wholeIn(1, 2048))
       ->delimiter(',');
   sub->add_option("--formats", opt->formats,
                   "texel formats (NEAREST): rgba8, rgb10a2, rgba16f, rgba32f")
       ->delimiter(',');
   sub->add_option("--filters", opt->filters, "nearest, linear")->delimiter(',');
-  sub->add_option("--width", opt->width, "frame width")->check(CLI::Range(1, int(kTargetWidth)));
-  sub->add_option("--height", opt->height, "frame height")->check(CLI::Range(1, int(kTargetWidth)));
+  sub->add_option("--width", opt->width, "frame width")->check(wholeIn(1, kTargetWidth));
+  sub->add_option("--height", opt->height, "frame height")->check(wholeIn(1, kTargetWidth));
   sub->add_option("--fov", opt->fov, "vertical field of view, degrees")
-      ->check(CLI::Range(1.0, 150.0));
+      ->check(numberIn(1.0, 150.0));
   sub->add_option("--budget", opt->budget,
                   "error budget: p50|p99|p99.9|max<=LIMIT deg|texel (default p99<=1deg)");
   sub->add_option("--repeats", opt->repeats, "timed frames per setup (the median)")
-      ->check(CLI::Range(1, 100));
-  sub->add_option("--out", opt->out, "output folder (default out-scene)");
+      ->check(wholeIn(1, 100));
+  sub->add_option("--out", opt->out, "output folder (default out-scene)")
+      ->check(nonEmptyPath("folder"));
   sub->callback([opt] { runCommand(*opt); });
 }
 

@@ -221,14 +221,17 @@ void seriesChart(const std::filesystem::path& svg, const std::string& title,
   if (xs.empty()) return;
   const Scale sx(xs);
   Scale sy(ys);
-  sy.hi = std::max(sy.hi, std::ceil(std::log10(limit) + 0.25));
-  sy.lo = std::min(sy.lo, std::floor(std::log10(limit) - 0.25));
+  // The limit's line on the log axis, clamped to the floor like the values (a limit of 0
+  // would be log10(0) = -inf: an axis without end).
+  const double limitLg = lg(limit, floor);
+  sy.hi = std::max(sy.hi, std::ceil(limitLg + 0.25));
+  sy.lo = std::min(sy.lo, std::floor(limitLg - 0.25));
   Page page(svg);
   axes(sx.lo, sx.hi, sy.lo, sy.hi);
   offScaleRow(sx, sy);
   pllab("", yLabel.c_str(), title.c_str());
   plmtex("b", 3.0, 0.5, 0.5, distanceUnit.c_str());
-  PLFLT lx[2] = {sx.lo, sx.hi}, ly[2] = {std::log10(limit), std::log10(limit)};
+  PLFLT lx[2] = {sx.lo, sx.hi}, ly[2] = {limitLg, limitLg};
   pllsty(2);
   plline(2, lx, ly);
   pllsty(1);
@@ -288,8 +291,9 @@ void sceneChart(const std::filesystem::path& svg, const std::string& material,
   if (x.empty()) return;
   const Scale xs(x);
   Scale ys(y);
-  ys.hi = std::max(ys.hi, std::ceil(std::log10(budget.limit) + 0.25));
-  ys.lo = std::min(ys.lo, std::floor(std::log10(budget.limit) - 0.25));
+  const double limitLg = lg(budget.limit, floor);  // a budget of 0: the floor, not -inf
+  ys.hi = std::max(ys.hi, std::ceil(limitLg + 0.25));
+  ys.lo = std::min(ys.lo, std::floor(limitLg - 0.25));
   Page page(svg);
   axes(xs.lo, xs.hi, ys.lo, ys.hi);
   offScaleRow(xs, ys);
@@ -298,7 +302,7 @@ void sceneChart(const std::filesystem::path& svg, const std::string& material,
             .c_str(),
         fmt::format("the seed's scene, {}: error against frame time", material).c_str());
   plmtex("b", 3.0, 0.5, 0.5, "frame time, ms (the draw, median)");
-  PLFLT lx[2] = {xs.lo, xs.hi}, ly[2] = {std::log10(budget.limit), std::log10(budget.limit)};
+  PLFLT lx[2] = {xs.lo, xs.hi}, ly[2] = {limitLg, limitLg};
   plcol0(3);
   pllsty(2);
   plline(2, lx, ly);

@@ -110,6 +110,9 @@ std::vector<std::string> probeNames() {
 std::vector<std::string> stageNames() {
   return {kStageNames.begin(), kStageNames.end()};
 }
+std::vector<std::string> methodNames() {
+  return {kMethodNames.begin(), kMethodNames.end()};
+}
 
 int inputVec4s(ProbeKind k) {
   return k == ProbeKind::Lookup || k == ProbeKind::Faces || filtersLinear(k) ? 1 : 2;

@@ -81,6 +81,7 @@ std::string_view stageName(Stage s);  // "fragment", "compute"
 std::optional<Stage> stageFromName(std::string_view name);
 std::vector<std::string> probeNames();  // every probe's name, in ProbeKind order
 std::vector<std::string> stageNames();
+std::vector<std::string> methodNames();  // every method's name, in Method order
 
 // Per sample, the shader reads inputVec4s() vec4s (std430):
 //   lookup, faces,
