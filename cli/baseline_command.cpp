@@ -135,6 +135,7 @@ void merge(const MergeOptions& o) {
   checkOutDir(o.out, "--out");
   RunResults merged;
   std::set<std::string> ids;
+  std::vector<std::pair<fs::path, std::string>> sceneImages;  // input folder, images path
   bool complete = true;
   for (const std::string& file : o.inputs) {
     RunResults part = readOrFail([&] { return report::readResults(file); });
@@ -163,11 +164,28 @@ void merge(const MergeOptions& o) {
       merged.cases.push_back(std::move(c));
     }
     for (report::MethodRecord& m : part.methods) merged.methods.push_back(std::move(m));
+    for (report::SceneRecord& sc : part.scenes) {
+      if (!ids.insert(sc.id()).second)
+        throw InputError(fmt::format("{}: scene {} is in another input too", file, sc.id()));
+      sceneImages.emplace_back(fs::path(file).parent_path(), sc.images);
+      merged.scenes.push_back(std::move(sc));
+    }
+  }
+  // Each scene's images come along from its input's folder (the report converts them).
+  for (const auto& [from, images] : sceneImages) {
+    if (images.empty()) continue;
+    for (const char* image : {"-frame.ppm", "-oracle.ppm", "-heat.ppm"}) {
+      const fs::path source = from / (images + image), target = fs::path(o.out) / (images + image);
+      if (!fs::exists(source)) continue;
+      fs::create_directories(target.parent_path());
+      if (!fs::exists(target) || !fs::equivalent(source, target))
+        fs::copy_file(source, target, fs::copy_options::overwrite_existing);
+    }
   }
   merged.state = complete ? "complete" : "interrupted";
   writeRun(o.out, merged);
-  fmt::print("merged {} results ({} cases, {} methods) into {}\n", o.inputs.size(),
-             merged.cases.size(), merged.methods.size(),
+  fmt::print("merged {} results ({} cases, {} methods, {} scenes) into {}\n", o.inputs.size(),
+             merged.cases.size(), merged.methods.size(), merged.scenes.size(),
              (fs::path(o.out) / "results.json").string());
 }
 

@@ -1,5 +1,7 @@
 #include "input.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -71,14 +73,32 @@ std::string shown(std::string_view text) {
   return out;
 }
 
+namespace {
+
+// Checked before any work, not after it: a folder that cannot be written in (read-only, no
+// permission) is named now, with the reason.
+void checkWritable(const std::filesystem::path& folder, const std::filesystem::path& given,
+                   const char* option) {
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw InputError(fmt::format("{} {}: cannot write in {}: {}", option, given.string(),
+                                 folder.string(), std::strerror(errno)));
+}
+
+}  // namespace
+
 void checkOutDir(const std::filesystem::path& dir, const char* option) {
   namespace fs = std::filesystem;
   if (dir.empty()) throw InputError(fmt::format("{}: an empty path is not a folder", option));
+  bool writable = false;  // checked on the nearest folder that exists
   for (fs::path p = fs::absolute(dir); !p.empty(); p = p.parent_path()) {
     std::error_code ec;
     if (fs::exists(p, ec) && !fs::is_directory(p, ec))
       throw InputError(
           fmt::format("{} {}: {} is a file, not a folder", option, dir.string(), p.string()));
+    if (!writable && fs::is_directory(p, ec)) {
+      checkWritable(p, dir, option);
+      writable = true;
+    }
     if (p == p.parent_path()) break;
   }
 }
@@ -100,6 +120,7 @@ void checkOutFile(const std::filesystem::path& file, const char* option) {
   if (!fs::is_directory(parent))
     throw InputError(
         fmt::format("{} {}: the folder {} does not exist", option, file.string(), parent.string()));
+  checkWritable(parent, file, option);
 }
 
 void checkInFile(const std::filesystem::path& file, const char* what) {

@@ -12,6 +12,7 @@
 #include "judge_command.hpp"
 #include "oracle_command.hpp"
 #include "probe_command.hpp"
+#include "results.hpp"
 #include "run_command.hpp"
 #include "scene_command.hpp"
 
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const envmap::cli::RecordRefused& e) {
     fmt::print(stderr, "envmap-conform: error: {}\n", e.what());
+    return 1;
+  } catch (const envmap::report::DiskError& e) {  // full, read-only, not permitted
+    fmt::print(stderr, "envmap-conform: disk error: {}\n", e.what());
     return 1;
   } catch (const std::filesystem::filesystem_error& e) {  // a path given that cannot be used
     fmt::print(stderr, "envmap-conform: error: {}\n", e.what());

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <thread>
 
@@ -157,10 +158,15 @@ class Worker {
       if (item.scene) {
         const SceneBudget budget = *parseBudget(opt_.sceneBudget, why_);
         json records = json::array();
-        for (report::SceneRecord& r :
-             runSceneStudy(driver, defaultSceneStudy(), budget, opt_.out, judge, 3)) {
-          r.result.status = expect_.apply(r.id(), r.result.status, r.note);
-          records.push_back(report::sceneToJson(r));
+        try {
+          for (report::SceneRecord& r :
+               runSceneStudy(driver, defaultSceneStudy(), budget, opt_.out, judge, 3)) {
+            r.result.status = expect_.apply(r.id(), r.result.status, r.note);
+            records.push_back(report::sceneToJson(r));
+          }
+        } catch (const report::DiskError& e) {  // the scene's images: not the driver's fault
+          send({{"event", "disk-error"}, {"item", k}, {"error", e.what()}});
+          return;
         }
         send({{"event", "scene"}, {"item", k}, {"records", records}});
         continue;
@@ -249,7 +255,9 @@ class LineReader {
  public:
   explicit LineReader(int fd) : fd_(fd) {}
   enum class Status { Line, Eof, Timeout, Interrupted };
-  Status next(std::string& line, std::chrono::seconds timeout) {
+  // `idle` runs while nothing arrives (at least every 200 ms).
+  Status next(std::string& line, std::chrono::seconds timeout,
+              const std::function<void()>& idle = {}) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (true) {
       if (const size_t nl = buf_.find('\n'); nl != std::string::npos) {
@@ -264,7 +272,10 @@ class LineReader {
       pollfd p{fd_, POLLIN, 0};
       const int ready = poll(&p, 1, int(std::min<int64_t>(left.count(), 200)));
       if (ready < 0 && errno == EINTR) continue;
-      if (ready <= 0) continue;
+      if (ready <= 0) {
+        if (idle) idle();
+        continue;
+      }
       char chunk[65536];
       const ssize_t n = read(fd_, chunk, sizeof chunk);
       if (n <= 0) return Status::Eof;
@@ -415,17 +426,25 @@ int runAll(const Options& opt) {
       r.distanceUnit = item.spec->distanceUnit, r.setup = item.setup, r.reason = "not reached";
       run.cases.push_back(std::move(r));
     }
+  bool dirty = false;  // results.json lags behind what finished
   auto save = [&] {
     report::writeAtomically(out / "results.json", report::toJson(run).dump(1) + "\n");
+    dirty = false;
   };
   save();
-  // While items finish, results.json is rewritten at most once a second: whole, it grows with
-  // every case (megabytes by the end), and writing it per case cost more than the cases.
+  // While items finish, in every phase (cases, methods, the scene), results.json is rewritten
+  // at most once a second and at most about a second after an item finished, also while the
+  // next one runs long: whole, it grows with every case (megabytes by the end), and writing it
+  // per case cost more than the cases; a run killed with SIGKILL keeps what had finished.
   auto lastSave = std::chrono::steady_clock::now();
   auto saveSoon = [&] {
-    if (std::chrono::steady_clock::now() - lastSave < std::chrono::seconds(1)) return;
+    if (!dirty || std::chrono::steady_clock::now() - lastSave < std::chrono::seconds(1)) return;
     save();
     lastSave = std::chrono::steady_clock::now();
+  };
+  auto finished = [&] {
+    dirty = true;
+    saveSoon();
   };
 
   Progress progress(total);
@@ -462,8 +481,9 @@ int runAll(const Options& opt) {
       size_t current = kNone;  // the item started and not finished
       std::string line, lost;
       while (true) {
-        const auto status = reader.next(line, current != kNone ? std::chrono::seconds(opt.timeout)
-                                                               : std::chrono::seconds(3600));
+        const auto status = reader.next(
+            line, current != kNone ? std::chrono::seconds(opt.timeout) : std::chrono::seconds(3600),
+            saveSoon);
         if (status != LineReader::Status::Line) {
           if (status != LineReader::Status::Eof) kill(pid, SIGKILL);
           int exit = 0;
@@ -483,6 +503,11 @@ int runAll(const Options& opt) {
           done += work[d].size() - next;
           next = work[d].size();
           continue;
+        }
+        if (event == "disk-error") {  // a file the worker wrote: the run cannot go on
+          kill(pid, SIGKILL);
+          waitpid(pid, nullptr, 0);
+          throw report::DiskError(e.at("error").get<std::string>());
         }
         if (event == "driver") {
           if (!identified) run.drivers.push_back(report::identityFromJson(e.at("identity")));
@@ -521,7 +546,7 @@ int runAll(const Options& opt) {
           for (const SceneResult& r : results)
             if (report::failsRun(r.status) || r.status == "expected-fail")
               progress.line(fmt::format("{} {}: {}: {}", label, r.label, r.status, r.headline()));
-          saveSoon();
+          finished();
           continue;
         }
         if (event == "method") {
@@ -535,6 +560,7 @@ int runAll(const Options& opt) {
           progress.line(fmt::format("{}: {:.1f}M samples/s, p99.9 {:.3g} ULP, {:.3g} deg, {}",
                                     label, m.samplesPerSecond / 1e6, m.ulps.p999, m.degrees.p999,
                                     run.methods.back().status));
+          finished();
           continue;
         }
         CaseRecord& record = caseRecord(d, k);
@@ -547,7 +573,7 @@ int runAll(const Options& opt) {
                 ? fmt::format(" - {} samples, {:.1f}M samples/s, {}", r.samples,
                               r.seconds() > 0 ? r.samples / r.seconds() / 1e6 : 0.0, r.headline())
                 : ""));
-        saveSoon();
+        finished();
       }
       close(fds[0]);
       if (!identified && next < work[d].size()) {  // died starting the driver: nothing can run

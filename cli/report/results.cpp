@@ -1,6 +1,12 @@
 #include "results.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 
@@ -170,7 +176,6 @@ uint64_t wholeValue(const json& v, const std::string& what, uint64_t hi = UINT64
 uint64_t whole(const json& j, const char* key, uint64_t hi = UINT64_MAX) {
   return wholeValue(field(j, key), key, hi);
 }
-
 std::string text(const json& j, const char* key) {
   const json& v = field(j, key);
   if (!v.is_string())
@@ -179,6 +184,26 @@ std::string text(const json& j, const char* key) {
 }
 std::string text(const json& j, const char* key, const std::string& otherwise) {
   return j.is_object() && j.contains(key) ? text(j, key) : otherwise;
+}
+
+// A whole number >= 1: a size (a face, a frame) that cannot be 0.
+uint64_t positive(const json& j, const char* key, uint64_t hi) {
+  const uint64_t n = whole(j, key, hi);
+  if (n == 0) throw std::runtime_error(fmt::format("'{}' is 0, not a size", key));
+  return n;
+}
+
+// Where a scene's images are, relative to the results folder and inside it: the renderer
+// writes PNGs beside them, so an absolute path or a ".." would write outside the folder.
+std::string imagesPath(const json& j) {
+  const std::string images = text(j, "images");
+  const std::filesystem::path p(images);
+  bool inside = !p.is_absolute() && !p.has_root_name();
+  for (const std::filesystem::path& part : p) inside = inside && part != ".." && part != ".";
+  if (!inside)
+    throw std::runtime_error(fmt::format("'images' is '{}', not a path inside the results folder",
+                                         images.substr(0, 40)));
+  return images;
 }
 
 bool flag(const json& j, const char* key) {
@@ -511,7 +536,7 @@ std::string SceneRecord::id() const {
 SceneRecord sceneFromJson(const nlohmann::json& j) {
   SceneRecord rec;
   rec.driver = text(j, "driver");
-  rec.images = text(j, "images");
+  rec.images = imagesPath(j);
   rec.note = text(j, "note", "");
   SceneResult& r = rec.result;
   SceneSetup& s = r.setup;
@@ -521,11 +546,11 @@ SceneRecord sceneFromJson(const nlohmann::json& j) {
   s.material = text(j, "material");
   if (!shadingOf(s)) throw std::runtime_error("unknown material " + s.material.substr(0, 40));
   s.seedMap = flag(j, "seed_map");
-  s.mapSize = int(whole(j, "map_size", 1u << 16));
+  s.mapSize = int(positive(j, "map_size", 1u << 16));
   s.format = required(formatFromName(text(j, "format")), "format " + text(j, "format"));
   s.linear = flag(j, "linear");
-  s.view.width = int(whole(j, "width", kTargetWidth));
-  s.view.height = int(whole(j, "height", kTargetWidth));
+  s.view.width = int(positive(j, "width", kTargetWidth));
+  s.view.height = int(positive(j, "height", kTargetWidth));
   s.view.fovYDegrees = numberFrom(j, "fov_deg");
   r.label = text(j, "label");
   r.triangles = whole(j, "triangles");
@@ -626,13 +651,28 @@ RunResults readResults(const std::filesystem::path& path) {
 }
 
 void writeAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(fmt::format("{}: cannot write", tmp.string()));
+  const std::string tmp = path.string() + ".tmp";
+  // Nothing half-written stays behind: the temporary goes, and the error says why (the OS's
+  // reason: no space left, read-only file system, permission denied).
+  auto fail = [&](const char* what, int err, bool remove) {
+    if (remove) ::unlink(tmp.c_str());
+    throw DiskError(
+        fmt::format("{}: cannot {}: {}", remove ? tmp : path.string(), what, std::strerror(err)));
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("create", errno, false);
+  for (size_t done = 0; done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      fail("write", err, true);
+    }
+    done += size_t(n);
   }
-  std::filesystem::rename(tmp, path);
+  if (::close(fd) != 0) fail("write", errno, true);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename its temporary", errno, true);
 }
 
 std::string nowIso8601() {

@@ -45,6 +45,7 @@
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,11 @@ DriverIdentity identityFromJson(const nlohmann::json& j);
 // The inverse of toJson (for compare and merge); throws std::runtime_error naming what is wrong.
 RunResults fromJson(const nlohmann::json& j);
 RunResults readResults(const std::filesystem::path& path);
+
+// A file the suite writes could not be written: the path and the OS's reason.
+struct DiskError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // Writes `text` to a temporary file beside `path`, then renames it over `path`: a reader sees
 // the old file or the new one, never half of one.

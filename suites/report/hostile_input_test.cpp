@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <thread>
 
 #include <fmt/format.h>
@@ -53,12 +54,33 @@ const json& results() {
   return r;
 }
 
-std::string writeResults(const std::string& name, const std::function<void(json&)>& change) {
-  json r = results();
+// A small real scene study's results (one cube frame), made once, for the scene fields.
+const fs::path& sceneRun() {
+  static const fs::path out = [] {
+    const fs::path o = dir() / "scene-good";
+    const test::CliRun run = runCli(fmt::format(
+        "scene --driver gl-osmesa --object cube --material mirror --sizes 8 --formats rgba8 "
+        "--filters nearest --shading per-vertex --width 32 --height 32 --repeats 1 --out '{}'",
+        o.string()));
+    EXPECT_EQ(run.status, 0) << run.err;
+    return o;
+  }();
+  return out;
+}
+
+std::string writeJson(const std::string& name, json r, const std::function<void(json&)>& change) {
   change(r);
   const fs::path file = dir() / (name + ".json");
   std::ofstream(file) << r.dump();
   return file.string();
+}
+
+std::string writeResults(const std::string& name, const std::function<void(json&)>& change) {
+  return writeJson(name, results(), change);
+}
+
+std::string writeSceneResults(const std::string& name, const std::function<void(json&)>& change) {
+  return writeJson(name, test::readJson(sceneRun() / "results.json"), change);
 }
 
 struct BadInput {
@@ -270,6 +292,63 @@ const std::vector<BadInput> kBad = {
     {"judge-index", [] { return std::string("judge --probe lookup --size 8 -"); },
      "<stdin>:3: texel index '8' is not in 0..7", 2,
      "x,y,z,face,i,j\n1,0,0,+X,4,4\n1,0,0,+X,8,1\n"},
+    {"judge-commas", [] { return std::string("judge --probe lookup -"); },
+     "<stdin>:2: expected 6 columns (x,y,z,face,i,j), found 100000001", 2,
+     "x,y,z,face,i,j\n" + std::string(100000000, ',') + "\n"},
+    {"judge-method-bogus", [] { return std::string("judge --probe lookup --method bogus -"); },
+     "--method: bogus not in"},
+    {"judge-method-empty", [] { return std::string("judge --probe lookup --method '' -"); },
+     "--method:  not in"},
+    {"judge-out-empty", [] { return std::string("judge --probe lookup --out '' -"); },
+     "--out: an empty path is not a folder"},
+    {"bench-json-empty", [] { return std::string("bench --driver gl-osmesa --json ''"); },
+     "--json: an empty path is not a file"},
+    // scene's numbers: whole decimal digits, finite.
+    {"scene-levels-hex", [] { return std::string("scene --levels 0x1 --out OUT"); },
+     "--levels: '0x1' is not a whole number"},
+    {"scene-levels-plus", [] { return std::string("scene --levels +1 --out OUT"); },
+     "--levels: '+1' is not a whole number"},
+    {"scene-levels-space", [] { return std::string("scene --levels ' 1' --out OUT"); },
+     "--levels: ' 1' is not a whole number"},
+    {"scene-sizes-hex", [] { return std::string("scene --sizes 0x8 --out OUT"); },
+     "--sizes: '0x8' is not a whole number"},
+    {"scene-width-hex", [] { return std::string("scene --width 0x10 --out OUT"); },
+     "--width: '0x10' is not a whole number"},
+    {"scene-fov-nan", [] { return std::string("scene --fov nan --out OUT"); },
+     "--fov: 'nan' is not a finite decimal number"},
+    {"scene-fov-inf", [] { return std::string("scene --fov inf --out OUT"); },
+     "--fov: 'inf' is not a finite decimal number"},
+    {"scene-out-empty", [] { return std::string("scene --out ''"); },
+     "--out: an empty path is not a folder"},
+    // A scene in a results file: its images inside the results folder, its sizes not 0.
+    {"scene-images-absolute",
+     [] {
+       return fmt::format("merge --out OUT {}", writeSceneResults("img-abs", [](json& r) {
+                            r["scenes"][0]["images"] = "/tmp/elsewhere/x";
+                          }));
+     },
+     "'images' is '/tmp/elsewhere/x', not a path inside the results folder"},
+    {"scene-images-dotdot",
+     [] {
+       return fmt::format("merge --out OUT {}", writeSceneResults("img-up", [](json& r) {
+                            r["scenes"][0]["images"] = "scenes/../../x";
+                          }));
+     },
+     "'images' is 'scenes/../../x', not a path inside the results folder"},
+    {"scene-map-size-0",
+     [] {
+       return fmt::format("merge --out OUT {}", writeSceneResults("map0", [](json& r) {
+                            r["scenes"][0]["map_size"] = 0;
+                          }));
+     },
+     "'map_size' is 0, not a size"},
+    {"scene-width-0",
+     [] {
+       return fmt::format("merge --out OUT {}", writeSceneResults("width0", [](json& r) {
+                            r["scenes"][0]["width"] = 0;
+                          }));
+     },
+     "'width' is 0, not a size"},
     {"nul-byte", [] { return std::string("oracle reflect -"); },
      "<stdin>:2: '7\\x00x' is not a number", 2, std::string("1 2 3 4 5 6\n7\0x 1 2 3 4 5\n", 26)},
 };
@@ -280,6 +359,56 @@ INSTANTIATE_TEST_SUITE_P(Inputs, Hostile, testing::ValuesIn(kBad), [](const auto
     if (c == '-') c = '_';
   return n;
 });
+
+// judge's output is CSV: a failing row's detail (vectors with commas) is one quoted field.
+TEST(HostileFiles, JudgesOutputIsCsvWithTheDetailQuoted) {
+  const test::CliRun r =
+      runCli("judge --probe lookup --size 8 -", "x,y,z,face,i,j\n-4,3,-1,+Y,0,0\n");
+  EXPECT_EQ(r.status, 1) << r.err;
+  std::istringstream lines(r.out);
+  std::string header, row;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  EXPECT_EQ(header, "line,verdict,bound_units,detail");
+  ASSERT_NE(row.find(",fail,"), std::string::npos) << row;
+  // Three plain fields, then one quoted field holding the commas, to the end of the line.
+  size_t at = 0;
+  for (int k = 0; k < 3; ++k) at = row.find(',', at) + 1;
+  ASSERT_LT(at, row.size());
+  EXPECT_EQ(row[at], '"') << row;
+  EXPECT_EQ(row.back(), '"') << row;
+  EXPECT_NE(row.find(',', at), std::string::npos) << "the detail holds commas: " << row;
+}
+
+// A budget of 0 has no finite log: the report still renders, and quickly.
+TEST(HostileFiles, ABudgetOfZeroStillRendersTheReport) {
+  const fs::path out = dir() / "budget-zero";
+  const auto start = std::chrono::steady_clock::now();
+  const test::CliRun r = runCli(fmt::format(
+      "scene --driver gl-osmesa --object cube --material mirror --sizes 8 --formats rgba8 "
+      "--filters nearest --shading per-vertex --width 32 --height 32 --repeats 1 "
+      "--budget 'p99<=0deg' --out {}",
+      quoted(out)));
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(out / "report.html")) << r.err;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 60.0);
+}
+
+// merge keeps every scene, and its images.
+TEST(HostileFiles, MergeKeepsTheScenes) {
+  const fs::path out = dir() / "merged-scenes";
+  const json in = test::readJson(sceneRun() / "results.json");
+  ASSERT_FALSE(in.at("scenes").empty());
+  const test::CliRun r =
+      runCli(fmt::format("merge --out {} {}", quoted(out), quoted(sceneRun() / "results.json")));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json merged = test::readJson(out / "results.json");
+  ASSERT_EQ(merged.at("scenes").size(), in.at("scenes").size());
+  for (const json& s : merged.at("scenes"))
+    if (!s.at("images").get<std::string>().empty())
+      EXPECT_TRUE(fs::exists(out / (s.at("images").get<std::string>() + "-frame.ppm")))
+          << s.at("images");
+}
 
 // A byte-order mark before the first expectation does not hide it.
 TEST(HostileFiles, AByteOrderMarkIsSkipped) {
@@ -350,6 +479,41 @@ TEST(Signals, InterruptAndTerminateStopWithinASecondAndWriteTheOutputs) {
     EXPECT_TRUE(fs::exists(run.out / "report.html"));
     EXPECT_FALSE(alive(worker)) << "the worker is gone";
   }
+}
+
+// SIGKILL while a method runs long: every case that had finished is in results.json (it is
+// rewritten about a second after an item finishes, whatever runs next).
+TEST(Signals, AKillDuringTheMethodsKeepsTheFinishedCases) {
+  const fs::path out = dir() / "killed-in-methods";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("ENVMAP_INJECT_HANG", "gl-osmesa.methods.*", 1);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    execl(ENVMAP_CLI, ENVMAP_CLI, "run", "--driver", "gl-osmesa", "--no-scenes", "--filter",
+          "random/lookup-64", "--filter", "lookup/texel-boundaries-2", "--filter",
+          "methods/reflect/builtin", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // The method hangs for good: results.json must come to hold both cases at both stages
+  // finished while it hangs, within a few seconds.
+  auto finished = [&] {
+    std::ifstream in(out / "results.json");
+    const json r = json::parse(in, nullptr, false);
+    if (r.is_discarded() || !r.contains("cases") || r.at("cases").size() != 4) return false;
+    for (const json& c : r.at("cases"))
+      if (c.at("status") == "not-run") return false;
+    return true;
+  };
+  bool all = false;
+  for (int k = 0; k < 300 && !all; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    all = finished();
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  EXPECT_TRUE(all) << "results.json still lacks finished cases 30 s in";
+  EXPECT_TRUE(finished());
 }
 
 TEST(Signals, AKilledRunTakesItsWorkerWithIt) {
