@@ -10,8 +10,10 @@ add_executable(oracle_tests
   oracle/fast_path_test.cpp
   oracle/linear_test.cpp
   oracle/parameterization_test.cpp
-  oracle/scene_test.cpp)
-target_link_libraries(oracle_tests PRIVATE envmap_harness fmt::fmt GTest::gtest_main)
+  oracle/scene_test.cpp
+  oracle/position_test.cpp)
+target_link_libraries(oracle_tests PRIVATE envmap_harness envmap_results fmt::fmt
+  GTest::gtest_main)
 target_include_directories(oracle_tests PRIVATE .)
 target_compile_definitions(oracle_tests PRIVATE
   ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"

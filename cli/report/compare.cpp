@@ -179,6 +179,11 @@ Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string
     if (b.at("digest") != digest)
       moved.push_back(
           fmt::format("readback digest {} -> {}", b.at("digest").get<std::string>(), digest));
+    // Legal, so no regression by itself: noted, since the samples' bits then depend on where
+    // they sat (the suite keeps its batch layout fixed, so the digest stays comparable).
+    if (c.result.positionDependent > 0)
+      moved.push_back(fmt::format("{} samples position-dependent (a quality warning)",
+                                  c.result.positionDependent));
     std::string detail;
     for (const std::string& m : moved) detail += (detail.empty() ? "" : "; ") + m;
     cmp.cases.push_back({id, moved.empty() ? "unchanged" : "changed", detail});

@@ -112,7 +112,12 @@ std::string CaseRecord::id() const {
 std::string statusOf(const CaseResult& r) {
   if (r.count(Verdict::Fail) > 0) return "fail";
   if (r.nondeterministic > 0) return "nondeterministic";
-  if (r.positionDependent > 0) return "position-dependent";
+  // The same input giving other bits at another batch position is legal (GLSL 4.60 §4.8: "In
+  // general, such variance ... is allowed"; neither API ties a lookup's rounding to other
+  // invocations): a quality warning, reported with its evidence. Where the shader declared
+  // the computation `precise` (§4.8.2), it is a failure.
+  if (r.positionDependent > 0)
+    return declaresPrecise(r.setup.method) ? "position-dependent" : "quality-warning";
   return r.count(Verdict::QualityWarning) > 0 ? "quality-warning" : "pass";
 }
 

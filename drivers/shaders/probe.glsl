@@ -103,6 +103,11 @@ vec3 refractBy(vec3 I, vec3 N, float eta) {
   float d = dot(N, I);
   float k = 1.0 - eta * eta * (1.0 - d * d);
   return k < 0.0 ? vec3(0.0) : eta * I - (eta * d + sqrt(k)) * N;
+#elif defined(METHOD_EXPLICIT_PRECISE)
+  precise float d = dot(N, I);
+  precise float k = 1.0 - eta * eta * (1.0 - d * d);
+  precise vec3 t = k < 0.0 ? vec3(0.0) : eta * I - (eta * d + sqrt(max(k, 0.0))) * N;
+  return t;
 #elif defined(METHOD_HECKBERT)
   float c1 = -dot(N, I);
   float k = 1.0 - eta * eta * (1.0 - c1 * c1);

@@ -62,9 +62,10 @@ bool methodApplies(ProbeKind k, Method m) {
     case Method::Explicit:
       return k == ProbeKind::Reflect || k == ProbeKind::Refract;
     case Method::Seed:
-    case Method::ExplicitPrecise:
     case Method::SeedPrecise:
       return k == ProbeKind::Reflect;
+    case Method::ExplicitPrecise:
+      return k == ProbeKind::Reflect || k == ProbeKind::Refract;
     case Method::Heckbert:
       return k == ProbeKind::Refract;
     case Method::Mediump:
@@ -102,6 +103,10 @@ std::optional<MapTexel> decodeMapTexel(const glm::vec4& v, const MapLayout& m) {
   if (!isIndex(v.x, m.layers) || !isIndex(v.y, m.width) || !isIndex(v.z, m.height) || v.w != 1.0f)
     return std::nullopt;
   return MapTexel{int(v.x), int(v.y), int(v.z)};
+}
+
+bool declaresPrecise(Method m) {
+  return m == Method::ExplicitPrecise || m == Method::SeedPrecise;
 }
 
 std::vector<std::string> probeNames() {

@@ -65,8 +65,8 @@ class HardCaseTest : public testing::TestWithParam<std::tuple<std::string, size_
     }
   }
 
-  // The same inputs give the same bits: run again and in reverse order; fragment against
-  // compute is only reported (they are different shaders).
+  // The same inputs give the same bits when run again; in reverse order and fragment against
+  // compute are only reported (position dependence is legal; they are different shaders).
   void determinism() {
     ProbeSetup setup = spec_->setup;
     const CaseInputs in = spec_->inputs();
@@ -92,8 +92,12 @@ class HardCaseTest : public testing::TestWithParam<std::tuple<std::string, size_
     std::vector<glm::vec4> reversed;
     for (size_t s = n; s-- > 0;)
       reversed.insert(reversed.end(), &in.inputs[s * inPer], &in.inputs[s * inPer] + inPer);
-    EXPECT_EQ(differing(first, run(Stage::Fragment, reversed), true), 0u)
-        << "results depend on the sample's position in the batch";
+    // Another position giving other bits is legal (GLSL 4.60 §4.8; cases.hpp): reported, and
+    // each sample is judged at every position by runCase above.
+    const size_t moved = differing(first, run(Stage::Fragment, reversed), true);
+    std::cout << spec_->name << ": " << moved << " of " << n
+              << " samples position-dependent (reverse order)\n";
+    RecordProperty("position_dependent", std::to_string(moved));
     const size_t stages = differing(first, run(Stage::Compute, in.inputs), false);
     std::cout << spec_->name << ": fragment and compute differ in " << stages << " of " << n
               << " samples\n";

@@ -1,5 +1,6 @@
 #include "cases.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -65,8 +66,10 @@ void record(const Repetition& rep, CaseResult& r) {
                                   rep.nondeterministic, rep.samples));
   else if (rep.positionDependent)
     r.notes.push_back(fmt::format(
-        "POSITION-DEPENDENT: {} of {} samples changed when run in reverse order (the same bits "
-        "came back when run again in the same order)",
+        "position-dependent: {} of {} samples came back with other bits at another position in "
+        "the batch (in reverse order, or the same input elsewhere in it), the same bits when run "
+        "again in the same order; legal (GLSL 4.60 §4.8) unless the shader declares it precise "
+        "(§4.8.2); each sample is judged at every position it was seen",
         rep.positionDependent, rep.samples));
   else
     r.notes.push_back(fmt::format(
@@ -78,20 +81,55 @@ std::string vec4Text(const glm::vec4& v) {
   return fmt::format("({:.9g}, {:.9g}, {:.9g}, {:.9g})", v.x, v.y, v.z, v.w);
 }
 
-// Samples whose output bits differ between `a` and `b`, the first few described as evidence.
+std::string outputText(std::span<const glm::vec4> out, size_t sample, size_t per) {
+  std::string text;
+  for (size_t k = 0; k < per; ++k) text += vec4Text(out[sample * per + k]);
+  return text;
+}
+
+bool sameBits(std::span<const glm::vec4> a, size_t i, std::span<const glm::vec4> b, size_t j,
+              size_t per) {
+  return std::memcmp(&a[i * per], &b[j * per], per * sizeof(glm::vec4)) == 0;
+}
+
+// Samples whose output bits differ between run `a` and run `b` (sample s sat at position s in
+// `a` and at position(s) in `b`), flagged; the first few described as evidence.
+template <typename Position>
 uint64_t differing(const ProbeSetup& setup, std::span<const glm::vec4> in,
-                   std::span<const glm::vec4> a, std::span<const glm::vec4> b, const char* what,
+                   std::span<const glm::vec4> a, std::span<const glm::vec4> b, Position position,
+                   const char* what, std::vector<bool>& flagged,
                    std::vector<std::string>& evidence) {
   const size_t inPer = inputVec4s(setup.kind), outPer = outputVec4s(setup.kind);
   uint64_t n = 0;
   for (size_t s = 0; s < a.size() / outPer; ++s) {
-    if (std::memcmp(&a[s * outPer], &b[s * outPer], outPer * sizeof(glm::vec4)) == 0) continue;
+    if (sameBits(a, s, b, s, outPer)) continue;
+    flagged[s] = true;
     if (++n > 4) continue;
-    std::string got, again;
-    for (size_t k = 0; k < outPer; ++k)
-      got += vec4Text(a[s * outPer + k]), again += vec4Text(b[s * outPer + k]);
-    evidence.push_back(fmt::format("sample {} (input {}): {} first, {} {}", s,
-                                   vec4Text(in[s * inPer]), got, again, what));
+    evidence.push_back(fmt::format("sample {} (input {}): {} at position {}, {} at position {} {}",
+                                   s, vec4Text(in[s * inPer]), outputText(a, s, outPer), s,
+                                   outputText(b, s, outPer), position(s), what));
+  }
+  return n;
+}
+
+// Samples whose input bits equal an earlier sample's in the same batch and whose output bits do
+// not (the same input at two positions of one run), flagged; the first few as evidence.
+uint64_t differingTwins(const ProbeSetup& setup, std::span<const glm::vec4> in,
+                        std::span<const glm::vec4> out, std::vector<bool>& flagged,
+                        std::vector<std::string>& evidence) {
+  const size_t inPer = inputVec4s(setup.kind), outPer = outputVec4s(setup.kind);
+  std::map<std::string, size_t> first;  // input bits -> the first sample with them
+  uint64_t n = 0;
+  for (size_t s = 0; s < in.size() / inPer; ++s) {
+    const std::string bits(reinterpret_cast<const char*>(&in[s * inPer]),
+                           inPer * sizeof(glm::vec4));
+    const auto [at, fresh] = first.emplace(bits, s);
+    if (fresh || sameBits(out, at->second, out, s, outPer)) continue;
+    flagged[s] = true;
+    if (++n > 4) continue;
+    evidence.push_back(fmt::format("input {}: {} at position {}, {} at position {} of one batch",
+                                   vec4Text(in[s * inPer]), outputText(out, at->second, outPer),
+                                   at->second, outputText(out, s, outPer), s));
   }
   return n;
 }
@@ -112,14 +150,19 @@ Repetition checkRepetition(Driver& driver, const ProbeSetup& setup, std::span<co
   Repetition r;
   r.samples = samples;
   std::vector<std::string> moved;
-  const uint64_t changed = differing(setup, in, out, back, "in reverse order", moved);
-  if (changed == 0) return r;
+  std::vector<bool> flagged(samples, false), unused(samples, false);
+  const uint64_t changed = differing(
+      setup, in, out, back, [&](size_t s) { return samples - 1 - s; }, "in reverse order", flagged,
+      moved);
+  const uint64_t twins = differingTwins(setup, in, out, flagged, moved);
+  if (changed == 0 && twins == 0) return r;
   // Something moved: the same order again tells nondeterminism from position dependence.
   std::vector<glm::vec4> again(out.size());
   driver.run(setup, in, again);
-  r.nondeterministic = differing(setup, in, out, again, "run again", r.evidence);
+  r.nondeterministic = differing(
+      setup, in, out, again, [](size_t s) { return s; }, "run again", unused, r.evidence);
   if (r.nondeterministic == 0) {
-    r.positionDependent = changed;
+    r.positionDependent = uint64_t(std::count(flagged.begin(), flagged.end(), true));
     r.evidence = std::move(moved);
   }
   return r;

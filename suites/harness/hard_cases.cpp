@@ -474,6 +474,47 @@ CaseInputs foldSweep() {
   return b.done();
 }
 
+// Every exact tie between faces, nudged 1 .. 4 ULPs in one component, either way: the 8 corners
+// (|x| = |y| = |z|) and the 12 edges (two major components equal, the third 0 or a fraction),
+// at magnitudes 1 and 7 (the direction (0, -7, 7) nudged to y = -7.0000005 is where llvmpipe's
+// LINEAR came back with other bits at other batch positions). Each direction is placed at four
+// positions of the batch, starting at 0, 5, 10 and 3 modulo 16, so results that depend on the
+// lane, the quad or the SIMD group show up; random directions fill the gaps.
+CaseInputs nearTies() {
+  std::vector<glm::vec4> ties;
+  for (float m : {7.0f, 1.0f}) {
+    for (int sx = 0; sx < 2; ++sx)  // corners
+      for (int sy = 0; sy < 2; ++sy)
+        for (int sz = 0; sz < 2; ++sz) {
+          const glm::vec4 corner(sx ? -m : m, sy ? -m : m, sz ? -m : m, 0.0f);
+          for (int axis = 0; axis < 3; ++axis)
+            for (int k : {-4, -3, -2, -1, 1, 2, 3, 4}) {
+              glm::vec4 v = corner;
+              v[axis] = stepUlps(v[axis], k);
+              ties.push_back(v);
+            }
+        }
+    forEdges([&](int a, int b, int c, double sa, double sb, double t) {
+      if (t != 0.0 && t != 0.41) return;
+      glm::vec4 edge(0.0f);
+      edge[a] = float(sa * m), edge[b] = float(sb * m), edge[c] = float(t * m);
+      for (int axis : {a, b})
+        for (int k : {-4, -3, -2, -1, 1, 2, 3, 4}) {
+          glm::vec4 v = edge;
+          v[axis] = stepUlps(v[axis], k);
+          ties.push_back(v);
+        }
+    });
+  }
+  Builder out(1);
+  uint64_t filler = 0;
+  for (size_t residue : {0, 5, 10, 3}) {
+    while (out.samples() % 16 != residue) out.add(vec(randomUnit(12000 + filler++)));
+    for (const glm::vec4& v : ties) out.add(v);
+  }
+  return out.done();
+}
+
 CaseSpec spec(std::string name, ProbeKind kind, int size, std::string what,
               std::function<CaseInputs()> inputs, std::string distanceUnit = "",
               bool seamless = true) {
@@ -534,6 +575,10 @@ std::vector<CaseSpec> hardCases() {
                          m.what, m.inputs, "radians from the failure point"));
     cases.back().setup.method = m.method;
   }
+  cases.push_back(spec("lookup/near-ties", K::Lookup, 64,
+                       "1 .. 4 ULPs from every exact corner and edge tie, each at 4 batch "
+                       "positions",
+                       nearTies));
   cases.push_back(spec("lookup/undefined", K::Lookup, 64,
                        "zero vectors (every sign), NaN and Inf components, all-denormal",
                        undefinedDirections));
@@ -592,6 +637,10 @@ std::vector<CaseSpec> hardCases() {
     cases.push_back(spec(p + "exact-corners-edges", K::Linear, 8,
                          "the 8 exact cube corners and 12 exact edge midpoints",
                          exactCornersAndEdges, "", seamless));
+    cases.push_back(spec(p + "near-ties", K::Linear, 8,
+                         "1 .. 4 ULPs from every exact corner and edge tie, each at 4 batch "
+                         "positions",
+                         nearTies, "", seamless));
   }
   cases.push_back(spec("linear-corners/exact-corners-edges", K::LinearCorners, 2,
                        "the 8 exact cube corners (three equal texels: the result must equal "

@@ -92,6 +92,11 @@ struct BadInput {
   std::string env = "";
 };
 
+// ctest's names show the row's name, not the struct's bytes.
+void PrintTo(const BadInput& b, std::ostream* os) {
+  *os << b.name;
+}
+
 class Hostile : public testing::TestWithParam<BadInput> {};
 
 TEST_P(Hostile, OneLineNamingTheProblemAndNothingWritten) {

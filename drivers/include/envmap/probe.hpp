@@ -67,6 +67,10 @@ std::string_view methodName(Method m);
 std::optional<Method> methodFromName(std::string_view name);
 // Whether `m` is a way of writing probe `k` (builtin is every probe's).
 bool methodApplies(ProbeKind k, Method m);
+// Whether `m`'s shader declares its result `precise` (explicit-precise, seed-precise): GLSL
+// 4.60 §4.8.2 then asks for the operations "in their stated order and with operator
+// consistency", so the same inputs must give the same bits wherever they sit in a batch.
+bool declaresPrecise(Method m);
 // The parameterization a lookup method samples, or nothing for the cube map.
 std::optional<Parameterization> parameterizationOf(Method m);
 
