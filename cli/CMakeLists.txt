@@ -2,7 +2,7 @@ add_subdirectory(report)
 
 # What the command line reads (input lines, expectations and flakes), a library of its own so
 # that the fuzz targets (suites/fuzz/) test the same code.
-add_library(envmap_cli_inputs STATIC input.cpp expectations.cpp)
+add_library(envmap_cli_inputs STATIC input.cpp expectations.cpp readbacks.cpp)
 target_include_directories(envmap_cli_inputs PUBLIC .)
 target_link_libraries(envmap_cli_inputs PUBLIC envmap_drivers PkgConfig::RE2 PRIVATE fmt::fmt)
 

@@ -9,6 +9,7 @@
 #include "envmap/driver.hpp"
 #include "input.hpp"
 #include "options.hpp"
+#include "readbacks.hpp"
 
 namespace envmap::cli {
 namespace {
@@ -80,17 +81,6 @@ void runProbe(const Options& opt) {
 }
 
 }  // namespace
-
-std::string probeCsvHeader(ProbeKind kind) {
-  const int columns = inputColumns(kind);
-  std::string h = columns == 3 ? "x,y,z" : "ix,iy,iz,nx,ny,nz";
-  if (columns == 7) h += ",eta";
-  if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";
-  if (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) h += ",tx,ty,tz";
-  if (filtersLinear(kind)) return h + ",r,g,b,a";
-  if (samplesCube(kind)) h += ",face,i,j";
-  return h;
-}
 
 void addProbeCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();

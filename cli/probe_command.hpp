@@ -16,11 +16,6 @@ struct NotSupported : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The CSV `probe` prints and `judge` reads: the input columns, then what came back (the
-// vector rx,ry,rz or tx,ty,tz; the texel face,i,j, "none,," for a value the cube map does not
-// hold; LINEAR's blend r,g,b,a). The header line, without its newline:
-std::string probeCsvHeader(ProbeKind kind);
-
 void addProbeCommand(CLI::App& app);
 
 }  // namespace envmap::cli

@@ -1,14 +1,15 @@
 # libFuzzer targets, in the sanitizer configuration with clang: the input-line parser, the
-# expectations and flakes loader, the results and baseline readers. Each ctest (label fuzz)
+# expectations and flakes loader, the results and baseline readers, judge's CSV reader and
+# scene's options. Each ctest (label fuzz)
 # fuzzes for ENVMAP_FUZZ_SECONDS from its committed seed corpus (corpus/<target>/); what it
 # finds goes to a scratch folder in the build tree, never into the committed corpus.
 set(ENVMAP_FUZZ_SECONDS 20 CACHE STRING "seconds each fuzz test runs")
-foreach(target input_lines expectations results baseline)
+foreach(target input_lines expectations results baseline readbacks scene_options)
   add_executable(fuzz_${target} ${target}.cpp)
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_${target} PRIVATE envmap_cli_inputs envmap_results
-    nlohmann_json::nlohmann_json)
+    nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
   set(scratch ${CMAKE_CURRENT_BINARY_DIR}/found_${target})
   add_test(NAME fuzz.${target}
     COMMAND sh -c "mkdir -p '${scratch}' && exec '$<TARGET_FILE:fuzz_${target}>' \
