@@ -4,6 +4,7 @@
 // and still write its outputs; a killed parent takes its worker with it.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -413,6 +414,51 @@ TEST(HostileFiles, MergeKeepsTheScenes) {
     if (!s.at("images").get<std::string>().empty())
       EXPECT_TRUE(fs::exists(out / (s.at("images").get<std::string>() + "-frame.ppm")))
           << s.at("images");
+}
+
+// A small file system of our own (a tmpfs, as root), unmounted when done; skips where none can
+// be mounted.
+struct SmallDisk {
+  fs::path root;
+  bool mounted = false;
+  SmallDisk(const std::string& name, unsigned long flags) : root(dir() / name) {
+    fs::create_directories(root);
+    mounted = mount("tmpfs", root.c_str(), "tmpfs", flags, "size=4k") == 0;
+  }
+  ~SmallDisk() {
+    if (mounted) umount2(root.c_str(), MNT_DETACH);
+  }
+};
+
+// A full disk: the error names the file and the OS's reason, exit 1, no temporary left.
+TEST(HostileFiles, AFullDiskIsADiskErrorAndLeavesNothingHalfWritten) {
+  SmallDisk disk("full-disk", 0);
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a 4 KiB tmpfs here (needs root)";
+  const test::CliRun r =
+      runCli(fmt::format("run --driver gl-osmesa --no-methods --no-scenes --filter 'lookup/*' "
+                         "--out {}",
+                         quoted(disk.root / "out")));
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("envmap-conform: disk error: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  for (const auto& e : fs::recursive_directory_iterator(disk.root))
+    EXPECT_NE(e.path().extension(), ".tmp") << "left behind: " << e.path();
+}
+
+// A read-only folder for bench --json: refused before the bench runs, with the reason.
+TEST(HostileFiles, AReadOnlyFolderIsRefusedBeforeAnyWork) {
+  SmallDisk disk("read-only", MS_RDONLY);
+  if (!disk.mounted) GTEST_SKIP() << "cannot mount a read-only tmpfs here (needs root)";
+  const auto start = std::chrono::steady_clock::now();
+  const test::CliRun r =
+      runCli(fmt::format("bench --driver gl-osmesa --samples 1024 --repeats 1 --json {}",
+                         quoted(disk.root / "b.json")));
+  EXPECT_EQ(r.status, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("cannot write in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Read-only file system"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << "nothing benched: " << r.out;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
 
 // A byte-order mark before the first expectation does not hide it.
