@@ -52,6 +52,11 @@ const ProbeCase kProbes[] = {
     {"lookup_rgba8", ProbeKind::Lookup, 256, Method::Builtin, TexelFormat::Rgba8},
 };
 
+// ctest's names show the probe case by its name, not as bytes.
+void PrintTo(const ProbeCase& c, std::ostream* os) {
+  *os << c.name;
+}
+
 using Param = std::tuple<std::string, ProbeCase, Stage>;
 
 class DriverProbeTest : public testing::TestWithParam<Param> {

@@ -4,11 +4,25 @@
 #pragma once
 
 #include <map>
+#include <ostream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "envmap/driver.hpp"
+
+namespace envmap {
+
+// ctest's names show a probe setup and a stage by name, not as bytes.
+inline void PrintTo(const ProbeSetup& s, std::ostream* os) {
+  *os << probeName(s.kind) << "/" << methodName(s.method) << "/" << s.faceSize << "/"
+      << formatName(s.format) << (s.seamless ? "" : "/non-seamless");
+}
+inline void PrintTo(Stage s, std::ostream* os) {
+  *os << stageName(s);
+}
+
+}  // namespace envmap
 
 namespace envmap::test {
 

@@ -11,6 +11,12 @@
 #include "envmap/parameterization.hpp"
 
 namespace envmap {
+
+// ctest's names show a parameterization by its name, not as a byte.
+void PrintTo(Parameterization p, std::ostream* os) {
+  *os << parameterizationName(p);
+}
+
 namespace {
 
 constexpr Parameterization kAll[] = {Parameterization::Sphere, Parameterization::Equirect,
