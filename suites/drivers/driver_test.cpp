@@ -4,6 +4,7 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <span>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -124,12 +125,24 @@ void DriverProbeTest::withinTheSpec() {
   }
 }
 
-// A sample's result depends on nothing but its inputs: not on the batch size, nor on its
-// position in the batch, nor on crossing from one draw or dispatch chunk into the next.
+// A sample's result does not depend on the harness: moved across a chunk boundary or run in a
+// batch of one, it is still judged within the spec (a chunk written at the wrong offset would
+// fail here). Other bits at another position are legal (GLSL 4.60 §4.8; cases.hpp): counted
+// and reported, not failed.
 void DriverProbeTest::independentOfBatch() {
   const size_t n = 4096, per = inputVec4s(setup_.kind), outPer = outputVec4s(setup_.kind);
   const std::vector<glm::vec4> in = inputs(n, 77);
   const std::vector<glm::vec4> alone = run(in);
+  const JudgeOptions judge = JudgeOptions::forDriver(driver_->identity()).forSetup(setup_);
+  size_t moved = 0;
+  auto check = [&](std::span<const glm::vec4> ins, std::span<const glm::vec4> outs, size_t first,
+                   const char* where) {
+    const CaseResult r = judgeCase(setup_, ins, outs, judge);
+    EXPECT_EQ(r.count(Verdict::Fail), 0u) << where << ": " << r.report();
+    for (size_t s = 0; s < ins.size() / per; ++s)
+      moved += std::memcmp(&outs[s * outPer], &alone[(first + s) * outPer],
+                           outPer * sizeof(glm::vec4)) != 0;
+  };
 
   // The same samples at the end of a batch that straddles the first chunk boundary.
   const size_t lead = kChunkSamples - n / 2;
@@ -139,16 +152,15 @@ void DriverProbeTest::independentOfBatch() {
     big.insert(big.end(), &in[(s % n) * per], &in[(s % n) * per] + per);
   big.insert(big.end(), in.begin(), in.end());
   const std::vector<glm::vec4> bigOut = run(big);
-  EXPECT_EQ(std::memcmp(&bigOut[lead * outPer], alone.data(), alone.size() * sizeof(glm::vec4)), 0)
-      << "results changed when the samples moved across a chunk boundary";
+  check(in, std::span(bigOut).subspan(lead * outPer), 0, "across a chunk boundary");
 
   // One at a time.
   for (size_t s = 0; s < 8; ++s) {
     const std::vector<glm::vec4> one(&in[s * per], &in[s * per] + per);
-    const std::vector<glm::vec4> got = run(one);
-    EXPECT_EQ(std::memcmp(got.data(), &alone[s * outPer], outPer * sizeof(glm::vec4)), 0)
-        << "sample " << s << " changed in a batch of one";
+    check(one, run(one), s, "in a batch of one");
   }
+  std::cout << moved << " of " << n + 8 << " moved samples came back with other bits\n";
+  RecordProperty("position_dependent", std::to_string(moved));
 }
 
 // 4M + 1 samples in one run(): the driver splits them into chunks of kChunkSamples, so its
