@@ -86,6 +86,20 @@ void checkBaselineCases(const nlohmann::json& baseline, const std::string& file)
     for (const char* key : {"id", "status", "digest"})
       if (!c.contains(key) || !c.at(key).is_string())
         throw bad(k, fmt::format("'{}' is not a string", key));
+    // What identifies the case's setup: each a value the suite knows.
+    auto name = [&](const char* key, auto fromName) {
+      if (!c.contains(key) || !c.at(key).is_string() || !fromName(c.at(key).get<std::string>()))
+        throw bad(k, fmt::format("'{}' is {}, not a known name", key,
+                                 c.contains(key) ? c.at(key).dump().substr(0, 40) : "missing"));
+    };
+    name("probe", probeFromName);
+    name("stage", stageFromName);
+    name("method", methodFromName);
+    if (!c.contains("face_size") || !c.at("face_size").is_number_unsigned() ||
+        c.at("face_size").get<uint64_t>() < 1 || c.at("face_size").get<uint64_t>() > (1u << 14))
+      throw bad(k, "'face_size' is not a whole number in 1..16384");
+    if (!c.contains("seamless") || !c.at("seamless").is_boolean())
+      throw bad(k, "'seamless' is not true or false");
     if (!c.contains("samples") || !c.at("samples").is_number_unsigned())
       throw bad(k, "'samples' is not a whole number >= 0");
     if (!c.contains("counts") || !c.at("counts").is_object())
@@ -156,6 +170,11 @@ Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string
       continue;
     }
     std::vector<std::string> moved;
+    // The same id with another setup: the case was redefined, so its numbers say little.
+    const nlohmann::json now = caseToJson(c);
+    for (const char* key : {"probe", "stage", "method", "face_size", "seamless"})
+      if (b.at(key) != now.at(key))
+        moved.push_back(fmt::format("{} {} -> {}", key, b.at(key).dump(), now.at(key).dump()));
     if (was != c.status) moved.push_back(fmt::format("status {} -> {}", was, c.status));
     if (b.at("samples").get<uint64_t>() != c.result.samples)
       moved.push_back(

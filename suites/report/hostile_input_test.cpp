@@ -84,6 +84,14 @@ std::string writeSceneResults(const std::string& name, const std::function<void(
   return writeJson(name, test::readJson(sceneRun() / "results.json"), change);
 }
 
+// compare against gl-osmesa's golden, altered by `change`, written as <name>.json.
+std::string compareWithAltered(const std::string& name, const std::function<void(json&)>& change) {
+  const std::string baseline =
+      writeJson(name, test::readJson(fs::path(ENVMAP_GOLDENS) / "gl-osmesa.json"), change);
+  return fmt::format("compare --baseline '{}' {}", baseline,
+                     writeResults(name + "-run", [](json&) {}));
+}
+
 struct BadInput {
   std::string name;
   std::function<std::string()> args;  // the command line, made when the test runs
@@ -178,14 +186,26 @@ const std::vector<BadInput> kBad = {
     // Baselines too.
     {"baseline-negative",
      [] {
-       std::ifstream in(fs::path(ENVMAP_GOLDENS) / "gl-osmesa.json");
-       json b = json::parse(in);
-       b["cases"][0]["alternatives"] = json::array({-1});
-       std::ofstream(dir() / "neg.json") << b.dump();
-       return fmt::format("compare --baseline {} {}", quoted(dir() / "neg.json"),
-                          writeResults("cmp2", [](json&) {}));
+       return compareWithAltered(
+           "neg", [](json& b) { b["cases"][0]["alternatives"] = json::array({-1}); });
      },
      "alternative -1 is not a sample index"},
+    {"baseline-probe",
+     [] {
+       return compareWithAltered("base-probe", [](json& b) { b["cases"][0]["probe"] = "nosuch"; });
+     },
+     "cases[0]: 'probe' is \"nosuch\", not a known name"},
+    {"baseline-face-size",
+     [] {
+       return compareWithAltered("base-face-size", [](json& b) { b["cases"][1]["face_size"] = 0; });
+     },
+     "cases[1]: 'face_size' is not a whole number in 1..16384"},
+    {"baseline-seamless",
+     [] {
+       return compareWithAltered("base-seamless",
+                                 [](json& b) { b["cases"][2]["seamless"] = "yes"; });
+     },
+     "cases[2]: 'seamless' is not true or false"},
     {"baseline-not-json",
      [] {
        std::ofstream(dir() / "broken.json") << "{ not json";
@@ -398,6 +418,25 @@ TEST(HostileFiles, ABudgetOfZeroStillRendersTheReport) {
   EXPECT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_TRUE(fs::exists(out / "report.html")) << r.err;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 60.0);
+}
+
+// A baseline case whose id matches but whose setup does not is named as changed, field by field.
+TEST(HostileFiles, ARedefinedCaseIsNotedInTheComparison) {
+  const std::string from = writeResults("redefined-run", [](json&) {});
+  const fs::path baseline = dir() / "redefined-baseline.json";
+  const test::CliRun rec =
+      runCli(fmt::format("baseline record --driver gl-osmesa --from {} --out {}",
+                         quoted(fs::path(from)), quoted(baseline)));
+  ASSERT_EQ(rec.status, 0) << rec.err;
+  json b = test::readJson(baseline);
+  b["cases"][0]["face_size"] = b["cases"][0]["face_size"].get<int>() + 1;
+  std::ofstream(baseline) << b.dump();
+  const test::CliRun cmp =
+      runCli(fmt::format("compare --baseline {} {}", quoted(baseline), quoted(fs::path(from))));
+  EXPECT_EQ(cmp.status, 0) << cmp.out << cmp.err;  // changed, not regressed
+  EXPECT_NE(cmp.out.find("changed " + b["cases"][0]["id"].get<std::string>() + ": face_size "),
+            std::string::npos)
+      << cmp.out;
 }
 
 // merge keeps every scene, and its images.
