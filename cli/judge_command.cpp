@@ -1,8 +1,6 @@
 #include "judge_command.hpp"
 
-#include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>

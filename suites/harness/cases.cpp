@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <numeric>
 #include <thread>
 
 #include <fmt/format.h>
@@ -113,25 +114,38 @@ uint64_t differing(const ProbeSetup& setup, std::span<const glm::vec4> in,
 }
 
 // Samples whose input bits equal an earlier sample's in the same batch and whose output bits do
-// not (the same input at two positions of one run), flagged; the first few as evidence.
+// not (the same input at two positions of one run), flagged; the first few as evidence. The
+// samples are sorted by their input bits (stable: each group's first is its earliest sample),
+// so nothing is allocated per sample.
 uint64_t differingTwins(const ProbeSetup& setup, std::span<const glm::vec4> in,
                         std::span<const glm::vec4> out, std::vector<bool>& flagged,
                         std::vector<std::string>& evidence) {
   const size_t inPer = inputVec4s(setup.kind), outPer = outputVec4s(setup.kind);
-  std::map<std::string, size_t> first;  // input bits -> the first sample with them
-  uint64_t n = 0;
-  for (size_t s = 0; s < in.size() / inPer; ++s) {
-    const std::string bits(reinterpret_cast<const char*>(&in[s * inPer]),
-                           inPer * sizeof(glm::vec4));
-    const auto [at, fresh] = first.emplace(bits, s);
-    if (fresh || sameBits(out, at->second, out, s, outPer)) continue;
-    flagged[s] = true;
-    if (++n > 4) continue;
-    evidence.push_back(fmt::format("input {}: {} at position {}, {} at position {} of one batch",
-                                   vec4Text(in[s * inPer]), outputText(out, at->second, outPer),
-                                   at->second, outputText(out, s, outPer), s));
+  const size_t bytes = inPer * sizeof(glm::vec4);
+  std::vector<size_t> order(in.size() / inPer);
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return std::memcmp(&in[a * inPer], &in[b * inPer], bytes) < 0;
+  });
+  std::vector<std::pair<size_t, size_t>> twins;  // (sample, the earliest with its input)
+  for (size_t k = 1, first = order.empty() ? 0 : order[0]; k < order.size(); ++k) {
+    const size_t s = order[k];
+    if (std::memcmp(&in[s * inPer], &in[first * inPer], bytes) != 0) {
+      first = s;
+      continue;
+    }
+    if (!sameBits(out, first, out, s, outPer)) twins.emplace_back(s, first);
   }
-  return n;
+  std::sort(twins.begin(), twins.end());  // evidence in sample order
+  for (size_t k = 0; k < twins.size(); ++k) {
+    const auto [s, first] = twins[k];
+    flagged[s] = true;
+    if (k < 4)
+      evidence.push_back(fmt::format("input {}: {} at position {}, {} at position {} of one batch",
+                                     vec4Text(in[s * inPer]), outputText(out, first, outPer), first,
+                                     outputText(out, s, outPer), s));
+  }
+  return twins.size();
 }
 
 }  // namespace
