@@ -8,6 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra -fno-math-errno)  # sqrt() as one instruction, no errno
+# The suite's version, as --version, results.json and the report state it.
+add_compile_definitions(ENVMAP_VERSION="${PROJECT_VERSION}")
 
 # The sanitizer configuration (ci/test --sanitize): AddressSanitizer and UndefinedBehavior-
 # Sanitizer on every target, and with clang the libFuzzer targets (suites/fuzz/).

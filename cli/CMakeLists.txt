@@ -4,7 +4,7 @@ add_subdirectory(report)
 # that the fuzz targets (suites/fuzz/) test the same code.
 add_library(envmap_cli_inputs STATIC input.cpp expectations.cpp readbacks.cpp)
 target_include_directories(envmap_cli_inputs PUBLIC .)
-target_link_libraries(envmap_cli_inputs PUBLIC envmap_drivers PkgConfig::RE2 PRIVATE fmt::fmt)
+target_link_libraries(envmap_cli_inputs PUBLIC envmap_drivers envmap_harness PkgConfig::RE2 PRIVATE fmt::fmt)
 
 # The envmap-conform command line, built as build/envmap-conform.
 add_executable(envmap-conform main.cpp oracle_command.cpp probe_command.cpp bench_command.cpp
@@ -16,3 +16,9 @@ add_dependencies(envmap-conform envmap-conform-report)  # run, compare and merge
 if(TARGET bare_lookup)
   add_dependencies(envmap-conform bare_lookup)  # bench's bare-program column
 endif()
+
+# Every case x stage of one driver as a GoogleTest test, for runners of GoogleTest programs.
+add_executable(envmap-conform-gtest gtest_main.cpp)
+target_link_libraries(envmap-conform-gtest PRIVATE envmap_results envmap_harness envmap_drivers
+  GTest::gtest fmt::fmt)
+set_target_properties(envmap-conform-gtest PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

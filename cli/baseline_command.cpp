@@ -37,11 +37,7 @@ auto readOrFail(Fn&& read) {
 
 void writeRun(const fs::path& dir, const RunResults& run) {
   createOutDir(dir, "--out");
-  report::writeAtomically(dir / "results.json", report::toJson(run).dump(1) + "\n");
-  report::writeAtomically(dir / "junit.xml", report::junitXml(run));
-  if (auto why = report::renderReport(dir / "results.json", dir))
-    fmt::print(stderr, "envmap-conform: no report.html: {} (results.json and junit.xml are kept)\n",
-               *why);
+  report::writeRunOutputs(dir, run);
 }
 
 struct RecordOptions {
@@ -74,7 +70,7 @@ void record(RecordOptions o) {
   // A baseline is what a driver does, not where its process died.
   size_t lost = 0;
   for (const report::CaseRecord& c : run.cases)
-    lost += c.status == "crash" || c.status == "timeout" || c.status == "not-run";
+    lost += c.status == Status::Crash || c.status == Status::Timeout || c.status == Status::NotRun;
   if (run.state != "complete" || lost > 0)
     throw RecordRefused(fmt::format(
         "{}: the run is {} with {} case(s) crashed, timed out or not run: no baseline written",
@@ -174,7 +170,8 @@ void merge(const MergeOptions& o) {
   // Each scene's images come along from its input's folder (the report converts them).
   for (const auto& [from, images] : sceneImages) {
     if (images.empty()) continue;
-    for (const char* image : {"-frame.ppm", "-oracle.ppm", "-heat.ppm"}) {
+    for (const char* image :
+         {"-frame.ppm", "-oracle.ppm", "-heat.ppm", "-frame.png", "-oracle.png", "-heat.png"}) {
       const fs::path source = from / (images + image), target = fs::path(o.out) / (images + image);
       if (!fs::exists(source)) continue;
       fs::create_directories(target.parent_path());
@@ -199,7 +196,7 @@ void addBaselineCommands(CLI::App& app) {
       "record",
       "record a driver's baseline: per case its status, counts, readback digest and alternatives");
   rec->run.drivers.resize(1);
-  r->add_option("--driver", rec->run.drivers.front(), "the driver")
+  r->add_option("--driver", rec->run.drivers.front(), driverHelp("the driver"))
       ->required()
       ->check(driverNameCheck());
   r->add_option("--out", rec->outFile, "the baseline file to write (JSON, one case per line)")

@@ -224,7 +224,7 @@ void addBenchCommand(CLI::App& app) {
   opt->stages = stages;
   CLI::App* sub = app.add_subcommand(
       "bench", "driver, oracle and harness time and verified samples/s (medians of repeats)");
-  sub->add_option("--driver", opt->drivers, "drivers (default: every available one)")
+  sub->add_option("--driver", opt->drivers, driverHelp("drivers (default: every one offered here)"))
       ->check(driverNameCheck());
   sub->add_option("--probe", opt->probes, "probes (default: all)")->check(CLI::IsMember(probes));
   sub->add_option("--stage", opt->stages, "stages (default: both)")->check(CLI::IsMember(stages));

@@ -60,9 +60,9 @@ void judgeFile(const JudgeArgs& opt) {
     }
     std::fwrite(csv.data(), 1, csv.size(), stdout);
   }
-  const std::string status = report::statusOf(result);
-  fmt::print("{}judge: {}: {} ({} samples; {})\n", opt.summary ? "" : "# ", opt.input, status,
-             result.samples, result.headline());
+  const Status status = report::statusOf(result);
+  fmt::print("{}judge: {}: {} ({} samples; {})\n", opt.summary ? "" : "# ", opt.input,
+             statusName(status), result.samples, result.headline());
   if (!opt.out.empty()) {
     report::RunResults run;
     run.state = "complete";
@@ -76,12 +76,9 @@ void judgeFile(const JudgeArgs& opt) {
     run.cases.push_back(std::move(c));
     const std::filesystem::path dir = opt.out;
     createOutDir(dir, "--out");
-    report::writeAtomically(dir / "results.json", report::toJson(run).dump(1) + "\n");
-    report::writeAtomically(dir / "junit.xml", report::junitXml(run));
-    if (auto why = report::renderReport(dir / "results.json", dir))
-      fmt::print(stderr, "envmap-conform: no report.html: {}\n", *why);
+    report::writeRunOutputs(dir, run);
   }
-  if (report::failsRun(status)) throw RunFailed(1);
+  if (failsRun(status)) throw RunFailed(1);
 }
 
 }  // namespace

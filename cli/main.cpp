@@ -1,8 +1,10 @@
 // envmap-conform: the suite's command line.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
 #include "baseline_command.hpp"
@@ -26,11 +28,26 @@ int main(int argc, char** argv) {
   envmap::cli::addBaselineCommands(app);
   envmap::cli::addJudgeCommand(app);
   envmap::cli::addSceneCommand(app);
+  app.set_version_flag("--version", std::string("envmap-conform ") + envmap::report::kSuiteVersion);
+  // No command, or one that is not a command: say so and list them (exit 2).
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
+  const std::string first = argc > 1 ? argv[1] : "";
+  if (argc == 1 ||
+      (first[0] != '-' && std::find(commands.begin(), commands.end(), first) == commands.end())) {
+    fmt::print(stderr, "envmap-conform: error: {}; the commands: {} (--help for each)\n",
+               argc == 1 ? std::string("a command is required")
+                         : fmt::format("'{}' is not a command", first.substr(0, 40)),
+               fmt::join(commands, ", "));
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     fmt::print(stderr, "envmap-conform: error: {}\n", e.what());

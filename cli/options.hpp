@@ -25,6 +25,14 @@ inline CLI::Validator driverNameCheck() {
       "DRIVER");
 }
 
+// --driver's help: every backend, and how a device is named.
+inline std::string driverHelp(const std::string& what) {
+  return fmt::format(
+      "{}: {}, each alone or as <backend>/<device> (vulkan/lavapipe, vulkan/swiftshader, "
+      "gl-egl/llvmpipe); zink is gl-egl under MESA_LOADER_DRIVER_OVERRIDE=zink",
+      what, fmt::join(driverNames(), ", "));
+}
+
 // A whole number written in decimal digits, in [lo, hi]: no sign, no exponent, no fraction,
 // nothing after it, so "-1", "1e3" and "64x" are refused rather than read as something else.
 inline CLI::Validator wholeIn(uint64_t lo, uint64_t hi) {

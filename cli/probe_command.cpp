@@ -86,7 +86,9 @@ void addProbeCommand(CLI::App& app) {
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
       "probe", "what a driver returns: run one probe on inputs given one per line");
-  sub->add_option("--driver", opt->driver, "driver to ask")->required()->check(driverNameCheck());
+  sub->add_option("--driver", opt->driver, driverHelp("the driver to ask"))
+      ->required()
+      ->check(driverNameCheck());
   sub->add_option("--probe", opt->probe, "probe kind")
       ->required()
       ->check(CLI::IsMember(probeNames()));

@@ -20,6 +20,7 @@
 
 #include <fmt/format.h>
 
+#include "case_run.hpp"
 #include "cases.hpp"
 #include "envmap/driver.hpp"
 #include "expectations.hpp"
@@ -27,6 +28,7 @@
 #include "junit.hpp"
 #include "methods.hpp"
 #include "options.hpp"
+#include "outcome.hpp"
 #include "probe_command.hpp"
 #include "render.hpp"
 #include "results.hpp"
@@ -46,27 +48,28 @@ bool matches(const std::string& glob, const std::string& name) {
   return fnmatch(glob.c_str(), name.c_str(), 0) == 0;
 }
 
-bool selected(const std::string& name, const std::vector<std::string>& filters) {
-  if (filters.empty()) return true;
-  for (const std::string& f : filters)
-    if (matches(f, name)) return true;
-  return false;
-}
-
-// A progress bar on a terminal, a line per item otherwise.
+// A progress bar on a terminal (items done of all, fails so far, samples verified per second,
+// the time left at this pace), a line per item otherwise.
 class Progress {
  public:
-  explicit Progress(size_t total) : total_(total), tty_(isatty(STDOUT_FILENO)) {}
+  explicit Progress(size_t total)
+      : total_(total), tty_(isatty(STDOUT_FILENO)), start_(std::chrono::steady_clock::now()) {}
+  void add(uint64_t samples, bool failing) { samples_ += samples, fails_ += failing; }
   void show(size_t done, const std::string& what) {
     if (!tty_) return;
-    constexpr int kWidth = 24;
+    constexpr int kWidth = 20;
     const int filled = int(kWidth * done / std::max<size_t>(1, total_));
-    fmt::print("\r[{}{}] {}/{} {:<60.60}", std::string(filled, '#'),
-               std::string(kWidth - filled, '.'), done, total_, what);
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const std::string eta =
+        done ? fmt::format("{:.0f} s left", s / double(done) * double(total_ - done)) : "";
+    fmt::print("\r[{}{}] {}/{} {} failing {:.1f}M samples/s {} | {:<40.40}",
+               std::string(filled, '#'), std::string(kWidth - filled, '.'), done, total_, fails_,
+               s > 0 ? double(samples_) / s / 1e6 : 0.0, eta, what);
     std::fflush(stdout);
   }
   void line(const std::string& text) {
-    if (tty_) fmt::print("\r{:<100}\r", "");
+    if (tty_) fmt::print("\r{:<120}\r", "");
     fmt::print("{}\n", text);
     std::fflush(stdout);
   }
@@ -74,6 +77,9 @@ class Progress {
  private:
   size_t total_;
   bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  uint64_t samples_ = 0;
+  size_t fails_ = 0;
 };
 
 std::pair<size_t, size_t> parseShard(const std::string& s) {
@@ -101,6 +107,31 @@ struct Item {
     return r.id();
   }
 };
+
+// The full names an item answers to: its own, and for the scene study every frame's (a frame's
+// name selects the whole study, which runs as one item).
+std::vector<std::string> fullNames(const Item& item, const std::string& driver,
+                                   const std::vector<std::string>& sceneLabels) {
+  if (!item.scene) return {item.id(driver)};
+  std::vector<std::string> names;
+  for (const std::string& label : sceneLabels)
+    names.push_back(report::testName(driver, "scene", label));
+  return names;
+}
+
+// A filter is a glob over an item's name ("lookup/corners", "methods/reflect/*") or over its
+// full names ("vulkan.lavapipe.lookup.corners.fragment", as results, junit and --list print).
+bool selected(const Item& item, const std::string& driver, const std::vector<std::string>& filters,
+              const std::vector<std::string>& sceneLabels) {
+  if (filters.empty()) return true;
+  const std::vector<std::string> names = fullNames(item, driver, sceneLabels);
+  for (const std::string& f : filters) {
+    if (matches(f, item.name)) return true;
+    for (const std::string& n : names)
+      if (matches(f, n)) return true;
+  }
+  return false;
+}
 
 // Test hooks, for the suite's own tests of crash, hang and flake handling; each names a glob
 // over test ids. They act in the worker, never silently: a hook leaves a note on the result.
@@ -136,8 +167,9 @@ class Worker {
     }
   }
 
-  // Starts the driver and runs items [from, end).
-  void run(const std::string& driverName, const std::vector<Item>& items, size_t from) {
+  // Starts the driver and runs items [from, end), but those `skip` marks.
+  void run(const std::string& driverName, const std::vector<Item>& items, size_t from,
+           const std::vector<bool>& skip) {
     DriverStart start = createDriver(driverName, {opt_.device});
     if (!start.driver) {
       send({{"event", "unavailable"}, {"reason", start.reason}});
@@ -147,6 +179,7 @@ class Worker {
     send({{"event", "driver"}, {"identity", report::identityToJson(driver.identity())}});
     const JudgeOptions judge = JudgeOptions::forDriver(driver.identity());
     for (size_t k = from; k < items.size(); ++k) {
+      if (skip[k]) continue;  // listed in the driver's skips: already recorded so
       const Item& item = items[k];
       const std::string id = item.id(driverName);
       send({{"event", "start"}, {"item", k}});
@@ -194,29 +227,9 @@ class Worker {
  private:
   CaseRecord judged(Driver& driver, const Item& item, const std::string& id,
                     const JudgeOptions& judge, bool firstRun) {
-    CaseRecord r;
-    r.driver = driver.identity().name;
-    r.name = item.name;
-    r.what = item.spec->what;
-    r.distanceUnit = item.spec->distanceUnit;
-    r.setup = item.setup;
-    if (auto why = driver.unsupported(item.setup)) {
-      r.status = "skipped";
-      r.reason = *why;
-      return r;
-    }
-    try {
-      r.result = runCase(driver, *item.spec, item.setup.stage, judge, opt_.seed);
-      r.status = report::statusOf(r.result);
-      if (item.spec->characterize)  // undefined inputs: never failed, flagged if not deterministic
-        r.status =
-            r.result.nondeterministic || r.result.positionDependent ? "quality-warning" : "pass";
-    } catch (const DriverError& e) {
-      r.status = "fail";
-      r.reason = fmt::format("driver error: {}", e.what());
-    }
+    CaseRecord r = report::runCaseRecord(driver, *item.spec, item.setup, judge, opt_.seed);
     if (injected("ENVMAP_INJECT_FAIL", id) || (firstRun && injected("ENVMAP_INJECT_FLAKE", id))) {
-      r.status = "fail";
+      r.status = Status::Fail;
       r.result.notes.push_back("failure injected by a test hook (ENVMAP_INJECT_FAIL / _FLAKE)");
     }
     return r;
@@ -226,13 +239,13 @@ class Worker {
   CaseRecord runItem(Driver& driver, const Item& item, const std::string& id,
                      const JudgeOptions& judge) {
     CaseRecord r = judged(driver, item, id, judge, true);
-    if (r.status == "fail" && !expect_.expected.contains(id)) {
+    if (r.status == Status::Fail && !expect_.expected.contains(id)) {
       CaseRecord again = judged(driver, item, id, judge, false);
-      if (again.status != "fail") {
-        again.status = "flake";
-        again.result.notes.push_back(
-            fmt::format("failed, then {} when run again{}", report::statusOf(again.result),
-                        expect_.knownFlake(id) ? ": a known flake" : ": a new flake"));
+      if (again.status != Status::Fail) {
+        again.status = Status::Flake;
+        again.result.notes.push_back(fmt::format(
+            "failed, then {} when run again{}", statusName(report::statusOf(again.result)),
+            expect_.knownFlake(id) ? ": a known flake" : ": a new flake"));
         return again;
       }
     }
@@ -339,10 +352,20 @@ std::vector<DriverOffer> discoverDrivers() {
 }  // namespace
 
 int runAll(const Options& opt) {
-  const std::pair<size_t, size_t> shardOf = parseShard(opt.shard);
+  // deqp-runner's --fraction N --fraction-start K (K from 1) is shard K-1 of N.
+  if (opt.fraction && opt.shard != "0/1")
+    throw InputError("--fraction and --shard: give one of them");
+  if (!opt.fraction && opt.fractionStart != 1)
+    throw InputError("--fraction-start needs --fraction");
+  if (opt.fraction && opt.fractionStart > opt.fraction)
+    throw InputError(fmt::format("--fraction-start {} is more than --fraction {}",
+                                 opt.fractionStart, opt.fraction));
+  const std::pair<size_t, size_t> shardOf =
+      opt.fraction ? std::pair<size_t, size_t>{opt.fractionStart - 1, opt.fraction}
+                   : parseShard(opt.shard);
   const size_t shard = shardOf.first, shards = shardOf.second;
   const fs::path out = opt.out;
-  checkOutDir(out, "--out");
+  if (!opt.list) checkOutDir(out, "--out");
 
   RunResults run;
   run.started = report::nowIso8601();
@@ -384,11 +407,33 @@ int runAll(const Options& opt) {
         run.unavailable.emplace_back(o.name, o.reason);
     }
   }
+  std::vector<std::string> sceneLabels;
+  if (opt.scenes) {
+    const SceneStudy study = defaultSceneStudy();
+    for (const auto* list : {&study.candidates, &study.gallery})
+      for (const SceneSetup& s : *list) sceneLabels.push_back(sceneLabel(s));
+  }
+  std::vector<std::string> filters = opt.filters;
+  if (!opt.rerunFailures.empty()) {
+    const RunResults before = [&] {
+      try {
+        return report::readResults(opt.rerunFailures);
+      } catch (const std::exception& e) {
+        throw InputError(fmt::format("--rerun-failures {}", e.what()));
+      }
+    }();
+    for (const report::Test& t : report::testsOf(before))
+      if (failsRun(t.status)) filters.push_back(t.id);
+    if (filters.size() == opt.filters.size()) {
+      fmt::print("envmap-conform run: nothing to rerun: {} lists no failures\n", opt.rerunFailures);
+      return 0;
+    }
+  }
   std::vector<std::vector<Item>> work(drivers.size());
   size_t index = 0, total = 0;
   for (size_t d = 0; d < drivers.size(); ++d) {
     auto consider = [&](Item item) {
-      if (selected(item.name, opt.filters) && index++ % shards == shard)
+      if (selected(item, drivers[d], filters, sceneLabels) && index++ % shards == shard)
         work[d].push_back(std::move(item)), ++total;
     };
     for (const CaseSpec& c : cases)
@@ -406,26 +451,66 @@ int runAll(const Options& opt) {
     if (opt.scenes) consider({nullptr, ProbeSetup{}, "scene/seed", true});  // --no-methods too
   }
   if (total == 0)
-    throw InputError(fmt::format("no case matches --filter {}", fmt::join(opt.filters, " ")));
+    throw InputError(fmt::format("no case matches --filter {}", fmt::join(filters, " ")));
+  if (opt.list) {  // the full names, one a line, as --filter takes them
+    for (size_t d = 0; d < drivers.size(); ++d)
+      for (const Item& item : work[d])
+        for (const std::string& n : fullNames(item, drivers[d], sceneLabels)) fmt::print("{}\n", n);
+    return 0;
+  }
   if (opt.reverse)
     for (std::vector<Item>& items : work) std::reverse(items.begin(), items.end());
   // Every input is checked before anything is written.
   std::vector<Expectations> expectations;
+  const std::optional<fs::path> goldens = findGoldens(opt.goldens);
   for (const std::string& name : drivers)
-    expectations.push_back(Expectations::load(opt.goldens, name));
+    expectations.push_back(goldens ? Expectations::load(*goldens, name) : Expectations{});
   createOutDir(out, "--out");
 
-  // Every case is listed from the start as not run, so a run that stops early says so.
-  std::vector<std::vector<size_t>> slot(drivers.size());  // item -> its index in run.cases
+  // Every case, method and scene frame is listed from the start as not run, so a run that
+  // stops early says so; slot[d][k] is item k's record (the scene's first frame).
+  std::vector<std::vector<size_t>> slot(drivers.size());
+  const SceneStudy study = defaultSceneStudy();
   for (size_t d = 0; d < drivers.size(); ++d)
     for (const Item& item : work[d]) {
-      slot[d].push_back(run.cases.size());
-      if (!item.spec) continue;
-      CaseRecord r;
-      r.driver = drivers[d], r.name = item.name, r.what = item.spec->what;
-      r.distanceUnit = item.spec->distanceUnit, r.setup = item.setup, r.reason = "not reached";
-      run.cases.push_back(std::move(r));
+      if (item.scene) {
+        slot[d].push_back(run.scenes.size());
+        for (const auto* list : {&study.candidates, &study.gallery})
+          for (const SceneSetup& s : *list) {
+            report::SceneRecord r;
+            r.driver = drivers[d], r.result.setup = s, r.result.label = sceneLabel(s);
+            r.result.status = Status::NotRun, r.result.reason = "not reached";
+            run.scenes.push_back(std::move(r));
+          }
+      } else if (!item.spec) {
+        slot[d].push_back(run.methods.size());
+        report::MethodRecord m;
+        m.driver = drivers[d], m.result.setup = item.setup;
+        m.result.operation = operationOf(item.setup.kind);
+        m.status = Status::NotRun, m.note = "not reached";
+        run.methods.push_back(std::move(m));
+      } else {
+        slot[d].push_back(run.cases.size());
+        CaseRecord r;
+        r.driver = drivers[d], r.name = item.name, r.what = item.spec->what;
+        r.distanceUnit = item.spec->distanceUnit, r.setup = item.setup, r.reason = "not reached";
+        run.cases.push_back(std::move(r));
+      }
     }
+  const size_t frames = study.candidates.size() + study.gallery.size();
+  // Marks item k of driver d, whatever its kind, as ended so.
+  auto mark = [&](size_t d, size_t k, Status status, const std::string& reason) {
+    const Item& item = work[d][k];
+    if (item.scene) {
+      for (size_t f = 0; f < frames; ++f)
+        run.scenes[slot[d][k] + f].result.status = status,
+                                run.scenes[slot[d][k] + f].result.reason = reason;
+    } else if (!item.spec) {
+      run.methods[slot[d][k]].status = status, run.methods[slot[d][k]].note = reason;
+    } else {
+      run.cases[slot[d][k]].status = status, run.cases[slot[d][k]].reason = reason;
+    }
+  };
   bool dirty = false;  // results.json lags behind what finished
   auto save = [&] {
     report::writeAtomically(out / "results.json", report::toJson(run).dump(1) + "\n");
@@ -447,6 +532,20 @@ int runAll(const Options& opt) {
     saveSoon();
   };
 
+  // Items the driver's skips list (expectations.hpp) are recorded as skipped and not run.
+  std::vector<std::vector<bool>> skips(drivers.size());
+  size_t done = 0;
+  for (size_t d = 0; d < drivers.size(); ++d)
+    for (size_t k = 0; k < work[d].size(); ++k) {
+      bool listed = false;
+      for (const std::string& n : fullNames(work[d][k], drivers[d], sceneLabels))
+        listed = listed || expectations[d].listedSkip(n);
+      skips[d].push_back(listed);
+      if (listed)
+        mark(d, k, Status::Skipped, "listed in " + driverFileStem(drivers[d]) + "-skips.txt"),
+            ++done;
+    }
+
   Progress progress(total);
   // Ctrl-C or SIGTERM: the worker is stopped at once, the rest is marked interrupted, and
   // results.json, junit.xml and the report are still written.
@@ -455,8 +554,6 @@ int runAll(const Options& opt) {
   sigemptyset(&stop.sa_mask);
   sigaction(SIGINT, &stop, nullptr);
   sigaction(SIGTERM, &stop, nullptr);
-  size_t done = 0;
-  auto caseRecord = [&](size_t d, size_t k) -> CaseRecord& { return run.cases[slot[d][k]]; };
   for (size_t d = 0; d < drivers.size() && !interrupted; ++d) {
     const std::string& name = drivers[d];
     const Expectations& expect = expectations[d];
@@ -471,7 +568,7 @@ int runAll(const Options& opt) {
         dieWithParent();
         std::signal(SIGINT, SIG_IGN);  // the parent decides when to stop
         std::signal(SIGTERM, SIG_IGN);
-        Worker(fds[1], opt, expect).run(name, work[d], next);
+        Worker(fds[1], opt, expect).run(name, work[d], next, skips[d]);
         close(fds[1]);
         _exit(0);
       }
@@ -497,9 +594,7 @@ int runAll(const Options& opt) {
           run.unavailable.emplace_back(name, e.at("reason"));
           progress.line(fmt::format("{}: {}", name, e.at("reason").get<std::string>()));
           for (size_t k = next; k < work[d].size(); ++k)
-            if (work[d][k].spec)
-              caseRecord(d, k).status = "skipped",
-                            caseRecord(d, k).reason = "driver " + e.at("reason").get<std::string>();
+            mark(d, k, Status::Skipped, "driver " + e.at("reason").get<std::string>());
           done += work[d].size() - next;
           next = work[d].size();
           continue;
@@ -528,9 +623,13 @@ int runAll(const Options& opt) {
         ++done;
         if (event == "scene") {
           std::vector<SceneResult> results;
+          size_t f = slot[d][k];
+          if (e.at("records").size() != frames)
+            throw std::runtime_error(fmt::format("the scene study sent {} frames, not {}",
+                                                 e.at("records").size(), frames));
           for (const json& r : e.at("records")) {
-            run.scenes.push_back(report::sceneFromJson(r));
-            results.push_back(run.scenes.back().result);
+            run.scenes[f] = report::sceneFromJson(r);
+            results.push_back(run.scenes[f++].result);
           }
           for (const std::string m : {"mirror", "glass-high"}) {
             std::vector<SceneResult> mine;
@@ -543,31 +642,38 @@ int runAll(const Options& opt) {
                                              1e3 * mine[*best].frameSeconds)
                                : fmt::format("{}: no {} setup meets {}", label, m, budget->text()));
           }
+          for (const SceneResult& r : results) progress.add(r.pixels, failsRun(r.status));
           for (const SceneResult& r : results)
-            if (report::failsRun(r.status) || r.status == "expected-fail")
-              progress.line(fmt::format("{} {}: {}: {}", label, r.label, r.status, r.headline()));
+            if (failsRun(r.status) || isExpected(r.status))
+              progress.line(
+                  fmt::format("{} {}: {}: {}", label, r.label, statusName(r.status), r.headline()));
           finished();
           continue;
         }
         if (event == "method") {
           if (e.contains("skipped")) {
+            mark(d, k, Status::Skipped, e.at("skipped").get<std::string>());
             progress.line(
                 fmt::format("{}: skipped: {}", label, e.at("skipped").get<std::string>()));
+            finished();
             continue;
           }
-          run.methods.push_back(report::methodFromJson(e.at("record")));
-          const MethodResult& m = run.methods.back().result;
+          report::MethodRecord& record = run.methods[slot[d][k]];
+          record = report::methodFromJson(e.at("record"));
+          const MethodResult& m = record.result;
+          progress.add(m.samples, failsRun(record.status));
           progress.line(fmt::format("{}: {:.1f}M samples/s, p99.9 {:.3g} ULP, {:.3g} deg, {}",
                                     label, m.samplesPerSecond / 1e6, m.ulps.p999, m.degrees.p999,
-                                    run.methods.back().status));
+                                    statusName(record.status)));
           finished();
           continue;
         }
-        CaseRecord& record = caseRecord(d, k);
+        CaseRecord& record = run.cases[slot[d][k]];
         record = report::caseFromJson(e.at("record"));
         const CaseResult& r = record.result;
+        progress.add(r.samples, failsRun(record.status));
         progress.line(fmt::format(
-            "{}: {}{}{}", label, record.status,
+            "{}: {}{}{}", label, statusName(record.status),
             record.reason.empty() ? "" : " (" + record.reason + ")",
             r.samples
                 ? fmt::format(" - {} samples, {:.1f}M samples/s, {}", r.samples,
@@ -578,10 +684,7 @@ int runAll(const Options& opt) {
       close(fds[0]);
       if (!identified && next < work[d].size()) {  // died starting the driver: nothing can run
         for (size_t k = next; k < work[d].size(); ++k)
-          if (work[d][k].spec)
-            caseRecord(d, k).status = "crash",
-                          caseRecord(d, k).reason =
-                              "the driver's process " + lost + " while starting the driver";
+          mark(d, k, Status::Crash, "the driver's process " + lost + " while starting the driver");
         progress.line(fmt::format("{}: crashed while starting: {}", name, lost));
         done += work[d].size() - next;
         break;
@@ -591,24 +694,16 @@ int runAll(const Options& opt) {
       // The worker died or hung in item `lostItem`: record it, then go on after it.
       const size_t lostItem = current;
       const Item& item = work[d][lostItem];
-      const std::string status = lost == "timeout" ? "timeout" : "crash";
+      const Status status = lost == "timeout" ? Status::Timeout : Status::Crash;
       const std::string reason =
           lost == "timeout"
               ? fmt::format("no answer within {} s; the worker was killed", opt.timeout)
               : "the driver's process " + lost;
-      if (item.spec) {
-        CaseRecord& record = caseRecord(d, lostItem);
-        std::string note;
-        record.status = expect.apply(item.id(name), status, note);
-        record.reason = reason + (note.empty() ? "" : "; " + note);
-      } else {
-        CaseRecord r;  // a method lost this way still shows in the cases table
-        r.driver = name, r.name = item.name, r.setup = item.setup, r.status = status,
-        r.reason = reason;
-        run.cases.push_back(std::move(r));
-      }
+      std::string note;
+      const Status ended = expect.apply(item.id(name), status, note);
+      mark(d, lostItem, ended, reason + (note.empty() ? "" : "; " + note));
       progress.line(fmt::format("{} {} {}: {}: {}", name, item.name, stageName(item.setup.stage),
-                                status, reason));
+                                statusName(status), reason));
       save();
       next = lostItem + 1;
       ++done;
@@ -616,32 +711,38 @@ int runAll(const Options& opt) {
   }
   bool failed = false;
   for (CaseRecord& c : run.cases) {
-    if (c.status == "not-run" && interrupted) c.reason = "interrupted";
-    failed = failed || report::failsRun(c.status);
+    if (c.status == Status::NotRun && interrupted) c.reason = "interrupted";
+    failed = failed || failsRun(c.status);
   }
-  for (const report::MethodRecord& m : run.methods) failed = failed || report::failsRun(m.status);
-  for (const report::SceneRecord& s : run.scenes)
-    failed = failed || report::failsRun(s.result.status);
+  for (report::MethodRecord& m : run.methods)
+    if (m.status == Status::NotRun && interrupted) m.note = "interrupted";
+  for (report::SceneRecord& s : run.scenes)
+    if (s.result.status == Status::NotRun && interrupted) s.result.reason = "interrupted";
+  for (const report::MethodRecord& m : run.methods) failed = failed || failsRun(m.status);
+  for (const report::SceneRecord& s : run.scenes) failed = failed || failsRun(s.result.status);
   run.state = interrupted ? "interrupted" : "complete";
   run.finished = report::nowIso8601();
-  save();
-  report::writeAtomically(out / "junit.xml", report::junitXml(run));
-  const std::optional<std::string> unrendered = report::renderReport(out / "results.json", out);
-  if (unrendered)
-    fmt::print(stderr, "envmap-conform: no report.html: {} (results.json and junit.xml are kept)\n",
-               *unrendered);
+  const std::optional<std::string> unrendered = report::writeRunOutputs(out, run);
   // A requested driver that could not start fails the run as not supported (exit 3).
   bool missing = false;
   for (const auto& [name, reason] : run.unavailable) {
     fmt::print("envmap-conform run: {} unavailable: {}\n", name, reason);
     missing = missing || !opt.drivers.empty();
   }
-  fmt::print("envmap-conform run: {} ({} cases, {} methods); results in {}\n",
-             interrupted ? "interrupted"
-             : failed    ? "FAILED"
-             : missing   ? "NOT SUPPORTED: a requested driver is unavailable"
-                         : "passed",
-             run.cases.size(), run.methods.size(),
+  const std::vector<report::Test> tests = report::testsOf(run);
+  const std::vector<const report::Test*> failing = report::failuresOf(tests);
+  constexpr size_t kListed = 20;
+  for (size_t k = 0; k < failing.size() && k < kListed; ++k)
+    fmt::print("  {} {}: {}\n", statusName(failing[k]->status), failing[k]->id,
+               failing[k]->headline);
+  if (failing.size() > kListed)
+    fmt::print("  and {} more (failures.csv lists every one)\n", failing.size() - kListed);
+  fmt::print("envmap-conform run: {}: {}; results in {}\n",
+             interrupted ? "INTERRUPTED"
+             : failed    ? "FAIL"
+             : missing   ? "NOT SUPPORTED (a requested driver is unavailable)"
+                         : "PASS",
+             report::countsLine(report::tally(tests)),
              (out / (unrendered ? "results.json" : "report.html")).string());
   return failed || interrupted ? 1 : missing ? kNotSupported : 0;
 }
@@ -653,14 +754,23 @@ void addRunCommand(CLI::App& app) {
       "the conformance run: every case on every available driver; writes results.json, "
       "junit.xml and report.html");
   sub->add_option("--driver", opt->drivers,
-                  "drivers: gl-osmesa, vulkan (one device, see --device) or vulkan/<device> "
-                  "(default: every one offered here)")
+                  driverHelp("drivers (default: every one offered here; a bare backend takes "
+                             "one device, see --device)"))
       ->check(driverNameCheck());
   sub->add_option("--device", opt->device,
                   "with --driver vulkan: the device named so (e.g. swiftshader) or whose name "
                   "contains this");
   sub->add_option("--filter", opt->filters,
-                  "case name globs, e.g. 'lookup/*' or 'methods/reflect/*' (default: all)");
+                  "globs over item names ('lookup/*', 'methods/reflect/*', 'scene/seed') or full "
+                  "names as --list, results and junit print them "
+                  "('vulkan.lavapipe.lookup.corners.fragment'); a scene frame's name selects the "
+                  "whole scene study (default: all)");
+  sub->add_flag("--list", opt->list,
+                "print the full name of every item the run would run (after --filter, --stage, "
+                "--shard), one a line, and exit");
+  sub->add_option("--rerun-failures", opt->rerunFailures,
+                  "run again the items that failed in this results.json (with any --filter)")
+      ->check(CLI::ExistingFile);
   sub->add_option("--stage", opt->stages, "stages (default: both)")
       ->check(CLI::IsMember(stageNames()));
   sub->add_option("--samples", opt->samples, "samples per random case")
@@ -685,9 +795,15 @@ void addRunCommand(CLI::App& app) {
   sub->add_option("--out", opt->out, "output folder")->capture_default_str();
   sub->add_option("--shard", opt->shard, "I/N: run every N-th item from the I-th (0-based)")
       ->capture_default_str();
+  sub->add_option("--fraction", opt->fraction,
+                  "N: run every N-th item, as deqp-runner's --fraction (with --fraction-start)")
+      ->check(wholeIn(1, 1u << 20));
+  sub->add_option("--fraction-start", opt->fractionStart,
+                  "K: with --fraction, start at the K-th item (counted from 1)")
+      ->check(wholeIn(1, 1u << 20));
   sub->add_option("--goldens", opt->goldens,
-                  "folder of <driver>-expected.txt and <driver>-flakes.txt")
-      ->capture_default_str();
+                  "folder of <driver>-expected.txt (or -fails.txt), -flakes.txt and -skips.txt "
+                  "(default: the goldens/ of the program's source tree)");
   sub->add_option("--timeout", opt->timeout, "seconds an item may take before its worker is killed")
       ->check(wholeIn(1, 86400))
       ->capture_default_str();

@@ -14,11 +14,13 @@ namespace envmap::cli {
 
 struct Options {
   std::vector<std::string> drivers, filters, stages = {"fragment", "compute"};
-  std::string device, out = "out", shard = "0/1", goldens = "goldens";
+  std::string device, out = "out", shard = "0/1", goldens;  // goldens: empty, found (findGoldens)
   size_t samples = size_t(1) << 18, methodSamples = size_t(1) << 18;
-  bool methods = true, scenes = true, reverse = false;
+  bool methods = true, scenes = true, reverse = false, list = false;
+  std::string rerunFailures;  // a results.json whose failures are the filters
   std::string sceneBudget = kDefaultBudget;
   int methodRepeats = 3, timeout = 300;
+  size_t fraction = 0, fractionStart = 1;  // deqp-runner's --fraction, --fraction-start
   uint64_t seed = 1;
 };
 

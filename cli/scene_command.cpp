@@ -124,7 +124,7 @@ void runCommand(const SceneOptions& o) {
     for (const report::SceneRecord& r : recs) {
       const SceneResult& s = r.result;
       results.push_back(s);
-      failed = failed || s.status == "fail";
+      failed = failed || s.status == Status::Fail;
       fmt::print("  {:<58} {:>6} tris {:>9.3f} ms  {}\n", s.label, s.triangles,
                  1e3 * s.frameSeconds, s.headline());
     }
@@ -145,9 +145,7 @@ void runCommand(const SceneOptions& o) {
   }
   run.state = "complete";
   run.finished = report::nowIso8601();
-  report::writeAtomically(out / "results.json", report::toJson(run).dump(1));
-  if (const auto unrendered = report::renderReport(out / "results.json", out))
-    fmt::print(stderr, "envmap-conform: no report.html: {}\n", *unrendered);
+  report::writeRunOutputs(out, run);
   fmt::print("envmap-conform scene: results in {}\n", (out / "results.json").string());
   if (failed) throw RunFailed{1};
   if (missing) throw RunFailed{kNotSupported};
@@ -206,7 +204,8 @@ std::vector<report::SceneRecord> runSceneStudy(Driver& driver, const SceneStudy&
   auto run = [&](const SceneSetup& s, bool keep) {
     SceneImages im;
     report::SceneRecord r{driver.identity().name, runScene(driver, s, opt, repeats, &im), "", ""};
-    if (keep && r.result.status != "skipped") r.images = keepImages(im, out, stem, r.result.label);
+    if (keep && r.result.status != Status::Skipped)
+      r.images = keepImages(im, out, stem, r.result.label);
     recs.push_back(std::move(r));
     images.push_back(std::move(im));
   };
@@ -236,7 +235,7 @@ void addSceneCommand(CLI::App& app) {
       "scene",
       "the seed's scene per driver: every candidate setup judged per pixel, and the "
       "cheapest that meets an error budget");
-  sub->add_option("--driver", opt->drivers, "driver (default: every one offered here)")
+  sub->add_option("--driver", opt->drivers, driverHelp("drivers (default: every one offered here)"))
       ->check(driverNameCheck());
   sub->add_option("--device", opt->device, "Vulkan device name substring");
   sub->add_option("--object", opt->object, "sphere or cube")

@@ -11,7 +11,8 @@ add_executable(oracle_tests
   oracle/linear_test.cpp
   oracle/parameterization_test.cpp
   oracle/scene_test.cpp
-  oracle/position_test.cpp)
+  oracle/position_test.cpp
+  oracle/outcome_test.cpp)
 target_link_libraries(oracle_tests PRIVATE envmap_harness envmap_results fmt::fmt
   GTest::gtest_main)
 target_include_directories(oracle_tests PRIVATE .)
@@ -64,12 +65,12 @@ endif()
 
 # The main job end to end: `run` on both drivers, its outputs, and the report in Chromium.
 add_executable(report_tests report/run_test.cpp report/regression_mechanics_test.cpp
-  report/trust_test.cpp report/hostile_input_test.cpp)
+  report/trust_test.cpp report/hostile_input_test.cpp report/outputs_test.cpp)
 target_link_libraries(report_tests PRIVATE fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(report_tests PRIVATE .)
 target_compile_definitions(report_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
   ENVMAP_ORACLE_TESTS="$<TARGET_FILE:oracle_tests>" ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
-add_dependencies(report_tests envmap-conform oracle_tests)
+add_dependencies(report_tests envmap-conform envmap-conform-gtest oracle_tests)
 gtest_discover_tests(report_tests PROPERTIES LABELS report)
 
 # Suites that run envmap-conform on this machine's drivers, with the committed goldens.

@@ -9,8 +9,8 @@ namespace envmap::report {
 namespace {
 
 // Statuses a run counts against the driver (expected failures included: they are failures).
-bool bad(const std::string& status) {
-  return failsRun(status) || status.rfind("expected-", 0) == 0;
+bool bad(Status status) {
+  return failsRun(status) || isExpected(status);
 }
 
 std::string list(const std::vector<uint64_t>& v) {
@@ -38,9 +38,7 @@ std::string baselineText(const RunResults& run, const std::string& driver) {
   bool first = true;
   for (const CaseRecord& c : run.cases) {
     // Skipped and unrun cases have nothing to compare (compareWithBaseline ignores them too).
-    if (c.driver != driver || c.name.rfind("methods/", 0) == 0 || c.status == "skipped" ||
-        c.status == "not-run")
-      continue;
+    if (c.driver != driver || c.name.rfind("methods/", 0) == 0 || !wasRun(c.status)) continue;
     const nlohmann::json full = caseToJson(c);  // the baseline keeps what identifies a change
     nlohmann::json j = nlohmann::json::object();
     for (const char* key : {"id", "probe", "stage", "method", "face_size", "seamless", "status",
@@ -92,6 +90,7 @@ void checkBaselineCases(const nlohmann::json& baseline, const std::string& file)
         throw bad(k, fmt::format("'{}' is {}, not a known name", key,
                                  c.contains(key) ? c.at(key).dump().substr(0, 40) : "missing"));
     };
+    name("status", statusFromName);
     name("probe", probeFromName);
     name("stage", stageFromName);
     name("method", methodFromName);
@@ -150,7 +149,7 @@ Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string
     if (d.name == base.name) cmp.runVersion = fmt::format("{} {}", d.device, d.driverVersion);
   std::map<std::string, const CaseRecord*> now;
   for (const CaseRecord& c : run.cases)
-    if (c.driver == base.name && c.status != "not-run" && c.status != "skipped") now[c.id()] = &c;
+    if (c.driver == base.name && wasRun(c.status)) now[c.id()] = &c;
   for (const auto& b : baseline.at("cases")) {
     const std::string id = b.at("id");
     const auto it = now.find(id);
@@ -160,13 +159,15 @@ Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string
     }
     const CaseRecord& c = *it->second;
     now.erase(it);
-    const std::string was = b.at("status");
+    const Status was = *statusFromName(b.at("status").get<std::string>());
     if (!bad(was) && bad(c.status)) {
-      cmp.cases.push_back({id, "regressed", fmt::format("{} -> {}", was, c.status)});
+      cmp.cases.push_back(
+          {id, "regressed", fmt::format("{} -> {}", statusName(was), statusName(c.status))});
       continue;
     }
     if (bad(was) && !bad(c.status)) {
-      cmp.cases.push_back({id, "fixed", fmt::format("{} -> {}", was, c.status)});
+      cmp.cases.push_back(
+          {id, "fixed", fmt::format("{} -> {}", statusName(was), statusName(c.status))});
       continue;
     }
     std::vector<std::string> moved;
@@ -175,7 +176,8 @@ Comparison compareWithBaseline(const nlohmann::json& baseline, const std::string
     for (const char* key : {"probe", "stage", "method", "face_size", "seamless"})
       if (b.at(key) != now.at(key))
         moved.push_back(fmt::format("{} {} -> {}", key, b.at(key).dump(), now.at(key).dump()));
-    if (was != c.status) moved.push_back(fmt::format("status {} -> {}", was, c.status));
+    if (was != c.status)
+      moved.push_back(fmt::format("status {} -> {}", statusName(was), statusName(c.status)));
     if (b.at("samples").get<uint64_t>() != c.result.samples)
       moved.push_back(
           fmt::format("samples {} -> {}", b.at("samples").get<uint64_t>(), c.result.samples));

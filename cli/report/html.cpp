@@ -12,6 +12,7 @@
 #include <fmt/ranges.h>
 
 #include "charts.hpp"
+#include "first_screen.hpp"
 #include "heat.hpp"
 #include "junit.hpp"
 #include "methods.hpp"
@@ -22,13 +23,22 @@ namespace {
 namespace fs = std::filesystem;
 const auto& esc = xmlEscape;
 
+// The colour a status shows in.
+std::string cls(Status s) {
+  return s == Status::Pass             ? "pass"
+         : failsRun(s)                 ? "fail"
+         : s == Status::QualityWarning ? "qw"
+         : isExpected(s)               ? "xf"
+                                       : "";
+}
+
 std::string g3(double v) {
   return fmt::format("{:.3g}", v);  // inf, -inf and nan as words
 }
 
 std::string evidence(const CaseRecord& c) {
-  std::string t = fmt::format("{} on {} ({})\n{}\n\n{}\n", c.name, c.driver, c.what, c.status,
-                              c.result.report());
+  std::string t = fmt::format("{} on {} ({})\n{}\n\n{}\n", c.name, c.driver, c.what,
+                              statusName(c.status), c.result.report());
   for (const std::string& n : c.result.notes) t += "note: " + n + "\n";
   for (const StepResult& s : c.result.series)
     t += fmt::format(
@@ -37,41 +47,6 @@ std::string evidence(const CaseRecord& c) {
         g3(s.distance), c.distanceUnit, s.samples, s.counts[int(Verdict::Fail)],
         s.counts[int(Verdict::QualityWarning)], g3(s.maxBoundUnits), g3(s.maxUlps), s.nanOrInf);
   return t;
-}
-
-std::string summaryTable(const RunResults& run) {
-  std::string rows;
-  std::map<std::string, std::map<std::string, uint64_t>> by;
-  std::map<std::string, uint64_t> samples;
-  std::map<std::string, double> seconds, setup;
-  for (const CaseRecord& c : run.cases) {
-    setup[c.driver] += c.result.driver.setup;
-    ++by[c.driver][failsRun(c.status) ? "fail" : c.status];  // crash, timeout, unexpected-pass
-    ++by[c.driver]["cases"];
-    samples[c.driver] += c.result.samples;
-    seconds[c.driver] += c.result.seconds();
-  }
-  for (const DriverIdentity& d : run.drivers) {
-    auto& n = by[d.name];
-    rows += fmt::format(
-        "<tr><td>{}</td><td>{}<br><small>{} &middot; {}</small></td><td>{}</td><td "
-        "class=pass>{}</td>"
-        "<td class=qw>{}</td><td "
-        "class=fail>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>"
-        "<td>{:.1f} s</td><td>{:.1f} s</td></tr>\n",
-        esc(d.name), esc(d.device), esc(d.api), esc(d.driverVersion), n["cases"], n["pass"],
-        n["quality-warning"], n["fail"],
-        n["expected-fail"] + n["expected-crash"] + n["expected-timeout"], n["flake"], n["skipped"],
-        n["not-run"], samples[d.name], seconds[d.name], setup[d.name]);
-  }
-  for (const auto& [name, reason] : run.unavailable)
-    rows += fmt::format("<tr><td>{}</td><td colspan=11>not available: {}</td></tr>\n", esc(name),
-                        esc(reason));
-  return "<table><tr><th>driver</th><th>identity</th><th>cases</th><th>pass</th><th>quality "
-         "warning</th><th>fail</th><th>expected fail</th><th>skipped</th><th>not "
-         "run</th><th>samples "
-         "verified</th><th>time</th><th>of it set-up</th></tr>\n" +
-         rows + "</table>\n";
 }
 
 // Per operation: the chart, then a table sorted by the front (its points fastest first, then
@@ -120,13 +95,9 @@ std::string methodsSection(const fs::path& dir, const RunResults& run) {
           g3(r.degrees.max), r.texelDegrees > 0 ? g3(r.degrees.p999 / r.texelDegrees) : "&ndash;",
           g3(r.ulps.p999), g3(r.ulps.max), g3(r.boundUnits.p999), g3(r.boundUnits.max),
           same > 1 ? fmt::format("{} points", same) : "",
-          m.status == "pass"
+          m.status == Status::Pass
               ? std::string("pass")
-              : fmt::format("<span class={}>{}</span>{}",
-                            m.status == "quality-warning" ? "qw"
-                            : failsRun(m.status)          ? "fail"
-                                                          : "xf",
-                            esc(m.status),
+              : fmt::format("<span class={}>{}</span>{}", cls(m.status), statusName(m.status),
                             r.fails ? fmt::format(" ({} samples fail)", r.fails) : ""));
     }
     out +=
@@ -208,9 +179,15 @@ std::string stabilitySection(const fs::path& dir, const RunResults& run) {
   return out.empty() ? "<p>No sweeps ran.</p>\n" : out;
 }
 
+// A section per driver, collapsed unless one of its cases fails the run.
 std::string casesSection(const fs::path& dir, const RunResults& run, std::string& heatmaps) {
-  std::string rows;
+  std::map<std::string, std::string> rowsOf;
+  std::map<std::string, size_t> failing, count;
+  std::vector<std::string> order;
   for (const CaseRecord& c : run.cases) {
+    if (!count[c.driver]++) order.push_back(c.driver);
+    failing[c.driver] += failsRun(c.status);
+    std::string& rows = rowsOf[c.driver];
     const CaseResult& r = c.result;
     std::string link;
     if (!r.worst.empty() || !r.notes.empty() || !r.series.empty()) {
@@ -224,26 +201,27 @@ std::string casesSection(const fs::path& dir, const RunResults& run, std::string
           "&middot; "
           "{} &middot; <a href=\"cases/{}.txt\">worst samples</a></figcaption></figure>\n",
           c.id(), esc(c.id()), esc(c.driver), esc(c.name), stageName(c.setup.stage), c.id());
-    const std::string cls = c.status == "pass"              ? "pass"
-                            : failsRun(c.status)            ? "fail"
-                            : c.status == "quality-warning" ? "qw"
-                                                            : "";
     rows += fmt::format(
         "<tr id=\"{}\"><td class={}>{}</td><td>{}</td><td "
         "title=\"{}\">{}</td><td>{}</td><td>{}</td>"
         "<td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-        c.id(), cls,
-        esc(c.status + (!c.reason.empty()        ? ": " + c.reason
-                        : r.count(Verdict::Fail) ? ": " + r.headline()
-                                                 : "")),
+        c.id(), cls(c.status),
+        esc(statusName(c.status) + (!c.reason.empty()        ? ": " + c.reason
+                                    : r.count(Verdict::Fail) ? ": " + r.headline()
+                                                             : "")),
         esc(c.driver), esc(c.what), esc(c.name), stageName(c.setup.stage), r.samples,
         r.count(Verdict::Exact), r.count(Verdict::Allowed), r.count(Verdict::QualityWarning),
         r.count(Verdict::Fail), r.count(Verdict::Undefined), g3(r.maxBoundUnits), link);
   }
-  return "<table><tr><th>status</th><th>driver</th><th>case</th><th>stage</th><th>samples</th>"
-         "<th>exact</th><th>allowed</th><th>quality warning</th><th>fail</th><th>undefined</th>"
-         "<th>worst bound units</th><th></th></tr>\n" +
-         rows + "</table>\n";
+  std::string out;
+  for (const std::string& d : order)
+    out += fmt::format(
+        "<details id=\"driver-{}\"{}><summary>{}: {} cases, {} failing the run</summary>"
+        "<table><tr><th>status</th><th>driver</th><th>case</th><th>stage</th><th>samples</th>"
+        "<th>exact</th><th>allowed</th><th>quality warning</th><th>fail</th><th>undefined</th>"
+        "<th>worst bound units</th><th></th></tr>\n{}</table></details>\n",
+        esc(d), failing[d] ? " open" : "", esc(d), count[d], failing[d], rowsOf[d]);
+  return out;
 }
 
 constexpr const char* kStyle = R"css(
@@ -252,6 +230,15 @@ table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
 td, th { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: left; }
 .pass { color: #1a7f37; } .qw { color: #b35900; } .fail { color: #c62828; font-weight: bold; }
 .xf { color: #6a5acd; }
+.verdict { font-size: 1.2em; padding: 0.5em 1em; border-left: 0.5em solid; margin: 1em 0; }
+.verdict ul { margin: 0.3em 0; font-size: 0.85em; } .verdict b { font-size: 1.4em; }
+.v-pass { border-color: #1a7f37; background: #eef8f0; } .v-fail { border-color: #c62828; background: #fdecec; }
+.v-pass b { color: #1a7f37; } .v-fail b { color: #c62828; }
+[class^="s-"] { white-space: nowrap; } .s-pass { color: #1a7f37; } .s-quality-warning { color: #b35900; }
+.s-fail, .s-crash, .s-timeout, .s-unexpected-pass, .s-nondeterministic, .s-position-dependent { color: #c62828; font-weight: bold; }
+[class^="s-expected"] { color: #6a5acd; }
+ol.failures li { margin: 0.6em 0; } code.repro { background: #f4f4f4; padding: 0.1em 0.3em; user-select: all; }
+nav#contents { margin: 0.5em 0 1em; } details summary { cursor: pointer; font-weight: bold; margin: 0.4em 0; }
 figure { display: inline-block; margin: 0.5em; } figure img { max-width: 880px; }
 figure.heat img { width: 384px; image-rendering: pixelated; border: 1px solid #ccc; }
 )css";
@@ -260,12 +247,22 @@ figure.heat img { width: 384px; image-rendering: pixelated; border: 1px solid #c
 // reads #load-check.
 constexpr const char* kLoadCheck = R"js(
 window.addEventListener('load', () => {
-  const images = Array.from(document.images);
-  const broken = images.filter(i => !i.complete || i.naturalWidth === 0).map(i => i.getAttribute('src'));
   const check = document.getElementById('load-check');
-  check.dataset.ok = broken.length === 0 ? 'yes' : 'no';
-  check.textContent = broken.length === 0 ? `all ${images.length} images loaded`
-                                          : `missing: ${broken.join(', ')}`;
+  check.dataset.loadMs = Math.round(performance.now());
+  // Images load lazily, as they scroll into view; each is decoded here once to prove it is there.
+  const images = Array.from(document.images);
+  Promise.all(images.map(i => new Promise(done => {
+    const probe = new Image();
+    probe.onload = () => done(probe.naturalWidth > 0 ? null : i.getAttribute('src'));
+    probe.onerror = () => done(i.getAttribute('src'));
+    probe.src = i.src;
+  }))).then(results => {
+    const broken = results.filter(r => r !== null);
+    check.dataset.ok = broken.length === 0 ? 'yes' : 'no';
+    check.textContent = broken.length === 0
+        ? `loaded in ${check.dataset.loadMs} ms; all ${images.length} images present`
+        : `missing: ${broken.join(', ')}`;
+  });
 });
 )js";
 
@@ -279,7 +276,11 @@ void convertAll(const std::vector<std::pair<fs::path, fs::path>>& work) {
   std::mutex mutex;
   auto convert = [&] {
     for (size_t k; (k = next++) < work.size();) try {
+        // Once converted, the PPM (the scene's intermediate) is gone; a later rendering of the
+        // same folder keeps the PNG.
+        if (!fs::exists(work[k].first) && fs::exists(work[k].second)) continue;
         convertToPng(work[k].first, work[k].second);
+        fs::remove(work[k].first);
       } catch (...) {
         const std::lock_guard lock(mutex);
         if (!error) error = std::current_exception();
@@ -301,7 +302,7 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
   std::map<std::string, std::vector<const SceneRecord*>> byMaterial;
   for (const SceneRecord& s : run.scenes)
     if (!s.result.setup.seedMap && s.result.setup.sweep == SceneSweep::None &&
-        s.result.status != "skipped")
+        wasRun(s.result.status))
       byMaterial[s.result.setup.material].push_back(&s);
   std::string rows, charts;
   for (const auto& [material, recs] : byMaterial) {
@@ -327,7 +328,7 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
           "<td>{}</td><td>{}</td><td>{:.3f} ms</td><td>{}</td></tr>\n",
           esc(driver), esc(material), r.triangles, s.perVertex ? "per vertex" : "per fragment",
           esc(r.label), s.mapSize, formatName(s.format), s.linear ? "LINEAR" : "NEAREST",
-          g3(budget.measure(r)), g3(r.degrees.max), 1e3 * r.frameSeconds, esc(r.status));
+          g3(budget.measure(r)), g3(r.degrees.max), 1e3 * r.frameSeconds, statusName(r.status));
     }
   }
   std::string gallery, all;
@@ -337,11 +338,8 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
     all += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.3f} ms</td><td class={}>{}</td>"
         "<td>{}</td></tr>\n",
-        esc(s.driver), esc(r.label), r.triangles, 1e3 * r.frameSeconds,
-        r.status == "fail"   ? "fail"
-        : r.status == "pass" ? "pass"
-                             : "qw",
-        esc(r.status), esc(r.headline()));
+        esc(s.driver), esc(r.label), r.triangles, 1e3 * r.frameSeconds, cls(r.status),
+        statusName(r.status), esc(r.headline()));
     if (s.images.empty()) continue;
     std::string imgs;
     for (const char* kind : {"frame", "oracle", "heat"}) {
@@ -369,7 +367,8 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
       "<h3>Frames</h3>\n<p>Left: what the driver drew (the environment at the texel it "
       "returned); middle: the exact surface; right: the error (green within half a texel, "
       "yellow at one, red from two; white: background or the other side of the critical "
-      "angle; magenta: outside what the spec allows).</p>\n<table>{}</table>\n"
+      "angle; magenta: outside what the spec allows).</p>\n<details><summary>The kept frames"
+      "</summary><table>{}</table></details>\n"
       "<details><summary>Every setup drawn ({})</summary><table><tr><th>driver</th>"
       "<th>setup</th><th>triangles</th><th>frame</th><th>verdict</th><th>headline</th></tr>\n"
       "{}</table></details>\n",
@@ -410,23 +409,42 @@ void writeReport(const fs::path& dir, const RunResults& run) {
   for (const char* sub : {"charts", "heat", "cases"}) fs::create_directories(dir / sub);
   std::string heatmaps;
   const std::string cases = casesSection(dir, run, heatmaps);
+  const std::vector<Test> tests = testsOf(run);
   const std::string html = fmt::format(
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>envmap-conform report</title>"
       "<style>{}</style></head><body>\n<h1>envmap-conform report</h1>\n"
-      "<p>Run {} &middot; started {} &middot; finished {} &middot; <span id=\"load-check\" "
-      "data-ok=\"pending\">loading</span></p>\n"
-      "<h2>Summary</h2>\n{}\n{}<h2>Speed against accuracy</h2>\n{}\n"
-      "<h2>Stability where methods fail</h2>\n{}\n<h2>The seed's scene</h2>\n{}\n"
-      "<h2>Where on the cube</h2>\n"
+      "{}\n{}<h2 id=\"methods\">Speed against accuracy</h2>\n{}\n"
+      "<h2 id=\"stability\">Stability where methods fail</h2>\n{}\n"
+      "<h2 id=\"scene\">The seed's scene</h2>\n{}\n<h2 id=\"heat\">Where on the cube</h2>\n"
       "<p>Blue: another texel than the reference (allowed); orange: outside the strict tier; red: "
       "outside the spec tier. Faces unfolded: +Y above; -X, +Z, +X, -Z across; -Y below.</p>\n{}\n"
-      "<h2>Cases</h2>\n{}\n<script>{}</script>\n</body></html>\n",
-      kStyle, esc(run.state), esc(run.started), esc(run.finished), summaryTable(run),
+      "<h2 id=\"cases\">Cases</h2>\n{}\n<script>{}</script>\n</body></html>\n",
+      kStyle,
+      firstScreen(
+          run, tests,
+          fmt::format("<p>envmap-conform {} &middot; the run {} &middot; started {} "
+                      "&middot; finished {} &middot; <span id=\"load-check\" "
+                      "data-ok=\"pending\">loading</span></p>\n",
+                      esc(run.suiteVersion.empty() ? "(version not recorded)" : run.suiteVersion),
+                      run.state == "complete" ? "ran every item" : esc(run.state), esc(run.started),
+                      esc(run.finished))),
       comparisonsSection(run), methodsSection(dir, run), stabilitySection(dir, run),
       scenesSection(dir, run),
-      heatmaps.empty() ? "<p>No sample took another texel or left a tier.</p>" : heatmaps, cases,
-      kLoadCheck);
-  writeAtomically(dir / "report.html", html);
+      heatmaps.empty()
+          ? "<p>No sample took another texel or left a tier.</p>"
+          : "<details><summary>The heat maps, a case each</summary>" + heatmaps + "</details>",
+      cases, kLoadCheck);
+  // Every image loads as it scrolls into view: the first screen comes at once.
+  std::string lazy;
+  for (size_t at = 0, next; at < html.size(); at = next + 4) {
+    next = html.find("<img", at);
+    if (next == std::string::npos) {
+      lazy += html.substr(at);
+      break;
+    }
+    lazy += html.substr(at, next - at) + "<img loading=\"lazy\"";
+  }
+  writeAtomically(dir / "report.html", lazy);
 }
 
 }  // namespace envmap::report

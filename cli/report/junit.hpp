@@ -1,4 +1,5 @@
-// JUnit XML of a run: a test suite per driver, a test case per (case, stage).
+// JUnit XML of a run: a test suite per driver, a test case per case at a stage, per method
+// measurement and per scene frame (outcome.hpp).
 #pragma once
 
 #include <string>

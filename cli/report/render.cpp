@@ -12,6 +12,9 @@
 
 #include <fmt/format.h>
 
+#include "junit.hpp"
+#include "outcome.hpp"
+
 namespace envmap::report {
 
 std::optional<std::string> renderReport(const std::filesystem::path& resultsJson,
@@ -49,6 +52,22 @@ std::optional<std::string> renderReport(const std::filesystem::path& resultsJson
   if (WEXITSTATUS(status) != 0)
     return fmt::format("the report renderer exited with status {}", WEXITSTATUS(status));
   return std::nullopt;
+}
+
+std::optional<std::string> writeRunOutputs(const std::filesystem::path& dir,
+                                           const RunResults& run) {
+  writeAtomically(dir / "results.json", toJson(run).dump(1) + "\n");
+  writeAtomically(dir / "junit.xml", junitXml(run));
+  const std::vector<Test> tests = testsOf(run);
+  writeAtomically(dir / "results.csv", resultsCsv(tests));
+  writeAtomically(dir / "failures.csv", failuresCsv(tests));
+  std::optional<std::string> why = renderReport(dir / "results.json", dir);
+  if (why)
+    fmt::print(stderr,
+               "envmap-conform: no report.html: {} (results.json, junit.xml and the CSV files are "
+               "kept)\n",
+               *why);
+  return why;
 }
 
 }  // namespace envmap::report

@@ -6,6 +6,8 @@
 #include <optional>
 #include <string>
 
+#include "results.hpp"
+
 namespace envmap::report {
 
 // Seconds the renderer may take before it is killed.
@@ -17,5 +19,11 @@ constexpr int kRenderTimeoutSeconds = 120;
 std::optional<std::string> renderReport(const std::filesystem::path& resultsJson,
                                         const std::filesystem::path& outDir,
                                         int timeoutSeconds = kRenderTimeoutSeconds);
+
+// Every output of a run, the one writer the commands share: results.json, junit.xml,
+// results.csv and failures.csv (deqp-runner's formats, outcome.hpp), then report.html. The
+// report's failure comes back as renderReport's does (and is printed to stderr); a file that
+// cannot be written throws DiskError.
+std::optional<std::string> writeRunOutputs(const std::filesystem::path& dir, const RunResults& run);
 
 }  // namespace envmap::report

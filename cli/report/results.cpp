@@ -53,7 +53,7 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
                       {"method", methodName(c.setup.method)},
                       {"face_size", cubeSize(c.setup.kind, c.setup.faceSize)},
                       {"seamless", c.setup.seamless},
-                      {"status", c.status},
+                      {"status", statusName(c.status)},
                       {"reason", c.reason},
                       {"samples", r.samples},
                       {"counts", counts(r.counts)},
@@ -102,34 +102,41 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
 
 }  // namespace
 
-std::string CaseRecord::id() const {
-  std::string n = fmt::format("{}.{}.{}", driver, name, stageName(setup.stage));
+std::string testName(const std::string& driver, const std::string& name, std::string_view last) {
+  std::string n = fmt::format("{}.{}.{}", driver, name, last);
   for (char& ch : n)
     if (ch == '/') ch = '.';
   return n;
 }
 
-std::string statusOf(const CaseResult& r) {
-  if (r.count(Verdict::Fail) > 0) return "fail";
-  if (r.nondeterministic > 0) return "nondeterministic";
+std::string CaseRecord::id() const {
+  return testName(driver, name, stageName(setup.stage));
+}
+
+std::string MethodRecord::name() const {
+  return fmt::format("methods/{}/{}", operationOf(result.setup.kind), methodLabel(result.setup));
+}
+
+std::string MethodRecord::id() const {
+  return testName(driver, name(), stageName(result.setup.stage));
+}
+
+Status statusOf(const CaseResult& r) {
+  if (r.count(Verdict::Fail) > 0) return Status::Fail;
+  if (r.nondeterministic > 0) return Status::Nondeterministic;
   // The same input giving other bits at another batch position is legal (GLSL 4.60 §4.8: "In
   // general, such variance ... is allowed"; neither API ties a lookup's rounding to other
   // invocations): a quality warning, reported with its evidence. Where the shader declared
   // the computation `precise` (§4.8.2), it is a failure.
   if (r.positionDependent > 0)
-    return declaresPrecise(r.setup.method) ? "position-dependent" : "quality-warning";
-  return r.count(Verdict::QualityWarning) > 0 ? "quality-warning" : "pass";
-}
-
-bool failsRun(const std::string& status) {
-  return status == "fail" || status == "crash" || status == "timeout" ||
-         status == "unexpected-pass" || status == "nondeterministic" ||
-         status == "position-dependent";
+    return declaresPrecise(r.setup.method) ? Status::PositionDependent : Status::QualityWarning;
+  return r.count(Verdict::QualityWarning) > 0 ? Status::QualityWarning : Status::Pass;
 }
 
 nlohmann::json toJson(const RunResults& run) {
   nlohmann::json j = {{"schema", "envmap-conform/results"},
                       {"version", kSchemaVersion},
+                      {"suite_version", run.suiteVersion},
                       {"state", run.state},
                       {"started", run.started},
                       {"finished", run.finished},
@@ -290,13 +297,17 @@ T required(std::optional<T> v, const std::string& what) {
   return *v;
 }
 
+Status statusIn(const json& j) {
+  return required(statusFromName(text(j, "status")), "status " + text(j, "status"));
+}
+
 CaseRecord caseFromImpl(const json& j) {
   CaseRecord c;
   c.driver = text(j, "driver");
   c.name = text(j, "name");
   c.what = text(j, "what", "");
   c.distanceUnit = text(j, "distance_unit", "");
-  c.status = text(j, "status");
+  c.status = statusIn(j);
   c.reason = text(j, "reason", "");
   c.setup.kind = required(probeFromName(text(j, "probe")), "probe " + text(j, "probe"));
   c.setup.stage = required(stageFromName(text(j, "stage")), "stage " + text(j, "stage"));
@@ -414,7 +425,7 @@ constexpr Quantile kQuantiles[] = {{"p50", &OrderStats::p50, false},
 nlohmann::json methodToJson(const MethodRecord& m) {
   const MethodResult& r = m.result;
   nlohmann::json j = {{"driver", m.driver},
-                      {"status", m.status},
+                      {"status", statusName(m.status)},
                       {"note", m.note},
                       {"operation", r.operation},
                       {"probe", probeName(r.setup.kind)},
@@ -436,8 +447,8 @@ nlohmann::json methodToJson(const MethodRecord& m) {
   return j;
 }
 
-std::string methodStatus(const MethodResult& m) {
-  return m.fails ? "fail" : m.qualityWarnings ? "quality-warning" : "pass";
+Status methodStatus(const MethodResult& m) {
+  return m.fails ? Status::Fail : m.qualityWarnings ? Status::QualityWarning : Status::Pass;
 }
 
 MethodRecord methodFromJson(const nlohmann::json& m) {
@@ -475,7 +486,7 @@ MethodRecord methodFromJson(const nlohmann::json& m) {
   r.mismatchRate = numberFrom(m, "mismatch_rate");
   r.fails = whole(m, "fails");
   r.qualityWarnings = whole(m, "quality_warnings");
-  rec.status = m.contains("status") ? text(m, "status") : methodStatus(r);
+  rec.status = m.contains("status") ? statusIn(m) : methodStatus(r);
   rec.note = m.contains("note") ? text(m, "note") : "";
   return rec;
 }
@@ -517,7 +528,7 @@ nlohmann::json sceneToJson(const SceneRecord& rec) {
                       {"setup_s", r.setupSeconds},
                       {"judge_s", r.judgeSeconds},
                       {"worst", r.worst},
-                      {"status", r.status},
+                      {"status", statusName(r.status)},
                       {"reason", r.reason},
                       {"headline", r.headline()},
                       {"images", rec.images},
@@ -532,10 +543,7 @@ nlohmann::json sceneToJson(const SceneRecord& rec) {
 }
 
 std::string SceneRecord::id() const {
-  std::string name = driver;
-  for (char& c : name)
-    if (c == '/') c = '.';
-  return name + ".scene." + result.label;
+  return testName(driver, "scene", result.label);
 }
 
 SceneRecord sceneFromJson(const nlohmann::json& j) {
@@ -578,7 +586,7 @@ SceneRecord sceneFromJson(const nlohmann::json& j) {
     if (!w.is_string()) throw std::runtime_error("'worst' holds a non-string");
     r.worst.push_back(w.get<std::string>());
   }
-  r.status = text(j, "status");
+  r.status = statusIn(j);
   r.reason = text(j, "reason");
   s.sweep = required(sweepFromName(text(j, "sweep")), "sweep " + text(j, "sweep"));
   r.series = seriesFrom(j);
@@ -600,6 +608,7 @@ RunResults fromJson(const nlohmann::json& j) {
   run.state = text(j, "state");
   if (run.state != "running" && run.state != "complete" && run.state != "interrupted")
     throw std::runtime_error("'state' is not running, complete or interrupted");
+  run.suiteVersion = text(j, "suite_version", "");
   run.started = text(j, "started", "");
   run.finished = text(j, "finished", "");
   if (j.contains("options")) {

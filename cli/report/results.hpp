@@ -2,14 +2,13 @@
 // and renders as junit.xml and report.html.
 //
 // results.json, schema "envmap-conform/results", version 1:
-//   { "schema", "version", "state": "running" | "complete" | "interrupted",
+//   { "schema", "version", "suite_version": the suite's own (--version),
+//     "state": "running" | "complete" | "interrupted",
 //     "started", "finished", "options": {...},
 //     "drivers": [{"name", "api", "device", "driver_version", "sub_texel_precision_bits"}],
 //     "unavailable": [{"name", "reason"}],
 //     "cases": [{"id", "driver", "name", "what", "probe", "stage", "method", "face_size",
-//                "seamless", "status": "pass" | "quality-warning" | "fail" |
-//                "nondeterministic" | "position-dependent" | "skipped" | "not-run" | "crash" |
-//                "timeout" | "expected-fail" | "unexpected-pass" | "flake", "reason", "samples",
+//                "seamless", "status": a status's name (status.hpp), "reason", "samples",
 //                "counts": {verdict: n}, "max_bound_units", "max_ulps", "max_texels",
 //                "nondeterministic", "position_dependent", "headline": one line on how it fails,
 //                "failures": {"wrong-face" | "wrong-texel" | "not-a-texel" | "nan-or-inf" |
@@ -55,10 +54,15 @@
 #include "judge.hpp"
 #include "methods.hpp"
 #include "scenes.hpp"
+#include "status.hpp"
 
 namespace envmap::report {
 
 constexpr int kSchemaVersion = 1;
+
+// A test's full name: "<driver>.<name>.<last>" with every / as . (what expectations, junit,
+// results.csv and --filter use).
+std::string testName(const std::string& driver, const std::string& name, std::string_view last);
 
 struct CaseRecord {
   std::string driver, name, what, distanceUnit;
@@ -66,7 +70,7 @@ struct CaseRecord {
   // pass, quality-warning, fail, skipped, not-run; nondeterministic, position-dependent (bits
   // changed when the case ran again, or ran again in reverse order); crash, timeout (the
   // driver's process died or hung); expected-fail, unexpected-pass, flake (expectations.hpp)
-  std::string status = "not-run";
+  Status status = Status::NotRun;
   std::string reason;  // why skipped or not run
   CaseResult result;
   std::string id() const;  // "vulkan.lavapipe.lookup.face-edges.fragment": unique, a file name
@@ -77,8 +81,10 @@ struct MethodRecord {
   MethodResult result;
   // pass, quality-warning or fail by its samples, then as the driver's expectations take it
   // (expected-fail, unexpected-pass), like a case's.
-  std::string status = "pass";
-  std::string note;  // what the expectations said, if anything
+  Status status = Status::Pass;
+  std::string note;          // what the expectations said, if anything
+  std::string name() const;  // "methods/lookup/linear": as --filter takes it
+  std::string id() const;    // "vulkan.lavapipe.methods.lookup.linear.compute"
 };
 
 struct SceneRecord {
@@ -92,7 +98,11 @@ struct SceneRecord {
   std::string id() const;
 };
 
+// The suite's version (--version), written into every results.json.
+constexpr const char* kSuiteVersion = ENVMAP_VERSION;
+
 struct RunResults {
+  std::string suiteVersion = kSuiteVersion;  // the suite that wrote it; empty in older files
   std::string state = "running", started, finished;
   nlohmann::json options = nlohmann::json::object();
   std::vector<DriverIdentity> drivers;
@@ -103,14 +113,12 @@ struct RunResults {
   nlohmann::json comparisons = nlohmann::json::array();  // compare.hpp, one per baseline
 };
 
-// pass (no fail, no quality warning), quality-warning, or fail, from a judged result.
-std::string statusOf(const CaseResult& r);
+// pass (no fail, no quality warning), quality-warning, fail, nondeterministic or
+// position-dependent, from a judged result.
+Status statusOf(const CaseResult& r);
 
-// Statuses that fail a run: fail, nondeterministic, position-dependent, crash, timeout,
-// unexpected-pass.
-bool failsRun(const std::string& status);
 // A method's status by its samples, before the expectations: fail, quality-warning or pass.
-std::string methodStatus(const MethodResult& m);
+Status methodStatus(const MethodResult& m);
 
 nlohmann::json toJson(const RunResults& run);
 nlohmann::json caseToJson(const CaseRecord& c);

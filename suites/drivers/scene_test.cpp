@@ -32,7 +32,7 @@ class SceneDriverTest : public testing::TestWithParam<std::string> {
   }
   SceneResult run(const SceneSetup& s) {
     const SceneResult r = runScene(*driver_, s, opt_, 1);
-    if (r.status == "skipped") ADD_FAILURE() << r.reason;
+    if (r.status == Status::Skipped) ADD_FAILURE() << r.reason;
     return r;
   }
   Driver* driver_ = nullptr;
@@ -44,7 +44,7 @@ TEST_P(SceneDriverTest, FineSpherePerFragmentPasses) {
   s.level = 4, s.perVertex = false, s.mapSize = 256, s.view.width = s.view.height = 96;
   if (auto why = unsupported(s)) GTEST_SKIP() << *why;
   const SceneResult r = run(s);
-  EXPECT_EQ(r.status, "pass") << r.headline() << "\n" << (r.worst.empty() ? "" : r.worst[0]);
+  EXPECT_EQ(r.status, Status::Pass) << r.headline() << "\n" << (r.worst.empty() ? "" : r.worst[0]);
   EXPECT_GT(r.pixels, 4000u);
   EXPECT_LT(r.shadingDegrees.p50, 0.5) << r.headline();
 }
@@ -54,7 +54,7 @@ TEST_P(SceneDriverTest, CoarsePerVertexErrsInsideTrianglesNotAtVertices) {
   s.level = 1, s.perVertex = true, s.view.width = s.view.height = 96;
   if (auto why = unsupported(s)) GTEST_SKIP() << *why;
   const SceneResult r = run(s);
-  EXPECT_EQ(r.status, "pass") << r.headline() << "\n" << (r.worst.empty() ? "" : r.worst[0]);
+  EXPECT_EQ(r.status, Status::Pass) << r.headline() << "\n" << (r.worst.empty() ? "" : r.worst[0]);
   // The frame itself, pixel by pixel: the driver's vector against the exact surface's.
   const SceneGeometry g = geometryOf(s);
   std::vector<glm::vec4> vertices, px(size_t(96) * 96 * 2);
@@ -89,7 +89,7 @@ TEST_P(SceneDriverTest, SeedCubeAndRefractionPass) {
       s.view.width = s.view.height = 64;
       if (auto why = unsupported(s)) GTEST_SKIP() << *why;
       const SceneResult r = run(s);
-      EXPECT_EQ(r.status, "pass") << r.label << ": " << r.headline();
+      EXPECT_EQ(r.status, Status::Pass) << r.label << ": " << r.headline();
       if (std::string(material) == "bubble-in-water" && object == SceneObject::Sphere)
         EXPECT_GT(r.tirPixels, 0u) << "past the critical angle near the outline";
     }

@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     envmap::report::RunResults r;
     r.drivers.push_back({"gl-osmesa", "OpenGL 4.5 core", "llvmpipe", "Mesa", 0});
     envmap::report::CaseRecord c;
-    c.driver = "gl-osmesa", c.name = "lookup/corners", c.status = "pass";
+    c.driver = "gl-osmesa", c.name = "lookup/corners", c.status = envmap::Status::Pass;
     c.result.samples = 3, c.result.alternatives = {1, 2};
     r.cases.push_back(c);
     return r;

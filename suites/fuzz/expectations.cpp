@@ -17,8 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::string note;
     for (const char* test : {"vulkan.lavapipe.lookup.corners.fragment", "gl-osmesa.x.compute"}) {
       e.knownFlake(test);
-      e.apply(test, "fail", note);
-      e.apply(test, "pass", note);
+      e.apply(test, envmap::Status::Fail, note);
+      e.apply(test, envmap::Status::Pass, note);
     }
   } catch (const envmap::cli::InputError&) {
   }

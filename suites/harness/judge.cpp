@@ -168,6 +168,11 @@ SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const
   if (v.verdict == Verdict::Fail) {
     s.failure = finite(got) ? Failure::BeyondBound : Failure::NanInf;
     if (s.failure == Failure::BeyondBound) s.measure = v.boundUnits;
+    // A texel id where a blend was due: the filter did not run (texel ids only; the corner
+    // cube's values are no texel ids).
+    if (s.failure == Failure::BeyondBound && setup.kind == ProbeKind::Linear &&
+        decodeTexel(setup.kind, got, size))
+      s.failure = Failure::Unfiltered, s.measure = v.texelError;
   }
   return s;
 }
@@ -657,8 +662,8 @@ std::string CaseResult::summary() const {
 
 std::string_view failureName(Failure f) {
   static constexpr std::string_view kNames[kFailureCount] = {
-      "none",       "wrong-face",     "wrong-texel", "not-a-texel",
-      "nan-or-inf", "wrong-tir-side", "beyond-bound"};
+      "none",       "wrong-face",     "wrong-texel",  "not-a-texel",
+      "nan-or-inf", "wrong-tir-side", "beyond-bound", "unfiltered"};
   return kNames[int(f)];
 }
 
@@ -676,6 +681,8 @@ std::string CaseResult::headline() const {
   part(Failure::NanInf, "{} NaN or Inf results");
   part(Failure::WrongTirSide, "{} on the wrong side of total internal reflection");
   part(Failure::BeyondBound, "{} beyond the bound (worst {:.3g} bound units)");
+  part(Failure::Unfiltered,
+       "{} one texel returned where LINEAR blends (up to {:.3g} texels from the blend)");
   return fmt::format("{} of {} samples fail: {}", fails, samples, fmt::join(parts, ", "));
 }
 

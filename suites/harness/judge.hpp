@@ -47,8 +47,10 @@ enum class Failure : uint8_t {
   NanInf,        // a NaN or infinite component where a finite result is due
   WrongTirSide,  // refract: the zero vector where it refracts, or a vector where k < 0
   BeyondBound,   // a finite result outside the spec tier; measure: bound units
+  Unfiltered,    // LINEAR: one texel's value where the filter blends several (NEAREST's
+                 // answer); measure: texels from the exact blend
 };
-constexpr int kFailureCount = 7;
+constexpr int kFailureCount = 8;
 std::string_view failureName(Failure f);  // "wrong-face", ..., as results.json spells it
 
 struct SampleVerdict {

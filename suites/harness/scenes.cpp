@@ -131,7 +131,7 @@ SceneShading shadingOrThrow(const SceneSetup& s) {
 }
 
 // A frame that was not judged: skipped, or failed by a driver error.
-SceneResult unjudged(const SceneSetup& s, const char* status, std::string reason) {
+SceneResult unjudged(const SceneSetup& s, Status status, std::string reason) {
   SceneResult r;
   r.setup = s, r.label = sceneLabel(s), r.status = status, r.reason = std::move(reason);
   return r;
@@ -422,9 +422,9 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
   r.degrees = orderStats(degrees);
   r.shadingDegrees = orderStats(shading);
   r.wrongFaceRate = s.seedMap ? double(wrongFaces) / double(std::max<uint64_t>(1, r.scored)) : 0.0;
-  r.status = r.fails()                                ? "fail"
-             : r.counts[int(Verdict::QualityWarning)] ? "quality-warning"
-                                                      : "pass";
+  r.status = r.fails()                                ? Status::Fail
+             : r.counts[int(Verdict::QualityWarning)] ? Status::QualityWarning
+                                                      : Status::Pass;
   r.judgeSeconds = since(start);
   return r;
 }
@@ -453,7 +453,7 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
   const SceneGeometry g = geometryOf(s);
   std::vector<glm::vec4> vertices;
   const SceneDraw draw = sceneDraw(s, g, vertices);
-  if (auto why = driver.unsupportedScene(draw)) return unjudged(s, "skipped", *why);
+  if (auto why = driver.unsupportedScene(draw)) return unjudged(s, Status::Skipped, *why);
   driver.freshState();  // its own cube and sampler, like every case
   const size_t n = size_t(draw.width) * draw.height * 2;
   std::vector<glm::vec4> first(n), again(n);
@@ -465,7 +465,7 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
     try {
       t = driver.renderScene(draw, k == 0 ? first : again);
     } catch (const DriverError& e) {  // the frame fails; the study goes on with the next
-      return unjudged(s, "fail", fmt::format("driver error: {}", e.what()));
+      return unjudged(s, Status::Fail, fmt::format("driver error: {}", e.what()));
     }
     if (k == 0) setup = t.setup;
     frames.push_back(t.execute);
@@ -478,12 +478,12 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
   r.frameSeconds = frames[frames.size() / 2];
   r.setupSeconds = setup;
   r.nondeterministic = changed;
-  if (changed && r.status != "fail") r.status = "quality-warning";
+  if (changed && r.status != Status::Fail) r.status = Status::QualityWarning;
   return r;
 }
 
 std::string SceneResult::headline() const {
-  if (status == "skipped") return "skipped: " + reason;
+  if (status == Status::Skipped) return "skipped: " + reason;
   if (!reason.empty()) return reason;
   std::string error =
       setup.seedMap ? fmt::format("{:.2f} % of pixels show another face", 100.0 * wrongFaceRate)
@@ -513,7 +513,7 @@ double SceneBudget::measure(const SceneResult& r) const {
 }
 
 bool SceneBudget::meets(const SceneResult& r) const {
-  return r.status != "fail" && r.status != "skipped" && !r.setup.seedMap &&
+  return wasRun(r.status) && !failsRun(r.status) && !r.setup.seedMap &&
          r.setup.sweep == SceneSweep::None && r.scored > 0 && measure(r) <= limit;
 }
 

@@ -3,6 +3,8 @@
 // sees, and the search for the cheapest setup that meets an error budget.
 #pragma once
 
+#include "status.hpp"
+
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -97,7 +99,7 @@ struct SceneResult {
   double judgeSeconds = 0.0;
   std::vector<std::string> worst;  // a few failing pixels, described
   std::vector<StepResult> series;  // a sweep's steps, farthest first (SceneSweep)
-  std::string status = "pass";     // pass, quality-warning, fail, skipped
+  Status status = Status::Pass;    // pass, quality-warning, fail, skipped
   std::string reason;              // why skipped
   std::string headline() const;
   uint64_t fails() const { return counts[int(Verdict::Fail)]; }

@@ -75,13 +75,13 @@ CaseResult judged(bool planted, Method method) {
 TEST(PositionDependence, IsAQualityWarningWithItsEvidenceAndPasses) {
   const CaseResult clean = judged(false, Method::Builtin);
   EXPECT_EQ(clean.positionDependent, 0u);
-  EXPECT_EQ(report::statusOf(clean), "pass");
+  EXPECT_EQ(report::statusOf(clean), Status::Pass);
   const CaseResult r = judged(true, Method::Builtin);
   EXPECT_EQ(r.count(Verdict::Fail), 0u) << r.report();
   EXPECT_EQ(r.nondeterministic, 0u);
   EXPECT_GT(r.positionDependent, 0u);
-  EXPECT_EQ(report::statusOf(r), "quality-warning");
-  EXPECT_FALSE(report::failsRun(report::statusOf(r)));
+  EXPECT_EQ(report::statusOf(r), Status::QualityWarning);
+  EXPECT_FALSE(failsRun(report::statusOf(r)));
   // The evidence: the input, both results and both positions.
   bool evidence = false;
   for (const std::string& note : r.notes)
@@ -91,11 +91,11 @@ TEST(PositionDependence, IsAQualityWarningWithItsEvidenceAndPasses) {
 }
 
 TEST(PositionDependence, FailsWhereTheShaderDeclaresItPrecise) {
-  EXPECT_EQ(report::statusOf(judged(false, Method::ExplicitPrecise)), "pass");
+  EXPECT_EQ(report::statusOf(judged(false, Method::ExplicitPrecise)), Status::Pass);
   const CaseResult r = judged(true, Method::ExplicitPrecise);
   EXPECT_GT(r.positionDependent, 0u);
-  EXPECT_EQ(report::statusOf(r), "position-dependent");
-  EXPECT_TRUE(report::failsRun(report::statusOf(r)));
+  EXPECT_EQ(report::statusOf(r), Status::PositionDependent);
+  EXPECT_TRUE(failsRun(report::statusOf(r)));
 }
 
 }  // namespace

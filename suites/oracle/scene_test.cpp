@@ -257,7 +257,7 @@ TEST(SceneBudget, CheapestIsFewestTrianglesThenPerVertexThenSmallestMapThenNeare
   // (6 x 64^2 x 16 bytes) is smaller than NEAREST at 256 (6 x 256^2 x 4).
   EXPECT_EQ(cheapestSetup(rs, budget), std::optional<size_t>(3));
   std::vector<SceneResult> failing = rs;
-  failing[3].status = "fail";
+  failing[3].status = Status::Fail;
   EXPECT_EQ(cheapestSetup(failing, budget), std::optional<size_t>(2));
 }
 

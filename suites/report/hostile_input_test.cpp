@@ -451,7 +451,7 @@ TEST(HostileFiles, MergeKeepsTheScenes) {
   ASSERT_EQ(merged.at("scenes").size(), in.at("scenes").size());
   for (const json& s : merged.at("scenes"))
     if (!s.at("images").get<std::string>().empty())
-      EXPECT_TRUE(fs::exists(out / (s.at("images").get<std::string>() + "-frame.ppm")))
+      EXPECT_TRUE(fs::exists(out / (s.at("images").get<std::string>() + "-frame.png")))
           << s.at("images");
 }
 
@@ -604,6 +604,15 @@ TEST(Signals, AKillDuringTheMethodsKeepsTheFinishedCases) {
   waitpid(pid, nullptr, 0);
   EXPECT_TRUE(all) << "results.json still lacks finished cases 30 s in";
   EXPECT_TRUE(finished());
+  // The method that hung, and the one after it, are listed as not run.
+  std::ifstream in(out / "results.json");
+  const json r = json::parse(in, nullptr, false);
+  ASSERT_FALSE(r.is_discarded());
+  ASSERT_EQ(r.at("methods").size(), 2u) << "builtin reflect at both stages";
+  for (const json& m : r.at("methods")) {
+    EXPECT_EQ(m.at("status"), "not-run") << m.dump().substr(0, 200);
+    EXPECT_EQ(m.at("note"), "not reached");
+  }
 }
 
 TEST(Signals, AKilledRunTakesItsWorkerWithIt) {

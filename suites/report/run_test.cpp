@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -74,7 +75,7 @@ void SmallRun::outputFolder() const {
   for (const char* f : {"results.json", "junit.xml", "report.html", "charts/speed-reflect.svg",
                         "charts/stability-lookup.texel-boundary-sweep.svg"})
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
-  EXPECT_NE(run_.out.find("passed"), std::string::npos) << run_.out;
+  EXPECT_NE(run_.out.find("envmap-conform run: PASS: "), std::string::npos) << run_.out;
 }
 
 void SmallRun::resultsSchema() const {
@@ -99,9 +100,16 @@ void SmallRun::resultsSchema() const {
     }
   }
   // Seven reflect methods on two stages: all seven on lavapipe, five on desktop GL (no mediump,
-  // no float16 there).
-  EXPECT_EQ(r["methods"].size(), 2u * (7 + 5));
+  // no float16 there: those two are listed as skipped, with the reason).
+  EXPECT_EQ(r["methods"].size(), 2u * (7 + 7));
+  size_t skipped = 0;
   for (const auto& m : r["methods"]) {
+    if (m["status"] == "skipped") {
+      ++skipped;
+      EXPECT_EQ(m["driver"], "gl-osmesa");
+      EXPECT_FALSE(m["note"].get<std::string>().empty());
+      continue;
+    }
     EXPECT_GT(m["samples_per_s"].get<double>(), 0.0);
     // Exact order statistics, in order; reflect's p99.9 is a measured value, not a bin edge.
     const double p50 = m["p50_ulps"], p99 = m["p99_ulps"], p999 = m["p999_ulps"],
@@ -123,15 +131,20 @@ void SmallRun::resultsSchema() const {
     }
     EXPECT_EQ(m["texel_deg"], 0.0);
   }
+  EXPECT_EQ(skipped, 4u);
 }
 
 void SmallRun::junit() const {
   ASSERT_EQ(run_.status, 0) << run_.err;
   std::ifstream in(dir_ / "junit.xml");
   const std::string xml((std::istreambuf_iterator<char>(in)), {});
-  EXPECT_NE(xml.find("<testsuites name=\"envmap-conform\" tests=\"8\" failures=\"0\""),
+  // The 8 cases (two on two stages on two drivers) and the 28 methods (7 reflect methods on two
+  // stages on two drivers; 4 of them skipped on GL), each a test case.
+  EXPECT_NE(xml.find("<testsuites name=\"envmap-conform\" tests=\"36\" failures=\"0\" "
+                     "skipped=\"4\""),
             std::string::npos)
       << xml.substr(0, 300);
+  EXPECT_NE(xml.find("classname=\"vulkan/lavapipe.methods/reflect/builtin\""), std::string::npos);
   EXPECT_NE(xml.find("<testsuite name=\"vulkan/lavapipe\""), std::string::npos);
   EXPECT_NE(xml.find("classname=\"gl-osmesa.lookup/texel-boundary-sweep\""), std::string::npos);
 }
@@ -151,8 +164,20 @@ void SmallRun::headlessBrowser() const {
   const test::CliRun dom =
       test::runShell(fmt::format("{} {} --dump-dom '{}'", chromium, flags, url));
   ASSERT_EQ(dom.status, 0) << dom.err;
-  EXPECT_NE(dom.out.find("id=\"load-check\" data-ok=\"yes\""), std::string::npos) << dom.out.substr(
-      dom.out.find("load-check") == std::string::npos ? 0 : dom.out.find("load-check"), 300);
+  const size_t check = dom.out.find("id=\"load-check\"");
+  ASSERT_NE(check, std::string::npos) << dom.out.substr(0, 2000);
+  const std::string tag = dom.out.substr(check, dom.out.find('>', check) - check);
+  EXPECT_NE(tag.find("data-ok=\"yes\""), std::string::npos) << dom.out.substr(check, 400);
+  // The first screen: the verdict before anything else, then the failures (none here).
+  const size_t verdict = dom.out.find("id=\"verdict\"");
+  EXPECT_LT(verdict, dom.out.find("<h2")) << "the verdict comes first";
+  EXPECT_NE(dom.out.find("<b>PASS</b>", verdict), std::string::npos);
+  EXPECT_NE(dom.out.find("Failures (0)"), std::string::npos);
+  // The load time Chromium measured (a figure, not a timed test: machines are shared).
+  const size_t ms = tag.find("data-load-ms=\"");
+  ASSERT_NE(ms, std::string::npos) << tag;
+  std::printf("report.html: first screen loaded in %s ms\n",
+              tag.substr(ms + 14, tag.find('"', ms + 14) - ms - 14).c_str());
   const fs::path shot = dir_ / "report.png";
   const test::CliRun png = test::runShell(fmt::format(
       "{} {} --window-size=1280,2400 --screenshot='{}' '{}'", chromium, flags, shot.string(), url));

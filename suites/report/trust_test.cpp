@@ -164,7 +164,7 @@ TEST(Report, AFailingRunFinishesWithItsReportAndAnHonestHeadline) {
                          (dir / "no-goldens").string(), (dir / "run").string()),
              "", swiftshader ? "" : "ENVMAP_INJECT_FAIL='*'");
   EXPECT_EQ(run.status, 1) << run.out << run.err;
-  EXPECT_NE(run.out.find("envmap-conform run: FAILED"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("envmap-conform run: FAIL: "), std::string::npos) << run.out;
   EXPECT_TRUE(fs::exists(dir / "run/report.html"));
   EXPECT_TRUE(fs::exists(dir / "run/junit.xml"));
   if (swiftshader) {
