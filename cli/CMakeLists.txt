@@ -8,7 +8,9 @@ target_link_libraries(envmap_cli_inputs PUBLIC envmap_drivers envmap_harness Pkg
 
 # The envmap-conform command line, built as build/envmap-conform.
 add_executable(envmap-conform main.cpp oracle_command.cpp probe_command.cpp bench_command.cpp
-  run_command.cpp baseline_command.cpp judge_command.cpp scene_command.cpp)
+  run_command.cpp baseline_command.cpp judge_command.cpp scene_command.cpp scene_study.cpp
+  run/plan.cpp run/worker.cpp run/child.cpp run/supervisor.cpp)
+target_include_directories(envmap-conform PRIVATE . run)
 target_link_libraries(envmap-conform PRIVATE envmap_cli_inputs envmap_drivers envmap_results
   envmap_harness envmap_oracles CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 set_target_properties(envmap-conform PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

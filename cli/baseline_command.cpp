@@ -11,13 +11,13 @@
 
 #include "compare.hpp"
 #include "envmap/driver.hpp"
+#include "exits.hpp"
 #include "input.hpp"
 #include "junit.hpp"
 #include "options.hpp"
-#include "probe_command.hpp"
 #include "render.hpp"
 #include "results.hpp"
-#include "run_command.hpp"
+#include "run.hpp"
 
 namespace envmap::cli {
 namespace {

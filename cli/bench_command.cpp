@@ -14,10 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "envmap/driver.hpp"
+#include "exits.hpp"
 #include "generators.hpp"
 #include "input.hpp"
 #include "options.hpp"
-#include "probe_command.hpp"
 #include "results.hpp"
 #include "stream.hpp"
 

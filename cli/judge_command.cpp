@@ -8,15 +8,14 @@
 #include <fmt/format.h>
 
 #include "envmap/driver.hpp"
+#include "exits.hpp"
 #include "input.hpp"
 #include "judge.hpp"
 #include "junit.hpp"
 #include "options.hpp"
-#include "probe_command.hpp"
 #include "readbacks.hpp"
 #include "render.hpp"
 #include "results.hpp"
-#include "run_command.hpp"
 
 namespace envmap::cli {
 namespace {

@@ -1,5 +1,7 @@
 #include "probe_command.hpp"
 
+#include "exits.hpp"
+
 #include <cstdio>
 #include <memory>
 #include <string>

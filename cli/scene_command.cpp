@@ -8,32 +8,14 @@
 #include <fmt/format.h>
 
 #include "envmap/materials.hpp"
+#include "exits.hpp"
 #include "input.hpp"
 #include "options.hpp"
-#include "probe_command.hpp"
 #include "render.hpp"
-#include "run_command.hpp"
+#include "scene_study.hpp"
 
 namespace envmap::cli {
 namespace {
-
-// A binary PPM (P6): the simplest image file every viewer and OpenImageIO read.
-void writePpm(const std::filesystem::path& path, int w, int h, const std::vector<uint8_t>& rgb) {
-  std::string file = fmt::format("P6\n{} {}\n255\n", w, h);
-  file.append(reinterpret_cast<const char*>(rgb.data()), rgb.size());
-  report::writeAtomically(path, file);  // whole or not at all; DiskError with the OS's reason
-}
-
-std::string keepImages(const SceneImages& im, const std::filesystem::path& out,
-                       const std::string& stem, const std::string& label) {
-  const std::filesystem::path dir = out / "scenes" / stem;
-  std::filesystem::create_directories(dir);
-  const std::string rel = fmt::format("scenes/{}/{}", stem, label);
-  writePpm(out / (rel + "-frame.ppm"), im.width, im.height, im.frame);
-  writePpm(out / (rel + "-oracle.ppm"), im.width, im.height, im.oracle);
-  writePpm(out / (rel + "-heat.ppm"), im.width, im.height, im.heat);
-  return rel;
-}
 
 struct SceneOptions {
   std::vector<std::string> drivers, materials{"mirror"}, shading{"per-vertex", "per-fragment"},
@@ -152,82 +134,6 @@ void runCommand(const SceneOptions& o) {
 }
 
 }  // namespace
-
-SceneStudy defaultSceneStudy() {
-  SceneStudy study;
-  SceneGrid grid;
-  grid.levels = {1, 3, 4, 5};
-  grid.mapSizes = {64, 256};
-  grid.formats = {TexelFormat::Rgba8};
-  SceneSetup base;
-  for (const char* m : {"mirror", "glass-high"}) {
-    base.material = m;
-    for (const SceneSetup& c : sceneCandidates(base, grid)) study.candidates.push_back(c);
-  }
-  // The seed's own map: the cube and a coarse sphere, per vertex and per fragment, the cube
-  // also refracting; an air bubble in water, past its critical angle near the outline.
-  for (const char* m : {"mirror", "glass-high", "bubble-in-water"})
-    for (SceneObject object : {SceneObject::Cube, SceneObject::Sphere})
-      for (bool perVertex : {true, false}) {
-        SceneSetup s;
-        s.object = object, s.level = 2, s.perVertex = perVertex, s.material = m, s.seedMap = true;
-        study.gallery.push_back(s);
-      }
-  // The rest of the seed's table, the sphere per vertex: air, the low end of glass, water,
-  // sapphire, diamond.
-  for (const char* m : {"air", "glass-low", "water", "sapphire", "diamond"}) {
-    SceneSetup s;
-    s.level = 2, s.material = m, s.seedMap = true;
-    study.gallery.push_back(s);
-  }
-  // The sweeps: toward the outline (a mirror), toward the critical angle (a bubble, whose rim
-  // refracts nowhere) and across cube edges inside the cube's triangles, all per vertex.
-  for (const auto& [sweep, object, material] :
-       {std::tuple{SceneSweep::Silhouette, SceneObject::Sphere, "mirror"},
-        {SceneSweep::Critical, SceneObject::Sphere, "bubble-in-water"},
-        {SceneSweep::CubeEdge, SceneObject::Cube, "mirror"}}) {
-    SceneSetup s;
-    s.sweep = sweep, s.object = object, s.level = 3, s.material = material;
-    s.view.width = s.view.height = 192;
-    study.gallery.push_back(s);
-  }
-  return study;
-}
-
-std::vector<report::SceneRecord> runSceneStudy(Driver& driver, const SceneStudy& study,
-                                               const SceneBudget& budget,
-                                               const std::filesystem::path& out,
-                                               const JudgeOptions& opt, int repeats) {
-  const std::string stem = driverFileStem(driver.identity().name);
-  std::vector<report::SceneRecord> recs;
-  std::vector<SceneImages> images;
-  auto run = [&](const SceneSetup& s, bool keep) {
-    SceneImages im;
-    report::SceneRecord r{driver.identity().name, runScene(driver, s, opt, repeats, &im), "", ""};
-    if (keep && r.result.status != Status::Skipped)
-      r.images = keepImages(im, out, stem, r.result.label);
-    recs.push_back(std::move(r));
-    images.push_back(std::move(im));
-  };
-  const int largest = [&] {
-    int m = 0;
-    for (const SceneSetup& c : study.candidates) m = std::max(m, c.mapSize);
-    return m;
-  }();
-  for (const SceneSetup& c : study.candidates)
-    run(c, c.mapSize == largest && !c.linear && c.level % 2 == 1);
-  // The cheapest per material keeps its images too.
-  std::map<std::string, std::vector<size_t>> byMaterial;
-  for (size_t i = 0; i < recs.size(); ++i) byMaterial[recs[i].result.setup.material].push_back(i);
-  for (const auto& [material, idx] : byMaterial) {
-    std::vector<SceneResult> mine;
-    for (size_t i : idx) mine.push_back(recs[i].result);
-    if (const auto best = cheapestSetup(mine, budget); best && recs[idx[*best]].images.empty())
-      recs[idx[*best]].images = keepImages(images[idx[*best]], out, stem, mine[*best].label);
-  }
-  for (const SceneSetup& g : study.gallery) run(g, true);
-  return recs;
-}
 
 void addSceneCommand(CLI::App& app) {
   auto opt = std::make_shared<SceneOptions>();

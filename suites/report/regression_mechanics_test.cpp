@@ -1,6 +1,6 @@
 // Regression checking's machinery, on small real runs: baselines and comparisons, expected
 // failures, flakes, crashes and hangs isolated, shards merged. Faults are injected through the
-// worker's test hooks (cli/run_command.cpp), which leave a note on what they touched.
+// worker's test hooks (cli/run/worker.hpp), which leave a note on what they touched.
 #include <unistd.h>
 
 #include <algorithm>
