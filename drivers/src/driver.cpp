@@ -6,80 +6,106 @@
 
 namespace envmap {
 
+namespace {
+
+// The backends, one row each: its name, whether it names devices ("vulkan/<device>"), and
+// either why it is missing from this build or how it starts and what it offers here.
+struct Backend {
+  std::string_view name;
+  bool devices;         // full names are "<name>/<device>"; else the name alone
+  const char* missing;  // not compiled in: why; else null
+  std::unique_ptr<Driver> (*create)(const DriverOptions&, std::string_view device);
+  std::vector<DriverOffer> (*offers)();
+};
+
+[[maybe_unused]] std::vector<DriverOffer> eglOffers(bool es) {
+  std::vector<DriverOffer> offers;
+  for (const auto& [name, device] : eglDriverNames(es)) offers.push_back({name, device, "", ""});
+  return offers;
+}
+
+const std::vector<Backend>& backends() {
+  static const std::vector<Backend> table = {
+#ifdef ENVMAP_HAVE_GL_OSMESA
+      {"gl-osmesa", false, nullptr,
+       [](const DriverOptions& o, std::string_view) { return createGlOsmesaDriver(o); },
+       [] {
+         return std::vector<DriverOffer>{{"gl-osmesa", "", "", ""}};
+       }},
+#else
+      {"gl-osmesa", false, "not compiled in (OSMesa was not found at build time)", nullptr,
+       nullptr},
+#endif
+#ifdef ENVMAP_HAVE_GL_EGL
+      {"gl-egl", true, nullptr,
+       [](const DriverOptions& o, std::string_view d) { return createEglDriver(o, d, false); },
+       [] { return eglOffers(false); }},
+      {"gles-egl", true, nullptr,
+       [](const DriverOptions& o, std::string_view d) { return createEglDriver(o, d, true); },
+       [] { return eglOffers(true); }},
+#else
+      {"gl-egl", true, "not compiled in (EGL was not found at build time)", nullptr, nullptr},
+      {"gles-egl", true, "not compiled in (EGL was not found at build time)", nullptr, nullptr},
+#endif
+#ifdef ENVMAP_HAVE_VULKAN
+      {"vulkan", true, nullptr,
+       [](const DriverOptions& o, std::string_view d) { return createVulkanDriver(o, d); },
+       [] { return vulkanDriverNames(); }},
+#else
+      {"vulkan", true, "not compiled in (Vulkan or glslang was not found at build time)", nullptr,
+       nullptr},
+#endif
+  };
+  return table;
+}
+
+const Backend* backendOf(std::string_view name) {
+  const std::string_view backend = name.substr(0, name.find('/'));
+  for (const Backend& b : backends())
+    if (b.name == backend)
+      return (b.devices ? name.size() != backend.size() + 1 : name == backend) ? &b : nullptr;
+  return nullptr;
+}
+
+}  // namespace
+
 std::vector<std::string> driverNames() {
-  return {"gl-osmesa", "gl-egl", "gles-egl", "vulkan"};
+  std::vector<std::string> names;
+  for (const Backend& b : backends()) names.emplace_back(b.name);
+  return names;
 }
 
 bool knownDriverName(std::string_view name) {
-  const std::string_view backend = name.substr(0, name.find('/'));
-  if (backend == "gl-osmesa") return name == backend;
-  return (backend == "vulkan" || backend == "gl-egl" || backend == "gles-egl") &&
-         name.size() != backend.size() + 1;
+  return backendOf(name) != nullptr;
 }
 
 DriverStart createDriver(std::string_view name, const DriverOptions& options) {
-  const std::string_view backend = name.substr(0, name.find('/'));
+  const Backend* b = backendOf(name);
+  if (!b)
+    return {nullptr,
+            fmt::format("unknown driver '{}' (known: {})", name, fmt::join(driverNames(), ", "))};
+  if (b->missing) return {nullptr, b->missing};
   try {
-    if (name == "gl-osmesa") {
-#ifdef ENVMAP_HAVE_GL_OSMESA
-      return {createGlOsmesaDriver(options), ""};
-#else
-      return {nullptr, "not compiled in (OSMesa was not found at build time)"};
-#endif
-    }
-    if ((backend == "gl-egl" || backend == "gles-egl") && knownDriverName(name)) {
-#ifdef ENVMAP_HAVE_GL_EGL
-      const std::string_view slug = name == backend ? "" : name.substr(backend.size() + 1);
-      return {createEglDriver(options, slug, backend == "gles-egl"), ""};
-#else
-      return {nullptr, "not compiled in (EGL was not found at build time)"};
-#endif
-    }
-    if (backend == "vulkan" && knownDriverName(name)) {
-#ifdef ENVMAP_HAVE_VULKAN
-      const std::string_view slug = name == backend ? "" : name.substr(backend.size() + 1);
-      return {createVulkanDriver(options, slug), ""};
-#else
-      return {nullptr, "not compiled in (Vulkan or glslang was not found at build time)"};
-#endif
-    }
+    return {b->create(options, name == b->name ? "" : name.substr(b->name.size() + 1)), ""};
   } catch (const DriverError& e) {
     return {nullptr, fmt::format("not available here: {}", e.what())};
   }
-  return {nullptr,
-          fmt::format("unknown driver '{}' (known: {})", name, fmt::join(driverNames(), ", "))};
 }
 
 std::vector<DriverOffer> offeredDrivers() {
   std::vector<DriverOffer> offers;
-#ifdef ENVMAP_HAVE_GL_OSMESA
-  offers.push_back({"gl-osmesa", "", "", ""});
-#else
-  offers.push_back({"gl-osmesa", "", "not compiled in (OSMesa was not found at build time)", ""});
-#endif
-  for (bool es : {false, true}) {
-    const char* backend = es ? "gles-egl" : "gl-egl";
-#ifdef ENVMAP_HAVE_GL_EGL
-    try {
-      for (const auto& [name, device] : eglDriverNames(es))
-        offers.push_back({name, device, "", ""});
-    } catch (const DriverError& e) {
-      offers.push_back({backend, "", fmt::format("not available here: {}", e.what()), ""});
+  for (const Backend& b : backends()) {
+    if (b.missing) {
+      offers.push_back({std::string(b.name), "", b.missing, ""});
+      continue;
     }
-#else
-    offers.push_back({backend, "", "not compiled in (EGL was not found at build time)"});
-#endif
+    try {
+      for (DriverOffer& o : b.offers()) offers.push_back(std::move(o));
+    } catch (const DriverError& e) {
+      offers.push_back(
+          {std::string(b.name), "", fmt::format("not available here: {}", e.what()), ""});
+    }
   }
-#ifdef ENVMAP_HAVE_VULKAN
-  try {
-    for (const DriverOffer& o : vulkanDriverNames()) offers.push_back(o);
-  } catch (const DriverError& e) {
-    offers.push_back({"vulkan", "", fmt::format("not available here: {}", e.what()), ""});
-  }
-#else
-  offers.push_back(
-      {"vulkan", "", "not compiled in (Vulkan or glslang was not found at build time)", ""});
-#endif
   return offers;
 }
 

@@ -1,6 +1,5 @@
 #include "envmap/probe.hpp"
 
-#include "envmap/linear.hpp"
 #include "envmap/names.hpp"
 
 #include <array>
@@ -8,6 +7,7 @@
 #include <cstring>
 #include <deque>
 #include <mutex>
+#include <utility>
 
 namespace envmap {
 namespace {
@@ -83,8 +83,16 @@ bool methodApplies(ProbeKind k, Method m) {
 }
 
 std::optional<Parameterization> parameterizationOf(Method m) {
-  if (m < Method::SphereMap) return std::nullopt;
-  return Parameterization(int(m) - int(Method::SphereMap));
+  // The methods that sample another parameterization than the cube, each joined to its map by
+  // name, not by its place in either enum.
+  static constexpr std::pair<Method, Parameterization> kMaps[] = {
+      {Method::SphereMap, Parameterization::Sphere},
+      {Method::Equirect, Parameterization::Equirect},
+      {Method::DualParaboloid, Parameterization::DualParaboloid},
+      {Method::Octahedral, Parameterization::Octahedral}};
+  for (const auto& [method, map] : kMaps)
+    if (method == m) return map;
+  return std::nullopt;
 }
 
 MapImage mapImageFor(Parameterization p, int faceSize) {
@@ -139,6 +147,32 @@ int inputColumns(ProbeKind k) {
   return k == ProbeKind::Refract || k == ProbeKind::EnvmapRefract ? 7 : 6;
 }
 
+// The corner cube's value of texel (i, j) of `face`: the signs of the direction through its
+// centre, each -1 or 1. Written here from GL 4.6 Table 8.19 (Vulkan's "Cube Map Face
+// Selection"), apart from the oracle's face table (oracles/src/cube.cpp), so that a mistake in
+// either shows as a failure instead of cancelling between what is uploaded and what is expected.
+glm::vec4 cornerId(int face, int i, int j, int size) {
+  const double sc = 2.0 * (i + 0.5) / size - 1.0, tc = 2.0 * (j + 0.5) / size - 1.0;
+  // Table 8.19 solved for the direction, up to its scale |ma|: e.g. +X has sc = -rz / |rx| and
+  // tc = -ry / |rx|, so (rx, ry, rz) ~ (1, -tc, -sc).
+  static constexpr int kTable[6][3][3] = {
+      // x, y, z each as (constant, sc factor, tc factor)
+      {{1, 0, 0}, {0, 0, -1}, {0, -1, 0}},   // +X
+      {{-1, 0, 0}, {0, 0, -1}, {0, 1, 0}},   // -X
+      {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}},     // +Y
+      {{0, 1, 0}, {-1, 0, 0}, {0, 0, -1}},   // -Y
+      {{0, 1, 0}, {0, 0, -1}, {1, 0, 0}},    // +Z
+      {{0, -1, 0}, {0, 0, -1}, {-1, 0, 0}},  // -Z
+  };
+  glm::vec4 v(1.0f);
+  for (int c = 0; c < 3; ++c) {
+    const auto& row = kTable[face][c];
+    const double d = row[0] + row[1] * sc + row[2] * tc;
+    v[c] = d < 0 ? -1.0f : 1.0f;
+  }
+  return v;
+}
+
 CubeImage cubeImageFor(ProbeKind k, int faceSize) {
   const int size = cubeSize(k, faceSize);
   if (k == ProbeKind::Faces) {
@@ -149,7 +183,7 @@ CubeImage cubeImageFor(ProbeKind k, int faceSize) {
   CubeImage img{CubeImage::Format::Rgba32f, size, {}, {}};
   img.rgba32f.resize(size_t(6) * size * size * 4);
   float* out = img.rgba32f.data();
-  if (k != ProbeKind::LinearCorners) {  // texelIdValue, written directly: (face, i, j, 1)
+  if (k != ProbeKind::LinearCorners) {  // texel ids: (face, i, j, 1)
     for (int f = 0; f < kFaceCount; ++f)
       for (int j = 0; j < size; ++j)
         for (int i = 0; i < size; ++i, out += 4)
@@ -159,8 +193,8 @@ CubeImage cubeImageFor(ProbeKind k, int faceSize) {
   for (int f = 0; f < kFaceCount; ++f)
     for (int j = 0; j < size; ++j)
       for (int i = 0; i < size; ++i, out += 4) {
-        const glm::dvec4 v = cornerIdValue({Face(f), i, j}, size);
-        out[0] = float(v.x), out[1] = float(v.y), out[2] = float(v.z), out[3] = float(v.w);
+        const glm::vec4 v = cornerId(f, i, j, size);
+        out[0] = v.x, out[1] = v.y, out[2] = v.z, out[3] = v.w;
       }
   return img;
 }
@@ -275,8 +309,9 @@ std::optional<Texel> decodeFaceColour(const glm::vec4& v) {
   return Texel{Face(f), 0, 0};
 }
 
-glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int size) {
-  if (k != ProbeKind::Faces) return glm::vec4(texelIdValue(t, size));
+glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int /*size*/) {
+  if (k != ProbeKind::Faces)
+    return {float(t.face), float(t.i), float(t.j), 1.0f};  // (face, i, j, 1)
   const auto& c = kSeedColours[int(t.face)];
   return {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f, 1.0f};
 }
