@@ -13,18 +13,22 @@ namespace envmap::report {
 // p99.9 ULPs).
 double chartedError(const MethodResult& m);
 
-// The Pareto front of one operation's points: indices, fastest first, of the points no other
-// point beats on both throughput and chartedError (ties: the first listed stays).
+// The Pareto front of one operation's points, per driver (a choice among the ways of writing
+// it, not a race between drivers): indices, driver by driver, each fastest first, of the points
+// no other point of the same driver beats on both throughput and chartedError (ties: the first
+// listed stays).
 std::vector<size_t> paretoFront(const std::vector<const MethodRecord*>& methods);
 
 // Speed against accuracy for one operation: a point per (method, driver, stage), throughput on
-// x, the viewer's error on y (log scales; p99.9, with a bar up to the maximum), the Pareto
-// front joined by a line and its points named, the names kept apart and inside the plot.
+// x, the viewer's error on y (log scales fitted to the data, exact results on a row of their
+// own; p99.9, with a bar up to the maximum), each driver's front dashed and its points numbered
+// as the report's table numbers them, the numbers kept off the markers and each other.
 void speedAccuracyChart(const std::filesystem::path& svg, const std::string& operation,
                         const std::vector<const MethodRecord*>& methods);
 
 // Stability of one sweep: the worst bound units per step against the distance to the failure
-// point, a line per (driver, stage), failing steps marked, 1 bound unit drawn across.
+// point, a line per (driver, stage), identical lines drawn once and named together, failing
+// steps marked, 1 bound unit drawn across.
 void stabilityChart(const std::filesystem::path& svg, const std::string& caseName,
                     const std::string& distanceUnit, const std::vector<const CaseRecord*>& runs);
 

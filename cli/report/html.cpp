@@ -62,8 +62,9 @@ std::string methodsSection(const fs::path& dir, const RunResults& run) {
     const std::string file = "charts/speed-" + op + ".svg";
     speedAccuracyChart(dir / file, op, ms);
     out += fmt::format(
-        "<h3>{}</h3>\n<figure><img src=\"{}\" alt=\"{} speed against accuracy\"></figure>\n", op,
-        file, op);
+        "<h3>{}</h3>\n<figure><img src=\"{}\" width=880 height=640 alt=\"{} speed against "
+        "accuracy\"></figure>\n",
+        op, file, op);
     const std::vector<size_t> front = paretoFront(ms);
     std::vector<size_t> order = front, rest;
     for (size_t k = 0; k < ms.size(); ++k)
@@ -84,16 +85,18 @@ std::string methodsSection(const fs::path& dir, const RunResults& run) {
     for (size_t k : order) {
       const MethodRecord& m = *ms[k];
       const MethodResult& r = m.result;
-      const bool onFront = std::find(front.begin(), front.end(), k) != front.end();
+      const auto onFront = std::find(front.begin(), front.end(), k);
       const size_t same = equal[accuracy(r)].size();
       rows += fmt::format(
           "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1f}M</td><td>{}</td><td>{}</"
           "td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</"
           "td></tr>\n",
-          onFront ? "<b>front</b>" : "", esc(methodLabel(r.setup)), esc(m.driver),
-          stageName(r.setup.stage), r.samplesPerSecond / 1e6, g3(r.degrees.p50), g3(r.degrees.p999),
-          g3(r.degrees.max), r.texelDegrees > 0 ? g3(r.degrees.p999 / r.texelDegrees) : "&ndash;",
-          g3(r.ulps.p999), g3(r.ulps.max), g3(r.boundUnits.p999), g3(r.boundUnits.max),
+          onFront != front.end() ? fmt::format("<b>front {}</b>", onFront - front.begin() + 1)
+                                 : std::string(),
+          esc(methodLabel(r.setup)), esc(m.driver), stageName(r.setup.stage),
+          r.samplesPerSecond / 1e6, g3(r.degrees.p50), g3(r.degrees.p999), g3(r.degrees.max),
+          r.texelDegrees > 0 ? g3(r.degrees.p999 / r.texelDegrees) : "&ndash;", g3(r.ulps.p999),
+          g3(r.ulps.max), g3(r.boundUnits.p999), g3(r.boundUnits.max),
           same > 1 ? fmt::format("{} points", same) : "",
           m.status == Status::Pass
               ? std::string("pass")
@@ -151,8 +154,10 @@ std::string stabilitySection(const fs::path& dir, const RunResults& run) {
     for (char& ch : file)
       if (ch == '/' && &ch != &file[6]) ch = '.';
     stabilityChart(dir / file, name, runs.front()->distanceUnit, runs);
-    out += fmt::format("<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n",
-                       file, esc(name), esc(runs.front()->what));
+    out += fmt::format(
+        "<figure><img src=\"{}\" width=880 height=640 "
+        "alt=\"{}\"><figcaption>{}</figcaption></figure>\n",
+        file, esc(name), esc(runs.front()->what));
     // Lookups: where the viewer's error leaves the budget of one texel of the map.
     const ProbeSetup& setup = runs.front()->result.setup;
     if (setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear) continue;
@@ -168,7 +173,8 @@ std::string stabilitySection(const fs::path& dir, const RunResults& run) {
     const std::string viewer = file.substr(0, file.size() - 4) + "-viewer.svg";
     viewerChart(dir / viewer, name, runs.front()->distanceUnit, runs, budget);
     out += fmt::format(
-        "<figure><img src=\"{}\" alt=\"{} viewer's error\"><figcaption>{}: the viewer's error "
+        "<figure><img src=\"{}\" width=880 height=640 alt=\"{} viewer's error\"><figcaption>{}: "
+        "the viewer's error "
         "{}, worst {} deg ({} texels)</figcaption></figure>\n",
         viewer, esc(name), esc(methodLabel(setup)),
         leaves > 0 ? fmt::format("leaves the one-texel budget ({} deg) from {} {} on", g3(budget),
@@ -176,7 +182,9 @@ std::string stabilitySection(const fs::path& dir, const RunResults& run) {
                    : fmt::format("stays within the one-texel budget ({} deg)", g3(budget)),
         g3(worst), g3(worst / budget));
   }
-  return out.empty() ? "<p>No sweeps ran.</p>\n" : out;
+  // Collapsed: dozens of charts, each opened on demand (the first screen loads without them).
+  return out.empty() ? "<p>No sweeps ran.</p>\n"
+                     : "<details><summary>Every sweep's chart</summary>" + out + "</details>\n";
 }
 
 // A section per driver, collapsed unless one of its cases fails the run.
@@ -197,7 +205,8 @@ std::string casesSection(const fs::path& dir, const RunResults& run, std::string
     }
     if (writeHeatMap(dir / ("heat/" + c.id() + ".png"), r.heat))
       heatmaps += fmt::format(
-          "<figure class=heat><img src=\"heat/{}.png\" alt=\"{}\"><figcaption>{} &middot; {} "
+          "<figure class=heat><img src=\"heat/{}.png\" width=384 height=288 "
+          "alt=\"{}\"><figcaption>{} &middot; {} "
           "&middot; "
           "{} &middot; <a href=\"cases/{}.txt\">worst samples</a></figcaption></figure>\n",
           c.id(), esc(c.id()), esc(c.driver), esc(c.name), stageName(c.setup.stage), c.id());
@@ -239,23 +248,33 @@ td, th { border: 1px solid #ccc; padding: 0.25em 0.5em; text-align: left; }
 [class^="s-expected"] { color: #6a5acd; }
 ol.failures li { margin: 0.6em 0; } code.repro { background: #f4f4f4; padding: 0.1em 0.3em; user-select: all; }
 nav#contents { margin: 0.5em 0 1em; } details summary { cursor: pointer; font-weight: bold; margin: 0.4em 0; }
-figure { display: inline-block; margin: 0.5em; } figure img { max-width: 880px; }
+figure { display: inline-block; margin: 0.5em; vertical-align: top; } figure img { max-width: 880px; height: auto; }
+figcaption { max-width: 880px; font-size: 0.9em; }
 figure.heat img { width: 384px; image-rendering: pixelated; border: 1px solid #ccc; }
 )css";
 
 // Marks the page loaded only when every image (chart, heat map) decoded: the browser test
 // reads #load-check.
-constexpr const char* kLoadCheck = R"js(
+// Images load on demand: each <img> holds its file in data-src, and an IntersectionObserver
+// gives it its src when it comes within a screen of the view (a closed <details> shows none).
+// Then the load check: the page marked loaded with its load time, once every image, each
+// decoded once from its file, proved to be there (the browser test reads #load-check).
+constexpr const char* kScript = R"js(
+const onDemand = new IntersectionObserver(entries => entries.forEach(e => {
+  if (!e.isIntersecting) return;
+  e.target.src = e.target.dataset.src;
+  onDemand.unobserve(e.target);
+}), {rootMargin: '800px'});
+document.querySelectorAll('img[data-src]').forEach(i => onDemand.observe(i));
 window.addEventListener('load', () => {
   const check = document.getElementById('load-check');
   check.dataset.loadMs = Math.round(performance.now());
-  // Images load lazily, as they scroll into view; each is decoded here once to prove it is there.
-  const images = Array.from(document.images);
+  const images = Array.from(document.querySelectorAll('img[data-src]'));
   Promise.all(images.map(i => new Promise(done => {
     const probe = new Image();
-    probe.onload = () => done(probe.naturalWidth > 0 ? null : i.getAttribute('src'));
-    probe.onerror = () => done(i.getAttribute('src'));
-    probe.src = i.src;
+    probe.onload = () => done(probe.naturalWidth > 0 ? null : i.dataset.src);
+    probe.onerror = () => done(i.dataset.src);
+    probe.src = i.dataset.src;
   }))).then(results => {
     const broken = results.filter(r => r !== null);
     check.dataset.ok = broken.length === 0 ? 'yes' : 'no';
@@ -308,8 +327,10 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
   for (const auto& [material, recs] : byMaterial) {
     const std::string file = "charts/scene-" + material + ".svg";
     sceneChart(dir / file, material, recs, budget);
-    charts += fmt::format("<figure><img src=\"{}\" alt=\"{} error against frame time\"></figure>\n",
-                          file, esc(material));
+    charts += fmt::format(
+        "<figure><img src=\"{}\" width=880 height=640 alt=\"{} error against frame "
+        "time\"></figure>\n",
+        file, esc(material));
     std::map<std::string, std::vector<SceneResult>> byDriver;
     for (const SceneRecord* r : recs) byDriver[r->driver].push_back(r->result);
     for (const auto& [driver, results] : byDriver) {
@@ -345,8 +366,8 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
     for (const char* kind : {"frame", "oracle", "heat"}) {
       const std::string png = fmt::format("{}-{}.png", s.images, kind);
       conversions.emplace_back(dir / fmt::format("{}-{}.ppm", s.images, kind), dir / png);
-      imgs += fmt::format("<img src=\"{}\" alt=\"{}\" width={}>", esc(png), kind,
-                          2 * r.setup.view.width);
+      imgs += fmt::format("<img src=\"{}\" alt=\"{}\" width={} height={}>", esc(png), kind,
+                          2 * r.setup.view.width, 2 * r.setup.view.height);
     }
     gallery += fmt::format("<tr><td>{}<br>{}<br><small>{}</small></td><td>{}</td></tr>\n",
                            esc(s.driver), esc(r.label), esc(r.headline()), imgs);
@@ -433,18 +454,18 @@ void writeReport(const fs::path& dir, const RunResults& run) {
       heatmaps.empty()
           ? "<p>No sample took another texel or left a tier.</p>"
           : "<details><summary>The heat maps, a case each</summary>" + heatmaps + "</details>",
-      cases, kLoadCheck);
-  // Every image loads as it scrolls into view: the first screen comes at once.
-  std::string lazy;
-  for (size_t at = 0, next; at < html.size(); at = next + 4) {
-    next = html.find("<img", at);
+      cases, kScript);
+  // Every image on demand (kScript): its src becomes data-src.
+  std::string onDemand;
+  for (size_t at = 0, next; at < html.size(); at = next + 9) {
+    next = html.find("<img src=", at);
     if (next == std::string::npos) {
-      lazy += html.substr(at);
+      onDemand += html.substr(at);
       break;
     }
-    lazy += html.substr(at, next - at) + "<img loading=\"lazy\"";
+    onDemand += html.substr(at, next - at) + "<img data-src=";
   }
-  writeAtomically(dir / "report.html", lazy);
+  writeAtomically(dir / "report.html", onDemand);
 }
 
 }  // namespace envmap::report

@@ -73,7 +73,8 @@ std::vector<std::string> fullNames(const Plan& plan, const Item& item, const std
 }
 
 std::optional<Plan> makePlan(const Options& opt, const std::vector<DriverOffer>& offers) {
-  const auto [shard, shards] = shardOf(opt);
+  const std::pair<size_t, size_t> split = shardOf(opt);
+  const size_t shard = split.first, shards = split.second;  // (a lambda below takes them)
   Plan plan;
   plan.cases = defaultCases(opt.samples);
   std::string why;
