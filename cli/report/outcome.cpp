@@ -173,6 +173,11 @@ std::string diagnose(const CaseRecord& c) {
           "filter ignored: {} returned one texel where LINEAR blends four (the sampler acted as "
           "NEAREST)",
           share);
+    case Failure::SeamsOff:
+      return fmt::format(
+          "seams off: {} blended the face's own edge texels, as filtering without seamless "
+          "cube maps does, where the taps across the edge come from the adjacent face",
+          share);
     case Failure::WrongFace:
       return fmt::format(
           "wrong face: {} returned a texel of a face the direction cannot select (up to {:.3g} "

@@ -116,8 +116,8 @@ std::string describeMapTexel(Parameterization p, int faceSize, const glm::vec3& 
   const MapLayout m = mapLayout(p, faceSize);
   const std::optional<MapTexel> t = decodeMapTexel(texel, m);
   const std::string got =
-      t ? fmt::format("{}({}, {})", t->layer, t->i, t->j)
-        : fmt::format("raw({}, {}, {}, {})", texel.x, texel.y, texel.z, texel.w);
+      t ? fmt::format("layer {}(i {}, j {})", t->layer, t->i, t->j)
+        : fmt::format("no texel: raw({}, {}, {}, {})", texel.x, texel.y, texel.z, texel.w);
   auto ranges = [&](const MapPrecision& precision) {
     const MapAcceptance a = acceptMapLookup(p, m, dir, precision);
     std::string out = a.defined ? "" : "undefined";
@@ -128,7 +128,7 @@ std::string describeMapTexel(Parameterization p, int faceSize, const glm::vec3& 
     return out;
   };
   const MapTexel ref = nearestMapTexel(p, m, dir);
-  return fmt::format("{} {}x{}x{} dir={} got={} exact={}({}, {}) strict=[{}] spec=[{}]",
+  return fmt::format("{} {}x{}x{} dir={} got={} exact=layer {}(i {}, j {}) strict=[{}] spec=[{}]",
                      parameterizationName(p), m.width, m.height, m.layers, str(dir), got, ref.layer,
                      ref.i, ref.j, ranges(opt.map.strict), ranges(opt.map.spec));
 }
@@ -173,6 +173,11 @@ SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const
     if (s.failure == Failure::BeyondBound && setup.kind == ProbeKind::Linear &&
         decodeTexel(setup.kind, got, size))
       s.failure = Failure::Unfiltered, s.measure = v.texelError;
+    // Seamless filtering due (GL 4.6 §8.13.1, Vulkan's "Cube Map Edge Handling"), but the value
+    // is what filtering within the face alone allows.
+    else if (s.failure == Failure::BeyondBound && setup.seamless &&
+             judgeLinear(dir, size, false, value, got, opt.linear).verdict != Verdict::Fail)
+      s.failure = Failure::SeamsOff;
   }
   return s;
 }
@@ -180,8 +185,11 @@ SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const
 std::string describeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
                              const JudgeOptions& opt) {
   const int size = cubeSize(setup.kind, setup.faceSize);
-  auto v4 = [](const glm::dvec4& v) {
-    return fmt::format("({:.7g}, {:.7g}, {:.7g}, {:.7g})", v.x, v.y, v.z, v.w);
+  // Each channel named: texel ids (face, i, j) or, on the corner cube, the signs of x, y, z.
+  const bool corners = setup.kind == ProbeKind::LinearCorners;
+  auto v4 = [corners](const glm::dvec4& v) {
+    return corners ? fmt::format("(sx {:.7g}, sy {:.7g}, sz {:.7g}, w {:.7g})", v.x, v.y, v.z, v.w)
+                   : fmt::format("(face {:.7g}, i {:.7g}, j {:.7g}, w {:.7g})", v.x, v.y, v.z, v.w);
   };
   const LinearAcceptance s =
       acceptLinear(dir, size, setup.seamless, cubeValues(setup.kind), opt.linear.strict);
@@ -214,12 +222,12 @@ std::string describeTexel(ProbeKind kind, int size, const glm::vec3& dir, const 
                           const JudgeOptions& opt) {
   const std::optional<Texel> t = decodeTexel(kind, texel, size);
   const std::string got =
-      t ? fmt::format("{}({}, {})", faceName(t->face), t->i, t->j)
-        : fmt::format("raw({}, {}, {}, {})", texel.x, texel.y, texel.z, texel.w);
+      t ? fmt::format("{}(i {}, j {})", faceName(t->face), t->i, t->j)
+        : fmt::format("no texel: raw({}, {}, {}, {})", texel.x, texel.y, texel.z, texel.w);
   const LookupAcceptance strict = acceptLookup(dir, size, opt.lookup.strict);
   const Texel& ref = strict.reference;
-  return fmt::format("lookup dir={} got={} exact={}({}, {}) strict=[{}] spec=[{}]", str(dir), got,
-                     faceName(ref.face), ref.i, ref.j, describeRange(strict),
+  return fmt::format("lookup dir={} got={} exact={}(i {}, j {}) strict=[{}] spec=[{}]", str(dir),
+                     got, faceName(ref.face), ref.i, ref.j, describeRange(strict),
                      describeRange(acceptLookup(dir, size, opt.lookup.spec)));
 }
 
@@ -662,8 +670,8 @@ std::string CaseResult::summary() const {
 
 std::string_view failureName(Failure f) {
   static constexpr std::string_view kNames[kFailureCount] = {
-      "none",       "wrong-face",     "wrong-texel",  "not-a-texel",
-      "nan-or-inf", "wrong-tir-side", "beyond-bound", "unfiltered"};
+      "none",           "wrong-face",   "wrong-texel", "not-a-texel", "nan-or-inf",
+      "wrong-tir-side", "beyond-bound", "unfiltered",  "seams-off"};
   return kNames[int(f)];
 }
 
@@ -683,6 +691,8 @@ std::string CaseResult::headline() const {
   part(Failure::BeyondBound, "{} beyond the bound (worst {:.3g} bound units)");
   part(Failure::Unfiltered,
        "{} one texel returned where LINEAR blends (up to {:.3g} texels from the blend)");
+  part(Failure::SeamsOff,
+       "{} filtered as without seamless filtering (up to {:.3g} bound units beyond it)");
   return fmt::format("{} of {} samples fail: {}", fails, samples, fmt::join(parts, ", "));
 }
 

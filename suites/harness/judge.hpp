@@ -49,8 +49,10 @@ enum class Failure : uint8_t {
   BeyondBound,   // a finite result outside the spec tier; measure: bound units
   Unfiltered,    // LINEAR: one texel's value where the filter blends several (NEAREST's
                  // answer); measure: texels from the exact blend
+  SeamsOff,      // LINEAR, seamless: outside the seamless bound, inside the non-seamless one
+                 // (the face's own edge texels clamped); measure: bound units
 };
-constexpr int kFailureCount = 8;
+constexpr int kFailureCount = 9;
 std::string_view failureName(Failure f);  // "wrong-face", ..., as results.json spells it
 
 struct SampleVerdict {

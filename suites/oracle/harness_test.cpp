@@ -5,7 +5,9 @@
 #include <random>
 
 #include <gtest/gtest.h>
+
 #include <glm/geometric.hpp>
+#include "envmap/linear.hpp"
 
 #include "envmap/reference.hpp"
 #include "generators.hpp"
@@ -89,7 +91,30 @@ TEST(Judge, LookupReadbackWithPlantedErrors) {
   EXPECT_EQ(bad.count(Verdict::Fail), 2u);
   ASSERT_EQ(bad.worst.size(), 2u);
   EXPECT_NE(bad.report().find("sample 1234 [fail"), std::string::npos) << bad.report();
-  EXPECT_NE(bad.report().find("got=raw(0.5, 0, 0, 1)"), std::string::npos) << bad.report();
+  EXPECT_NE(bad.report().find("got=no texel: raw(0.5, 0, 0, 1)"), std::string::npos)
+      << bad.report();
+}
+
+// LINEAR's failure classes read from the value: one texel's id where the filter blends
+// (NEAREST's answer), and a seamless lookup answered as filtering within the face alone.
+TEST(Judge, LinearFailuresSayWhatTheSamplerDid) {
+  ProbeSetup setup{ProbeKind::Linear, Stage::Compute, 8};
+  setup.seamless = true;
+  const JudgeOptions opt;
+  // Just inside +X, a quarter texel from its edge with +Z, off every texel centre: the
+  // seamless footprint takes +Z's texels, the face-alone one clamps to +X's own.
+  const glm::vec3 dir(1.0f, 0.2f, -0.97f);
+  const glm::vec4 in(dir, 0.0f);
+  const LinearAcceptance seamless = acceptLinear(dir, 8, true, texelIdValue, opt.linear.spec);
+  const LinearAcceptance alone = acceptLinear(dir, 8, false, texelIdValue, opt.linear.spec);
+  ASSERT_TRUE(seamless.defined && alone.defined);
+  ASSERT_NE(seamless.exact, alone.exact) << "the footprint must cross the edge";
+  const glm::vec4 clamped(alone.exact);
+  EXPECT_EQ(judgeSample(setup, &in, &clamped, opt).failure, Failure::SeamsOff);
+  const glm::vec4 nearest = texelId(nearestTexel(dir, 8));
+  EXPECT_EQ(judgeSample(setup, &in, &nearest, opt).failure, Failure::Unfiltered);
+  const glm::vec4 blend(seamless.exact);
+  EXPECT_NE(judgeSample(setup, &in, &blend, opt).verdict, Verdict::Fail);
 }
 
 TEST(Judge, VectorReadbackWithPlantedErrors) {

@@ -50,6 +50,8 @@ CaseRecord failing(Failure f, uint64_t n, double worst) {
 TEST(Outcome, EachFailureKindHasItsDiagnosis) {
   EXPECT_NE(report::diagnose(failing(Failure::Unfiltered, 100, 0.5)).find("filter ignored"),
             std::string::npos);
+  EXPECT_NE(report::diagnose(failing(Failure::SeamsOff, 100, 3.0)).find("seams off"),
+            std::string::npos);
   EXPECT_NE(report::diagnose(failing(Failure::WrongFace, 3, 54.7)).find("wrong face"),
             std::string::npos);
   EXPECT_NE(report::diagnose(failing(Failure::WrongTexel, 3, 0.9)).find("shifted"),
