@@ -1,5 +1,7 @@
 #include "judge.hpp"
 
+#include "probe_judges.hpp"
+
 #include "envmap/batch.hpp"
 
 #include <algorithm>
@@ -14,125 +16,6 @@
 namespace envmap {
 namespace {
 
-// Severity for combining a sample's checks and ranking worst samples: an undefined part never
-// hides a judged failure.
-int rank(Verdict v) {
-  static constexpr int kRank[kVerdictCount] = {0, 1, 3, 4, 2};  // exact allowed qw fail undefined
-  return kRank[int(v)];
-}
-
-SampleVerdict worse(const SampleVerdict& a, const SampleVerdict& b) {
-  const SampleVerdict& w = rank(a.verdict) >= rank(b.verdict) ? a : b;
-  return {w.verdict,
-          std::max(a.boundUnits, b.boundUnits),
-          std::max(a.ulps, b.ulps),
-          std::max(a.texels, b.texels),
-          a.alternative || b.alternative,
-          w.failure,
-          w.measure};
-}
-
-bool finite(const glm::vec4& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
-}
-
-glm::vec3 xyz(const glm::vec4& v) {
-  return {v.x, v.y, v.z};
-}
-std::string str(const glm::vec3& v) {
-  return fmt::format("({}, {}, {})", v.x, v.y, v.z);
-}
-
-bool refracts(ProbeKind k) {
-  return k == ProbeKind::Refract || k == ProbeKind::EnvmapRefract;
-}
-
-SampleVerdict fromVector(const VectorVerdict& v, const glm::vec3& got) {
-  SampleVerdict s{v.verdict, 0.0, v.nan ? INFINITY : v.normUlps, 0.0, v.otherBranch};
-  for (int c = 0; c < 3; ++c) s.boundUnits = std::max(s.boundUnits, v.boundUnits[c]);
-  if (v.verdict == Verdict::Undefined) s.boundUnits = s.ulps = 0.0;
-  if (v.verdict == Verdict::Fail) {
-    s.failure = !finite(glm::vec4(got, 0.0f)) ? Failure::NanInf
-                : v.otherBranch               ? Failure::WrongTirSide
-                                              : Failure::BeyondBound;
-    if (s.failure == Failure::BeyondBound) s.measure = s.boundUnits;
-  }
-  return s;
-}
-
-SampleVerdict judgeTexel(ProbeKind kind, int size, const glm::vec3& dir, const glm::vec4& texel,
-                         const JudgeOptions& opt) {
-  if (!isDefinedDirection(dir)) return {Verdict::Undefined, 0.0, 0.0};
-  const std::optional<Texel> t = decodeTexel(kind, texel, size);
-  if (!t) {  // not a value the cube map holds
-    SampleVerdict s{Verdict::Fail, INFINITY, 0.0};
-    s.failure = Failure::NotATexel;
-    return s;
-  }
-  const LookupVerdict v = judgeLookup(dir, size, *t, opt.lookup);
-  const bool other = v.verdict != Verdict::Exact;  // exact: the reference texel itself
-  SampleVerdict s{v.verdict, v.boundUnits, 0.0, other ? v.texelDistance : 0.0, other};
-  if (v.verdict == Verdict::Fail) {
-    const LookupAcceptance spec = acceptLookup(dir, size, opt.lookup.spec);
-    bool faceAllowed = false;
-    for (int k = 0; k < spec.rangeCount; ++k) faceAllowed |= spec.ranges[k].face == t->face;
-    if (faceAllowed && std::isfinite(v.texelDistance)) {
-      s.failure = Failure::WrongTexel;
-      s.measure = v.texelDistance;
-    } else {
-      s.failure = Failure::WrongFace;  // the returned texel's centre, as a direction
-      s.measure = degreesBetween(glm::dvec3(dir), texelCentreDirection(*t, size));
-    }
-  }
-  return s;
-}
-
-// A parameterization's NEAREST lookup (parameterization.hpp), judged as judgeTexel judges
-// the cube's; a texel of a layer the direction cannot reach counts as a wrong face.
-SampleVerdict judgeMapTexel(Parameterization p, int faceSize, const glm::vec3& dir,
-                            const glm::vec4& texel, const JudgeOptions& opt) {
-  if (!isDefinedDirection(dir)) return {Verdict::Undefined, 0.0, 0.0};
-  const MapLayout m = mapLayout(p, faceSize);
-  const std::optional<MapTexel> t = decodeMapTexel(texel, m);
-  if (!t) {
-    SampleVerdict s{Verdict::Fail, INFINITY, 0.0};
-    s.failure = Failure::NotATexel;
-    return s;
-  }
-  const LookupVerdict v = judgeMapLookup(p, m, dir, *t, opt.map);
-  const bool other = v.verdict != Verdict::Exact;
-  SampleVerdict s{v.verdict, v.boundUnits, 0.0, other ? v.texelDistance : 0.0, other};
-  if (v.verdict == Verdict::Fail) {
-    s.failure = std::isfinite(v.texelDistance) ? Failure::WrongTexel : Failure::WrongFace;
-    s.measure = std::isfinite(v.texelDistance)
-                    ? v.texelDistance
-                    : degreesBetween(glm::dvec3(dir), texelDirection(p, m, *t));
-  }
-  return s;
-}
-
-std::string describeMapTexel(Parameterization p, int faceSize, const glm::vec3& dir,
-                             const glm::vec4& texel, const JudgeOptions& opt) {
-  const MapLayout m = mapLayout(p, faceSize);
-  const std::optional<MapTexel> t = decodeMapTexel(texel, m);
-  const std::string got =
-      t ? fmt::format("layer {}(i {}, j {})", t->layer, t->i, t->j)
-        : fmt::format("no texel: raw({}, {}, {}, {})", texel.x, texel.y, texel.z, texel.w);
-  auto ranges = [&](const MapPrecision& precision) {
-    const MapAcceptance a = acceptMapLookup(p, m, dir, precision);
-    std::string out = a.defined ? "" : "undefined";
-    for (int k = 0; k < a.count; ++k) {
-      const MapRange& r = a.ranges[k];
-      out += fmt::format("{}{} i {}..{} j {}..{}", k ? " | " : "", r.layer, r.i0, r.i1, r.j0, r.j1);
-    }
-    return out;
-  };
-  const MapTexel ref = nearestMapTexel(p, m, dir);
-  return fmt::format("{} {}x{}x{} dir={} got={} exact=layer {}(i {}, j {}) strict=[{}] spec=[{}]",
-                     parameterizationName(p), m.width, m.height, m.layers, str(dir), got, ref.layer,
-                     ref.i, ref.j, ranges(opt.map.strict), ranges(opt.map.spec));
-}
-
 // A lookup of a cube in a texel format other than RGBA32F as the RGBA32F lookup of the ids it
 // returned (canonicalTexel): fn(setup, outputs) on the setup and outputs to judge.
 template <typename Fn>
@@ -143,145 +26,11 @@ auto asRgba32f(const ProbeSetup& setup, const glm::vec4* out, Fn&& fn) {
   return fn(plain, &id);
 }
 
-// Whether the batch kernels and quick verdicts know the setup: not another parameterization's
-// lookup, nor a cube in another texel format.
-bool hasQuickPath(const ProbeSetup& setup) {
-  return !parameterizationOf(setup.method) && setup.format == TexelFormat::Rgba32f;
-}
-
-TexelValue cubeValues(ProbeKind kind) {
-  return kind == ProbeKind::LinearCorners ? cornerIdValue : texelIdValue;
-}
-
-SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
-                            const JudgeOptions& opt) {
-  // The quick verdicts give the full one's verdict, bound units and texel error, where they
-  // apply (linear.hpp); else the full acceptance.
-  const int size = cubeSize(setup.kind, setup.faceSize);
-  const TexelValue value = cubeValues(setup.kind);
-  std::optional<LinearVerdict> q;
-  if (opt.quick) q = quickJudgeQuad(dir, size, setup.seamless, value, got, opt.linear);
-  if (opt.quick && !q && setup.kind == ProbeKind::LinearCorners)  // across quads or faces
-    q = quickJudgeUniform(dir, size, setup.seamless, value, got, opt.linear);
-  const LinearVerdict v = q ? *q : judgeLinear(dir, size, setup.seamless, value, got, opt.linear);
-  SampleVerdict s{v.verdict, v.boundUnits, 0.0, v.texelError};
-  if (v.verdict == Verdict::Fail) {
-    s.failure = finite(got) ? Failure::BeyondBound : Failure::NanInf;
-    if (s.failure == Failure::BeyondBound) s.measure = v.boundUnits;
-    // A texel id where a blend was due: the filter did not run (texel ids only; the corner
-    // cube's values are no texel ids).
-    if (s.failure == Failure::BeyondBound && setup.kind == ProbeKind::Linear &&
-        decodeTexel(setup.kind, got, size))
-      s.failure = Failure::Unfiltered, s.measure = v.texelError;
-    // Seamless filtering due (GL 4.6 §8.13.1, Vulkan's "Cube Map Edge Handling"), but the value
-    // is what filtering within the face alone allows.
-    else if (s.failure == Failure::BeyondBound && setup.seamless &&
-             judgeLinear(dir, size, false, value, got, opt.linear).verdict != Verdict::Fail)
-      s.failure = Failure::SeamsOff;
-  }
-  return s;
-}
-
-std::string describeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
-                             const JudgeOptions& opt) {
-  const int size = cubeSize(setup.kind, setup.faceSize);
-  // Each channel named: texel ids (face, i, j) or, on the corner cube, the signs of x, y, z.
-  const bool corners = setup.kind == ProbeKind::LinearCorners;
-  auto v4 = [corners](const glm::dvec4& v) {
-    return corners ? fmt::format("(sx {:.7g}, sy {:.7g}, sz {:.7g}, w {:.7g})", v.x, v.y, v.z, v.w)
-                   : fmt::format("(face {:.7g}, i {:.7g}, j {:.7g}, w {:.7g})", v.x, v.y, v.z, v.w);
-  };
-  const LinearAcceptance s =
-      acceptLinear(dir, size, setup.seamless, cubeValues(setup.kind), opt.linear.strict);
-  const LinearAcceptance p =
-      acceptLinear(dir, size, setup.seamless, cubeValues(setup.kind), opt.linear.spec);
-  return fmt::format("linear{} dir={} got={} exact={} strict=[{} .. {}] spec=[{} .. {}]",
-                     setup.seamless ? " seamless" : " non-seamless", str(dir), v4(glm::dvec4(got)),
-                     v4(s.exact), v4(s.lo), v4(s.hi), v4(p.lo), v4(p.hi));
-}
-
-VectorVerdict judgeVector(ProbeKind kind, const glm::vec4* in, const glm::vec3& got,
-                          const JudgeOptions& opt) {
-  const glm::vec3 I = xyz(in[0]), N = xyz(in[1]);
-  return refracts(kind) ? judgeRefract(I, N, in[0].w, got, opt.arithmetic, opt.quick)
-                        : judgeReflect(I, N, got, opt.arithmetic, opt.quick);
-}
-
-std::string describeRange(const LookupAcceptance& a) {
-  if (!a.defined) return "undefined";
-  std::string out;
-  for (int k = 0; k < a.rangeCount; ++k) {
-    const TexelRange& r = a.ranges[k];
-    out += fmt::format("{}{} i {}..{} j {}..{}", k ? " | " : "", faceName(r.face), r.i0, r.i1, r.j0,
-                       r.j1);
-  }
-  return out;
-}
-
-std::string describeTexel(ProbeKind kind, int size, const glm::vec3& dir, const glm::vec4& texel,
-                          const JudgeOptions& opt) {
-  const std::optional<Texel> t = decodeTexel(kind, texel, size);
-  const std::string got =
-      t ? fmt::format("{}(i {}, j {})", faceName(t->face), t->i, t->j)
-        : fmt::format("no texel: raw({}, {}, {}, {})", texel.x, texel.y, texel.z, texel.w);
-  const LookupAcceptance strict = acceptLookup(dir, size, opt.lookup.strict);
-  const Texel& ref = strict.reference;
-  return fmt::format("lookup dir={} got={} exact={}(i {}, j {}) strict=[{}] spec=[{}]", str(dir),
-                     got, faceName(ref.face), ref.i, ref.j, describeRange(strict),
-                     describeRange(acceptLookup(dir, size, opt.lookup.spec)));
-}
-
-std::string describeVector(ProbeKind kind, const glm::vec4* in, const glm::vec3& got,
-                           const JudgeOptions& opt) {
-  const glm::vec3 I = xyz(in[0]), N = xyz(in[1]);
-  if (!refracts(kind)) {
-    const BallVec b = reflectBounds(I, N, opt.arithmetic.spec);
-    return fmt::format(
-        "reflect I={} N={} got={} exact=({:.9g}, {:.9g}, {:.9g}) spec+-({:.3g}, "
-        "{:.3g}, {:.3g})",
-        str(I), str(N), str(got), b[0].c, b[1].c, b[2].c, b[0].r, b[1].r, b[2].r);
-  }
-  const RefractBounds b = refractBounds(I, N, in[0].w, opt.arithmetic.spec);
-  return fmt::format(
-      "refract I={} N={} eta={} got={} exact=({:.9g}, {:.9g}, {:.9g}) "
-      "spec+-({:.3g}, {:.3g}, {:.3g}) k={:.9g}+-{:.3g}{}",
-      str(I), str(N), in[0].w, str(got), b.t[0].c, b.t[1].c, b.t[2].c, b.t[0].r, b.t[1].r, b.t[2].r,
-      b.k.c, b.k.r,
-      b.zeroAllowed ? (b.refractedAllowed ? " (zero or refracted)" : " (zero only)") : "");
-}
-
-// A verdict that needs no acceptance set, where one is certain: exact texels and vectors,
-// undefined lookups, and vectors within the strict floor (vector_acceptance.hpp), whose
-// boundUnits is then an upper bound. Nothing otherwise.
-std::optional<SampleVerdict> quickTexel(ProbeKind kind, int size, const glm::vec3& dir,
-                                        const glm::vec4& texel) {
-  if (!isDefinedDirection(dir)) return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
-  const std::optional<Texel> t = decodeTexel(kind, texel, size);
-  if (!t || !(*t == nearestTexel(dir, size))) return std::nullopt;
-  return SampleVerdict{Verdict::Exact, 0.0, 0.0};
-}
-
-std::optional<SampleVerdict> quickVector(ProbeKind kind, const glm::vec4* in, const glm::vec3& got,
-                                         const JudgeOptions& opt) {
-  const glm::vec3 I = xyz(in[0]), N = xyz(in[1]);
-  const std::optional<QuickVerdict> q = refracts(kind)
-                                            ? quickJudgeRefract(I, N, in[0].w, got, opt.arithmetic)
-                                            : quickJudgeReflect(I, N, got, opt.arithmetic);
-  if (!q) return std::nullopt;
-  return SampleVerdict{q->verdict, q->boundUnitsAtMost, q->ulps};
-}
-
 std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec4* in,
                                          const glm::vec4* out, const JudgeOptions& opt) {
-  const int size = cubeSize(setup.kind, setup.faceSize);
   if (!hasQuickPath(setup)) return std::nullopt;
-  if (!samplesCube(setup.kind)) return quickVector(setup.kind, in, xyz(out[0]), opt);
-  if (filtersLinear(setup.kind)) return std::nullopt;  // judgeFiltered looks quickly itself
-  if (inputVec4s(setup.kind) == 1) return quickTexel(setup.kind, size, xyz(in[0]), out[0]);
-  const auto v = quickVector(setup.kind, in, xyz(out[0]), opt);
-  const auto t = quickTexel(setup.kind, size, xyz(out[0]), out[1]);
-  if (!v || !t) return std::nullopt;
-  return worse(*v, *t);
+  const ProbeJudge& row = probeJudge(setup);
+  return row.quick ? row.quick(setup, in, out, opt) : std::nullopt;
 }
 
 // What the quick look settled for samples [b, b + m): a verdict, or kUnsettled; for Allowed,
@@ -489,58 +238,11 @@ JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
 
 double viewerDegrees(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                      const JudgeOptions& opt) {
-  const glm::vec3 dir = xyz(in[0]);
   if (setup.format != TexelFormat::Rgba32f)
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return viewerDegrees(p, in, o, opt);
     });
-  if (setup.kind == ProbeKind::Lookup) {
-    if (!isDefinedDirection(dir)) return NAN;
-    glm::dvec3 got;
-    if (const auto map = parameterizationOf(setup.method)) {
-      const MapLayout m = mapLayout(*map, setup.faceSize);
-      const std::optional<MapTexel> t = decodeMapTexel(out[0], m);
-      if (!t) return 180.0;
-      got = texelDirection(*map, m, *t);
-    } else {
-      const std::optional<Texel> t = decodeTexelId(out[0], setup.faceSize);
-      if (!t) return 180.0;
-      got = texelCentreDirection(*t, setup.faceSize);
-    }
-    return degreesBetween(glm::dvec3(dir), got);
-  }
-  if (setup.kind == ProbeKind::Linear) {  // the footprint's centre, where it is on one face
-    if (!isDefinedDirection(dir)) return NAN;
-    const int n = setup.faceSize;
-    const Face f = selectFace(dir);
-    const FaceCoord st = faceCoord(dir, f);
-    const double u = st.s * n, v = st.t * n;
-    if (u < 0.5 || u > n - 0.5 || v < 0.5 || v > n - 0.5) return NAN;  // taps on two faces
-    // All four taps hold this face's ids, so the blend is (face, u - 1/2, v - 1/2, 1) as the
-    // sampler weighed them; a blend that is not is no texel of the face.
-    const glm::vec4& b = out[0];
-    if (!(std::fabs(b.x - float(int(f))) < 1e-3f) || !(std::fabs(b.w - 1.0f) < 1e-3f) ||
-        !std::isfinite(b.y) || !std::isfinite(b.z))
-      return 180.0;
-    const glm::dvec3 got = directionOnFace(f, 2.0 * (double(b.y) + 0.5) / n - 1.0,
-                                           2.0 * (double(b.z) + 0.5) / n - 1.0);
-    return degreesBetween(glm::dvec3(dir), got);
-  }
-  if (setup.kind != ProbeKind::Reflect && setup.kind != ProbeKind::Refract) return NAN;
-  const glm::vec3 I = xyz(in[0]), N = xyz(in[1]), got = xyz(out[0]);
-  if (!isDefinedVectorInput(I, N, setup.kind == ProbeKind::Refract ? in[0].w : 1.0f)) return NAN;
-  glm::dvec3 exact;
-  if (setup.kind == ProbeKind::Reflect) {
-    const BallVec b = reflectBounds(I, N, opt.arithmetic.spec);
-    exact = {b[0].c, b[1].c, b[2].c};
-  } else {
-    const RefractBounds b = refractBounds(I, N, in[0].w, opt.arithmetic.spec);
-    exact = b.k.c < 0.0 ? glm::dvec3(0.0) : glm::dvec3(b.t[0].c, b.t[1].c, b.t[2].c);
-  }
-  const bool zeroExact = exact == glm::dvec3(0.0), zeroGot = got == glm::vec3(0.0f);
-  if (!finite(glm::vec4(got, 0.0f))) return 180.0;
-  if (zeroExact || zeroGot) return zeroExact == zeroGot ? 0.0 : 180.0;
-  return degreesBetween(exact, glm::dvec3(got));
+  return probeJudge(setup).viewer(setup, in, out, opt);
 }
 
 double setupTexelDegrees(const ProbeSetup& setup) {
@@ -568,27 +270,7 @@ SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const gl
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return judgeSample(p, in, o, opt);
     });
-  const int size = cubeSize(setup.kind, setup.faceSize);
-  if (const auto map = parameterizationOf(setup.method))
-    return judgeMapTexel(*map, setup.faceSize, xyz(in[0]), out[0], opt);
-  switch (setup.kind) {
-    case ProbeKind::Lookup:
-    case ProbeKind::Faces:
-      return judgeTexel(setup.kind, size, xyz(in[0]), out[0], opt);
-    case ProbeKind::Reflect:
-    case ProbeKind::Refract:
-      return fromVector(judgeVector(setup.kind, in, xyz(out[0]), opt), xyz(out[0]));
-    case ProbeKind::EnvmapReflect:
-    case ProbeKind::EnvmapRefract:
-      // The vector against the reflect/refract oracle; the texel against the lookup oracle
-      // applied to the driver's own vector, so the two errors stay separable.
-      return worse(fromVector(judgeVector(setup.kind, in, xyz(out[0]), opt), xyz(out[0])),
-                   judgeTexel(setup.kind, size, xyz(out[0]), out[1], opt));
-    case ProbeKind::Linear:
-    case ProbeKind::LinearCorners:
-      return judgeFiltered(setup, xyz(in[0]), out[0], opt);
-  }
-  return {Verdict::Fail, INFINITY, 0.0};
+  return probeJudge(setup).judge(setup, in, out, opt);
 }
 
 std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
@@ -599,14 +281,7 @@ std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const g
                          out[0].z, out[0].w) +
              describeSample(p, in, o, opt);
     });
-  const int size = cubeSize(setup.kind, setup.faceSize);
-  if (const auto map = parameterizationOf(setup.method))
-    return describeMapTexel(*map, setup.faceSize, xyz(in[0]), out[0], opt);
-  if (!samplesCube(setup.kind)) return describeVector(setup.kind, in, xyz(out[0]), opt);
-  if (filtersLinear(setup.kind)) return describeFiltered(setup, xyz(in[0]), out[0], opt);
-  if (inputVec4s(setup.kind) == 1) return describeTexel(setup.kind, size, xyz(in[0]), out[0], opt);
-  return describeVector(setup.kind, in, xyz(out[0]), opt) + "; " +
-         describeTexel(setup.kind, size, xyz(out[0]), out[1], opt);
+  return probeJudge(setup).describe(setup, in, out, opt);
 }
 
 CaseResult judgeCase(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
