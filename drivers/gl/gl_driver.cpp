@@ -42,8 +42,21 @@ class GlDriver final : public Driver, private GlFunctions {
            str(GL_RENDERER), mesa == std::string::npos ? version : version.substr(mesa), 0};
     // ES 3.2 §8.17 (texture completeness): RGBA32F is not filterable without this extension.
     linearFloat_ = !es_ || hasExtension("GL_OES_texture_float_linear");
-    glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &maxCube_);
-    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max2d_);
+    glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &caps_.maxCubeSize);
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &caps_.max2dSize);
+    caps_.max2dName = "GL_MAX_TEXTURE_SIZE";
+    caps_.noFloat16 =
+        "GLSL for OpenGL and OpenGL ES has no explicit 16-bit float arithmetic outside vendor "
+        "extensions";
+    if (!es_)
+      caps_.noMediump =
+          "desktop GLSL has no relaxed precision: its precision qualifiers do nothing";
+    if (!linearFloat_)
+      caps_.noLinearFloat = "RGBA32F is not filterable without GL_OES_texture_float_linear";
+    if (es_)
+      caps_.noNonSeamless =
+          "OpenGL ES cube maps are always seamless (ES 3.2 §8.13.1): there is no non-seamless "
+          "filtering to test";
     glGetIntegerv(GL_MAX_VERTEX_SHADER_STORAGE_BLOCKS, &vertexBlocks_);
     glGenVertexArrays(1, &vao_);
     glGenBuffers(1, &inputs_);
@@ -66,29 +79,6 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
   const DriverIdentity& identity() const override { return id_; }
-
-  std::optional<std::string> unsupported(const ProbeSetup& setup) const override {
-    if (setup.faceSize < 1 || setup.faceSize > maxCube_)
-      return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube_);
-    if (const auto map = parameterizationOf(setup.method))
-      if (const MapLayout m = mapLayout(*map, setup.faceSize); std::max(m.width, m.height) > max2d_)
-        return fmt::format("a {} x {} image is beyond GL_MAX_TEXTURE_SIZE {}", m.width, m.height,
-                           max2d_);
-    if (setup.method == Method::Float16)
-      return std::string(
-          "GLSL for OpenGL and OpenGL ES has no explicit 16-bit float arithmetic outside vendor "
-          "extensions");
-    if (setup.method == Method::Mediump && !es_)
-      return std::string(
-          "desktop GLSL has no relaxed precision: its precision qualifiers do nothing");
-    if (es_ && filtersLinear(setup.kind) && !setup.seamless)
-      return std::string(
-          "OpenGL ES cube maps are always seamless (ES 3.2 §8.13.1): there is no non-seamless "
-          "filtering to test");
-    if (filtersLinear(setup.kind) && !linearFloat_)
-      return std::string("RGBA32F is not filterable without GL_OES_texture_float_linear");
-    return unsupportedMethod(setup);
-  }
 
  private:
   bool hasExtension(const char* name) {
@@ -387,7 +377,7 @@ class GlDriver final : public Driver, private GlFunctions {
   std::unique_ptr<GlContext> context_;
   bool es_;                  // an OpenGL ES 3.2 context
   bool linearFloat_ = true;  // RGBA32F can be filtered
-  GLint maxCube_ = 0, max2d_ = 0, vertexBlocks_ = 0;
+  GLint vertexBlocks_ = 0;
   DriverIdentity id_;
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
   uint32_t rows_ = 0;                          // rows of the render targets now

@@ -33,6 +33,23 @@ DriverTimings Driver::run(const ProbeSetup& setup, std::span<const glm::vec4> in
   return t;
 }
 
+std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
+  if (setup.faceSize < 1 || setup.faceSize > caps_.maxCubeSize)
+    return fmt::format("face size {} outside 1..{}", setup.faceSize, caps_.maxCubeSize);
+  if (auto why = unsupportedMethod(setup)) return why;
+  if (setup.method == Method::Float16 && caps_.noFloat16) return caps_.noFloat16;
+  if (setup.method == Method::Mediump && caps_.noMediump) return caps_.noMediump;
+  if (const auto map = parameterizationOf(setup.method))
+    if (const MapLayout m = mapLayout(*map, setup.faceSize);
+        std::max(m.width, m.height) > caps_.max2dSize)
+      return fmt::format("a {} x {} image is beyond {} {}", m.width, m.height, caps_.max2dName,
+                         caps_.max2dSize);
+  if (!filtersLinear(setup.kind)) return std::nullopt;
+  if (caps_.noLinearFloat) return caps_.noLinearFloat;
+  if (!setup.seamless && caps_.noNonSeamless) return caps_.noNonSeamless;
+  return std::nullopt;
+}
+
 std::optional<std::string> Driver::unsupportedScene(const SceneDraw& draw) const {
   const int w = int(kTargetWidth);
   if (draw.width < 1 || draw.width > w || draw.height < 1 || draw.height > w)

@@ -73,26 +73,6 @@ class VulkanDriver final : public Driver {
 
   const DriverIdentity& identity() const override { return id_; }
 
-  std::optional<std::string> unsupported(const ProbeSetup& setup) const override {
-    const uint32_t maxCube = limits_.maxImageDimensionCube;
-    if (setup.faceSize < 1 || uint32_t(setup.faceSize) > maxCube)
-      return fmt::format("face size {} outside 1..{}", setup.faceSize, maxCube);
-    if (auto why = unsupportedMethod(setup)) return why;
-    if (setup.method == Method::Float16 && !float16_)
-      return std::string("the device has no shaderFloat16 (Vulkan 1.2 16-bit float arithmetic)");
-    if (const auto map = parameterizationOf(setup.method))
-      if (const MapLayout m = mapLayout(*map, setup.faceSize);
-          uint32_t(std::max(m.width, m.height)) > limits_.maxImageDimension2D)
-        return fmt::format("a {} x {} image is beyond maxImageDimension2D {}", m.width, m.height,
-                           limits_.maxImageDimension2D);
-    if (!filtersLinear(setup.kind)) return std::nullopt;
-    if (!linearFloat_)
-      return std::string("R32G32B32A32_SFLOAT has no SAMPLED_IMAGE_FILTER_LINEAR on this device");
-    if (!setup.seamless && !nonSeamless_)
-      return std::string("non-seamless cube maps need VK_EXT_non_seamless_cube_map");
-    return std::nullopt;
-  }
-
  private:
   // --- start-up and shut-down -------------------------------------------------------------
 
@@ -247,6 +227,15 @@ class VulkanDriver final : public Driver {
     VkFormatProperties props;
     vkGetPhysicalDeviceFormatProperties(physical_, kTargetFormat, &props);
     linearFloat_ = props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+    caps_.maxCubeSize = int(std::min<uint32_t>(limits_.maxImageDimensionCube, INT32_MAX));
+    caps_.max2dSize = int(std::min<uint32_t>(limits_.maxImageDimension2D, INT32_MAX));
+    caps_.max2dName = "maxImageDimension2D";
+    if (!float16_)
+      caps_.noFloat16 = "the device has no shaderFloat16 (Vulkan 1.2 16-bit float arithmetic)";
+    if (!linearFloat_)
+      caps_.noLinearFloat = "R32G32B32A32_SFLOAT has no SAMPLED_IMAGE_FILTER_LINEAR on this device";
+    if (!nonSeamless_)
+      caps_.noNonSeamless = "non-seamless cube maps need VK_EXT_non_seamless_cube_map";
 
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};

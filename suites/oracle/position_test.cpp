@@ -17,12 +17,10 @@ namespace {
 
 class PlantedVariance final : public Driver {
  public:
-  explicit PlantedVariance(bool planted) : planted_(planted) {}
-  const DriverIdentity& identity() const override { return id_; }
-  std::optional<std::string> unsupported(const ProbeSetup& setup) const override {
-    if (setup.kind != ProbeKind::Reflect) return "reflect only";
-    return std::nullopt;
+  explicit PlantedVariance(bool planted) : planted_(planted) {
+    caps_.maxCubeSize = caps_.max2dSize = 1 << 14;  // reflect only: no image is made
   }
+  const DriverIdentity& identity() const override { return id_; }
 
  protected:
   void prepare(const ProbeSetup&, uint32_t) override {}

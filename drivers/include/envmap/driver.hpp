@@ -74,12 +74,27 @@ struct SceneDraw {
 // (eta, 0, 0, 0), then the vertices.
 constexpr size_t kSceneHeaderVec4s = 9;
 
+// What a driver offers, found once at start-up; every backend's support policy is the same
+// function of it (Driver::unsupported). A capability the driver lacks holds the reason, in the
+// API's words; nothing when it is offered.
+struct Capabilities {
+  int maxCubeSize = 0;    // a cube face's largest size
+  int max2dSize = 0;      // a 2D image's largest side (the other parameterizations' maps)
+  std::string max2dName;  // the limit's name: "GL_MAX_TEXTURE_SIZE", "maxImageDimension2D"
+  std::optional<std::string> noFloat16;      // explicit 16-bit float arithmetic (float16 methods)
+  std::optional<std::string> noMediump;      // relaxed precision that is really relaxed
+  std::optional<std::string> noLinearFloat;  // LINEAR filtering of RGBA32F
+  std::optional<std::string> noNonSeamless;  // non-seamless cube-map filtering
+};
+
 class Driver {
  public:
   virtual ~Driver() = default;
   virtual const DriverIdentity& identity() const = 0;
-  // Why this driver cannot run `setup`, or nothing when it can.
-  virtual std::optional<std::string> unsupported(const ProbeSetup& setup) const = 0;
+  // Why this driver cannot run `setup`, or nothing when it can: the capabilities, read by one
+  // policy for every backend.
+  std::optional<std::string> unsupported(const ProbeSetup& setup) const;
+  const Capabilities& capabilities() const { return caps_; }
   // inputs.size() == samples * inputVec4s(kind), outputs.size() == samples * outputVec4s(kind).
   // Each output is what the driver returned, as raw float32 bits. Prepares the probe, then
   // runs it in chunks of at most kChunkSamples.
@@ -97,6 +112,7 @@ class Driver {
   DriverTimings renderScene(const SceneDraw& draw, std::span<glm::vec4> pixels);
 
  protected:
+  Capabilities caps_;  // filled by the backend as it starts
   // Makes setup's shaders and cube map current, building them on first use, with room for
   // chunks of `chunkSamples` (<= kChunkSamples; buffers grow on demand, so small runs stay small).
   virtual void prepare(const ProbeSetup& setup, uint32_t chunkSamples) = 0;
