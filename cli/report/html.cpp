@@ -99,7 +99,7 @@ std::string methodsSection(const fs::path& dir, const RunResults& run) {
           g3(r.ulps.max), g3(r.boundUnits.p999), g3(r.boundUnits.max),
           same > 1 ? fmt::format("{} points", same) : "",
           m.status == Status::Pass
-              ? std::string("pass")
+              ? statusName(m.status)
               : fmt::format("<span class={}>{}</span>{}", cls(m.status), statusName(m.status),
                             r.fails ? fmt::format(" ({} samples fail)", r.fails) : ""));
     }

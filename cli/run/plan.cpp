@@ -78,8 +78,9 @@ std::optional<Plan> makePlan(const Options& opt, const std::vector<DriverOffer>&
   Plan plan;
   plan.cases = defaultCases(opt.samples);
   std::string why;
-  if (!parseBudget(opt.sceneBudget, why))
-    throw InputError(fmt::format("--scene-budget {}: {}", shown(opt.sceneBudget), why));
+  const std::optional<SceneBudget> budget = parseBudget(opt.sceneBudget, why);
+  if (!budget) throw InputError(fmt::format("--scene-budget {}: {}", shown(opt.sceneBudget), why));
+  plan.budget = *budget;
   // The drivers by full name: every one offered here, or each one requested, which must be
   // offered (else exit 3 before anything is written: a missing driver is not a pass).
   for (const std::string& requested : opt.drivers) {

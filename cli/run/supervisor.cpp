@@ -330,8 +330,7 @@ class Supervisor {
     if (records.size() != frames_)
       throw std::runtime_error(
           fmt::format("the scene study sent {} frames, not {}", records.size(), frames_));
-    std::string why;
-    const SceneBudget budget = *parseBudget(opt_.sceneBudget, why);
+    const SceneBudget& budget = plan_.budget;
     std::vector<SceneResult> results;
     size_t f = slot_[d][k];
     for (const json& r : records) {

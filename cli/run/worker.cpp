@@ -82,8 +82,7 @@ class Worker {
  private:
   // False when a file could not be written: the run cannot go on.
   bool scene(Driver& driver, const JudgeOptions& judge, size_t k) {
-    std::string why;
-    const SceneBudget budget = *parseBudget(opt_.sceneBudget, why);
+    const SceneBudget& budget = plan_.budget;
     json records = json::array();
     try {
       for (report::SceneRecord& r :
