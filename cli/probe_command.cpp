@@ -22,16 +22,16 @@ struct Options {
   bool nonSeamless = false;
   std::string method = "builtin";
   std::string format = "rgba32f";
+  int levels = 0, base = 0, max = 1000;  // mip: levels 0 is the full chain
+  float minLod = -1000.0f, maxLod = 1000.0f;
+  bool mipLinear = false;
 };
 
-// The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta].
+// The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta] |
+// x y z lod dPdx dPdy.
 std::vector<glm::vec4> packInputs(ProbeKind kind, const std::vector<InputRow>& rows) {
   std::vector<glm::vec4> in;
-  for (const InputRow& row : rows) {
-    const auto& v = row.values;
-    in.emplace_back(v[0], v[1], v[2], v.size() == 7 ? v[6] : 0.0f);
-    if (inputVec4s(kind) == 2) in.emplace_back(v[3], v[4], v[5], 0.0f);
-  }
+  for (const InputRow& row : rows) appendInputs(kind, row.values.data(), in);
   return in;
 }
 
@@ -53,7 +53,9 @@ void runProbe(const Options& opt) {
                          opt.size,
                          !opt.nonSeamless,
                          *methodFromName(opt.method),
-                         *formatFromName(opt.format)};
+                         *formatFromName(opt.format),
+                         {opt.levels ? opt.levels : fullChain(opt.size), opt.base, opt.max,
+                          opt.minLod, opt.maxLod, opt.mipLinear}};
   const std::vector<InputRow> rows = readRowsFrom(opt.input, inputColumns(kind));
   DriverStart start = createDriver(opt.driver, {opt.device});
   if (!start.driver) throw NotSupported(fmt::format("driver {}: {}", opt.driver, start.reason));
@@ -70,7 +72,7 @@ void runProbe(const Options& opt) {
     for (size_t c = 0; c < rows[s].values.size(); ++c)
       csv += fmt::format("{}{}", c ? "," : "", rows[s].values[c]);
     const glm::vec4& o = out[s * per];
-    if (filtersLinear(kind)) {  // the blend itself
+    if (rawReadback(kind)) {  // the blend itself
       csv += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g}\n", o.x, o.y, o.z, o.w);
       continue;
     }
@@ -111,12 +113,23 @@ void addProbeCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--non-seamless", opt->nonSeamless,
                 "linear probes: clamp at face edges instead of filtering across them");
+  sub->add_option("--levels", opt->levels, "mip: the levels made (0: the full chain)")
+      ->check(wholeIn(0, 15));
+  sub->add_option("--base-level", opt->base, "mip: the first level the sampler sees")
+      ->check(wholeIn(0, 14));
+  sub->add_option("--max-level", opt->max, "mip: the last level the sampler may see")
+      ->check(wholeIn(0, 1000));
+  sub->add_option("--min-lod", opt->minLod, "mip: lambda's lower clamp");
+  sub->add_option("--max-lod", opt->maxLod, "mip: lambda's upper clamp");
+  sub->add_flag("--mip-linear", opt->mipLinear,
+                "mip: blend the two nearest levels (NEAREST_MIPMAP_LINEAR)");
   sub->add_option(
       "--device", opt->device,
       "with --driver vulkan: the device named so (e.g. swiftshader) or whose name contains this");
   sub->add_option("input", opt->input,
                   "input file, or - for standard input; lines 'x y z' for lookup and faces, "
-                  "'ix iy iz nx ny nz' for reflect, plus ' eta' for refract")
+                  "'ix iy iz nx ny nz' for reflect, plus ' eta' for refract; 'x y z lod dPdx "
+                  "dPdy' (10 numbers) for mip")
       ->capture_default_str();
   sub->callback([opt] { runProbe(*opt); });
 }

@@ -23,8 +23,24 @@ std::vector<std::string> fields(const std::string& line) {
 
 }  // namespace
 
+void appendInputs(ProbeKind kind, const float* v, std::vector<glm::vec4>& in) {
+  if (mipmapped(kind)) {  // P, lambda; dPdx; dPdy
+    in.emplace_back(v[0], v[1], v[2], v[3]);
+    in.emplace_back(v[4], v[5], v[6], 0.0f);
+    in.emplace_back(v[7], v[8], v[9], 0.0f);
+    return;
+  }
+  in.emplace_back(v[0], v[1], v[2], inputColumns(kind) == 7 ? v[6] : 0.0f);
+  if (inputVec4s(kind) == 2) in.emplace_back(v[3], v[4], v[5], 0.0f);
+}
+
+bool rawReadback(ProbeKind kind) {
+  return filtersLinear(kind) || mipmapped(kind);
+}
+
 std::string probeCsvHeader(ProbeKind kind) {
   const int columns = inputColumns(kind);
+  if (mipmapped(kind)) return "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz,r,g,b,a";
   std::string h = columns == 3 ? "x,y,z" : "ix,iy,iz,nx,ny,nz";
   if (columns == 7) h += ",eta";
   if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";
@@ -82,10 +98,9 @@ Readbacks readReadbacks(std::istream& text, const std::string& source, const Pro
     };
     std::vector<float> v;
     for (size_t k = 0; k < inputs; ++k) v.push_back(number(k));
-    r.in.emplace_back(v[0], v[1], v[2], inputs == 7 ? v[6] : 0.0f);
-    if (inputVec4s(kind) == 2) r.in.emplace_back(v[3], v[4], v[5], 0.0f);
+    appendInputs(kind, v.data(), r.in);
     size_t k = inputs;
-    if (filtersLinear(kind)) {
+    if (rawReadback(kind)) {
       r.out.emplace_back(number(k), number(k + 1), number(k + 2), number(k + 3));
     } else {
       if (!samplesCube(kind) || inputVec4s(kind) == 2) {  // the vector came back

@@ -15,6 +15,10 @@ namespace envmap::cli {
 // The input columns, then what came back (the vector rx,ry,rz or tx,ty,tz; the texel face,i,j,
 // "none,," for a value the cube map does not hold; LINEAR's blend r,g,b,a). The header line,
 // without its newline:
+// One sample's inputs in the probe's layout (probe.hpp) from its inputColumns() numbers.
+void appendInputs(ProbeKind kind, const float* values, std::vector<glm::vec4>& in);
+// Whether the probe's readback is written raw (r,g,b,a: a filter's blend), not as a texel.
+bool rawReadback(ProbeKind kind);
 std::string probeCsvHeader(ProbeKind kind);
 
 // The rows of a probe CSV as the probe's inputs and the readback they stand for.

@@ -321,10 +321,22 @@ class GlDriver final : public Driver, private GlFunctions {
       glTexParameteri(target, wrap, GL_CLAMP_TO_EDGE);
   }
 
+  // GL 4.6 §8.14.3 (ES 3.2 §8.14.3): levels base .. max, lambda clamped to the min and max
+  // LOD, NEAREST within a level and NEAREST or LINEAR between levels.
+  void mipSampling(const MipChain& m) {
+    const GLenum target = GL_TEXTURE_CUBE_MAP;
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER,
+                    m.linear ? GL_NEAREST_MIPMAP_LINEAR : GL_NEAREST_MIPMAP_NEAREST);
+    glTexParameteri(target, GL_TEXTURE_BASE_LEVEL, m.base);
+    glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, m.max);
+    glTexParameterf(target, GL_TEXTURE_MIN_LOD, m.minLod);
+    glTexParameterf(target, GL_TEXTURE_MAX_LOD, m.maxLod);
+  }
+
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
     const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize),
-                                     map ? int(*map) : -1, setup.format);
+                                     map ? int(*map) : -1, setup.format, setup.mip);
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
@@ -345,13 +357,20 @@ class GlDriver final : public Driver, private GlFunctions {
     glGenTextures(1, &c.cube);
     glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, internal, img.size, img.size);  // immutable: viewable
-    const size_t faceBytes = bytes.size() / kFaceCount;
-    for (int f = 0; f < kFaceCount; ++f)
-      glTexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, 0, 0, img.size, img.size, layout, type,
-                      bytes.data() + f * faceBytes);
+    // Immutable, so that it can be viewed; the mip probe's chain level after level.
+    const int levels = mipmapped(setup.kind) ? setup.mip.levels : 1;
+    glTexStorage2D(GL_TEXTURE_CUBE_MAP, levels, internal, img.size, img.size);
+    const size_t texelBytes = bytes.size() / (img.levelOffset(img.levels) / 4);
+    for (int l = 0; l < levels; ++l) {
+      const int n = img.levelSize(l);
+      const uint8_t* level = bytes.data() + img.levelOffset(l) / 4 * texelBytes;
+      for (int f = 0; f < kFaceCount; ++f)
+        glTexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, l, 0, 0, n, n, layout, type,
+                        level + size_t(f) * n * n * texelBytes);
+    }
     const GLint filter = filtersLinear(setup.kind) ? GL_LINEAR : GL_NEAREST;
     sampling(GL_TEXTURE_CUBE_MAP, filter);
+    if (mipmapped(setup.kind)) mipSampling(setup.mip);
     glGenTextures(1, &c.layers);
     if (map) {  // a parameterization's own image in place of the cube's layers
       const MapImage m = mapImageFor(*map, setup.faceSize);
@@ -385,7 +404,7 @@ class GlDriver final : public Driver, private GlFunctions {
   std::map<std::tuple<ProbeKind, Stage, Method>, GLuint> programs_;
   std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
   // kind, size, parameterization (-1: none), texel format
-  std::map<std::tuple<ProbeKind, int, int, TexelFormat>, Cube> cubes_;
+  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain>, Cube> cubes_;
   std::vector<glm::vec4> staging_;
 };
 

@@ -55,6 +55,7 @@ namespace envmap {
   X(PFNGLREADBUFFERPROC, glReadBuffer)                         \
   X(PFNGLREADPIXELSPROC, glReadPixels)                         \
   X(PFNGLSHADERSOURCEPROC, glShaderSource)                     \
+  X(PFNGLTEXPARAMETERFPROC, glTexParameterf)                   \
   X(PFNGLTEXPARAMETERIPROC, glTexParameteri)                   \
   X(PFNGLTEXSTORAGE2DPROC, glTexStorage2D)                     \
   X(PFNGLTEXSTORAGE3DPROC, glTexStorage3D)                     \

@@ -128,6 +128,15 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
   o1 = vec4(0.0);
 #if defined(PROBE_LOOKUP) || defined(PROBE_FACES)
   o0 = lookup(inputs[s].xyz);
+#elif defined(PROBE_MIP)
+  vec4 p = inputs[3u * s];
+#if defined(METHOD_LOD)
+  o0 = textureLod(envmap, p.xyz, p.w);
+#elif defined(METHOD_GRAD)
+  o0 = textureGrad(envmap, p.xyz, inputs[3u * s + 1u].xyz, inputs[3u * s + 2u].xyz);
+#else
+  o0 = texture(envmap, p.xyz);  // the derivatives of the 2 x 2 quad's directions
+#endif
 #else
   vec3 I = inputs[2u * s].xyz;
   vec3 N = inputs[2u * s + 1u].xyz;

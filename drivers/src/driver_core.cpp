@@ -104,9 +104,21 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
       return fmt::format("{} holds texel ids of faces up to {}, not {}", formatName(setup.format),
                          formatMaxSize(setup.format), setup.faceSize);
   }
-  if (setup.method == Method::Lod && setup.stage == Stage::Compute)
+  if (setup.method == Method::Lod && setup.stage == Stage::Compute && !mipmapped(setup.kind))
     return std::string(
         "compute shaders have no implicit derivatives: textureLod is their only form");
+  if (mipmapped(setup.kind) && setup.method == Method::Builtin && setup.stage == Stage::Compute)
+    return std::string(
+        "compute shaders have no implicit derivatives: texture() chooses no level there");
+  if (mipmapped(setup.kind)) {
+    const MipChain& m = setup.mip;
+    if (m.levels < 1 || m.levels > fullChain(setup.faceSize) || m.base < 0 || m.base > m.top())
+      return fmt::format("levels {}, base {}, max {} are no mip chain of a {} x {} face", m.levels,
+                         m.base, m.max, setup.faceSize, setup.faceSize);
+    if (!(m.minLod <= m.maxLod))
+      return fmt::format("min LOD {} is above max LOD {}: the spec leaves that undefined", m.minLod,
+                         m.maxLod);
+  }
   return std::nullopt;
 }
 
@@ -123,15 +135,16 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
   const char* version = versionLines(es);
   if (vertex) return std::string(version) + fullscreen_vert_glsl;
   static constexpr const char* kDefines[kProbeKindCount] = {
-      "PROBE_LOOKUP",  "PROBE_FACES",          "PROBE_REFLECT",
-      "PROBE_REFRACT", "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT",
+      "PROBE_LOOKUP",         "PROBE_FACES",
+      "PROBE_REFLECT",        "PROBE_REFRACT",
+      "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT",
       "PROBE_LOOKUP",  // linear, linear-corners: the same sample; the sampler filters
-      "PROBE_LOOKUP"};
+      "PROBE_LOOKUP",         "PROBE_MIP"};
   static constexpr const char* kMethods[kMethodCount] = {
-      "METHOD_BUILTIN",         "METHOD_EXPLICIT",  "METHOD_SEED",       "METHOD_EXPLICIT_PRECISE",
-      "METHOD_SEED_PRECISE",    "METHOD_HECKBERT",  "METHOD_MEDIUMP",    "METHOD_LOD",
-      "METHOD_MANUAL_FACE",     "METHOD_FLOAT16",   "METHOD_SPHERE_MAP", "METHOD_EQUIRECT",
-      "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL"};
+      "METHOD_BUILTIN",         "METHOD_EXPLICIT",   "METHOD_SEED",       "METHOD_EXPLICIT_PRECISE",
+      "METHOD_SEED_PRECISE",    "METHOD_HECKBERT",   "METHOD_MEDIUMP",    "METHOD_LOD",
+      "METHOD_MANUAL_FACE",     "METHOD_FLOAT16",    "METHOD_SPHERE_MAP", "METHOD_EQUIRECT",
+      "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD"};
   static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
   const bool fragment = setup.stage == Stage::Fragment;
   return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}", version,

@@ -13,13 +13,13 @@ namespace envmap {
 namespace {
 
 constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
-    "lookup",         "faces",          "reflect", "refract",
-    "envmap-reflect", "envmap-refract", "linear",  "linear-corners"};
+    "lookup",         "faces",  "reflect",        "refract", "envmap-reflect",
+    "envmap-refract", "linear", "linear-corners", "mip"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
 constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
-    "builtin",         "explicit",  "seed",        "explicit-precise", "seed-precise", "heckbert",
-    "mediump",         "lod",       "manual-face", "float16",          "sphere-map",   "equirect",
-    "dual-paraboloid", "octahedral"};
+    "builtin",         "explicit",   "seed",        "explicit-precise", "seed-precise", "heckbert",
+    "mediump",         "lod",        "manual-face", "float16",          "sphere-map",   "equirect",
+    "dual-paraboloid", "octahedral", "grad"};
 static_assert(!kMethodNames.back().empty(), "a name for every Method");
 
 constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {"rgba32f", "rgba16f",
@@ -72,6 +72,9 @@ bool methodApplies(ProbeKind k, Method m) {
     case Method::Float16:
       return k == ProbeKind::Reflect || k == ProbeKind::Refract;
     case Method::Lod:
+      return k == ProbeKind::Lookup || k == ProbeKind::Mip;
+    case Method::Grad:
+      return k == ProbeKind::Mip;
     case Method::ManualFace:
     case Method::SphereMap:
     case Method::Equirect:
@@ -128,7 +131,21 @@ std::vector<std::string> methodNames() {
 }
 
 int inputVec4s(ProbeKind k) {
+  if (k == ProbeKind::Mip) return 3;
   return k == ProbeKind::Lookup || k == ProbeKind::Faces || filtersLinear(k) ? 1 : 2;
+}
+bool mipmapped(ProbeKind k) {
+  return k == ProbeKind::Mip;
+}
+int fullChain(int faceSize) {
+  int levels = 1;
+  while ((faceSize >> levels) > 0) ++levels;
+  return levels;
+}
+size_t CubeImage::levelOffset(int l) const {
+  size_t n = 0;
+  for (int k = 0; k < l; ++k) n += size_t(kFaceCount) * levelSize(k) * levelSize(k) * 4;
+  return n;
 }
 bool filtersLinear(ProbeKind k) {
   return k == ProbeKind::Linear || k == ProbeKind::LinearCorners;
@@ -144,6 +161,7 @@ int cubeSize(ProbeKind k, int requested) {
 }
 int inputColumns(ProbeKind k) {
   if (inputVec4s(k) == 1) return 3;
+  if (k == ProbeKind::Mip) return 10;
   return k == ProbeKind::Refract || k == ProbeKind::EnvmapRefract ? 7 : 6;
 }
 
@@ -181,6 +199,17 @@ CubeImage cubeImageFor(ProbeKind k, int faceSize) {
     return img;
   }
   CubeImage img{CubeImage::Format::Rgba32f, size, {}, {}};
+  if (k == ProbeKind::Mip) {  // every level: (face, i, j, level)
+    img.levels = fullChain(size);
+    img.rgba32f.resize(img.levelOffset(img.levels));
+    float* out = img.rgba32f.data();
+    for (int l = 0; l < img.levels; ++l)
+      for (int f = 0, n = img.levelSize(l); f < kFaceCount; ++f)
+        for (int j = 0; j < n; ++j)
+          for (int i = 0; i < n; ++i, out += 4)
+            out[0] = float(f), out[1] = float(i), out[2] = float(j), out[3] = float(l);
+    return img;
+  }
   img.rgba32f.resize(size_t(6) * size * size * 4);
   float* out = img.rgba32f.data();
   if (k != ProbeKind::LinearCorners) {  // texel ids: (face, i, j, 1)
@@ -309,6 +338,13 @@ std::optional<Texel> decodeFaceColour(const glm::vec4& v) {
   return Texel{Face(f), 0, 0};
 }
 
+std::optional<MipTexel> decodeMipTexel(const glm::vec4& v, int size) {
+  if (!isIndex(v.w, fullChain(size))) return std::nullopt;
+  const int level = int(v.w), n = std::max(1, size >> level);
+  if (!isIndex(v.x, kFaceCount) || !isIndex(v.y, n) || !isIndex(v.z, n)) return std::nullopt;
+  return MipTexel{Texel{Face(int(v.x)), int(v.y), int(v.z)}, level};
+}
+
 glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int /*size*/) {
   if (k != ProbeKind::Faces)
     return {float(t.face), float(t.i), float(t.j), 1.0f};  // (face, i, j, 1)
@@ -317,6 +353,10 @@ glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int /*size*/) {
 }
 
 std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size) {
+  if (k == ProbeKind::Mip) {
+    const auto t = decodeMipTexel(v, size);
+    return t ? std::optional<Texel>(t->texel) : std::nullopt;
+  }
   return k == ProbeKind::Faces ? decodeFaceColour(v) : decodeTexelId(v, size);
 }
 

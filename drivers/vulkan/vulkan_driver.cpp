@@ -94,7 +94,7 @@ class VulkanDriver final : public Driver {
       destroy(targets_[a]);
     }
     for (Buffer* b : {&inputs_, &params_, &outputs_, &readback_, &staging_}) destroy(*b);
-    for (VkSampler sampler : samplers_) vkDestroySampler(device_, sampler, nullptr);
+    for (auto& [key, sampler] : samplers_) vkDestroySampler(device_, sampler, nullptr);
     vkDestroyDescriptorPool(device_, descriptorPool_, nullptr);
     vkDestroyPipelineLayout(device_, pipelineLayout_, nullptr);
     vkDestroyDescriptorSetLayout(device_, setLayout_, nullptr);
@@ -136,8 +136,12 @@ class VulkanDriver final : public Driver {
       vkGetPhysicalDeviceProperties2(physical_, &p2);
       driverVersion = driver.driverInfo[0] ? driver.driverInfo : driver.driverName;
     }
-    id_ = {"vulkan/" + device.slug, "Vulkan " + versionString(properties_.apiVersion),
-           properties_.deviceName, driverVersion, int(limits_.subTexelPrecisionBits)};
+    id_ = {"vulkan/" + device.slug,
+           "Vulkan " + versionString(properties_.apiVersion),
+           properties_.deviceName,
+           driverVersion,
+           int(limits_.subTexelPrecisionBits),
+           int(limits_.mipmapPrecisionBits)};
   }
 
   // --- validation (ENVMAP_VULKAN_VALIDATION=1) ---------------------------------------------
@@ -327,7 +331,7 @@ class VulkanDriver final : public Driver {
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     const VkMemoryPropertyFlags host =
         VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-    inputs_ = createBuffer(2 * targetBytes_, storage, host, 0);
+    inputs_ = createBuffer(kMaxInputVec4s * targetBytes_, storage, host, 0);
     outputs_ = createBuffer(2 * targetBytes_, storage, host, VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
     readback_ = createBuffer(2 * targetBytes_, VK_BUFFER_USAGE_TRANSFER_DST_BIT, host,
                              VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
@@ -386,16 +390,16 @@ class VulkanDriver final : public Driver {
   }
 
   // Six layers: a cube map with a 2D array view of its layers too; else a 2D image, or with
-  // `array` a 2D array.
+  // `array` a 2D array. `mip`: its levels, and the levels its views show (the mip probe's).
   Image createImage(VkFormat format, uint32_t w, uint32_t h, uint32_t layers,
-                    VkImageUsageFlags usage, bool array = false) {
+                    VkImageUsageFlags usage, bool array = false, const MipChain& mip = {}) {
     Image img;
     VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     info.flags = layers == 6 ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
     info.imageType = VK_IMAGE_TYPE_2D;
     info.format = format;
     info.extent = {w, h, 1};
-    info.mipLevels = 1;
+    info.mipLevels = uint32_t(mip.levels);
     info.arrayLayers = layers;
     info.samples = VK_SAMPLE_COUNT_1_BIT;
     info.tiling = VK_IMAGE_TILING_OPTIMAL;
@@ -411,7 +415,8 @@ class VulkanDriver final : public Driver {
                     : array     ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
                                 : VK_IMAGE_VIEW_TYPE_2D;
     view.format = format;
-    view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
+    view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, uint32_t(mip.base),
+                             uint32_t(mip.top() - mip.base + 1), 0, layers};
     vk(vkCreateImageView(device_, &view, nullptr, &img.view), "vkCreateImageView");
     if (layers == 6) {
       view.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
@@ -568,7 +573,7 @@ class VulkanDriver final : public Driver {
 
   const Image& cubeFor(const ProbeSetup& setup) {
     const auto key =
-        std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), setup.format);
+        std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), setup.format, setup.mip);
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
@@ -591,15 +596,37 @@ class VulkanDriver final : public Driver {
       bytes = texelBytes(img.rgba32f, setup.format, packed);
     }
     const uint32_t size = uint32_t(img.size);
-    Image cube = createImage(format, size, size, 6,
-                             VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
-    upload(cube, bytes.data(), bytes.size(), size, size, 6);
+    const MipChain mip = mipmapped(setup.kind) ? setup.mip : MipChain{};
+    Image cube =
+        createImage(format, size, size, 6,
+                    VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false, mip);
+    // The levels' bytes follow each other in the host image (CubeImage::levelOffset).
+    const size_t texelBytes = bytes.size() / (img.levelOffset(img.levels) / 4);
+    std::vector<VkBufferImageCopy> copies;
+    for (int l = 0; l < mip.levels; ++l) {
+      VkBufferImageCopy copy{};  // layer 0 (+X) first
+      copy.bufferOffset = img.levelOffset(l) / 4 * texelBytes;
+      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, uint32_t(l), 0, 6};
+      copy.imageExtent = {uint32_t(img.levelSize(l)), uint32_t(img.levelSize(l)), 1};
+      copies.push_back(copy);
+    }
+    upload(cube, bytes.data(), img.levelOffset(mip.levels) / 4 * texelBytes, copies,
+           uint32_t(mip.levels));
     return cubes_[key] = cube;
   }
 
   // Tightly packed layers from host memory into the image, left ready for sampling.
   void upload(const Image& image, const void* bytes, size_t size, uint32_t w, uint32_t h,
               uint32_t layers) {
+    VkBufferImageCopy copy{};  // layer 0 (+X for a cube) first
+    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
+    copy.imageExtent = {w, h, 1};
+    upload(image, bytes, size, {copy}, 1);
+  }
+  // `size` bytes from host memory into the image by `copies`, its first `levels` levels left
+  // ready for sampling.
+  void upload(const Image& image, const void* bytes, size_t size,
+              const std::vector<VkBufferImageCopy>& copies, uint32_t levels) {
     if (staging_.size < size) {  // kept between uploads, grown on demand: only bytes pass
       destroy(staging_);         // through it, each upload overwrites what it reads
       staging_ = {};
@@ -610,15 +637,13 @@ class VulkanDriver final : public Driver {
     const Buffer& staging = staging_;
     std::memcpy(staging.mapped, bytes, size);
     begin();
-    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, layers};
+    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0,
+                                      VK_REMAINING_ARRAY_LAYERS};
     barrier(image.image, all, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
             VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
             VK_PIPELINE_STAGE_TRANSFER_BIT);
-    VkBufferImageCopy copy{};  // layer 0 (+X for a cube) first
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
-    copy.imageExtent = {w, h, 1};
     vkCmdCopyBufferToImage(cmd_, staging.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                           1, &copy);
+                           uint32_t(copies.size()), copies.data());
     barrier(image.image, all, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_ACCESS_TRANSFER_WRITE_BIT,
             VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
@@ -666,19 +691,24 @@ class VulkanDriver final : public Driver {
     vkUpdateDescriptorSets(device_, 5, w, 0, nullptr);
   }
 
-  // Clamp to edge, base level only: NEAREST; LINEAR, seamless (Vulkan's cube maps always
-  // are); LINEAR, non-seamless through VK_EXT_non_seamless_cube_map. Made on first use in a
-  // case, released with its images.
+  // Clamp to edge: NEAREST; LINEAR, seamless (Vulkan's cube maps always are); LINEAR,
+  // non-seamless through VK_EXT_non_seamless_cube_map. The mip probe's: NEAREST within a level,
+  // its chain's mipmap mode and LOD clamps ("Image Level(s) Selection"); every other the base
+  // level only. Made on first use in a case, released with its images.
   VkSampler samplerFor(const ProbeSetup& setup) {
     const int k = !filtersLinear(setup.kind) ? 0 : setup.seamless ? 1 : 2;
-    if (samplers_[k]) return samplers_[k];
+    const MipChain mip = mipmapped(setup.kind) ? setup.mip : MipChain{1, 0, 0, 0.0f, 0.0f};
+    VkSampler& sampler = samplers_[{k, mip}];
+    if (sampler) return sampler;
     VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     s.magFilter = s.minFilter = k == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
-    s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    s.mipmapMode = mip.linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    s.minLod = mip.minLod;
+    s.maxLod = mip.maxLod;
     s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
     if (k == 2) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
-    vk(vkCreateSampler(device_, &s, nullptr, &samplers_[k]), "vkCreateSampler");
-    return samplers_[k];
+    vk(vkCreateSampler(device_, &s, nullptr, &sampler), "vkCreateSampler");
+    return sampler;
   }
 
   void releaseCaseState() override {
@@ -687,10 +717,8 @@ class VulkanDriver final : public Driver {
     cubes_.clear();
     for (auto& [key, m] : maps_) destroy(m);
     maps_.clear();
-    for (VkSampler& sampler : samplers_) {
-      vkDestroySampler(device_, sampler, nullptr);
-      sampler = VK_NULL_HANDLE;
-    }
+    for (auto& [key, sampler] : samplers_) vkDestroySampler(device_, sampler, nullptr);
+    samplers_.clear();
   }
 
   void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {
@@ -859,10 +887,11 @@ class VulkanDriver final : public Driver {
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
-  VkSampler samplers_[3] = {};  // nearest; linear seamless; linear non-seamless
-  bool nonSeamless_ = false;    // VK_EXT_non_seamless_cube_map enabled
-  bool float16_ = false;        // shaderFloat16 enabled
-  bool linearFloat_ = false;    // RGBA32F can be filtered
+  // (nearest; linear seamless; linear non-seamless, the mip chain) -> sampler
+  std::map<std::pair<int, MipChain>, VkSampler> samplers_;
+  bool nonSeamless_ = false;  // VK_EXT_non_seamless_cube_map enabled
+  bool float16_ = false;      // shaderFloat16 enabled
+  bool linearFloat_ = false;  // RGBA32F can be filtered
   Buffer inputs_, params_, outputs_, readback_, staging_;
   Image targets_[2];
   VkRenderPass renderPasses_[2] = {};  // one and two colour attachments
@@ -872,7 +901,7 @@ class VulkanDriver final : public Driver {
   VkPipeline pipeline_ = VK_NULL_HANDLE;                        // the prepared probe's
   uint32_t rows_ = 0;             // render target rows the buffers now hold
   VkDeviceSize targetBytes_ = 0;  // one attachment of rows_ rows
-  std::map<std::tuple<ProbeKind, int, TexelFormat>, Image> cubes_;
+  std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain>, Image> cubes_;
   std::map<std::pair<Parameterization, int>, Image> maps_;
   DriverIdentity id_;
 };

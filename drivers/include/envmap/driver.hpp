@@ -35,11 +35,12 @@ struct DriverError : std::runtime_error {
 };
 
 struct DriverIdentity {
-  std::string name;           // the driver's full name: "gl-osmesa", "vulkan/lavapipe"
-  std::string api;            // "OpenGL 4.5 core", "Vulkan 1.3.230"
-  std::string device;         // renderer / device name
-  std::string driverVersion;  // the driver's own version string
-  int subTexelPrecisionBits;  // Vulkan's limit; 0 where the API does not report one
+  std::string name;             // the driver's full name: "gl-osmesa", "vulkan/lavapipe"
+  std::string api;              // "OpenGL 4.5 core", "Vulkan 1.3.230"
+  std::string device;           // renderer / device name
+  std::string driverVersion;    // the driver's own version string
+  int subTexelPrecisionBits;    // Vulkan's limit; 0 where the API does not report one
+  int mipmapPrecisionBits = 0;  // Vulkan's limit; 0 where the API does not report one
 };
 
 // Seconds spent per phase of run(), summed over its chunks, and the set-up before them.

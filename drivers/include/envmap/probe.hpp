@@ -3,6 +3,8 @@
 // that judges the readback.
 #pragma once
 
+#include <algorithm>
+#include <compare>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -27,8 +29,10 @@ enum class ProbeKind : uint8_t {
   EnvmapRefract,  // T = refract(I, N, eta), then texture(cube, T)
   Linear,         // LINEAR sample of the texel-id cube: the readback is the blend itself
   LinearCorners,  // LINEAR sample of a 2 x 2 cube whose three texels at each corner are equal
+  Mip,            // a mipmapped texel-id cube, the level chosen by the method: the readback names
+                  // the level (or the blend of two) and the texel in it
 };
-constexpr int kProbeKindCount = 8;
+constexpr int kProbeKindCount = 9;
 
 // The ways a shader author writes an operation (each a shader variant of its probe):
 //   reflect: builtin reflect(); explicit I - 2.0*dot(N,I)*N; seed 2(N.V)N - V with V = -I; and
@@ -43,6 +47,9 @@ constexpr int kProbeKindCount = 8;
 //            emulate cube maps do); sphere-map, equirect, dual-paraboloid, octahedral: another
 //            parameterization of the environment at matched memory (parameterization.hpp),
 //            its formula in the shader and a 2D array sample of its own image.
+//   mip:     builtin, texture() with the derivatives of each 2 x 2 quad of fragments (the
+//            inputs lay each quad out on a plane: mip.hpp); lod, textureLod(cube, P, lambda);
+//            grad, textureGrad(cube, P, dPdx, dPdy), both stages.
 // Each formulation of reflect and refract is the same formula up to exact negations, so each is
 // judged by its probe's oracle; mediump by the relaxed tier (ball.hpp). Each parameterization
 // has its own oracle.
@@ -61,8 +68,9 @@ enum class Method : uint8_t {
   Equirect,
   DualParaboloid,
   Octahedral,
+  Grad,
 };
-constexpr int kMethodCount = 14;
+constexpr int kMethodCount = 15;
 std::string_view methodName(Method m);
 std::optional<Method> methodFromName(std::string_view name);
 // Whether `m` is a way of writing probe `k` (builtin is every probe's).
@@ -90,22 +98,26 @@ std::vector<std::string> methodNames();  // every method's name, in Method order
 // Per sample, the shader reads inputVec4s() vec4s (std430):
 //   lookup, faces,
 //   linear*:            [0] = direction (xyz)
+//   mip:                [0] = P (xyz), lambda (w, lod); [1] = dPdx; [2] = dPdy (xyz, grad)
 //   reflect, refract,
 //   envmap-*:           [0] = I (xyz), eta (w, refract only); [1] = N (xyz)
 // and writes outputVec4s() vec4s:
 //   lookup, faces,
 //   linear*:            [0] = the texel (or blend) as sampled
+//   mip:                [0] = the texel (face, i, j, level), or the blend of two levels'
 //   reflect, refract:   [0] = the vector (xyz)
 //   envmap-*:           [0] = the vector (xyz); [1] = the texel sampled with it
 int inputVec4s(ProbeKind k);
+constexpr int kMaxInputVec4s = 3;  // the most any probe reads per sample (mip)
 int outputVec4s(ProbeKind k);
 bool samplesCube(ProbeKind k);    // every probe but reflect and refract
 bool filtersLinear(ProbeKind k);  // linear, linear-corners
+bool mipmapped(ProbeKind k);      // mip
 // The face size the probe's cube map uses: faces is always 1x1, linear-corners 2x2, the others
 // `requested`.
 int cubeSize(ProbeKind k, int requested);
 // The number of inputs the probe takes on one line of text: 3 for a direction, 6 for I and N,
-// 7 with eta.
+// 7 with eta, 10 for mip (P, lambda, dPdx, dPdy).
 int inputColumns(ProbeKind k);
 
 // The texel format of the lookup probe's cube map. Its texels hold the id (face, i, j, 1) as
@@ -131,6 +143,23 @@ std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f
 std::span<const uint8_t> texelBytes(const std::vector<float>& rgba32f, TexelFormat f,
                                     std::vector<uint8_t>& packed);
 
+// The mip chain of the mip probe's cube and how its sampler picks levels: GL 4.6 §8.14.3 and
+// Vulkan's "Image Level(s) Selection". Levels are made 0 .. levels - 1 (each half the one
+// before, down to 1 x 1 at most); the sampler sees base .. min(max, levels - 1) (GL's
+// TEXTURE_BASE_LEVEL and TEXTURE_MAX_LEVEL; Vulkan's view baseMipLevel and levelCount); lambda
+// is clamped to [minLod, maxLod] (GL's TEXTURE_MIN_LOD and TEXTURE_MAX_LOD; Vulkan's sampler
+// minLod and maxLod). Within a level NEAREST; between levels NEAREST or LINEAR.
+struct MipChain {
+  int levels = 1;
+  int base = 0, max = 1000;
+  float minLod = -1000.0f, maxLod = 1000.0f;
+  bool linear = false;  // NEAREST_MIPMAP_LINEAR (VK_SAMPLER_MIPMAP_MODE_LINEAR), else _NEAREST
+  auto operator<=>(const MipChain&) const = default;
+  int top() const { return std::min(max, levels - 1); }  // the last level the sampler sees
+};
+// The levels of a full chain for face size n: log2(n) + 1.
+int fullChain(int faceSize);
+
 // What to run: which probe, on which stage, with which cube face size, and for LINEAR
 // filtering whether the cube is seamless (Vulkan's default; GL's only with
 // GL_TEXTURE_CUBE_MAP_SEAMLESS). NEAREST never reads across an edge, so there it is moot.
@@ -141,6 +170,7 @@ struct ProbeSetup {
   bool seamless = true;
   Method method = Method::Builtin;
   TexelFormat format = TexelFormat::Rgba32f;
+  MipChain mip{};  // mip only
   bool operator==(const ProbeSetup&) const = default;
 };
 
@@ -149,14 +179,17 @@ struct CubeImage {
   enum class Format { Rgba32f, Rgb8 };
   Format format;
   int size;
-  std::vector<float> rgba32f;  // 6 * size * size * 4, for Rgba32f
+  std::vector<float> rgba32f;  // 6 * size * size * 4, for Rgba32f; then the other levels'
   std::vector<uint8_t> rgb8;   // 6 * size * size * 3, for Rgb8
+  int levels = 1;              // the mip probe's: the full chain, level after level
+  int levelSize(int l) const { return std::max(1, size >> l); }
+  size_t levelOffset(int l) const;  // floats before level l in rgba32f
 };
 
 // Lookup, envmap-* and linear: RGBA32F texels (face, i, j, 1), so the readback names the texel
 // chosen (or, filtered, reveals the sampler's coordinate and weights). Linear-corners: the
 // corner ids of linear.hpp. Faces: the seed's colours red, green, blue, cyan, magenta, yellow
-// for +X, -X, +Y, -Y, +Z, -Z.
+// for +X, -X, +Y, -Y, +Z, -Z. Mip: every level of the full chain, texels (face, i, j, level).
 CubeImage cubeImageFor(ProbeKind k, int faceSize);
 // cubeImageFor's host bytes, kept for the two (kind, size) asked for last, so that a fresh
 // case's upload need not build them again (a 1024 x 1024 cube is 96 MiB). The device images
@@ -177,6 +210,13 @@ std::optional<MapTexel> decodeMapTexel(const glm::vec4& v, const MapLayout& m);
 std::optional<Texel> decodeTexelId(const glm::vec4& v, int size);
 std::optional<Texel> decodeFaceColour(const glm::vec4& v);
 std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size);
+// The mip probe's texel (face, i, j, level) of a chain whose level 0 is size x size: its level
+// and the texel in it, or nothing for a value the chain does not hold (a blend of two levels).
+struct MipTexel {
+  Texel texel;
+  int level;
+};
+std::optional<MipTexel> decodeMipTexel(const glm::vec4& v, int size);
 // The value the probe's cube map holds at texel t: decodeTexel's inverse.
 glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int size);
 
