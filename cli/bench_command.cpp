@@ -134,6 +134,10 @@ void runBench(const Options& opt) {
       for (Stage stage : stages) {
         StreamPlan plan;
         plan.setup = {kind, stage, 64};
+        if (mipmapped(kind)) {  // textureLod of the full chain, LINEAR between levels
+          plan.setup.method = Method::Lod;
+          plan.setup.mip = {fullChain(64), 0, 1000, -1000.0f, 1000.0f, true};
+        }
         plan.seed = opt.seed;
         plan.threads = opt.threads;
         plan.judge = JudgeOptions::forDriver(driver.identity());

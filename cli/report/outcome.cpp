@@ -178,6 +178,21 @@ std::string diagnose(const CaseRecord& c) {
           "seams off: {} blended the face's own edge texels, as filtering without seamless "
           "cube maps does, where the taps across the edge come from the adjacent face",
           share);
+    case Failure::Unblended:
+      return fmt::format(
+          "levels never blended: {} returned one mip level where LINEAR between levels blends "
+          "two (the sampler acted as NEAREST between levels)",
+          share);
+    case Failure::BaseLevelOnly:
+      return fmt::format(
+          "no level chosen: {} read the base level where lambda selects one up to {:.3g} levels "
+          "smaller (the sampler ignored the mip chain)",
+          share, worst);
+    case Failure::WrongLevel:
+      return fmt::format(
+          "wrong mip level: {} read a level up to {:.3g} levels from those lambda allows: the "
+          "scale factor, the cube's derivative transformation or the level rounding",
+          share, worst);
     case Failure::WrongFace:
       return fmt::format(
           "wrong face: {} returned a texel of a face the direction cannot select (up to {:.3g} "

@@ -42,6 +42,12 @@ nlohmann::json seriesToJson(const std::vector<StepResult>& series) {
   return j;
 }
 
+// The mip probe's chain and level filter (probe.hpp's MipChain).
+nlohmann::json mipToJson(const MipChain& m) {
+  return {{"levels", m.levels},  {"base_level", m.base}, {"max_level", m.max},
+          {"min_lod", m.minLod}, {"max_lod", m.maxLod},  {"linear", m.linear}};
+}
+
 nlohmann::json caseJsonImpl(const CaseRecord& c) {
   const CaseResult& r = c.result;
   nlohmann::json j = {{"id", c.id()},
@@ -77,6 +83,7 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
                       {"notes", r.notes},
                       {"digest", fmt::format("{:016x}", r.digest)},
                       {"alternatives", r.alternatives}};
+  if (mipmapped(c.setup.kind)) j["mip"] = mipToJson(c.setup.mip);
   j["heat"] = nlohmann::json::array();
   for (int cls = 0; cls < 3 && !r.heat.cells.empty(); ++cls)
     for (int f = 0; f < kFaceCount; ++f)
@@ -315,6 +322,12 @@ CaseRecord caseFromImpl(const json& j) {
   c.setup.faceSize = int(whole(j, "face_size", 1u << 20));
   if (c.setup.faceSize < 1) throw std::runtime_error("'face_size' is 0");
   c.setup.seamless = flag(j, "seamless");
+  if (j.contains("mip")) {  // the mip probe's, since it came
+    const json& m = field(j, "mip");
+    c.setup.mip = {int(whole(m, "levels", 32)),      int(whole(m, "base_level", 32)),
+                   int(whole(m, "max_level", 1000)), float(numberFrom(m, "min_lod")),
+                   float(numberFrom(m, "max_lod")),  flag(m, "linear")};
+  }
   CaseResult& r = c.result;
   r.name = c.name;
   r.setup = c.setup;
@@ -393,11 +406,16 @@ nlohmann::json identityToJson(const DriverIdentity& d) {
           {"api", d.api},
           {"device", d.device},
           {"driver_version", d.driverVersion},
-          {"sub_texel_precision_bits", d.subTexelPrecisionBits}};
+          {"sub_texel_precision_bits", d.subTexelPrecisionBits},
+          {"mipmap_precision_bits", d.mipmapPrecisionBits}};
 }
 DriverIdentity identityFromJson(const nlohmann::json& d) {
-  return {text(d, "name"), text(d, "api"), text(d, "device"), text(d, "driver_version"),
-          int(whole(d, "sub_texel_precision_bits", 32))};
+  return {text(d, "name"),
+          text(d, "api"),
+          text(d, "device"),
+          text(d, "driver_version"),
+          int(whole(d, "sub_texel_precision_bits", 32)),
+          d.contains("mipmap_precision_bits") ? int(whole(d, "mipmap_precision_bits", 32)) : 0};
 }
 
 // A method's order statistics in results.json: <q>_<series> for q in p50, p99, p999, max.

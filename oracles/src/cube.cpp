@@ -52,6 +52,11 @@ std::string_view faceName(Face f) {
   return kFaceNames[int(f)];
 }
 
+FaceAxes faceAxes(Face f) {
+  const FaceRow& row = kFaceTable[int(f)];
+  return {row.sAxis, row.sSign, row.tAxis, row.tSign, int(f) % 2 ? -1 : 1};
+}
+
 std::optional<Face> faceFromName(std::string_view name) {
   return fromName<Face>(kFaceNames, name);
 }

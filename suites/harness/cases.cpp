@@ -195,6 +195,7 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
       randomCase(K::EnvmapRefract, 64, randomSamples),
   };
   for (CaseSpec& c : hardCases()) cases.push_back(std::move(c));
+  for (CaseSpec& c : mipCases()) cases.push_back(std::move(c));
   return cases;
 }
 

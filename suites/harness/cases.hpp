@@ -42,6 +42,8 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples);
 
 // The hard cases alone (hard_cases.cpp).
 std::vector<CaseSpec> hardCases();
+// The mipmapped cube's cases (mip_cases.cpp): lod/, grad/ and mip/.
+std::vector<CaseSpec> mipCases();
 
 // Running the same samples a second time in reverse order: any sample whose bits differ is
 // either nondeterministic (it differs again when run a third time in the original order) or

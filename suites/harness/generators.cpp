@@ -75,6 +75,25 @@ __attribute__((target_clones("avx2", "default"))) void twoUnitVectors(uint32_t k
   unitVectors<2>(key, first, n, f);
 }
 
+__attribute__((target_clones("avx2", "default"))) void threeUnitVectors(uint32_t key,
+                                                                        uint64_t first, size_t n,
+                                                                        float* f) {
+  unitVectors<3>(key, first, n, f);
+}
+
+// The mip probe's: lambda uniform in [-1, 8) in the direction's w (textureLod), and the two
+// gradients scaled to 2^-2 .. 2^8 texels of a 64 x 64 face each (textureGrad).
+void mipScales(uint32_t key, uint64_t first, std::span<glm::vec4> out) {
+  for (size_t k = 0; k < out.size() / 3; ++k) {
+    const uint32_t h = hash32(key ^ 0x85ebca6bu ^ hash32(uint32_t(first + k)));
+    const float u0 = float(h >> 8) * 0x1p-24f, u1 = float(hash32(h) >> 8) * 0x1p-24f;
+    const float u2 = float(hash32(h + 1u) >> 8) * 0x1p-24f;
+    out[3 * k].w = -1.0f + 9.0f * u0;
+    out[3 * k + 1] *= std::exp2(10.0f * u1 - 2.0f) / 32.0f;
+    out[3 * k + 2] *= std::exp2(10.0f * u2 - 2.0f) / 32.0f;
+  }
+}
+
 }  // namespace
 
 void randomInputs(ProbeKind kind, uint64_t seed, size_t first, std::span<const float> etas,
@@ -83,8 +102,11 @@ void randomInputs(ProbeKind kind, uint64_t seed, size_t first, std::span<const f
   const uint32_t key = hash32(uint32_t(seed) ^ hash32(uint32_t(seed >> 32) + 0x9e3779b9u));
   if (per == 1)
     oneUnitVector(key, first, n, &out[0].x);
-  else
+  else if (per == 2)
     twoUnitVectors(key, first, n, &out[0].x);
+  else
+    threeUnitVectors(key, first, n, &out[0].x);
+  if (mipmapped(kind)) mipScales(key, first, out);
   if ((kind != ProbeKind::Refract && kind != ProbeKind::EnvmapRefract) || etas.empty()) return;
   for (size_t k = 0, e = first % etas.size(); k < n; ++k, e = e + 1 == etas.size() ? 0 : e + 1)
     out[k * per].w = etas[e];

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
 
+#include "case_builder.hpp"
 #include "cases.hpp"
 #include "envmap/float_bits.hpp"
 #include "generators.hpp"
@@ -14,48 +15,6 @@ namespace envmap {
 namespace {
 
 using dvec3 = glm::dvec3;
-
-// Deterministic pseudo-random numbers for placing samples (splitmix64 of a counter).
-double uniform(uint64_t k) {
-  uint64_t z = k * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return double((z ^ (z >> 31)) >> 11) * 0x1p-53;
-}
-dvec3 randomUnit(uint64_t k) {
-  const double z = 1.0 - 2.0 * uniform(2 * k), phi = 2.0 * std::numbers::pi * uniform(2 * k + 1);
-  const double r = std::sqrt(1.0 - z * z);
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
-glm::vec4 vec(const dvec3& v, float w = 0.0f) {
-  return {float(v.x), float(v.y), float(v.z), w};
-}
-
-// Inputs of `per` vec4s a sample (probe.hpp), with steps for sweeps.
-struct Builder {
-  explicit Builder(int per) : per(per) {}
-  const int per;
-  CaseInputs c;
-  void add(const glm::vec4& v) { c.inputs.push_back(v); }
-  void add(const glm::vec4& a, const glm::vec4& b) { c.inputs.insert(c.inputs.end(), {a, b}); }
-  void step(double distance) { c.steps.push_back({distance, samples(), 0}); }
-  CaseInputs done() {
-    for (size_t k = 0; k < c.steps.size(); ++k)
-      c.steps[k].count =
-          (k + 1 < c.steps.size() ? c.steps[k + 1].first : samples()) - c.steps[k].first;
-    return std::move(c);
-  }
-  size_t samples() const { return c.inputs.size() / per; }
-};
-
-// Steps 2^-1 .. 2^-last towards a failure point.
-template <typename Fn>
-void sweep(Builder& b, int last, Fn&& atDistance) {
-  for (int k = 1; k <= last; ++k) {
-    b.step(std::ldexp(1.0, -k));
-    atDistance(std::ldexp(1.0, -k));
-  }
-}
 
 // ---- cube faces ---------------------------------------------------------------------------
 

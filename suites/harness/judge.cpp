@@ -255,6 +255,7 @@ double setupTexelDegrees(const ProbeSetup& setup) {
 
 JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
   JudgeOptions opt;
+  if (id.mipmapPrecisionBits > 0) opt.lod.spec = LodPrecision::spec(id.mipmapPrecisionBits);
   if (id.subTexelPrecisionBits > 0) {
     opt.lookup.spec = LookupPrecision::spec(id.subTexelPrecisionBits);
     opt.map.spec.sampler = LookupPrecision::spec(id.subTexelPrecisionBits);
@@ -345,8 +346,8 @@ std::string CaseResult::summary() const {
 
 std::string_view failureName(Failure f) {
   static constexpr std::string_view kNames[kFailureCount] = {
-      "none",           "wrong-face",   "wrong-texel", "not-a-texel", "nan-or-inf",
-      "wrong-tir-side", "beyond-bound", "unfiltered",  "seams-off"};
+      "none",         "wrong-face", "wrong-texel", "not-a-texel", "nan-or-inf", "wrong-tir-side",
+      "beyond-bound", "unfiltered", "seams-off",   "wrong-level", "unblended",  "base-level-only"};
   return kNames[int(f)];
 }
 
@@ -368,6 +369,11 @@ std::string CaseResult::headline() const {
        "{} one texel returned where LINEAR blends (up to {:.3g} texels from the blend)");
   part(Failure::SeamsOff,
        "{} filtered as without seamless filtering (up to {:.3g} bound units beyond it)");
+  part(Failure::WrongLevel, "{} wrong mip level (up to {:.3g} levels from the allowed ones)");
+  part(Failure::Unblended,
+       "{} one level returned where LINEAR between levels blends two (up to {:.3g} levels off)");
+  part(Failure::BaseLevelOnly,
+       "{} the base level returned where lambda selects a smaller one (up to {:.3g} levels)");
   return fmt::format("{} of {} samples fail: {}", fails, samples, fmt::join(parts, ", "));
 }
 

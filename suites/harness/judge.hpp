@@ -15,6 +15,7 @@
 #include "envmap/cube.hpp"
 #include "envmap/driver.hpp"
 #include "envmap/linear.hpp"
+#include "envmap/lod.hpp"
 #include "envmap/vector_acceptance.hpp"
 
 namespace envmap {
@@ -24,6 +25,7 @@ struct JudgeOptions {
   Tiers<ArithmeticPrecision> arithmetic;
   Tiers<LinearPrecision> linear;
   Tiers<MapPrecision> map;  // the parameterizations' lookups
+  Tiers<LodPrecision> lod;  // the mip probe's level of detail
   size_t worstCount = 8;    // samples kept for the failure message, worst first
   // Settle certain samples with the batch kernels and quick verdicts first (batch.hpp). They
   // change no result, only the time; off only for the test that shows it.
@@ -39,20 +41,26 @@ struct JudgeOptions {
 // How a failing sample fails, for a headline that says so (CaseResult::headline).
 enum class Failure : uint8_t {
   None,
-  WrongFace,     // a texel of a face the direction cannot select; measure: degrees between the
-                 // direction and the returned texel's centre
-  WrongTexel,    // the right face, a texel outside the allowed set; measure: texels from the
-                 // exact coordinate to the returned texel
-  NotATexel,     // the readback is no value the cube map holds
-  NanInf,        // a NaN or infinite component where a finite result is due
-  WrongTirSide,  // refract: the zero vector where it refracts, or a vector where k < 0
-  BeyondBound,   // a finite result outside the spec tier; measure: bound units
-  Unfiltered,    // LINEAR: one texel's value where the filter blends several (NEAREST's
-                 // answer); measure: texels from the exact blend
-  SeamsOff,      // LINEAR, seamless: outside the seamless bound, inside the non-seamless one
-                 // (the face's own edge texels clamped); measure: bound units
+  WrongFace,      // a texel of a face the direction cannot select; measure: degrees between the
+                  // direction and the returned texel's centre
+  WrongTexel,     // the right face, a texel outside the allowed set; measure: texels from the
+                  // exact coordinate to the returned texel
+  NotATexel,      // the readback is no value the cube map holds
+  NanInf,         // a NaN or infinite component where a finite result is due
+  WrongTirSide,   // refract: the zero vector where it refracts, or a vector where k < 0
+  BeyondBound,    // a finite result outside the spec tier; measure: bound units
+  Unfiltered,     // LINEAR: one texel's value where the filter blends several (NEAREST's
+                  // answer); measure: texels from the exact blend
+  SeamsOff,       // LINEAR, seamless: outside the seamless bound, inside the non-seamless one
+                  // (the face's own edge texels clamped); measure: bound units
+  WrongLevel,     // mip: a level (or level coordinate) lambda cannot select; measure: levels
+                  // from the allowed ones
+  Unblended,      // mip, LINEAR between levels: one level where lambda blends two; measure:
+                  // levels from the allowed level coordinates
+  BaseLevelOnly,  // mip: the base level where lambda selects a smaller one (no mipmapping);
+                  // measure: levels from the allowed ones
 };
-constexpr int kFailureCount = 9;
+constexpr int kFailureCount = 12;
 std::string_view failureName(Failure f);  // "wrong-face", ..., as results.json spells it
 
 struct SampleVerdict {

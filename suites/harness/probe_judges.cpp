@@ -2,6 +2,8 @@
 // helpers they share with the case judging in judge.cpp.
 #include "probe_judges.hpp"
 
+#include "mip_judge.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -395,6 +397,7 @@ constexpr ProbeJudge kByKind[kProbeKindCount] = {
     {judgeEnvmap, describeEnvmap, quickEnvmap, notScored},                       // envmap-refract
     {judgeLinearSample, describeLinearSample, nullptr, viewerLinear},            // linear
     {judgeLinearSample, describeLinearSample, nullptr, notScored},               // linear-corners
+    {judgeMip, describeMip, quickMip, viewerMip},                                // mip
 };
 // A lookup of another parameterization than the cube (parameterization.hpp).
 constexpr ProbeJudge kMap = {judgeMap, describeMap, nullptr, viewerMap};

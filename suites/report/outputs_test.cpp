@@ -124,6 +124,45 @@ TEST(Outputs, AFilterIgnoredReadsFailFirstWithItsDiagnosisAndARepro) {
   fs::remove_all(dir);
 }
 
+// llvmpipe's mipmapping switches, read at start-up: LP_PERF=no_mip_linear samples one level
+// where LINEAR between levels blends two, no_mipmap reads the base level only. Both are out of
+// spec, and the suite must say how: every case fails, diagnosed as what went wrong. Without
+// them the same cases pass.
+TEST(Outputs, MipmappingSwitchedOffFailsWithWhatWentWrong) {
+  const struct {
+    const char* env;
+    const char* failure;    // results.json's failure class
+    const char* diagnosis;  // the report's first words for the case
+  } kSwitches[] = {{"LP_PERF=no_mip_linear", "unblended", "levels never blended: "},
+                   {"LP_PERF=no_mipmap", "base-level-only", "no level chosen: "}};
+  const fs::path dir = test::freshDir("outputs_mip");
+  const std::string run =
+      "run --driver vulkan/lavapipe --driver gl-egl --filter 'lod/linear-random' --filter "
+      "'grad/linear-random' --no-scenes --no-methods --out '{}'";
+  const test::CliRun fine = runCli(fmt::format(fmt::runtime(run), (dir / "fine").string()));
+  ASSERT_EQ(fine.status, 0) << fine.out << fine.err;
+  EXPECT_NE(fine.out.find("PASS: 8 cases"), std::string::npos) << fine.out;
+  for (const auto& s : kSwitches) {
+    const fs::path out = dir / s.failure;
+    const test::CliRun r = runCli(fmt::format(fmt::runtime(run), out.string()), "", s.env);
+    ASSERT_EQ(r.status, 1) << s.env << r.out << r.err;
+    EXPECT_NE(r.out.find("FAIL: 8 cases (8 fail)"), std::string::npos) << s.env << r.out;
+    const nlohmann::json results = readJson(out / "results.json");
+    for (const nlohmann::json& c : results.at("cases")) {
+      EXPECT_EQ(c.at("status"), "fail") << c.at("id");
+      // The class of the most failing samples names the switch.
+      std::string top;
+      uint64_t most = 0;
+      for (const auto& [name, f] : c.at("failures").items())
+        if (f.at("count").get<uint64_t>() > most) most = f.at("count"), top = name;
+      EXPECT_EQ(top, s.failure) << s.env << " " << c.at("id");
+    }
+    const std::string html = textOf(out / "report.html");
+    EXPECT_NE(html.find(s.diagnosis), std::string::npos) << s.env;
+  }
+  fs::remove_all(dir);
+}
+
 // Every name --list prints (cases, methods, scene frames) selects that item when given back.
 TEST(Outputs, EveryPrintedNameIsAFilter) {
   const test::CliRun list = runCli("run --driver vulkan/lavapipe --list");

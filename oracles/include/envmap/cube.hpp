@@ -66,6 +66,13 @@ struct FaceCoord {
 // face other than r's major one the values can leave [0, 1].
 FaceCoord faceCoord(const glm::vec3& r, Face f);
 
+// Table 8.19's row of face f: sc = sSign r[sAxis], tc = tSign r[tAxis], and on the face
+// |rc| = rSign r[axisOf(f)].
+struct FaceAxes {
+  int sAxis, sSign, tAxis, tSign, rSign;
+};
+FaceAxes faceAxes(Face f);
+
 // Table 8.19 backwards: the direction whose projection on face f is (sc, tc) with |ma| = 1.
 glm::dvec3 directionOnFace(Face f, double sc, double tc);
 

@@ -1,0 +1,89 @@
+// Level of detail and level selection of a mipmapped cube map (layer 2 for mipmapped lookups).
+//
+// Vulkan "Scale Factor Operation, LOD Operation and Image Level(s) Selection" (GL 4.6 §8.14.1
+// and §8.14.3 say the same for what is used here):
+//   derivatives:  with an explicit LOD (textureLod) none: lambda_base = lod. Else the cube's
+//                 derivative transformation ("Cube Map Derivative Transformation"; GL 4.6
+//                 §8.13.1): ds/dx = 1/2 (|rc| dsc/dx - sc d|rc|/dx) / rc^2, likewise t and y.
+//   scale factor: m_ux = |ds/dx| w_base, m_vx = |dt/dx| h_base (w_base: the base level's size);
+//                 rho_x may be any f_x that is continuous, monotonic and
+//                 max(m_ux, m_vx) <= f_x <= sqrt(2) (m_ux + m_vx) (the ellipse's axes are what it
+//                 should be: here the lengths sqrt(m_ux^2 + m_vx^2)); rho_max = max(rho_x, rho_y).
+//   LOD:          lambda_base = log2(rho_max) (no anisotropy); lambda = lambda_base clamped to
+//                 [lod_min, lod_max] (the sampler's minLod and maxLod; no bias here).
+//   levels:       d' = level_base + clamp(lambda, 0, q), q = the last level seen - level_base;
+//                 NEAREST between levels: d = nearest(d'), ceil(d' + 1/2) - 1 preferred,
+//                 floor(d' + 1/2) the alternative (GL 4.6 §8.14.3 states the first); LINEAR:
+//                 d_hi = floor(d'), d_lo = min(d_hi + 1, level_base + q), delta = d' - d_hi
+//                 quantized to mipmapPrecisionBits.
+//   precision:    "The LOD must be computed with mipmapPrecisionBits of accuracy" (Vulkan); GL
+//                 states none, so there the spec tier takes Vulkan's minimum, 4 bits.
+// lambda <= 0 magnifies (the magnification filter on level_base): with NEAREST for both
+// filters within a level, as here, that is the level d' = level_base selects anyway.
+#pragma once
+
+#include <glm/vec3.hpp>
+
+#include "envmap/cube.hpp"
+#include "envmap/verdict.hpp"
+
+namespace envmap {
+
+// How far a conformant implementation's level coordinate may be from the exact one.
+//   strict: lambda within 2^-8 and delta in steps of 2^-8 (the suite's mark of a careful
+//           sampler, as LinearPrecision's strict tier takes 8 sub-texel bits; lavapipe reports
+//           4 mipmap precision bits, SwiftShader 6), rho as the derivative vectors' lengths,
+//           derivatives within 2^-18 relative (dEQP's Vulkan figure);
+//   spec:   lambda within 2^-mipmapPrecisionBits, delta in steps of that, rho anywhere the
+//           approximation rule allows, derivatives within 2^-10 relative (dEQP's OpenGL ES
+//           figure: neither spec states a precision for the derivative transformation).
+// Both accept either rounding of nearest(d') at a tie.
+struct LodPrecision {
+  double lodError;      // |d lambda|
+  double fractionStep;  // the quantum of delta
+  bool rhoApprox;       // rho_x anywhere in [max(m_ux, m_vx), sqrt(2) (m_ux + m_vx)]
+  double derivError;    // relative error of each face derivative
+
+  static LodPrecision strict();
+  static LodPrecision spec(int mipmapPrecisionBits = 4);
+};
+
+// The sampler's view of the chain: level 0 is size x size; levels base .. top are seen.
+struct MipSampler {
+  int size = 1;
+  int base = 0, top = 0;
+  double minLod = -1000.0, maxLod = 1000.0;
+  bool linear = false;  // LINEAR between levels, else NEAREST
+  int levelSize(int level) const { return size >> level > 0 ? size >> level : 1; }
+};
+
+// What picks the level: an explicit lambda, or the derivatives of the direction.
+struct LodQuery {
+  glm::vec3 dir{0.0f};
+  bool explicitLod = false;
+  float lod = 0.0f;
+  glm::vec3 dPdx{0.0f}, dPdy{0.0f};
+};
+
+// The face derivatives of query q's direction on face f (Cube Map Derivative Transformation),
+// in double from the float32 inputs: ds/dx, dt/dx, ds/dy, dt/dy.
+struct FaceDerivatives {
+  double sx, tx, sy, ty;
+};
+FaceDerivatives faceDerivatives(const glm::vec3& dir, const glm::vec3& dPdx, const glm::vec3& dPdy,
+                                Face f);
+
+// The exact lambda (before the clamps) of q on face f: the lod itself, or log2 of rho_max with
+// rho as the lengths; -inf for zero derivatives.
+double exactLambda(const LodQuery& q, Face f, int baseSize);
+
+struct MipAcceptance {
+  bool defined = false;          // false: NaN or infinite inputs, the spec defines nothing
+  double dLo = 0.0, dHi = 0.0;   // every level coordinate d' a conformant sampler may use
+  int levelLo = 0, levelHi = 0;  // NEAREST between levels: the levels nearest(d') may give
+  double exactD = 0.0;           // the exact d'
+  int exactLevel = 0;            // NEAREST: nearest(d') of the exact d', preferred rounding
+};
+MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const LodPrecision& p);
+
+}  // namespace envmap

@@ -1,0 +1,96 @@
+#include "envmap/lod.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace envmap {
+namespace {
+
+double at(const glm::vec3& v, int axis) {
+  return double(axis == 0 ? v.x : axis == 1 ? v.y : v.z);
+}
+
+bool finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// log2 of a scale factor: -inf for 0 (zero derivatives: the footprint is a point).
+double lambdaOf(double rho) {
+  return rho > 0.0 ? std::log2(rho) : -INFINITY;
+}
+
+// d' = level_base + clamp(lambda, 0, q) for lambda already clamped to [lod_min, lod_max].
+double levelCoordinate(double lambda, const MipSampler& s) {
+  const double clamped = std::clamp(lambda, s.minLod, s.maxLod);
+  return s.base + std::clamp(clamped, 0.0, double(s.top - s.base));
+}
+
+}  // namespace
+
+LodPrecision LodPrecision::strict() {
+  return {0x1p-8, 0x1p-8, false, 0x1p-18};
+}
+
+LodPrecision LodPrecision::spec(int mipmapPrecisionBits) {
+  const double step = std::ldexp(1.0, -mipmapPrecisionBits);
+  return {step, step, true, 0x1p-10};
+}
+
+FaceDerivatives faceDerivatives(const glm::vec3& dir, const glm::vec3& dPdx, const glm::vec3& dPdy,
+                                Face f) {
+  const FaceAxes a = faceAxes(f);
+  const int r = axisOf(f);
+  const double sc = a.sSign * at(dir, a.sAxis), tc = a.tSign * at(dir, a.tAxis);
+  const double rc = a.rSign * at(dir, r);  // |rc| on its own face
+  // d/dx (c / |rc|) = (|rc| dc/dx - c d|rc|/dx) / rc^2, halved for s = (c / |rc| + 1) / 2.
+  auto d = [&](double c, int axis, int sign, const glm::vec3& g) {
+    return 0.5 * (rc * sign * at(g, axis) - c * a.rSign * at(g, r)) / (rc * rc);
+  };
+  return {d(sc, a.sAxis, a.sSign, dPdx), d(tc, a.tAxis, a.tSign, dPdx),
+          d(sc, a.sAxis, a.sSign, dPdy), d(tc, a.tAxis, a.tSign, dPdy)};
+}
+
+double exactLambda(const LodQuery& q, Face f, int baseSize) {
+  if (q.explicitLod) return double(q.lod);
+  const FaceDerivatives d = faceDerivatives(q.dir, q.dPdx, q.dPdy, f);
+  const double rho = std::max(std::hypot(d.sx, d.tx), std::hypot(d.sy, d.ty)) * baseSize;
+  return lambdaOf(rho);
+}
+
+MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const LodPrecision& p) {
+  MipAcceptance a;
+  if (!isDefinedDirection(q.dir)) return a;
+  double lo, hi;
+  if (q.explicitLod) {
+    if (std::isnan(q.lod)) return a;
+    lo = hi = double(q.lod);
+  } else {
+    if (!finite(q.dPdx) || !finite(q.dPdy)) return a;
+    const FaceDerivatives d = faceDerivatives(q.dir, q.dPdx, q.dPdy, f);
+    const double w = s.levelSize(s.base);
+    const double ux = std::fabs(d.sx) * w, vx = std::fabs(d.tx) * w;
+    const double uy = std::fabs(d.sy) * w, vy = std::fabs(d.ty) * w;
+    // rho_x's allowed range: the approximation rule, or the length alone.
+    const double loX = p.rhoApprox ? std::max(ux, vx) : std::hypot(ux, vx);
+    const double hiX = p.rhoApprox ? std::sqrt(2.0) * (ux + vx) : std::hypot(ux, vx);
+    const double loY = p.rhoApprox ? std::max(uy, vy) : std::hypot(uy, vy);
+    const double hiY = p.rhoApprox ? std::sqrt(2.0) * (uy + vy) : std::hypot(uy, vy);
+    lo = lambdaOf(std::max(loX, loY) * (1.0 - p.derivError));
+    hi = lambdaOf(std::max(hiX, hiY) * (1.0 + p.derivError));
+    if (std::isnan(lo) || std::isnan(hi)) return a;
+  }
+  a.defined = true;
+  const double dLo = levelCoordinate(lo - p.lodError, s);
+  const double dHi = levelCoordinate(hi + p.lodError, s);
+  a.exactD = levelCoordinate(exactLambda(q, f, s.levelSize(s.base)), s);
+  a.exactLevel = int(std::ceil(a.exactD + 0.5)) - 1;
+  // NEAREST: the preferred rounding at the low end, the alternative at the high end.
+  a.levelLo = std::clamp(int(std::ceil(dLo + 0.5)) - 1, s.base, s.top);
+  a.levelHi = std::clamp(int(std::floor(dHi + 0.5)), s.base, s.top);
+  // LINEAR: delta quantized either way.
+  a.dLo = std::max(double(s.base), dLo - p.fractionStep);
+  a.dHi = std::min(double(s.top), dHi + p.fractionStep);
+  return a;
+}
+
+}  // namespace envmap
