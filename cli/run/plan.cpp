@@ -121,8 +121,15 @@ std::optional<Plan> makePlan(const Options& opt, const std::vector<DriverOffer>&
   plan.work.resize(plan.drivers.size());
   size_t index = 0;
   for (size_t d = 0; d < plan.drivers.size(); ++d) {
+    // A variant runs the items it is about (driverVariants()).
+    const DriverVariant* variant = variantOf(plan.drivers[d]);
+    auto inScope = [&](const Item& item) {
+      if (!variant || variant->scope.empty()) return true;
+      return std::any_of(variant->scope.begin(), variant->scope.end(),
+                         [&](const std::string& glob) { return matches(glob, item.name); });
+    };
     auto consider = [&](Item item) {
-      if (selected(plan, item, plan.drivers[d]) && index++ % shards == shard)
+      if (inScope(item) && selected(plan, item, plan.drivers[d]) && index++ % shards == shard)
         plan.work[d].push_back(std::move(item)), ++plan.total;
     };
     for (const CaseSpec& c : plan.cases)

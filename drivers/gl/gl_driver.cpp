@@ -78,8 +78,6 @@ class GlDriver final : public Driver, private GlFunctions {
     glDeleteVertexArrays(1, &vao_);
   }
 
-  const DriverIdentity& identity() const override { return id_; }
-
  private:
   bool hasExtension(const char* name) {
     GLint n = 0;
@@ -397,7 +395,6 @@ class GlDriver final : public Driver, private GlFunctions {
   bool es_;                  // an OpenGL ES 3.2 context
   bool linearFloat_ = true;  // RGBA32F can be filtered
   GLint vertexBlocks_ = 0;
-  DriverIdentity id_;
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
   uint32_t rows_ = 0;                          // rows of the render targets now
   size_t inputsBytes_ = 0, outputsBytes_ = 0;  // the storage buffers' sizes now

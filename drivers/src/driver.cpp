@@ -1,5 +1,8 @@
 #include "envmap/driver.hpp"
 
+#include <algorithm>
+#include <cstdlib>
+
 #include <fmt/format.h>
 
 #include "backends.hpp"
@@ -67,7 +70,55 @@ const Backend* backendOf(std::string_view name) {
   return nullptr;
 }
 
+// Drivers started so far in this process (a variant must be the first).
+int driversStarted = 0;
+
 }  // namespace
+
+const std::vector<DriverVariant>& driverVariants() {
+  // Mesa reads these as its libraries load: zink's loader override (Mesa's "zink" page), and
+  // gallivm's performance switches (Mesa's "GALLIVM_PERF" in its environment variables list).
+  static const std::vector<std::string> kMip = {"lod/*", "grad/*", "mip/*", "methods/mip/*"};
+  static const std::vector<DriverVariant> table = {
+      {"gl-egl/zink",
+       "gl-egl/zink",
+       {"gl-egl/llvmpipe", "vulkan/lavapipe"},
+       {{"MESA_LOADER_DRIVER_OVERRIDE", "zink"}, {"LIBGL_ALWAYS_SOFTWARE", "1"}},
+       "zink: OpenGL 4.6 over lavapipe's Vulkan, through EGL",
+       {}},
+      {"gles-egl/zink",
+       "gles-egl/zink",
+       {"gles-egl/llvmpipe", "vulkan/lavapipe"},
+       {{"MESA_LOADER_DRIVER_OVERRIDE", "zink"}, {"LIBGL_ALWAYS_SOFTWARE", "1"}},
+       "zink: OpenGL ES 3.2 over lavapipe's Vulkan, through EGL",
+       {}},
+      {"vulkan/lavapipe+brilinear",
+       "vulkan/lavapipe",
+       {"vulkan/lavapipe"},
+       {{"GALLIVM_PERF", "brilinear"}},
+       "lavapipe with GALLIVM_PERF=brilinear: between levels, LINEAR only near the middle",
+       kMip},
+      {"vulkan/lavapipe+rho-approx",
+       "vulkan/lavapipe",
+       {"vulkan/lavapipe"},
+       {{"GALLIVM_PERF", "rho_approx"}},
+       "lavapipe with GALLIVM_PERF=rho_approx: a cheaper scale factor",
+       kMip},
+      {"vulkan/lavapipe+no-quad-lod",
+       "vulkan/lavapipe",
+       {"vulkan/lavapipe"},
+       {{"GALLIVM_PERF", "no_quad_lod"}},
+       "lavapipe with GALLIVM_PERF=no_quad_lod: lambda per pixel, not per quad",
+       kMip},
+  };
+  return table;
+}
+
+const DriverVariant* variantOf(std::string_view name) {
+  for (const DriverVariant& v : driverVariants())
+    if (v.name == name) return &v;
+  return nullptr;
+}
 
 std::vector<std::string> driverNames() {
   std::vector<std::string> names;
@@ -79,7 +130,10 @@ bool knownDriverName(std::string_view name) {
   return backendOf(name) != nullptr;
 }
 
-DriverStart createDriver(std::string_view name, const DriverOptions& options) {
+namespace {
+
+DriverStart startBackend(std::string_view name, const DriverOptions& options) {
+  ++driversStarted;
   const Backend* b = backendOf(name);
   if (!b)
     return {nullptr,
@@ -90,6 +144,26 @@ DriverStart createDriver(std::string_view name, const DriverOptions& options) {
   } catch (const DriverError& e) {
     return {nullptr, fmt::format("not available here: {}", e.what())};
   }
+}
+
+}  // namespace
+
+DriverStart createDriver(std::string_view name, const DriverOptions& options) {
+  if (const DriverVariant* v = variantOf(name)) {
+    if (driversStarted > 0)
+      return {nullptr,
+              fmt::format("not available here: {} needs a process that has started no driver "
+                          "before (its settings are read as the driver loads)",
+                          v->name)};
+    for (const auto& [key, value] : v->env) setenv(key.c_str(), value.c_str(), 1);
+    DriverStart start = startBackend(v->start, options);
+    if (start.driver && start.driver->identity().name != v->start)
+      return {nullptr, fmt::format("not available here: {} started as {}", v->name,
+                                   start.driver->identity().name)};
+    if (start.driver) start.driver->answerAs(v->name);
+    return start;
+  }
+  return startBackend(name, options);
 }
 
 std::vector<DriverOffer> offeredDrivers() {
@@ -105,6 +179,20 @@ std::vector<DriverOffer> offeredDrivers() {
       offers.push_back(
           {std::string(b.name), "", fmt::format("not available here: {}", e.what()), ""});
     }
+  }
+  // Each variant where everything it runs on is offered.
+  for (const DriverVariant& v : driverVariants()) {
+    std::string reason;
+    for (const std::string& need : v.needs) {
+      const auto it = std::find_if(offers.begin(), offers.end(),
+                                   [&](const DriverOffer& o) { return o.name == need; });
+      if (it == offers.end() || !it->reason.empty())
+        reason = fmt::format("not available here: it runs on {}, which is not offered", need);
+    }
+    if (!reason.empty()) continue;  // not offered: nothing of it exists here
+    const auto base = std::find_if(offers.begin(), offers.end(),
+                                   [&](const DriverOffer& o) { return o.name == v.needs.back(); });
+    offers.push_back({v.name, v.what, "", base->icd});
   }
   return offers;
 }

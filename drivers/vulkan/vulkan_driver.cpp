@@ -71,8 +71,6 @@ class VulkanDriver final : public Driver {
 
   ~VulkanDriver() override { release(); }
 
-  const DriverIdentity& identity() const override { return id_; }
-
  private:
   // --- start-up and shut-down -------------------------------------------------------------
 
@@ -903,7 +901,6 @@ class VulkanDriver final : public Driver {
   VkDeviceSize targetBytes_ = 0;  // one attachment of rows_ rows
   std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain>, Image> cubes_;
   std::map<std::pair<Parameterization, int>, Image> maps_;
-  DriverIdentity id_;
 };
 
 }  // namespace

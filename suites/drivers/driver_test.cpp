@@ -165,6 +165,18 @@ void DriverProbeTest::independentOfBatch() {
 
 // 4M + 1 samples in one run(): the driver splits them into chunks of kChunkSamples, so its
 // memory stays bounded whatever the batch, and the last, partial chunk is judged too.
+// Mesa reads a variant's settings as its libraries load: after another driver has started in
+// this process they would be ignored, so the variant is refused with the reason.
+TEST(Variants, RefusedInAProcessThatStartedADriver) {
+  DriverStart first = createDriver("vulkan/lavapipe");
+  if (!first.driver) GTEST_SKIP() << "vulkan/lavapipe: " << first.reason;
+  const DriverStart second = createDriver("vulkan/lavapipe+brilinear");
+  EXPECT_FALSE(second.driver);
+  EXPECT_NE(second.reason.find("needs a process that has started no driver before"),
+            std::string::npos)
+      << second.reason;
+}
+
 TEST(LargeBatch, FourMillionLookupsInBoundedChunks) {
   const char* name = ENVMAP_DRIVERS;
   std::string reason;

@@ -19,8 +19,8 @@ class PlantedVariance final : public Driver {
  public:
   explicit PlantedVariance(bool planted) : planted_(planted) {
     caps_.maxCubeSize = caps_.max2dSize = 1 << 14;  // reflect only: no image is made
+    id_ = {"planted-variance", "none", "a test double", "0", 0};
   }
-  const DriverIdentity& identity() const override { return id_; }
 
  protected:
   void prepare(const ProbeSetup&, uint32_t) override {}
@@ -44,7 +44,6 @@ class PlantedVariance final : public Driver {
 
  private:
   bool planted_;
-  DriverIdentity id_{"planted-variance", "none", "a test double", "0", 0};
 };
 
 // Reflect inputs, each pair twice: once in the first half, once in the second at a position

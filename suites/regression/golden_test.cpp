@@ -59,11 +59,14 @@ TEST_P(GoldenTest, NoRegressionAgainstTheGolden) {
 
 INSTANTIATE_TEST_SUITE_P(Goldens, GoldenTest,
                          testing::Values("gl-osmesa", "gl-egl/llvmpipe", "gles-egl/llvmpipe",
-                                         "vulkan/lavapipe", "vulkan/swiftshader"),
+                                         "vulkan/lavapipe", "vulkan/swiftshader", "gl-egl/zink",
+                                         "gles-egl/zink", "vulkan/lavapipe+brilinear",
+                                         "vulkan/lavapipe+rho-approx",
+                                         "vulkan/lavapipe+no-quad-lod"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& c : n)
-                             if (c == '-' || c == '/') c = '_';
+                             if (c == '-' || c == '/' || c == '+') c = '_';
                            return n;
                          });
 

@@ -91,7 +91,9 @@ struct Capabilities {
 class Driver {
  public:
   virtual ~Driver() = default;
-  virtual const DriverIdentity& identity() const = 0;
+  const DriverIdentity& identity() const { return id_; }
+  // Answers to `name` from now on: a variant's (driverVariants()), started from its base.
+  void answerAs(std::string name) { id_.name = std::move(name); }
   // Why this driver cannot run `setup`, or nothing when it can: the capabilities, read by one
   // policy for every backend.
   std::optional<std::string> unsupported(const ProbeSetup& setup) const;
@@ -113,6 +115,7 @@ class Driver {
   DriverTimings renderScene(const SceneDraw& draw, std::span<glm::vec4> pixels);
 
  protected:
+  DriverIdentity id_;  // filled by the backend as it starts
   Capabilities caps_;  // filled by the backend as it starts
   // Makes setup's shaders and cube map current, building them on first use, with room for
   // chunks of `chunkSamples` (<= kChunkSamples; buffers grow on demand, so small runs stay small).
@@ -129,6 +132,20 @@ class Driver {
   virtual void drawScene(const SceneDraw& draw, std::span<const glm::vec4> buffer,
                          std::span<glm::vec4> pixels, DriverTimings& t) = 0;
 };
+
+// A driver started under settings its implementation reads as it loads (Mesa's GALLIVM_PERF,
+// MESA_LOADER_DRIVER_OVERRIDE): offered where what it needs is offered, and started only in a
+// process that has started no driver before (else the library has read its settings already).
+struct DriverVariant {
+  std::string name;                // "gl-egl/zink", "vulkan/lavapipe+brilinear"
+  std::string start;               // the driver to start once `env` is set
+  std::vector<std::string> needs;  // the offers it runs on
+  std::vector<std::pair<std::string, std::string>> env;
+  std::string what;                // one line for people
+  std::vector<std::string> scope;  // the items it runs (globs over item names); empty: all
+};
+const std::vector<DriverVariant>& driverVariants();
+const DriverVariant* variantOf(std::string_view name);
 
 struct DriverOptions {
   // "vulkan": the first device whose suite name (e.g. "swiftshader") is this or whose device
