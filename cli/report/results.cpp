@@ -304,6 +304,12 @@ T required(std::optional<T> v, const std::string& what) {
   return *v;
 }
 
+MipChain mipFrom(const json& m) {
+  return {int(whole(m, "levels", 32)),      int(whole(m, "base_level", 32)),
+          int(whole(m, "max_level", 1000)), float(numberFrom(m, "min_lod")),
+          float(numberFrom(m, "max_lod")),  flag(m, "linear")};
+}
+
 Status statusIn(const json& j) {
   return required(statusFromName(text(j, "status")), "status " + text(j, "status"));
 }
@@ -322,12 +328,7 @@ CaseRecord caseFromImpl(const json& j) {
   c.setup.faceSize = int(whole(j, "face_size", 1u << 20));
   if (c.setup.faceSize < 1) throw std::runtime_error("'face_size' is 0");
   c.setup.seamless = flag(j, "seamless");
-  if (j.contains("mip")) {  // the mip probe's, since it came
-    const json& m = field(j, "mip");
-    c.setup.mip = {int(whole(m, "levels", 32)),      int(whole(m, "base_level", 32)),
-                   int(whole(m, "max_level", 1000)), float(numberFrom(m, "min_lod")),
-                   float(numberFrom(m, "max_lod")),  flag(m, "linear")};
-  }
+  if (j.contains("mip")) c.setup.mip = mipFrom(field(j, "mip"));  // the mip probe's
   CaseResult& r = c.result;
   r.name = c.name;
   r.setup = c.setup;
@@ -462,6 +463,7 @@ nlohmann::json methodToJson(const MethodRecord& m) {
   for (const StatsField& f : kStatsFields)
     for (const Quantile& q : kQuantiles)
       j[fmt::format("{}_{}", q.name, f.series)] = number(r.*f.stats.*q.value);
+  if (mipmapped(r.setup.kind)) j["mip"] = mipToJson(r.setup.mip);
   return j;
 }
 
@@ -486,6 +488,7 @@ MethodRecord methodFromJson(const nlohmann::json& m) {
       throw std::runtime_error("'seamless' is not true or false");
     r.setup.seamless = field(m, "seamless").get<bool>();
   }
+  if (m.contains("mip")) r.setup.mip = mipFrom(field(m, "mip"));
   r.samples = whole(m, "samples");
   r.driverSeconds = seconds(m, "driver_s");
   r.samplesPerSecond = numberFrom(m, "samples_per_s");

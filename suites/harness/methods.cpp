@@ -20,12 +20,20 @@ std::vector<ProbeSetup> methodSetups() {
     out.push_back({ProbeKind::Lookup, Stage::Fragment, kMethodFaceSize, true, Method::Builtin, f});
   for (bool seamless : {true, false})
     out.push_back({ProbeKind::Linear, Stage::Fragment, kMethodFaceSize, seamless});
+  // textureGrad of the full chain, NEAREST and LINEAR between levels: the level of detail's
+  // speed and accuracy (the variants of a driver's sampler differ here: driverVariants()).
+  for (bool linear : {false, true}) {
+    ProbeSetup m{ProbeKind::Mip, Stage::Fragment, kMethodFaceSize, true, Method::Grad};
+    m.mip = {fullChain(kMethodFaceSize), 0, 1000, -1000.0f, 1000.0f, linear};
+    out.push_back(m);
+  }
   return out;
 }
 
 std::string methodLabel(const ProbeSetup& setup) {
   std::string name(setup.kind == ProbeKind::Linear ? "linear" : methodName(setup.method));
   if (setup.kind == ProbeKind::Linear && !setup.seamless) name += "-non-seamless";
+  if (mipmapped(setup.kind)) name += setup.mip.linear ? "-mip-linear" : "-mip-nearest";
   if (setup.faceSize != kMethodFaceSize && samplesCube(setup.kind))
     name += "-" + std::to_string(setup.faceSize);
   if (setup.format != TexelFormat::Rgba32f) name += "-" + std::string(formatName(setup.format));
@@ -33,8 +41,9 @@ std::string methodLabel(const ProbeSetup& setup) {
 }
 
 std::string operationOf(ProbeKind kind) {
-  return kind == ProbeKind::Lookup || kind == ProbeKind::Linear ? "lookup"
-                                                                : std::string(probeName(kind));
+  return kind == ProbeKind::Lookup || kind == ProbeKind::Linear
+             ? "lookup"
+             : std::string(probeName(kind));  // mip: "mip"
 }
 
 OrderStats orderStats(std::vector<double>& v) {

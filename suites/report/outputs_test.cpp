@@ -163,6 +163,39 @@ TEST(Outputs, MipmappingSwitchedOffFailsWithWhatWentWrong) {
   fs::remove_all(dir);
 }
 
+// A variant (driverVariants()) is a driver of its own: offered beside its base, started under
+// its settings in its own process, answering to its name, running the items it is about; in a
+// process that has started a driver already it is refused (suites/drivers/driver_test.cpp).
+TEST(Outputs, AVariantRunsUnderItsOwnSettingsInItsOwnProcess) {
+  const test::CliRun list = runCli("run --driver vulkan/lavapipe+brilinear --list");
+  ASSERT_EQ(list.status, 0) << list.err;
+  const std::vector<std::string> names = linesOf(list.out);
+  ASSERT_FALSE(names.empty());
+  for (const std::string& n : names) {
+    EXPECT_EQ(n.rfind("vulkan.lavapipe+brilinear.", 0), 0u) << n;
+    const std::string item = n.substr(strlen("vulkan.lavapipe+brilinear."));
+    EXPECT_TRUE(item.rfind("lod.", 0) == 0 || item.rfind("grad.", 0) == 0 ||
+                item.rfind("mip.", 0) == 0 || item.rfind("methods.mip.", 0) == 0)
+        << n;
+  }
+  // brilinear blends two levels only near the middle: out of spec where plain lavapipe passes.
+  const fs::path dir = test::freshDir("outputs_variant");
+  const std::string run =
+      "run --driver {} --filter 'grad/linear-random' --no-scenes --no-methods --stage compute "
+      "--out '{}'";
+  const test::CliRun base =
+      runCli(fmt::format(fmt::runtime(run), "vulkan/lavapipe", (dir / "base").string()));
+  EXPECT_EQ(base.status, 0) << base.out << base.err;
+  const test::CliRun variant = runCli(
+      fmt::format(fmt::runtime(run), "vulkan/lavapipe+brilinear", (dir / "variant").string()));
+  EXPECT_EQ(variant.status, 0) << variant.out << variant.err;  // listed in its expectations
+  const nlohmann::json r = readJson(dir / "variant/results.json");
+  EXPECT_EQ(r.at("drivers").at(0).at("name"), "vulkan/lavapipe+brilinear");
+  EXPECT_EQ(r.at("cases").at(0).at("status"), "expected-fail");
+  EXPECT_EQ(readJson(dir / "base/results.json").at("cases").at(0).at("status"), "quality-warning");
+  fs::remove_all(dir);
+}
+
 // Every name --list prints (cases, methods, scene frames) selects that item when given back.
 TEST(Outputs, EveryPrintedNameIsAFilter) {
   const test::CliRun list = runCli("run --driver vulkan/lavapipe --list");
