@@ -105,15 +105,24 @@ MipAcceptance acceptFor(const ProbeSetup& setup, const glm::vec4* in, Face face,
   return a;
 }
 
-// The level coordinate's bound units: its distance from the middle of the spec window over the
-// window's half-width.
+// The level coordinate's bound units: <= 1 inside the spec window, past 1 by how far outside.
 double levelUnits(float d, const MipAcceptance& spec, const MipSampler& s, double off) {
-  const double lo = s.linear ? spec.dLo : spec.levelLo, hi = s.linear ? spec.dHi : spec.levelHi;
-  const double half = (hi - lo) / 2.0, mid = (hi + lo) / 2.0;
-  return !std::isfinite(d) ? INFINITY
-         : half > 0.0      ? std::fabs(d - mid) / half
-         : d == mid        ? 0.0
-                           : 1.0 + off;
+  if (!std::isfinite(d)) return INFINITY;
+  // How far from the exact d' the sampler went, over the room the spec window leaves on that
+  // side: LINEAR to d itself; NEAREST to the d' that round to level d (L - 1/2 .. L + 1/2, open
+  // below at the first level and above at the last).
+  double from = d, to = d;
+  if (!s.linear) {
+    from = d <= s.base ? -INFINITY : d - 0.5;
+    to = d >= s.top ? INFINITY : d + 0.5;
+  }
+  const double x = spec.exactD;
+  const double gap = x < from ? from - x : x > to ? x - to : 0.0;
+  if (gap == 0.0) return 0.0;
+  const double room = x < from ? spec.dHi - x : x - spec.dLo;
+  const bool inside = off == 0.0;  // the window check's own answer
+  const double units = room > 0.0 ? gap / room : INFINITY;
+  return inside ? std::min(units, 1.0) : std::max(units, 1.0 + off);
 }
 
 // Whether level coordinate d is the exact one: NEAREST's level, or LINEAR's d' in float.
