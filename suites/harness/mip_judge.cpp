@@ -192,8 +192,12 @@ SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::
   } else if (single && !texel) {
     v.failure = Failure::NotATexel;
   } else if (!p.faceOk) {
+    // A blend on a face the direction cannot select (or of two faces' ids): degrees to the
+    // centre of the face it names, 180 where it names none.
     v.failure = Failure::WrongFace;
-    v.measure = 90.0;  // a blend of texels of two faces, or of a face the direction misses
+    v.measure = whole(got.x) && got.x >= 0.0f && got.x < float(kFaceCount)
+                    ? degreesBetween(glm::dvec3(q.dir), directionOnFace(Face(int(got.x)), 0.0, 0.0))
+                    : 180.0;
   } else if (texel && !std::isfinite(lv.texelDistance)) {
     v.failure = Failure::WrongFace;
     v.measure = degreesBetween(glm::dvec3(q.dir),
