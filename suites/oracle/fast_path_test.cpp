@@ -3,11 +3,13 @@
 #include <cmath>
 #include <span>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "envmap/batch.hpp"
 #include "envmap/float_bits.hpp"
 #include "envmap/linear.hpp"
+#include "envmap/lod.hpp"
 #include "envmap/reference.hpp"
 #include "envmap/vector_acceptance.hpp"
 #include "generators.hpp"
@@ -432,6 +434,45 @@ TEST(FastPaths, LinearCaseIsTheSameWithOrWithoutThem) {
   }
   for (bool seamless : {true, false})
     expectSameWithOrWithout({ProbeKind::LinearCorners, Stage::Compute, 2, seamless}, in, got, true);
+}
+
+// The mip probe: readbacks at the exact level coordinate (the levels' reference texels, blended
+// by delta where LINEAR), some a little off in delta (inside the spec, outside the strict
+// tier), some a level off, some a texel off: the quick look settles the exact and the blends,
+// and the case is the same to the bound unit without it.
+TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
+  const size_t n = 20000;
+  const std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 47);
+  for (const Method method : {Method::Lod, Method::Grad})
+    for (const bool linear : {false, true}) {
+      SCOPED_TRACE(fmt::format("{} linear {}", methodName(method), linear));
+      ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, method};
+      setup.mip = {7, 0, 1000, -1000.0f, 1000.0f, linear};
+      const MipSampler sampler{64, 0, 6, -1000.0, 1000.0, linear};
+      std::vector<glm::vec4> got;
+      for (size_t k = 0; k < n; ++k) {
+        LodQuery q;
+        q.dir = xyz(in[3 * k]);
+        q.explicitLod = method == Method::Lod;
+        q.lod = in[3 * k].w;
+        q.dPdx = xyz(in[3 * k + 1]), q.dPdy = xyz(in[3 * k + 2]);
+        const MipAcceptance a = acceptMip(q, selectFace(q.dir), sampler, LodPrecision::strict());
+        double d = linear ? a.exactD : a.exactLevel;
+        if (k % 7 == 1 && linear) d = std::min(6.0, d + 0x1p-6);  // past strict, inside spec
+        if (k % 7 == 1 && !linear)  // the other level of a tie within the spec's window
+          d = acceptMip(q, selectFace(q.dir), sampler, LodPrecision::spec()).levelHi;
+        if (k % 11 == 2) d = std::min(6.0, std::floor(d) + 2.0);  // two levels off
+        const int hi = int(std::floor(d)), lo = std::min(6, hi + 1);
+        const double delta = d - hi;
+        const Texel t = nearestTexel(q.dir, std::max(1, 64 >> hi));
+        const Texel u = nearestTexel(q.dir, std::max(1, 64 >> lo));
+        glm::vec4 g(float(t.face), float((1 - delta) * t.i + delta * u.i),
+                    float((1 - delta) * t.j + delta * u.j), float(d));
+        if (k % 13 == 3) g.y += 1.0f;  // a texel off
+        got.push_back(g);
+      }
+      expectSameWithOrWithout(setup, in, got, true);
+    }
 }
 
 TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
