@@ -180,19 +180,17 @@ std::vector<DriverOffer> offeredDrivers() {
           {std::string(b.name), "", fmt::format("not available here: {}", e.what()), ""});
     }
   }
-  // Each variant where everything it runs on is offered.
+  // Each variant where everything it runs on is offered (else nothing of it exists here).
   for (const DriverVariant& v : driverVariants()) {
-    std::string reason;
-    for (const std::string& need : v.needs) {
-      const auto it = std::find_if(offers.begin(), offers.end(),
-                                   [&](const DriverOffer& o) { return o.name == need; });
-      if (it == offers.end() || !it->reason.empty())
-        reason = fmt::format("not available here: it runs on {}, which is not offered", need);
-    }
-    if (!reason.empty()) continue;  // not offered: nothing of it exists here
-    const auto base = std::find_if(offers.begin(), offers.end(),
-                                   [&](const DriverOffer& o) { return o.name == v.needs.back(); });
-    offers.push_back({v.name, v.what, "", base->icd});
+    auto offered = [&](const std::string& need) {
+      return std::find_if(offers.begin(), offers.end(),
+                          [&](const DriverOffer& o) { return o.name == need && o.reason.empty(); });
+    };
+    if (!std::all_of(v.needs.begin(), v.needs.end(),
+                     [&](const std::string& n) { return offered(n) != offers.end(); }))
+      continue;
+    const std::string icd = offered(v.needs.back())->icd;
+    offers.push_back({v.name, v.what, "", icd});
   }
   return offers;
 }

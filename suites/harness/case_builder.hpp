@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -48,6 +50,18 @@ struct Builder {
   }
   size_t samples() const { return c.inputs.size() / per; }
 };
+
+// An explicit case of `setup` (the stage is chosen per run).
+inline CaseSpec explicitCase(std::string name, const ProbeSetup& setup, std::string what,
+                             std::function<CaseInputs()> inputs, std::string distanceUnit = "") {
+  CaseSpec c;
+  c.name = std::move(name);
+  c.setup = setup;
+  c.what = std::move(what);
+  c.distanceUnit = std::move(distanceUnit);
+  c.inputs = std::move(inputs);
+  return c;
+}
 
 // Steps 2^-1 .. 2^-last towards a failure point.
 template <typename Fn>

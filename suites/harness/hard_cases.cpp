@@ -477,13 +477,8 @@ CaseInputs nearTies() {
 CaseSpec spec(std::string name, ProbeKind kind, int size, std::string what,
               std::function<CaseInputs()> inputs, std::string distanceUnit = "",
               bool seamless = true) {
-  CaseSpec c;
-  c.name = std::move(name);
-  c.setup = {kind, Stage::Fragment, size, seamless};
-  c.what = std::move(what);
-  c.distanceUnit = std::move(distanceUnit);
-  c.inputs = std::move(inputs);
-  return c;
+  return explicitCase(std::move(name), {kind, Stage::Fragment, size, seamless}, std::move(what),
+                      std::move(inputs), std::move(distanceUnit));
 }
 
 }  // namespace

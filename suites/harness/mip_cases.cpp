@@ -215,14 +215,10 @@ CaseInputs implicitQuads(bool edges) {
 CaseSpec mipCase(std::string name, Method method, std::string what, MipChain mip,
                  std::function<CaseInputs()> inputs, std::string distanceUnit = "",
                  int size = kSize) {
-  CaseSpec c;
-  c.name = std::move(name);
-  c.setup = {ProbeKind::Mip, Stage::Fragment, size, true, method};
-  c.setup.mip = mip;
-  c.what = std::move(what);
-  c.distanceUnit = std::move(distanceUnit);
-  c.inputs = std::move(inputs);
-  return c;
+  ProbeSetup setup{ProbeKind::Mip, Stage::Fragment, size, true, method};
+  setup.mip = mip;
+  return explicitCase(std::move(name), setup, std::move(what), std::move(inputs),
+                      std::move(distanceUnit));
 }
 
 }  // namespace
