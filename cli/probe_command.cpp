@@ -25,6 +25,7 @@ struct Options {
   int levels = 0, base = 0, max = 1000;  // mip: levels 0 is the full chain
   float minLod = -1000.0f, maxLod = 1000.0f;
   bool mipLinear = false;
+  float lodBias = 0.0f;
 };
 
 // The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta] |
@@ -55,7 +56,7 @@ void runProbe(const Options& opt) {
                          *methodFromName(opt.method),
                          *formatFromName(opt.format),
                          {opt.levels ? opt.levels : fullChain(opt.size), opt.base, opt.max,
-                          opt.minLod, opt.maxLod, opt.mipLinear}};
+                          opt.minLod, opt.maxLod, opt.mipLinear, opt.lodBias}};
   const std::vector<InputRow> rows = readRowsFrom(opt.input, inputColumns(kind));
   DriverStart start = createDriver(opt.driver, {opt.device});
   if (!start.driver) throw NotSupported(fmt::format("driver {}: {}", opt.driver, start.reason));
@@ -121,6 +122,8 @@ void addProbeCommand(CLI::App& app) {
       ->check(wholeIn(0, 1000));
   sub->add_option("--min-lod", opt->minLod, "mip: lambda's lower clamp");
   sub->add_option("--max-lod", opt->maxLod, "mip: lambda's upper clamp");
+  sub->add_option("--lod-bias", opt->lodBias,
+                  "mip: the sampler's LOD bias (GL TEXTURE_LOD_BIAS, Vulkan mipLodBias)");
   sub->add_flag("--mip-linear", opt->mipLinear,
                 "mip: blend the two nearest levels (NEAREST_MIPMAP_LINEAR)");
   sub->add_option(

@@ -193,6 +193,11 @@ std::string diagnose(const CaseRecord& c) {
           "wrong mip level: {} read a level up to {:.3g} levels from those lambda allows: the "
           "scale factor, the cube's derivative transformation or the level rounding",
           share, worst);
+    case Failure::WrongLod:
+      return fmt::format(
+          "wrong level of detail queried: {} reported a lambda' up to {:.3g} levels from the one "
+          "the derivatives and the bias give (textureQueryLod's y)",
+          share, worst);
     case Failure::WrongFace:
       return fmt::format(
           "wrong face: {} returned a texel of a face the direction cannot select (up to {:.3g} "

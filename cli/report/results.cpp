@@ -44,8 +44,10 @@ nlohmann::json seriesToJson(const std::vector<StepResult>& series) {
 
 // The mip probe's chain and level filter (probe.hpp's MipChain).
 nlohmann::json mipToJson(const MipChain& m) {
-  return {{"levels", m.levels},  {"base_level", m.base}, {"max_level", m.max},
-          {"min_lod", m.minLod}, {"max_lod", m.maxLod},  {"linear", m.linear}};
+  nlohmann::json j = {{"levels", m.levels},  {"base_level", m.base}, {"max_level", m.max},
+                      {"min_lod", m.minLod}, {"max_lod", m.maxLod},  {"linear", m.linear}};
+  if (m.bias != 0.0f) j["lod_bias"] = m.bias;  // only where a sampler has one
+  return j;
 }
 
 nlohmann::json caseJsonImpl(const CaseRecord& c) {
@@ -305,9 +307,13 @@ T required(std::optional<T> v, const std::string& what) {
 }
 
 MipChain mipFrom(const json& m) {
-  return {int(whole(m, "levels", 32)),      int(whole(m, "base_level", 32)),
-          int(whole(m, "max_level", 1000)), float(numberFrom(m, "min_lod")),
-          float(numberFrom(m, "max_lod")),  flag(m, "linear")};
+  return {int(whole(m, "levels", 32)),
+          int(whole(m, "base_level", 32)),
+          int(whole(m, "max_level", 1000)),
+          float(numberFrom(m, "min_lod")),
+          float(numberFrom(m, "max_lod")),
+          flag(m, "linear"),
+          m.contains("lod_bias") ? float(numberFrom(m, "lod_bias")) : 0.0f};
 }
 
 Status statusIn(const json& j) {

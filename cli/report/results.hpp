@@ -13,9 +13,10 @@
 //                "counts": {verdict: n}, "max_bound_units", "max_ulps", "max_texels",
 //                "nondeterministic", "position_dependent", "headline": one line on how it fails,
 //                "mip": the mip probe's chain {"levels", "base_level", "max_level", "min_lod",
-//                       "max_lod", "linear"} (mip cases and methods only),
+//                       "max_lod", "linear", "lod_bias" where the sampler has one} (mip
+//                       cases and methods only),
 //                "failures": {a failure class's name (judge.cpp's failureName: "wrong-face" ..
-//                             "base-level-only"): {"count", "worst"}},
+//                             "wrong-lod"): {"count", "worst"}},
 //                "histograms": {"ulps": [...], "bound_units": [...]},
 //                "timings": {"driver_s", "upload_s", "execute_s", "readback_s", "oracle_s",
 //                            "harness_s", "wall_s"},

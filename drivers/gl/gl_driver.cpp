@@ -53,6 +53,14 @@ class GlDriver final : public Driver, private GlFunctions {
           "desktop GLSL has no relaxed precision: its precision qualifiers do nothing";
     if (!linearFloat_)
       caps_.noLinearFloat = "RGBA32F is not filterable without GL_OES_texture_float_linear";
+    if (es_) {
+      caps_.noSamplerLodBias =
+          "OpenGL ES has no TEXTURE_LOD_BIAS (ES 3.2 §8.14.1 adds the shader's bias only)";
+      caps_.noQueryLod = "GLSL ES 3.20 has no textureQueryLod";
+    } else {
+      glGetFloatv(GL_MAX_TEXTURE_LOD_BIAS, &caps_.maxLodBias);
+    }
+    caps_.maxLodBiasName = "GL_MAX_TEXTURE_LOD_BIAS";
     if (es_)
       caps_.noNonSeamless =
           "OpenGL ES cube maps are always seamless (ES 3.2 §8.13.1): there is no non-seamless "
@@ -319,8 +327,8 @@ class GlDriver final : public Driver, private GlFunctions {
       glTexParameteri(target, wrap, GL_CLAMP_TO_EDGE);
   }
 
-  // GL 4.6 §8.14.3 (ES 3.2 §8.14.3): levels base .. max, lambda clamped to the min and max
-  // LOD, NEAREST within a level and NEAREST or LINEAR between levels.
+  // GL 4.6 §8.14.3 (ES 3.2 §8.14.3): levels base .. max, lambda biased (§8.14.1) and clamped
+  // to the min and max LOD, NEAREST within a level and NEAREST or LINEAR between levels.
   void mipSampling(const MipChain& m) {
     const GLenum target = GL_TEXTURE_CUBE_MAP;
     glTexParameteri(target, GL_TEXTURE_MIN_FILTER,
@@ -329,6 +337,7 @@ class GlDriver final : public Driver, private GlFunctions {
     glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, m.max);
     glTexParameterf(target, GL_TEXTURE_MIN_LOD, m.minLod);
     glTexParameterf(target, GL_TEXTURE_MAX_LOD, m.maxLod);
+    if (!es_) glTexParameterf(target, GL_TEXTURE_LOD_BIAS, m.bias);  // §8.14.1's bias_texobj
   }
 
   const Cube& cube(const ProbeSetup& setup) {

@@ -43,6 +43,7 @@ namespace envmap {
   X(PFNGLGETBUFFERSUBDATAPROC, glGetBufferSubData)             \
   X(PFNGLGETERRORPROC, glGetError)                             \
   X(PFNGLGETINTEGERVPROC, glGetIntegerv)                       \
+  X(PFNGLGETFLOATVPROC, glGetFloatv)                           \
   X(PFNGLGETPROGRAMINFOLOGPROC, glGetProgramInfoLog)           \
   X(PFNGLGETPROGRAMIVPROC, glGetProgramiv)                     \
   X(PFNGLGETSHADERINFOLOGPROC, glGetShaderInfoLog)             \

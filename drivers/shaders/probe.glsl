@@ -134,6 +134,10 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
   o0 = textureLod(envmap, p.xyz, p.w);
 #elif defined(METHOD_GRAD)
   o0 = textureGrad(envmap, p.xyz, inputs[3u * s + 1u].xyz, inputs[3u * s + 2u].xyz);
+#elif defined(METHOD_BIAS)
+  o0 = texture(envmap, p.xyz, p.w);  // the quad's derivatives, lambda + bias
+#elif defined(METHOD_QUERY_LOD)
+  o0 = vec4(textureQueryLod(envmap, p.xyz), 0.0, 0.0);  // (level accessed, lambda')
 #else
   o0 = texture(envmap, p.xyz);  // the derivatives of the 2 x 2 quad's directions
 #endif

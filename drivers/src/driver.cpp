@@ -78,7 +78,8 @@ int driversStarted = 0;
 const std::vector<DriverVariant>& driverVariants() {
   // Mesa reads these as its libraries load: zink's loader override (Mesa's "zink" page), and
   // gallivm's performance switches (Mesa's "GALLIVM_PERF" in its environment variables list).
-  static const std::vector<std::string> kMip = {"lod/*", "grad/*", "mip/*", "methods/mip/*"};
+  static const std::vector<std::string> kMip = {"lod/*",  "grad/*",      "mip/*",
+                                                "bias/*", "query-lod/*", "methods/mip/*"};
   static const std::vector<DriverVariant> table = {
       {"gl-egl/zink",
        "gl-egl/zink",

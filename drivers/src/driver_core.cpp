@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -44,6 +45,13 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
         std::max(m.width, m.height) > caps_.max2dSize)
       return fmt::format("a {} x {} image is beyond {} {}", m.width, m.height, caps_.max2dName,
                          caps_.max2dSize);
+  if (mipmapped(setup.kind)) {
+    if (setup.mip.bias != 0.0f && caps_.noSamplerLodBias) return caps_.noSamplerLodBias;
+    if (!(std::fabs(setup.mip.bias) <= caps_.maxLodBias))
+      return fmt::format("a sampler LOD bias of {} is beyond {} {}", setup.mip.bias,
+                         caps_.maxLodBiasName, caps_.maxLodBias);
+    if (setup.method == Method::QueryLod && caps_.noQueryLod) return caps_.noQueryLod;
+  }
   if (!filtersLinear(setup.kind)) return std::nullopt;
   if (caps_.noLinearFloat) return caps_.noLinearFloat;
   if (!setup.seamless && caps_.noNonSeamless) return caps_.noNonSeamless;
@@ -107,9 +115,11 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
   if (setup.method == Method::Lod && setup.stage == Stage::Compute && !mipmapped(setup.kind))
     return std::string(
         "compute shaders have no implicit derivatives: textureLod is their only form");
-  if (mipmapped(setup.kind) && setup.method == Method::Builtin && setup.stage == Stage::Compute)
-    return std::string(
-        "compute shaders have no implicit derivatives: texture() chooses no level there");
+  if (implicitDerivatives(setup.kind, setup.method) && setup.stage == Stage::Compute)
+    return fmt::format("compute shaders have no implicit derivatives: {} chooses no level there",
+                       setup.method == Method::QueryLod ? "textureQueryLod"
+                       : setup.method == Method::Bias   ? "texture() with a bias"
+                                                        : "texture()");
   if (mipmapped(setup.kind)) {
     const MipChain& m = setup.mip;
     if (m.levels < 1 || m.levels > fullChain(setup.faceSize) || m.base < 0 || m.base > m.top())
@@ -144,7 +154,8 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "METHOD_BUILTIN",         "METHOD_EXPLICIT",   "METHOD_SEED",       "METHOD_EXPLICIT_PRECISE",
       "METHOD_SEED_PRECISE",    "METHOD_HECKBERT",   "METHOD_MEDIUMP",    "METHOD_LOD",
       "METHOD_MANUAL_FACE",     "METHOD_FLOAT16",    "METHOD_SPHERE_MAP", "METHOD_EQUIRECT",
-      "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD"};
+      "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD",       "METHOD_BIAS",
+      "METHOD_QUERY_LOD"};
   static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
   const bool fragment = setup.stage == Stage::Fragment;
   return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}", version,

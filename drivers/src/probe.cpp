@@ -17,9 +17,11 @@ constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
     "envmap-refract", "linear", "linear-corners", "mip"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
 constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
-    "builtin",         "explicit",   "seed",        "explicit-precise", "seed-precise", "heckbert",
-    "mediump",         "lod",        "manual-face", "float16",          "sphere-map",   "equirect",
-    "dual-paraboloid", "octahedral", "grad"};
+    "builtin",         "explicit",   "seed",       "explicit-precise",
+    "seed-precise",    "heckbert",   "mediump",    "lod",
+    "manual-face",     "float16",    "sphere-map", "equirect",
+    "dual-paraboloid", "octahedral", "grad",       "bias",
+    "query-lod"};
 static_assert(!kMethodNames.back().empty(), "a name for every Method");
 
 constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {"rgba32f", "rgba16f",
@@ -74,6 +76,8 @@ bool methodApplies(ProbeKind k, Method m) {
     case Method::Lod:
       return k == ProbeKind::Lookup || k == ProbeKind::Mip;
     case Method::Grad:
+    case Method::Bias:
+    case Method::QueryLod:
       return k == ProbeKind::Mip;
     case Method::ManualFace:
     case Method::SphereMap:
@@ -83,6 +87,11 @@ bool methodApplies(ProbeKind k, Method m) {
       return k == ProbeKind::Lookup;
   }
   return false;
+}
+
+bool implicitDerivatives(ProbeKind k, Method m) {
+  return k == ProbeKind::Mip &&
+         (m == Method::Builtin || m == Method::Bias || m == Method::QueryLod);
 }
 
 std::optional<Parameterization> parameterizationOf(Method m) {

@@ -232,6 +232,8 @@ class VulkanDriver final : public Driver {
     caps_.maxCubeSize = int(std::min<uint32_t>(limits_.maxImageDimensionCube, INT32_MAX));
     caps_.max2dSize = int(std::min<uint32_t>(limits_.maxImageDimension2D, INT32_MAX));
     caps_.max2dName = "maxImageDimension2D";
+    caps_.maxLodBias = limits_.maxSamplerLodBias;
+    caps_.maxLodBiasName = "maxSamplerLodBias";
     if (!float16_)
       caps_.noFloat16 = "the device has no shaderFloat16 (Vulkan 1.2 16-bit float arithmetic)";
     if (!linearFloat_)
@@ -703,6 +705,7 @@ class VulkanDriver final : public Driver {
     s.mipmapMode = mip.linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
     s.minLod = mip.minLod;
     s.maxLod = mip.maxLod;
+    s.mipLodBias = mip.bias;
     s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
     if (k == 2) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
     vk(vkCreateSampler(device_, &s, nullptr, &sampler), "vkCreateSampler");

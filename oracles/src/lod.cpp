@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace envmap {
 namespace {
@@ -23,6 +24,16 @@ double lambdaOf(double rho) {
 double levelCoordinate(double lambda, const MipSampler& s) {
   const double clamped = std::clamp(lambda, s.minLod, s.maxLod);
   return s.base + std::clamp(clamped, 0.0, double(s.top - s.base));
+}
+
+// The biases lambda' may add: sampler.bias + shaderOp.bias clamped to +-M, for any limit M >= 2
+// (the least either spec allows), so past +-2 anything from +-2 to the sum; NaN: undefined.
+std::pair<double, double> biasRange(const LodQuery& q, const MipSampler& s) {
+  const double sum = s.bias + double(q.bias);
+  if (std::isnan(sum)) return {NAN, NAN};
+  if (sum > 2.0) return {2.0, sum};
+  if (sum < -2.0) return {sum, -2.0};
+  return {sum, sum};
 }
 
 }  // namespace
@@ -79,10 +90,18 @@ MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const Lo
     hi = lambdaOf(std::max(hiX, hiY) * (1.0 + p.derivError));
     if (std::isnan(lo) || std::isnan(hi)) return a;
   }
+  const auto [biasLo, biasHi] = biasRange(q, s);
+  if (std::isnan(biasLo)) return a;
   a.defined = true;
-  const double dLo = levelCoordinate(lo - p.lodError, s);
-  const double dHi = levelCoordinate(hi + p.lodError, s);
-  a.exactD = levelCoordinate(exactLambda(q, f, s.levelSize(s.base)), s);
+  // lambda' = lambda_base + bias (inf + -inf, a point footprint biased by inf, is taken as the
+  // bias: the spec's sum has no value there, and the clamps below bring either to the chain).
+  auto add = [](double l, double b) { return std::isnan(l + b) ? b : l + b; };
+  a.lambdaLo = add(lo, biasLo) - p.lodError;
+  a.lambdaHi = add(hi, biasHi) + p.lodError;
+  a.exactLambda = add(exactLambda(q, f, s.levelSize(s.base)), s.bias + double(q.bias));
+  const double dLo = levelCoordinate(a.lambdaLo, s);
+  const double dHi = levelCoordinate(a.lambdaHi, s);
+  a.exactD = levelCoordinate(a.exactLambda, s);
   a.exactLevel = int(std::ceil(a.exactD + 0.5)) - 1;
   // NEAREST: the preferred rounding at the low end, the alternative at the high end.
   a.levelLo = std::clamp(int(std::ceil(dLo + 0.5)) - 1, s.base, s.top);

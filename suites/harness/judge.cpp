@@ -346,8 +346,9 @@ std::string CaseResult::summary() const {
 
 std::string_view failureName(Failure f) {
   static constexpr std::string_view kNames[kFailureCount] = {
-      "none",         "wrong-face", "wrong-texel", "not-a-texel", "nan-or-inf", "wrong-tir-side",
-      "beyond-bound", "unfiltered", "seams-off",   "wrong-level", "unblended",  "base-level-only"};
+      "none",           "wrong-face",      "wrong-texel", "not-a-texel", "nan-or-inf",
+      "wrong-tir-side", "beyond-bound",    "unfiltered",  "seams-off",   "wrong-level",
+      "unblended",      "base-level-only", "wrong-lod"};
   return kNames[int(f)];
 }
 
@@ -374,6 +375,7 @@ std::string CaseResult::headline() const {
        "{} one level returned where LINEAR between levels blends two (up to {:.3g} levels off)");
   part(Failure::BaseLevelOnly,
        "{} the base level returned where lambda selects a smaller one (up to {:.3g} levels)");
+  part(Failure::WrongLod, "{} wrong lambda' queried (up to {:.3g} levels from the allowed ones)");
   return fmt::format("{} of {} samples fail: {}", fails, samples, fmt::join(parts, ", "));
 }
 

@@ -59,8 +59,9 @@ enum class Failure : uint8_t {
                   // levels from the allowed level coordinates
   BaseLevelOnly,  // mip: the base level where lambda selects a smaller one (no mipmapping);
                   // measure: levels from the allowed ones
+  WrongLod,       // query-lod: a lambda' (y) outside the allowed one; measure: levels from it
 };
-constexpr int kFailureCount = 12;
+constexpr int kFailureCount = 13;
 std::string_view failureName(Failure f);  // "wrong-face", ..., as results.json spells it
 
 struct SampleVerdict {

@@ -2,6 +2,7 @@
 // deterministic list; a sweep approaches a level switch or a clamp geometrically.
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -161,9 +162,10 @@ CaseInputs gradDegenerate() {
 // in pairs, so the count is a multiple of two rows, and the reversed order of the repetition check
 // keeps quads. `edges`: every quad straddles a face edge (its corners select two faces); else all
 // four select one face, its major axis ahead of the others by 2% at least.
+// `bias`: each pixel's own shader bias (w of [0]), uniform in [bias.first, bias.second].
 constexpr int kQuadSize = 512;
 constexpr double kLambdaLo = -2.0, kLambdaHi = 6.0;
-CaseInputs implicitQuads(bool edges) {
+CaseInputs implicitQuads(bool edges, std::pair<double, double> bias = {0.0, 0.0}) {
   const int kWidth = int(kTargetWidth), kRows = edges ? 4 : 16;
   auto grid = [](double v) { return float(std::round(v * 0x1p20) * 0x1p-20); };
   auto gridded = [&](const glm::dvec3& v) { return glm::vec4(grid(v.x), grid(v.y), grid(v.z), 0); };
@@ -205,11 +207,17 @@ CaseInputs implicitQuads(bool edges) {
       for (int k = 0; k < 4; ++k) {
         const size_t px = size_t(2 * qy + (k >> 1)) * kWidth + size_t(2 * qx + (k & 1));
         in[px * 3] = corner[k];
+        in[px * 3].w = float(bias.first + (bias.second - bias.first) * uniform(s + 11 * k));
         in[px * 3 + 1] = glm::vec4(glm::vec3(fx), float(k & 1));  // w: the corner (a, b)
         in[px * 3 + 2] = glm::vec4(glm::vec3(fy), float(k >> 1));
       }
     }
   return {std::move(in), {}};
+}
+
+MipChain biased(MipChain m, float bias) {
+  m.bias = bias;
+  return m;
 }
 
 CaseSpec mipCase(std::string name, Method method, std::string what, MipChain mip,
@@ -231,7 +239,14 @@ std::vector<CaseSpec> mipCases() {
   clamps.minLod = 1.25f, clamps.maxLod = 3.5f;
   const MipChain partial{3};  // 64, 32, 16 made; the sampler's last level is 2
   const MipChain large{fullChain(512), 0, 1000, -1000.0f, 1000.0f, true};
-  const Method L = Method::Lod, G = Method::Grad;
+  MipChain largeNearest = large;
+  largeNearest.linear = false;
+  MipChain queryWindow = large;  // levels 1 .. 6 of 10, lambda biased by 1 then clamped
+  queryWindow.base = 1, queryWindow.max = 6, queryWindow.minLod = 0.5f, queryWindow.maxLod = 4.0f;
+  queryWindow.bias = 1.0f;
+  MipChain biasClamps = clamps;
+  biasClamps.bias = 2.0f;
+  const Method L = Method::Lod, G = Method::Grad, B = Method::Bias, Q = Method::QueryLod;
   return {
       mipCase("lod/nearest-random", L, "random directions, textureLod -2 .. 9, NEAREST levels",
               nearest, [] { return randomLods(70000, -2.0, 9.0); }),
@@ -277,6 +292,50 @@ std::vector<CaseSpec> mipCases() {
           "mip/implicit-face-edges", Method::Builtin,
           "texture(): 2 x 2 quads straddling a face edge, each pixel's own face judged", large,
           [] { return implicitQuads(true); }, "", kQuadSize),
+      mipCase(
+          "bias/shader-implicit", B,
+          "texture(cube, P, bias): quads on one face, each pixel's bias -2 .. 2, LINEAR", large,
+          [] {
+            return implicitQuads(false, {-2.0, 2.0});
+          },
+          "", kQuadSize),
+      mipCase(
+          "bias/shader-face-edges", B,
+          "texture(cube, P, bias): quads straddling a face edge, bias -2 .. 2", large,
+          [] {
+            return implicitQuads(true, {-2.0, 2.0});
+          },
+          "", kQuadSize),
+      mipCase(
+          "bias/shader-and-sampler", B,
+          "texture(cube, P, bias -3 .. 1) with a sampler LOD bias of 1: the two add",
+          biased(large, 1.0f),
+          [] {
+            return implicitQuads(false, {-3.0, 1.0});
+          },
+          "", kQuadSize),
+      mipCase("bias/sampler-lod", L, "textureLod with a sampler LOD bias of 1.5, LINEAR",
+              biased(linear, 1.5f), [] { return randomLods(76000, -3.0, 8.0); }),
+      mipCase("bias/sampler-grad", G, "textureGrad with a sampler LOD bias of -1.75, NEAREST",
+              biased(nearest, -1.75f), [] { return randomGrads(82000); }),
+      mipCase("bias/before-clamps", L,
+              "sampler LOD bias 2, then min and max LOD 1.25 .. 3.5: the bias comes first",
+              biasClamps, [] { return randomLods(77000, -3.0, 6.0); }),
+      mipCase(
+          "query-lod/implicit-quads", Q,
+          "textureQueryLod of quads on one face: the level accessed and lambda', LINEAR", large,
+          [] { return implicitQuads(false); }, "", kQuadSize),
+      mipCase(
+          "query-lod/nearest", Q, "textureQueryLod, NEAREST between levels: x a whole level",
+          largeNearest, [] { return implicitQuads(false); }, "", kQuadSize),
+      mipCase(
+          "query-lod/face-edges", Q, "textureQueryLod of quads straddling a face edge", large,
+          [] { return implicitQuads(true); }, "", kQuadSize),
+      mipCase(
+          "query-lod/bias-and-clamps", Q,
+          "textureQueryLod, levels 1 .. 6, sampler bias 1, LOD clamps 0.5 .. 4: x clamped and "
+          "relative to the base, y not clamped",
+          queryWindow, [] { return implicitQuads(false); }, "", kQuadSize),
   };
 }
 

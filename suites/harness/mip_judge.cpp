@@ -91,7 +91,7 @@ MipAcceptance acceptFor(const ProbeSetup& setup, const glm::vec4* in, Face face,
                         const MipSampler& s, const LodPrecision& p) {
   const LodQuery q = lodQuery(setup, in);
   MipAcceptance a = acceptMip(q, face, s, p);
-  if (setup.method != Method::Builtin || !a.defined) return a;
+  if (!implicitDerivatives(setup.kind, setup.method) || !a.defined) return a;
   const glm::vec3 p0 = q.dir - in[1].w * q.dPdx - in[2].w * q.dPdy;
   for (int k = 0; k < 4; ++k) {
     LodQuery other = q;
@@ -101,6 +101,7 @@ MipAcceptance acceptFor(const ProbeSetup& setup, const glm::vec4* in, Face face,
     if (!b.defined) continue;
     a.dLo = std::min(a.dLo, b.dLo), a.dHi = std::max(a.dHi, b.dHi);
     a.levelLo = std::min(a.levelLo, b.levelLo), a.levelHi = std::max(a.levelHi, b.levelHi);
+    a.lambdaLo = std::min(a.lambdaLo, b.lambdaLo), a.lambdaHi = std::max(a.lambdaHi, b.lambdaHi);
   }
   return a;
 }
@@ -137,11 +138,75 @@ std::string levels(const MipAcceptance& a, bool linear) {
                 : fmt::format("level {} .. {}", a.levelLo, a.levelHi);
 }
 
+// How far v is from the exact value over the room the window [lo, hi] leaves on that side: <= 1
+// inside, past 1 by how far outside (off).
+double windowUnits(double v, double exact, double lo, double hi, double off) {
+  if (!std::isfinite(v)) return INFINITY;
+  if (v == exact) return 0.0;
+  const double room = v > exact ? hi - exact : exact - lo;
+  const double units = room > 0.0 ? std::fabs(v - exact) / room : INFINITY;
+  return off == 0.0 ? std::min(units, 1.0) : std::max(units, 1.0 + off);
+}
+
+// textureQueryLod's (x, y): x the level accessed relative to the base (lod.hpp's "query"), y
+// lambda' relative to the base, each in its tier's window.
+struct QueryCheck {
+  double xOff = 0.0, yOff = 0.0;
+  bool ok() const { return xOff == 0.0 && yOff == 0.0; }
+};
+QueryCheck checkQuery(const glm::vec4& got, const MipAcceptance& a, const MipSampler& s) {
+  auto off = [](double v, double lo, double hi) {
+    return std::isfinite(v) ? std::max({0.0, lo - v, v - hi}) : INFINITY;
+  };
+  QueryCheck c;
+  const double x = double(got.x) + s.base;
+  c.xOff = s.linear ? off(x, a.dLo, a.dHi) : off(x, a.levelLo, a.levelHi);
+  if (!s.linear && c.xOff == 0.0 && !whole(got.x)) c.xOff = std::fabs(x - std::round(x));
+  c.yOff = off(got.y, a.lambdaLo, a.lambdaHi);
+  return c;
+}
+
+SampleVerdict judgeQueryLod(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                            const JudgeOptions& opt) {
+  const LodQuery q = lodQuery(setup, in);
+  const MipSampler s = mipSampler(setup);
+  const glm::vec4& got = out[0];
+  if (!isDefinedDirection(q.dir)) return {Verdict::Undefined, 0.0, 0.0};
+  const Face face = selectFace(q.dir);
+  const MipAcceptance spec = acceptFor(setup, in, face, s, opt.lod.spec);
+  const MipAcceptance strict = acceptFor(setup, in, face, s, opt.lod.strict);
+  if (!spec.defined) return {Verdict::Undefined, 0.0, 0.0};
+  const QueryCheck p = checkQuery(got, spec, s), t = checkQuery(got, strict, s);
+  const double exactX =
+      s.linear ? double(float(strict.exactD - s.base)) : double(strict.exactLevel - s.base);
+  const bool exact = double(got.x) == exactX && double(got.y) == double(float(strict.exactLambda));
+  SampleVerdict v{classify(exact, t.ok(), p.ok()), 0.0, 0.0};
+  // x's units: LINEAR as a level coordinate's; NEAREST 0 at the exact level, 1 at another
+  // allowed one, past 1 by the levels outside.
+  const double xUnits =
+      s.linear       ? windowUnits(got.x, exactX, spec.dLo - s.base, spec.dHi - s.base, p.xOff)
+      : p.xOff > 0.0 ? 1.0 + p.xOff
+                     : double(got.x != exactX);
+  v.boundUnits = std::max(
+      xUnits, windowUnits(got.y, strict.exactLambda, spec.lambdaLo, spec.lambdaHi, p.yOff));
+  if (v.verdict != Verdict::Fail) return v;
+  if (!std::isfinite(got.x) || !std::isfinite(got.y)) {
+    v.failure = Failure::NanInf;
+  } else if (p.xOff > 0.0) {
+    v.failure = Failure::WrongLevel;
+    v.measure = p.xOff;
+  } else {
+    v.failure = Failure::WrongLod;
+    v.measure = p.yOff;
+  }
+  return v;
+}
+
 }  // namespace
 
 MipSampler mipSampler(const ProbeSetup& setup) {
   const MipChain& m = setup.mip;
-  return {setup.faceSize, m.base, m.top(), m.minLod, m.maxLod, m.linear};
+  return {setup.faceSize, m.base, m.top(), m.minLod, m.maxLod, m.linear, m.bias};
 }
 
 LodQuery lodQuery(const ProbeSetup& setup, const glm::vec4* in) {
@@ -149,6 +214,7 @@ LodQuery lodQuery(const ProbeSetup& setup, const glm::vec4* in) {
   q.dir = xyz(in[0]);
   q.explicitLod = setup.method == Method::Lod;
   q.lod = in[0].w;
+  q.bias = setup.method == Method::Bias ? in[0].w : 0.0f;
   q.dPdx = xyz(in[1]);
   q.dPdy = xyz(in[2]);
   return q;
@@ -156,6 +222,7 @@ LodQuery lodQuery(const ProbeSetup& setup, const glm::vec4* in) {
 
 SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                        const JudgeOptions& opt) {
+  if (setup.method == Method::QueryLod) return judgeQueryLod(setup, in, out, opt);
   const LodQuery q = lodQuery(setup, in);
   const MipSampler s = mipSampler(setup);
   const glm::vec4& got = out[0];
@@ -212,6 +279,7 @@ SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::
 
 std::optional<SampleVerdict> quickMip(const ProbeSetup& setup, const glm::vec4* in,
                                       const glm::vec4* out, const JudgeOptions& opt) {
+  if (setup.method == Method::QueryLod) return std::nullopt;  // two numbers: the full verdict
   const glm::vec3 dir = xyz(in[0]);
   const glm::vec4& got = out[0];
   if (!isDefinedDirection(dir)) return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
@@ -252,10 +320,20 @@ std::string describeMip(const ProbeSetup& setup, const glm::vec4* in, const glm:
   const Face face = levelFace(q.dir, got, top);
   const MipAcceptance strict = acceptFor(setup, in, face, s, opt.lod.strict);
   const MipAcceptance spec = acceptFor(setup, in, face, s, opt.lod.spec);
-  const std::string by = q.explicitLod
-                             ? fmt::format("lod {}", q.lod)
-                             : fmt::format("dPdx ({}, {}, {}) dPdy ({}, {}, {})", q.dPdx.x,
-                                           q.dPdx.y, q.dPdx.z, q.dPdy.x, q.dPdy.y, q.dPdy.z);
+  std::string by = q.explicitLod ? fmt::format("lod {}", q.lod)
+                                 : fmt::format("dPdx ({}, {}, {}) dPdy ({}, {}, {})", q.dPdx.x,
+                                               q.dPdx.y, q.dPdx.z, q.dPdy.x, q.dPdy.y, q.dPdy.z);
+  if (q.bias != 0.0f || s.bias != 0.0) by += fmt::format(" bias {} + sampler {}", q.bias, s.bias);
+  if (setup.method == Method::QueryLod)
+    return fmt::format(
+        "query-lod {} levels {}..{} of {}x{} dir=({}, {}, {}) {} got=(x {}, y {}) exact=(x "
+        "{:.6g}, y {:.6g}) strict=[{}, lambda' {:.6g} .. {:.6g}] spec=[{}, lambda' {:.6g} .. "
+        "{:.6g}]",
+        s.linear ? "nearest-mipmap-linear" : "nearest-mipmap-nearest", s.base, s.top, s.size,
+        s.size, q.dir.x, q.dir.y, q.dir.z, by, got.x, got.y,
+        s.linear ? strict.exactD - s.base : double(strict.exactLevel - s.base), strict.exactLambda,
+        levels(strict, s.linear), strict.lambdaLo, strict.lambdaHi, levels(spec, s.linear),
+        spec.lambdaLo, spec.lambdaHi);
   std::string ref;
   if (strict.defined) {
     const int level = s.linear ? int(std::floor(strict.exactD)) : strict.exactLevel;
@@ -275,7 +353,7 @@ std::string describeMip(const ProbeSetup& setup, const glm::vec4* in, const glm:
 double viewerMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                  const JudgeOptions&) {
   const glm::vec3 dir = xyz(in[0]);
-  if (!isDefinedDirection(dir)) return NAN;
+  if (!isDefinedDirection(dir) || setup.method == Method::QueryLod) return NAN;  // no texel
   if (!whole(out[0].w)) return NAN;  // a blend of two levels: no one texel to score
   const auto t = decodeMipTexel(out[0], setup.faceSize);
   if (!t) return 180.0;

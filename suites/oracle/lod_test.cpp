@@ -2,6 +2,7 @@
 // each against an evaluation written another way: face derivatives against central differences
 // of the face coordinates in long double, level sets against a dense sweep of lambda through
 // GL 4.6 §8.14.3's own formulas, and the judge against readbacks built to pass or fail.
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -176,6 +177,55 @@ TEST_F(MipJudge, LinearLevelsNeedTheBlendOfTheSameCoordinate) {
   EXPECT_EQ(judge(unrelated).failure, Failure::WrongTexel);
   in[0].w = NAN;  // undefined: never judged
   EXPECT_EQ(judge(blend).verdict, Verdict::Undefined);
+}
+
+// The bias adds to lambda before the LOD clamps (GL 4.6 §8.14.1; Vulkan "LOD Operation"), the
+// sampler's and the shader's together; past +-2 any limit from 2 to the sum is allowed.
+TEST(AcceptMip, BiasAddsBeforeTheClamps) {
+  MipSampler s{64, 0, 6, -1000.0, 1000.0, true, 1.5};
+  LodQuery q;
+  q.dir = {0.0f, 0.0f, 1.0f};
+  q.explicitLod = true;
+  q.lod = 1.0f;
+  EXPECT_DOUBLE_EQ(acceptMip(q, Face::PosZ, s, LodPrecision::strict()).exactD, 2.5);
+  q.bias = -0.25f;  // the shader's bias adds to the sampler's
+  EXPECT_DOUBLE_EQ(acceptMip(q, Face::PosZ, s, LodPrecision::strict()).exactD, 2.25);
+  s.maxLod = 3.5, s.bias = 2.0, q.bias = 0.0f, q.lod = 3.0f;  // 3 + 2, then clamped: 3.5, not 5
+  EXPECT_DOUBLE_EQ(acceptMip(q, Face::PosZ, s, LodPrecision::strict()).exactD, 3.5);
+  s.maxLod = 1000.0, s.bias = 0.0, q.lod = 0.0f, q.bias = 5.0f;  // the limit may be 2 .. 5
+  const MipAcceptance a = acceptMip(q, Face::PosZ, s, LodPrecision::strict());
+  EXPECT_LE(a.dLo, 2.0);
+  EXPECT_GE(a.dHi, 5.0);
+  EXPECT_GT(a.dLo, 1.9);
+  EXPECT_LT(a.dHi, 5.1);
+  q.bias = NAN;
+  EXPECT_FALSE(acceptMip(q, Face::PosZ, s, LodPrecision::strict()).defined);
+}
+
+// textureQueryLod's (x, y): x the level accessed relative to the base, clamped and (NEAREST)
+// rounded; y lambda' relative to the base, not clamped.
+TEST_F(MipJudge, QueryLodReportsTheLevelAccessedAndTheUnclampedLambda) {
+  setup.method = Method::QueryLod;
+  setup.stage = Stage::Fragment;
+  // A quad on +Z at distance 1: P = (0.25, 0.125, 1) + a dx + b dy with dx, dy 2^-5 along x and
+  // y, so ds/dx = dt/dy = 2^-6 and rho = 2^-6 * 64 = 1 at base level 0: lambda 0.
+  in[0] = glm::vec4(0.25f, 0.125f, 1.0f, 0.0f);
+  in[1] = glm::vec4(0x1p-5f, 0.0f, 0.0f, 0.0f);
+  in[2] = glm::vec4(0.0f, 0x1p-5f, 0.0f, 0.0f);
+  setup.mip = {7, 1, 1000, -1000.0f, 1000.0f, true};  // base level 1 (32 x 32): lambda -1
+  auto query = [&](float x, float y) {
+    return judgeMip(setup, in, std::array{glm::vec4(x, y, 0, 0)}.data(), opt);
+  };
+  EXPECT_NE(query(0.0f, -1.0f).verdict, Verdict::Fail);  // clamped to the base; y not clamped
+  EXPECT_EQ(query(0.0f, 0.0f).failure, Failure::WrongLod);
+  EXPECT_EQ(query(1.0f, -1.0f).failure, Failure::WrongLevel);           // x is relative to the base
+  setup.mip.base = 0, setup.mip.bias = 2.25f, setup.mip.maxLod = 2.0f;  // lambda' 2.25, x 2
+  EXPECT_NE(query(2.0f, 2.25f).verdict, Verdict::Fail);
+  EXPECT_EQ(query(2.25f, 2.25f).failure, Failure::WrongLevel);  // x clamped by max LOD
+  setup.mip.linear = false, setup.mip.maxLod = 1000.0f;         // NEAREST: x a whole level
+  EXPECT_NE(query(2.0f, 2.25f).verdict, Verdict::Fail);
+  EXPECT_EQ(query(2.25f, 2.25f).failure, Failure::WrongLevel);
+  EXPECT_EQ(query(NAN, 2.25f).failure, Failure::NanInf);
 }
 
 }  // namespace

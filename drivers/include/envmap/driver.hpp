@@ -86,6 +86,10 @@ struct Capabilities {
   std::optional<std::string> noMediump;      // relaxed precision that is really relaxed
   std::optional<std::string> noLinearFloat;  // LINEAR filtering of RGBA32F
   std::optional<std::string> noNonSeamless;  // non-seamless cube-map filtering
+  std::optional<std::string> noSamplerLodBias;  // a sampler's (texture's) own LOD bias
+  std::optional<std::string> noQueryLod;        // textureQueryLod
+  float maxLodBias = 2.0f;  // GL_MAX_TEXTURE_LOD_BIAS, maxSamplerLodBias (both at least 2)
+  std::string maxLodBiasName;
 };
 
 class Driver {

@@ -48,8 +48,10 @@ constexpr int kProbeKindCount = 9;
 //            parameterization of the environment at matched memory (parameterization.hpp),
 //            its formula in the shader and a 2D array sample of its own image.
 //   mip:     builtin, texture() with the derivatives of each 2 x 2 quad of fragments (the
-//            inputs lay each quad out on a plane: mip.hpp); lod, textureLod(cube, P, lambda);
-//            grad, textureGrad(cube, P, dPdx, dPdy), both stages.
+//            inputs lay each quad out on a plane: mip_cases.cpp); bias, texture(cube, P, bias)
+//            of such quads; query-lod, textureQueryLod(cube, P) of such quads, its (x, y) the
+//            readback's; lod, textureLod(cube, P, lambda); grad, textureGrad(cube, P, dPdx,
+//            dPdy), both stages. Implicit derivatives exist in fragments only.
 // Each formulation of reflect and refract is the same formula up to exact negations, so each is
 // judged by its probe's oracle; mediump by the relaxed tier (ball.hpp). Each parameterization
 // has its own oracle.
@@ -69,12 +71,17 @@ enum class Method : uint8_t {
   DualParaboloid,
   Octahedral,
   Grad,
+  Bias,
+  QueryLod,
 };
-constexpr int kMethodCount = 15;
+constexpr int kMethodCount = 17;
 std::string_view methodName(Method m);
 std::optional<Method> methodFromName(std::string_view name);
 // Whether `m` is a way of writing probe `k` (builtin is every probe's).
 bool methodApplies(ProbeKind k, Method m);
+// Whether `m` takes its derivatives from the 2 x 2 quad of fragments (texture() with or without
+// bias, textureQueryLod): fragment shaders only.
+bool implicitDerivatives(ProbeKind k, Method m);
 // Whether `m`'s shader declares its result `precise` (explicit-precise, seed-precise): GLSL
 // 4.60 §4.8.2 then asks for the operations "in their stated order and with operator
 // consistency", so the same inputs must give the same bits wherever they sit in a batch.
@@ -98,13 +105,15 @@ std::vector<std::string> methodNames();  // every method's name, in Method order
 // Per sample, the shader reads inputVec4s() vec4s (std430):
 //   lookup, faces,
 //   linear*:            [0] = direction (xyz)
-//   mip:                [0] = P (xyz), lambda (w, lod); [1] = dPdx; [2] = dPdy (xyz, grad)
+//   mip:                [0] = P (xyz), lambda (w, lod) or bias (w, bias); [1] = dPdx; [2] =
+//                       dPdy (xyz, grad)
 //   reflect, refract,
 //   envmap-*:           [0] = I (xyz), eta (w, refract only); [1] = N (xyz)
 // and writes outputVec4s() vec4s:
 //   lookup, faces,
 //   linear*:            [0] = the texel (or blend) as sampled
-//   mip:                [0] = the texel (face, i, j, level), or the blend of two levels'
+//   mip:                [0] = the texel (face, i, j, level), or the blend of two levels';
+//                       query-lod: (x, y, 0, 0) as textureQueryLod returns them
 //   reflect, refract:   [0] = the vector (xyz)
 //   envmap-*:           [0] = the vector (xyz); [1] = the texel sampled with it
 int inputVec4s(ProbeKind k);
@@ -148,12 +157,14 @@ std::span<const uint8_t> texelBytes(const std::vector<float>& rgba32f, TexelForm
 // before, down to 1 x 1 at most); the sampler sees base .. min(max, levels - 1) (GL's
 // TEXTURE_BASE_LEVEL and TEXTURE_MAX_LEVEL; Vulkan's view baseMipLevel and levelCount); lambda
 // is clamped to [minLod, maxLod] (GL's TEXTURE_MIN_LOD and TEXTURE_MAX_LOD; Vulkan's sampler
-// minLod and maxLod). Within a level NEAREST; between levels NEAREST or LINEAR.
+// minLod and maxLod) after the bias is added (GL's TEXTURE_LOD_BIAS, Vulkan's mipLodBias, plus
+// the shader's). Within a level NEAREST; between levels NEAREST or LINEAR.
 struct MipChain {
   int levels = 1;
   int base = 0, max = 1000;
   float minLod = -1000.0f, maxLod = 1000.0f;
   bool linear = false;  // NEAREST_MIPMAP_LINEAR (VK_SAMPLER_MIPMAP_MODE_LINEAR), else _NEAREST
+  float bias = 0.0f;    // the sampler's LOD bias
   auto operator<=>(const MipChain&) const = default;
   int top() const { return std::min(max, levels - 1); }  // the last level the sampler sees
 };

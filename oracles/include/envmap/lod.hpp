@@ -9,8 +9,12 @@
 //                 rho_x may be any f_x that is continuous, monotonic and
 //                 max(m_ux, m_vx) <= f_x <= sqrt(2) (m_ux + m_vx) (the ellipse's axes are what it
 //                 should be: here the lengths sqrt(m_ux^2 + m_vx^2)); rho_max = max(rho_x, rho_y).
-//   LOD:          lambda_base = log2(rho_max) (no anisotropy); lambda = lambda_base clamped to
-//                 [lod_min, lod_max] (the sampler's minLod and maxLod; no bias here).
+//   LOD:          lambda_base = log2(rho_max) (no anisotropy), or the explicit lod;
+//                 lambda' = lambda_base + clamp(sampler.bias + shaderOp.bias, -maxSamplerLodBias,
+//                 maxSamplerLodBias) (GL 4.6 §8.14.1: bias_texobj + bias_shader, clamped to
+//                 MAX_TEXTURE_LOD_BIAS); lambda = lambda' clamped to [lod_min, lod_max] (the
+//                 sampler's minLod and maxLod). The bias limit is the driver's, at least 2 in
+//                 both specs: past +-2 the oracle allows any limit from 2 to the sum itself.
 //   levels:       d' = level_base + clamp(lambda, 0, q), q = the last level seen - level_base;
 //                 NEAREST between levels: d = nearest(d'), ceil(d' + 1/2) - 1 preferred,
 //                 floor(d' + 1/2) the alternative (GL 4.6 §8.14.3 states the first); LINEAR:
@@ -18,6 +22,10 @@
 //                 quantized to mipmapPrecisionBits.
 //   precision:    "The LOD must be computed with mipmapPrecisionBits of accuracy" (Vulkan); GL
 //                 states none, so there the spec tier takes Vulkan's minimum, 4 bits.
+//   query:        textureQueryLod (ARB_texture_query_lod, core in GL 4.0; OpImageQueryLod)
+//                 returns x, the level accessed relative to level_base: lambda clamped to the
+//                 LOD clamps and to [0, q], then ceil(x + 1/2) - 1 for NEAREST between levels
+//                 (the extension's ComputeAccessedLod); and y, lambda' relative to the base.
 // lambda <= 0 magnifies (the magnification filter on level_base): with NEAREST for both
 // filters within a level, as here, that is the level d' = level_base selects anyway.
 #pragma once
@@ -54,6 +62,7 @@ struct MipSampler {
   int base = 0, top = 0;
   double minLod = -1000.0, maxLod = 1000.0;
   bool linear = false;  // LINEAR between levels, else NEAREST
+  double bias = 0.0;     // the sampler's LOD bias
   int levelSize(int level) const { return size >> level > 0 ? size >> level : 1; }
 };
 
@@ -62,6 +71,7 @@ struct LodQuery {
   glm::vec3 dir{0.0f};
   bool explicitLod = false;
   float lod = 0.0f;
+  float bias = 0.0f;  // the shader's (texture(cube, P, bias))
   glm::vec3 dPdx{0.0f}, dPdy{0.0f};
 };
 
@@ -73,8 +83,8 @@ struct FaceDerivatives {
 FaceDerivatives faceDerivatives(const glm::vec3& dir, const glm::vec3& dPdx, const glm::vec3& dPdy,
                                 Face f);
 
-// The exact lambda (before the clamps) of q on face f: the lod itself, or log2 of rho_max with
-// rho as the lengths; -inf for zero derivatives.
+// The exact lambda_base of q on face f: the lod itself, or log2 of rho_max with rho as the
+// lengths; -inf for zero derivatives.
 double exactLambda(const LodQuery& q, Face f, int baseSize);
 
 struct MipAcceptance {
@@ -83,6 +93,8 @@ struct MipAcceptance {
   int levelLo = 0, levelHi = 0;  // NEAREST between levels: the levels nearest(d') may give
   double exactD = 0.0;           // the exact d'
   int exactLevel = 0;            // NEAREST: nearest(d') of the exact d', preferred rounding
+  double lambdaLo = 0.0, lambdaHi = 0.0;  // every lambda' (biased, before the LOD clamps)
+  double exactLambda = 0.0;               // the exact lambda'
 };
 MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const LodPrecision& p);
 
