@@ -1,5 +1,6 @@
 #include "judge.hpp"
 
+#include "mip_judge.hpp"
 #include "probe_judges.hpp"
 
 #include "envmap/batch.hpp"
@@ -72,7 +73,15 @@ struct QuickBlock {
                       verdict, units, texels);
       std::fill(ulps, ulps + m, 0.0);
     }
-    const bool kernel = reflects || refractKernel || linearKernel;
+    // textureLod of the mip chain (the bias within +-2, where acceptMip adds it unclamped).
+    const bool mipKernel = kind == ProbeKind::Mip && setup.method == Method::Lod &&
+                           std::fabs(setup.mip.bias) <= 2.0f && hasQuickPath(setup);
+    if (mipKernel) {
+      classifyMipLods(&inputs[b * in], &outputs[b * out], size_t(m), mipSampler(setup),
+                      opt.lod.strict, opt.lod.spec, verdict, units);
+      std::fill(ulps, ulps + m, 0.0);
+    }
+    const bool kernel = reflects || refractKernel || linearKernel || mipKernel;
     if (kernel)
       for (int k = 0; k < m; ++k)  // kernel classes 0, 1, 2: unsettled, exact, allowed
         verdict[k] = verdict[k] == 1   ? uint8_t(Verdict::Exact)

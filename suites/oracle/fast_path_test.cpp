@@ -14,6 +14,7 @@
 #include "envmap/vector_acceptance.hpp"
 #include "generators.hpp"
 #include "judge.hpp"
+#include "mip_judge.hpp"
 
 namespace envmap {
 namespace {
@@ -440,6 +441,17 @@ TEST(FastPaths, LinearCaseIsTheSameWithOrWithoutThem) {
 // by delta where LINEAR), some a little off in delta (inside the spec, outside the strict
 // tier), some a level off, some a texel off: the quick look settles the exact and the blends,
 // and the case is the same to the bound unit without it.
+// A 64 x 64 chain's readback at level coordinate d (at most level `top`): the reference texels
+// of both levels blended by d's fraction, alpha d.
+glm::vec4 mipReadback(const glm::vec3& dir, double d, int top) {
+  const int hi = int(std::floor(d)), lo = std::min(top, hi + 1);
+  const double delta = d - hi;
+  const Texel t = nearestTexel(dir, std::max(1, 64 >> hi));
+  const Texel u = nearestTexel(dir, std::max(1, 64 >> lo));
+  return {float(t.face), float((1 - delta) * t.i + delta * u.i),
+          float((1 - delta) * t.j + delta * u.j), float(d)};
+}
+
 TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
   const size_t n = 20000;
   const std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 47);
@@ -462,16 +474,74 @@ TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
         if (k % 7 == 1 && !linear)  // the other level of a tie within the spec's window
           d = acceptMip(q, selectFace(q.dir), sampler, LodPrecision::spec()).levelHi;
         if (k % 11 == 2) d = std::min(6.0, std::floor(d) + 2.0);  // two levels off
-        const int hi = int(std::floor(d)), lo = std::min(6, hi + 1);
-        const double delta = d - hi;
-        const Texel t = nearestTexel(q.dir, std::max(1, 64 >> hi));
-        const Texel u = nearestTexel(q.dir, std::max(1, 64 >> lo));
-        glm::vec4 g(float(t.face), float((1 - delta) * t.i + delta * u.i),
-                    float((1 - delta) * t.j + delta * u.j), float(d));
+        glm::vec4 g = mipReadback(q.dir, d, 6);
         if (k % 13 == 3) g.y += 1.0f;  // a texel off
         got.push_back(g);
       }
       expectSameWithOrWithout(setup, in, got, true);
+    }
+}
+
+// The textureLod kernel settles exactly the samples quickMip settles, with its verdicts and
+// bound units: exact levels, blends past the strict window, other levels, texels off, texel
+// boundaries of every level, clamps and a bias, NaN and infinite lambdas and directions.
+TEST(FastPaths, BatchMipLodClassesEqualTheQuickVerdicts) {
+  const size_t n = 20000;
+  std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 53);
+  for (size_t k = 0; k < 600; ++k) {
+    glm::vec4& p = in[3 * k];
+    const float b = 2.0f * float(k % 65) / 64.0f - 1.0f;  // texel boundaries of 64 .. 1
+    switch (k % 6) {
+      case 0:
+        p = glm::vec4(stepUlps(b, int64_t(k % 5) - 2), 0.3f, -1.0f, float(k % 7));
+        break;
+      case 1:
+        p = glm::vec4(1.0f, b, 0.25f, float(k % 7) + 0.5f);
+        break;  // level ties
+      case 2:
+        p.w = k % 4 ? INFINITY : NAN;
+        break;
+      case 3:
+        p = glm::vec4(NAN, 0.5f, 0.25f, 1.0f);
+        break;
+      default:
+        p.w = -1e30f;
+    }
+  }
+  for (const bool linear : {false, true})
+    for (const float bias : {0.0f, 1.5f}) {
+      SCOPED_TRACE(fmt::format("linear {} bias {}", linear, bias));
+      ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, Method::Lod};
+      setup.mip = {7, 1, 5, -0.5f, 4.25f, linear, bias};
+      const JudgeOptions opt;
+      const MipSampler sampler = mipSampler(setup);
+      std::vector<glm::vec4> got;
+      for (size_t k = 0; k < n; ++k) {
+        const LodQuery q = lodQuery(setup, &in[3 * k]);
+        const MipAcceptance a = acceptMip(q, selectFace(q.dir), sampler, opt.lod.strict);
+        double d = !a.defined ? 1.0 : linear ? a.exactD : a.exactLevel;
+        if (k % 7 == 1) d = std::min(5.0, d + (linear ? 0x1p-6 : 1.0));  // past strict
+        if (k % 11 == 2) d = std::floor(d) + 0.5;
+        glm::vec4 g = mipReadback(q.dir, d, 5);
+        if (k % 13 == 3) g.y += 1.0f;  // a texel off
+        if (k % 17 == 4) g.x = float((int(g.x) + 1) % 6);
+        got.push_back(g);
+      }
+      std::vector<uint8_t> cls(n);
+      std::vector<double> units(n);
+      classifyMipLods(in.data(), got.data(), n, sampler, opt.lod.strict, opt.lod.spec, cls.data(),
+                      units.data());
+      int settled[3] = {};
+      for (size_t k = 0; k < n; ++k) {
+        const std::optional<SampleVerdict> q = quickMip(setup, &in[3 * k], &got[k], opt);
+        const bool certain = q && (q->verdict == Verdict::Exact || q->verdict == Verdict::Allowed);
+        ++settled[cls[k]];
+        ASSERT_EQ(cls[k], !certain ? 0 : q->verdict == Verdict::Exact ? 1 : 2) << "sample " << k;
+        if (cls[k] == 2) ASSERT_EQ(units[k], q->boundUnits) << "sample " << k;
+      }
+      EXPECT_GT(settled[0], 1000);
+      EXPECT_GT(settled[1], 1000);
+      if (linear) EXPECT_GT(settled[2], 1000);
     }
 }
 

@@ -12,6 +12,7 @@
 
 #include "envmap/ball.hpp"
 #include "envmap/linear.hpp"
+#include "envmap/lod.hpp"
 
 namespace envmap {
 
@@ -42,5 +43,14 @@ void classifyRefracts(const glm::vec4* in, const glm::vec4* got, size_t gotStrid
 void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size,
                      const LinearPrecision& strict, const LinearPrecision& spec, uint8_t* cls,
                      double* units, double* texels);
+
+// For textureLod samples of the mipmapped texel-id cube (in: P and lambda, dPdx, dPdy as
+// probe.hpp lays them out; got: (face, i, j, d) returned) through sampler s, whose LOD bias is
+// within +-2: cls[s] = 1 where quickMip (mip_judge.hpp) says Exact, 2 where it says Allowed
+// (a blend of the reference texels of both levels, d in the strict window) with its bound
+// units, else 0.
+void classifyMipLods(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
+                     const LodPrecision& strict, const LodPrecision& spec, uint8_t* cls,
+                     double* units);
 
 }  // namespace envmap
