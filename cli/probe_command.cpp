@@ -26,6 +26,7 @@ struct Options {
   float minLod = -1000.0f, maxLod = 1000.0f;
   bool mipLinear = false;
   float lodBias = 0.0f;
+  bool levelLinear = false;
 };
 
 // The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta] |
@@ -56,7 +57,7 @@ void runProbe(const Options& opt) {
                          *methodFromName(opt.method),
                          *formatFromName(opt.format),
                          {opt.levels ? opt.levels : fullChain(opt.size), opt.base, opt.max,
-                          opt.minLod, opt.maxLod, opt.mipLinear, opt.lodBias}};
+                          opt.minLod, opt.maxLod, opt.mipLinear, opt.lodBias, opt.levelLinear}};
   const std::vector<InputRow> rows = readRowsFrom(opt.input, inputColumns(kind));
   DriverStart start = createDriver(opt.driver, {opt.device});
   if (!start.driver) throw NotSupported(fmt::format("driver {}: {}", opt.driver, start.reason));
@@ -124,6 +125,9 @@ void addProbeCommand(CLI::App& app) {
   sub->add_option("--max-lod", opt->maxLod, "mip: lambda's upper clamp");
   sub->add_option("--lod-bias", opt->lodBias,
                   "mip: the sampler's LOD bias (GL TEXTURE_LOD_BIAS, Vulkan mipLodBias)");
+  sub->add_flag(
+      "--level-linear", opt->levelLinear,
+      "mip: LINEAR within each level (LINEAR_MIPMAP_NEAREST, or _LINEAR with --mip-linear)");
   sub->add_flag("--mip-linear", opt->mipLinear,
                 "mip: blend the two nearest levels (NEAREST_MIPMAP_LINEAR)");
   sub->add_option(

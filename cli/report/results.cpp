@@ -47,6 +47,7 @@ nlohmann::json mipToJson(const MipChain& m) {
   nlohmann::json j = {{"levels", m.levels},  {"base_level", m.base}, {"max_level", m.max},
                       {"min_lod", m.minLod}, {"max_lod", m.maxLod},  {"linear", m.linear}};
   if (m.bias != 0.0f) j["lod_bias"] = m.bias;  // only where a sampler has one
+  if (m.bilinear) j["bilinear"] = true;        // only where levels filter LINEAR
   return j;
 }
 
@@ -313,7 +314,8 @@ MipChain mipFrom(const json& m) {
           float(numberFrom(m, "min_lod")),
           float(numberFrom(m, "max_lod")),
           flag(m, "linear"),
-          m.contains("lod_bias") ? float(numberFrom(m, "lod_bias")) : 0.0f};
+          m.contains("lod_bias") ? float(numberFrom(m, "lod_bias")) : 0.0f,
+          m.contains("bilinear") && flag(m, "bilinear")};
 }
 
 Status statusIn(const json& j) {

@@ -13,8 +13,9 @@
 //                "counts": {verdict: n}, "max_bound_units", "max_ulps", "max_texels",
 //                "nondeterministic", "position_dependent", "headline": one line on how it fails,
 //                "mip": the mip probe's chain {"levels", "base_level", "max_level", "min_lod",
-//                       "max_lod", "linear", "lod_bias" where the sampler has one} (mip
-//                       cases and methods only),
+//                       "max_lod", "linear", "lod_bias" where the sampler has one,
+//                       "bilinear" where it filters LINEAR within levels} (mip cases and
+//                       methods only),
 //                "failures": {a failure class's name (judge.cpp's failureName: "wrong-face" ..
 //                             "wrong-lod"): {"count", "worst"}},
 //                "histograms": {"ulps": [...], "bound_units": [...]},

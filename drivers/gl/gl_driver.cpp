@@ -166,7 +166,7 @@ class GlDriver final : public Driver, private GlFunctions {
     if (setup.stage == Stage::Fragment) ensureTargets(chunkSamples);
     // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise. ES has
     // no such state: its cube maps are always seamless (ES 3.2 §8.13.1).
-    if (!es_ && setup.seamless && filtersLinear(setup.kind))
+    if (!es_ && setup.seamless && filtersLinear(setup))
       glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     else if (!es_)
       glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -328,11 +328,13 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
   // GL 4.6 §8.14.3 (ES 3.2 §8.14.3): levels base .. max, lambda biased (§8.14.1) and clamped
-  // to the min and max LOD, NEAREST within a level and NEAREST or LINEAR between levels.
+  // to the min and max LOD, NEAREST or LINEAR within a level (the magnification filter the
+  // same) and NEAREST or LINEAR between levels.
   void mipSampling(const MipChain& m) {
     const GLenum target = GL_TEXTURE_CUBE_MAP;
-    glTexParameteri(target, GL_TEXTURE_MIN_FILTER,
-                    m.linear ? GL_NEAREST_MIPMAP_LINEAR : GL_NEAREST_MIPMAP_NEAREST);
+    const GLenum filters[2][2] = {{GL_NEAREST_MIPMAP_NEAREST, GL_NEAREST_MIPMAP_LINEAR},
+                                  {GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR_MIPMAP_LINEAR}};
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filters[m.bilinear][m.linear]);
     glTexParameteri(target, GL_TEXTURE_BASE_LEVEL, m.base);
     glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, m.max);
     glTexParameterf(target, GL_TEXTURE_MIN_LOD, m.minLod);
@@ -375,7 +377,7 @@ class GlDriver final : public Driver, private GlFunctions {
         glTexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, l, 0, 0, n, n, layout, type,
                         level + size_t(f) * n * n * texelBytes);
     }
-    const GLint filter = filtersLinear(setup.kind) ? GL_LINEAR : GL_NEAREST;
+    const GLint filter = filtersLinear(setup) ? GL_LINEAR : GL_NEAREST;
     sampling(GL_TEXTURE_CUBE_MAP, filter);
     if (mipmapped(setup.kind)) mipSampling(setup.mip);
     glGenTextures(1, &c.layers);

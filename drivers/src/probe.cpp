@@ -156,6 +156,10 @@ size_t CubeImage::levelOffset(int l) const {
   for (int k = 0; k < l; ++k) n += size_t(kFaceCount) * levelSize(k) * levelSize(k) * 4;
   return n;
 }
+bool filtersLinear(const ProbeSetup& setup) {
+  return filtersLinear(setup.kind) || (mipmapped(setup.kind) && setup.mip.bilinear);
+}
+
 bool filtersLinear(ProbeKind k) {
   return k == ProbeKind::Linear || k == ProbeKind::LinearCorners;
 }

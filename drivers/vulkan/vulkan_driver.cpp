@@ -692,11 +692,12 @@ class VulkanDriver final : public Driver {
   }
 
   // Clamp to edge: NEAREST; LINEAR, seamless (Vulkan's cube maps always are); LINEAR,
-  // non-seamless through VK_EXT_non_seamless_cube_map. The mip probe's: NEAREST within a level,
+  // non-seamless through VK_EXT_non_seamless_cube_map. The mip probe's: NEAREST or LINEAR
+  // within a level (as the linear probes),
   // its chain's mipmap mode and LOD clamps ("Image Level(s) Selection"); every other the base
   // level only. Made on first use in a case, released with its images.
   VkSampler samplerFor(const ProbeSetup& setup) {
-    const int k = !filtersLinear(setup.kind) ? 0 : setup.seamless ? 1 : 2;
+    const int k = !filtersLinear(setup) ? 0 : setup.seamless ? 1 : 2;
     const MipChain mip = mipmapped(setup.kind) ? setup.mip : MipChain{1, 0, 0, 0.0f, 0.0f};
     VkSampler& sampler = samplers_[{k, mip}];
     if (sampler) return sampler;

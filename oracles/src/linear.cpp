@@ -56,8 +56,9 @@ Quad fetchQuad(Face f, int i0, int j0, int size, bool seamless, TexelValue value
 // fetchQuad, remembered per thread for every quad of faces up to kCachedSize (i0, j0 in
 // [-1, size - 1], where a lookup's own face puts them), for the last few cubes asked for: the
 // seamless neighbours and the texel values are the same for every sample of a cube. Other quads
-// are fetched each time.
-constexpr int kCachedSize = 64, kCachedCubes = 4;
+// are fetched each time. A mip chain's judge asks for every level of its chain, seamless and
+// not (7 levels of 64 .. 1, twice: 14 cubes, 5 MiB), so as many are kept.
+constexpr int kCachedSize = 64, kCachedCubes = 16;
 Quad quadAt(Face f, int i0, int j0, int size, bool seamless, TexelValue value) {
   struct Cube {
     int size = 0;
@@ -287,26 +288,35 @@ std::optional<LinearVerdict> quickJudgeUniform(const glm::vec3& r, int size, boo
   return verdictFrom(*t, *t - strict, *t + strict, *t - spec, *t + spec, got);
 }
 
-std::optional<LinearVerdict> quickJudgeQuad(const glm::vec3& r, int size, bool seamless,
-                                            TexelValue value, const glm::vec4& got,
-                                            const Tiers<LinearPrecision>& tiers) {
+std::optional<LinearBoxes> quickAcceptLinear(const glm::vec3& r, int size, bool seamless,
+                                             TexelValue value,
+                                             const Tiers<LinearPrecision>& tiers) {
   const std::optional<OnFace> at = onClearFace(r, size, tiers);
   if (!at) return std::nullopt;
   const auto [f, u, v, i0, j0] = *at;
   const Quad q = quadAt(f, i0, j0, size, seamless, value);
-  glm::dvec4 box[2][2];  // [tier][lo, hi], as acceptLinear builds them from this one quad
+  LinearBoxes b;  // as acceptLinear builds them from this one quad
   for (int k = 0; k < 2; ++k) {
     const LinearPrecision& p = k == 0 ? tiers.strict : tiers.spec;
     const double e = p.coordError * size;
     if (!withinQuad(u, v, e, i0, j0)) return std::nullopt;
-    box[k][0] = glm::dvec4(INFINITY), box[k][1] = glm::dvec4(-INFINITY);
+    b.lo[k] = glm::dvec4(INFINITY), b.hi[k] = glm::dvec4(-INFINITY);
     double largest = 0.0;
-    foldQuad(q, weightBox(u, v, i0, j0, e, p), p.cornerAverage, box[k][0], box[k][1], largest);
+    foldQuad(q, weightBox(u, v, i0, j0, e, p), p.cornerAverage, b.lo[k], b.hi[k], largest);
     const double slack = p.valueUlps * ulpF32(largest);
-    box[k][0] -= slack;
-    box[k][1] += slack;
+    b.lo[k] -= slack;
+    b.hi[k] += slack;
   }
-  return verdictFrom(blend(q, u - i0, v - j0), box[0][0], box[0][1], box[1][0], box[1][1], got);
+  b.exact = blend(q, u - i0, v - j0);
+  return b;
+}
+
+std::optional<LinearVerdict> quickJudgeQuad(const glm::vec3& r, int size, bool seamless,
+                                            TexelValue value, const glm::vec4& got,
+                                            const Tiers<LinearPrecision>& tiers) {
+  const std::optional<LinearBoxes> b = quickAcceptLinear(r, size, seamless, value, tiers);
+  if (!b) return std::nullopt;
+  return verdictFrom(b->exact, b->lo[0], b->hi[0], b->lo[1], b->hi[1], got);
 }
 
 std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,

@@ -1,5 +1,6 @@
 // The mip probe's cases: where a mipmapped cube's level is chosen (lod.hpp). Each is a
 // deterministic list; a sweep approaches a level switch or a clamp geometrically.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -86,6 +87,28 @@ CaseInputs hugeLods() {
        {0x1p31f, 3e9f, 1e20f, 1e30f, 3.4e38f, std::numeric_limits<float>::infinity()})
     for (uint64_t j = 0; j < 64; ++j)
       b.add(vec(randomUnit(j + 600), lambda), glm::vec4(0.0f), glm::vec4(0.0f));
+  return b.done();
+}
+
+// Directions within 1.5 texels of a face edge (a quarter of them of a corner too) of the level
+// lambda selects, where LINEAR's taps cross the edge, for lambda -1 .. 7.
+CaseInputs edgeLods(uint64_t seed, size_t n = 8192) {
+  Builder b(3);
+  for (size_t k = 0; k < n; ++k) {
+    const uint64_t r = seed + 8 * k;
+    const double lambda = -1.0 + 8.0 * uniform(r);
+    const int level = std::clamp(int(std::floor(lambda + 0.5)), 0, kLevels - 1);
+    const double texel = 2.0 / std::max(1, kSize >> level);  // one texel in [-1, 1]
+    auto nearEdge = [&](uint64_t u) {
+      return (uniform(u) < 0.5 ? -1.0 : 1.0) * (1.0 - 1.5 * texel * uniform(u + 1));
+    };
+    const int a = int(uniform(r + 1) * 3), c = (a + 1) % 3, e = (a + 2) % 3;
+    glm::dvec3 d(0.0);
+    d[a] = uniform(r + 2) < 0.5 ? -1.0 : 1.0;
+    d[c] = nearEdge(r + 3);
+    d[e] = uniform(r + 5) < 0.25 ? nearEdge(r + 6) : 2.0 * uniform(r + 7) - 1.0;
+    b.add(vec(d, float(lambda)), glm::vec4(0.0f), glm::vec4(0.0f));
+  }
   return b.done();
 }
 
@@ -219,11 +242,15 @@ MipChain biased(MipChain m, float bias) {
   m.bias = bias;
   return m;
 }
+MipChain bilinear(MipChain m) {  // LINEAR within each level
+  m.bilinear = true;
+  return m;
+}
 
 CaseSpec mipCase(std::string name, Method method, std::string what, MipChain mip,
                  std::function<CaseInputs()> inputs, std::string distanceUnit = "",
-                 int size = kSize) {
-  ProbeSetup setup{ProbeKind::Mip, Stage::Fragment, size, true, method};
+                 int size = kSize, bool seamless = true) {
+  ProbeSetup setup{ProbeKind::Mip, Stage::Fragment, size, seamless, method};
   setup.mip = mip;
   return explicitCase(std::move(name), setup, std::move(what), std::move(inputs),
                       std::move(distanceUnit));
@@ -292,6 +319,26 @@ std::vector<CaseSpec> mipCases() {
           "mip/implicit-face-edges", Method::Builtin,
           "texture(): 2 x 2 quads straddling a face edge, each pixel's own face judged", large,
           [] { return implicitQuads(true); }, "", kQuadSize),
+      mipCase("lod/bilinear-random", L,
+              "LINEAR within a level, NEAREST between (LINEAR_MIPMAP_NEAREST), textureLod -2 .. 9",
+              bilinear(nearest), [] { return randomLods(78000, -2.0, 9.0); }),
+      mipCase("lod/trilinear-random", L,
+              "LINEAR within and between levels (LINEAR_MIPMAP_LINEAR), textureLod -2 .. 9",
+              bilinear(linear), [] { return randomLods(79000, -2.0, 9.0); }),
+      mipCase("lod/trilinear-face-edges", L,
+              "trilinear within 1.5 texels of an edge or corner of the level lambda selects: "
+              "seamless taps from the adjacent faces on both levels",
+              bilinear(linear), [] { return edgeLods(83000); }),
+      mipCase(
+          "lod/trilinear-non-seamless", L,
+          "the same without seamless filtering: each level's taps clamped to their own face",
+          bilinear(linear), [] { return edgeLods(83000); }, "", kSize, false),
+      mipCase("grad/trilinear-random", G, "textureGrad, random gradients, LINEAR_MIPMAP_LINEAR",
+              bilinear(linear), [] { return randomGrads(84000); }),
+      mipCase(
+          "mip/implicit-trilinear", Method::Builtin,
+          "texture() on quads within one face, LINEAR_MIPMAP_LINEAR", bilinear(large),
+          [] { return implicitQuads(false); }, "", kQuadSize),
       mipCase(
           "bias/shader-implicit", B,
           "texture(cube, P, bias): quads on one face, each pixel's bias -2 .. 2, LINEAR", large,

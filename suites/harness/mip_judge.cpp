@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
+#include "envmap/linear.hpp"
 #include "probe_judges.hpp"
 
 namespace envmap {
@@ -43,14 +45,32 @@ struct TierCheck {
   bool faceOk = true;     // the blend's face is one the direction may select
 };
 
+// Whether level coordinate d is one the acceptance allows (LINEAR: any d' in the window;
+// NEAREST: a whole level of the level set), and how many levels outside it is.
+void checkLevel(float d, const MipAcceptance& acc, const MipSampler& s, TierCheck& c) {
+  const double lo = s.linear ? acc.dLo : acc.levelLo, hi = s.linear ? acc.dHi : acc.levelHi;
+  c.levelOk = std::isfinite(d) && d >= lo && d <= hi && (s.linear || whole(d));
+  c.levelOff = std::isfinite(d) ? std::max({0.0, lo - d, d - hi}) : INFINITY;
+}
+
+// A level coordinate outside the window, named: the base level where lambda selects a smaller
+// one (no mipmapping), one level where LINEAR between levels blends two, or another level.
+Failure levelFailure(float d, const MipAcceptance& spec, const MipSampler& s) {
+  const double lo = s.linear ? spec.dLo : spec.levelLo;
+  if (whole(d) && int(d) == s.base && lo > s.base) return Failure::BaseLevelOnly;
+  return whole(d) && s.linear ? Failure::Unblended : Failure::WrongLevel;
+}
+
+bool onChain(float d, const MipSampler& s) {
+  return std::isfinite(d) && d >= float(s.base) && d <= float(s.top);
+}
+
 TierCheck check(const glm::vec3& dir, const glm::vec4& got, const MipAcceptance& acc,
                 const MipSampler& s, const LookupPrecision& lp) {
   TierCheck c;
   const float d = got.w;
-  const double lo = s.linear ? acc.dLo : acc.levelLo, hi = s.linear ? acc.dHi : acc.levelHi;
-  c.levelOk = std::isfinite(d) && d >= lo && d <= hi && (s.linear || whole(d));
-  c.levelOff = std::isfinite(d) ? std::max({0.0, lo - d, d - hi}) : INFINITY;
-  if (!std::isfinite(d) || d < float(s.base) || d > float(s.top)) return c;
+  checkLevel(d, acc, s, c);
+  if (!onChain(d, s)) return c;
   if (whole(d)) {  // one level's texel
     const auto t = decodeMipTexel(got, s.size);
     c.texelOk = t && acceptLookup(dir, s.levelSize(t->level), lp).contains(t->texel);
@@ -166,16 +186,137 @@ QueryCheck checkQuery(const glm::vec4& got, const MipAcceptance& a, const MipSam
   return c;
 }
 
+// LINEAR within a level: every conformant bilinear blend of level d's texel ids (acceptLinear
+// at that level's size), or, between two levels, both levels' boxes blended by delta: the same
+// coordinate in both, up to each box's own precision. One box per tier.
+struct FilteredBox {
+  bool defined = false;
+  glm::dvec3 lo{0.0}, hi{0.0}, exact{0.0};
+  bool contains(const glm::vec4& g) const {
+    return defined && g.x >= lo.x && g.x <= hi.x && g.y >= lo.y && g.y <= hi.y && g.z >= lo.z &&
+           g.z <= hi.z;
+  }
+};
+struct FilteredBoxes {
+  FilteredBox strict, spec;
+};
+
+// The level coordinate a bilinear readback names: its alpha, the four taps' level blended by
+// weights that sum to 1 only up to the filter's arithmetic, so within 16 ULPs of a whole level
+// (LinearPrecision's spec tier: 16 ULPs of the largest value blended) it is that level. A real
+// delta that small moves the blend by less than blendSlack.
+float filteredLevel(float a) {
+  const float k = std::round(a);
+  return std::fabs(a - k) <= 16.0 * ulpF32(std::max(1.0f, k)) ? k : a;
+}
+
+// The boxes of one level of the texel-id cube: from its one quad where the footprint lies in
+// one (linear.hpp's quick boxes, the same as acceptLinear's there), else acceptLinear's.
+FilteredBoxes levelBoxes(const glm::vec3& dir, int size, bool seamless,
+                         const Tiers<LinearPrecision>& tiers) {
+  if (const auto q = quickAcceptLinear(dir, size, seamless, texelIdValue, tiers)) {
+    const glm::dvec3 e(q->exact);
+    return {{true, glm::dvec3(q->lo[0]), glm::dvec3(q->hi[0]), e},
+            {true, glm::dvec3(q->lo[1]), glm::dvec3(q->hi[1]), e}};
+  }
+  const LinearAcceptance a = acceptLinear(dir, size, seamless, texelIdValue, tiers.strict);
+  const LinearAcceptance b = acceptLinear(dir, size, seamless, texelIdValue, tiers.spec);
+  return {{a.defined, glm::dvec3(a.lo), glm::dvec3(a.hi), glm::dvec3(a.exact)},
+          {b.defined, glm::dvec3(b.lo), glm::dvec3(b.hi), glm::dvec3(b.exact)}};
+}
+
+FilteredBoxes filteredBoxes(const glm::vec3& dir, float d, const MipSampler& s, bool seamless,
+                            const Tiers<LinearPrecision>& tiers) {
+  const int hiLevel = int(std::floor(d));
+  const double delta = double(d) - hiLevel;
+  FilteredBoxes b = levelBoxes(dir, s.levelSize(hiLevel), seamless, tiers);
+  if (delta == 0.0) return b;
+  const FilteredBoxes c = levelBoxes(dir, s.levelSize(hiLevel + 1), seamless, tiers);
+  const double slack = blendSlack(s.levelSize(hiLevel));
+  for (auto [x, y] : {std::pair{&b.strict, &c.strict}, std::pair{&b.spec, &c.spec}}) {
+    x->defined = x->defined && y->defined;
+    x->lo = (1.0 - delta) * x->lo + delta * y->lo - slack;
+    x->hi = (1.0 - delta) * x->hi + delta * y->hi + slack;
+    x->exact = (1.0 - delta) * x->exact + delta * y->exact;
+  }
+  return b;
+}
+
+// A sample's query, sampler and both tiers' level windows on the face its direction selects;
+// nothing where the spec defines no result.
+struct MipWindows {
+  LodQuery q;
+  MipSampler s;
+  MipAcceptance spec, strict;
+};
+std::optional<MipWindows> windowsOn(const ProbeSetup& setup, const glm::vec4* in,
+                                    const JudgeOptions& opt) {
+  MipWindows w{lodQuery(setup, in), mipSampler(setup), {}, {}};
+  if (!isDefinedDirection(w.q.dir)) return std::nullopt;
+  const Face face = selectFace(w.q.dir);
+  w.spec = acceptFor(setup, in, face, w.s, opt.lod.spec);
+  if (!w.spec.defined) return std::nullopt;
+  w.strict = acceptFor(setup, in, face, w.s, opt.lod.strict);
+  return w;
+}
+
+// A bilinear (or trilinear) readback: its level coordinate as for NEAREST within a level, its
+// channels in the box; failures named as the linear probe names them (unfiltered, seams off).
+SampleVerdict judgeMipFiltered(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                               const JudgeOptions& opt) {
+  const std::optional<MipWindows> w = windowsOn(setup, in, opt);
+  if (!w) return {Verdict::Undefined, 0.0, 0.0};
+  const auto& [q, s, spec, strict] = *w;
+  const glm::vec4& got = out[0];
+  const float d = filteredLevel(got.w);
+  TierCheck p, t;
+  checkLevel(d, spec, s, p);
+  checkLevel(d, strict, s, t);
+  FilteredBoxes boxes;
+  if (onChain(d, s)) boxes = filteredBoxes(q.dir, d, s, setup.seamless, opt.linear);
+  const FilteredBox &bp = boxes.spec, &bt = boxes.strict;
+  const bool inP = bp.contains(got), inT = bt.contains(got);
+  const glm::dvec3 g(got);
+  const bool exact = exactLevel(d, strict, s) && bt.defined && got.x == float(bt.exact.x) &&
+                     got.y == float(bt.exact.y) && got.z == float(bt.exact.z);
+  SampleVerdict v{classify(exact, t.levelOk && inT, p.levelOk && inP), 0.0, 0.0};
+  // The channels' bound units: each one's distance from the exact blend over the spec box's
+  // room on that side, as the linear judge counts them.
+  double texelUnits = bp.defined ? 0.0 : INFINITY;
+  for (int k = 0; k < 3 && bp.defined; ++k) {
+    const double e = bt.exact[k], room = g[k] > e ? bp.hi[k] - e : e - bp.lo[k];
+    const double off = std::fabs(g[k] - e);
+    texelUnits = std::max(texelUnits, off == 0.0 ? 0.0 : room > 0.0 ? off / room : INFINITY);
+  }
+  if (!std::isfinite(g.x + g.y + g.z)) texelUnits = INFINITY;
+  v.boundUnits = std::max(levelUnits(d, spec, s, p.levelOff), texelUnits);
+  v.texels = bt.defined ? std::max(std::fabs(g.y - bt.exact.y), std::fabs(g.z - bt.exact.z)) : 0.0;
+  if (v.verdict != Verdict::Fail) return v;
+  if (!std::isfinite(g.x + g.y + g.z) || !std::isfinite(d)) {
+    v.failure = Failure::NanInf;
+  } else if (!p.levelOk) {
+    v.failure = levelFailure(d, spec, s);
+    v.measure = p.levelOff;
+  } else if (whole(d) && decodeMipTexel(got, s.size)) {
+    v.failure = Failure::Unfiltered;  // one texel's id where LINEAR blends four
+    v.measure = v.texels;
+  } else if (setup.seamless && filteredBoxes(q.dir, d, s, false, opt.linear).spec.contains(got)) {
+    v.failure = Failure::SeamsOff;
+    v.measure = v.boundUnits;
+  } else {
+    v.failure = Failure::BeyondBound;
+    v.measure = v.boundUnits;
+  }
+  if (!std::isfinite(v.measure)) v.measure = 0.0;
+  return v;
+}
+
 SampleVerdict judgeQueryLod(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                             const JudgeOptions& opt) {
-  const LodQuery q = lodQuery(setup, in);
-  const MipSampler s = mipSampler(setup);
+  const std::optional<MipWindows> w = windowsOn(setup, in, opt);
+  if (!w) return {Verdict::Undefined, 0.0, 0.0};
+  const auto& [q, s, spec, strict] = *w;
   const glm::vec4& got = out[0];
-  if (!isDefinedDirection(q.dir)) return {Verdict::Undefined, 0.0, 0.0};
-  const Face face = selectFace(q.dir);
-  const MipAcceptance spec = acceptFor(setup, in, face, s, opt.lod.spec);
-  const MipAcceptance strict = acceptFor(setup, in, face, s, opt.lod.strict);
-  if (!spec.defined) return {Verdict::Undefined, 0.0, 0.0};
   const QueryCheck p = checkQuery(got, spec, s), t = checkQuery(got, strict, s);
   const double exactX =
       s.linear ? double(float(strict.exactD - s.base)) : double(strict.exactLevel - s.base);
@@ -223,6 +364,7 @@ LodQuery lodQuery(const ProbeSetup& setup, const glm::vec4* in) {
 SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                        const JudgeOptions& opt) {
   if (setup.method == Method::QueryLod) return judgeQueryLod(setup, in, out, opt);
+  if (setup.mip.bilinear) return judgeMipFiltered(setup, in, out, opt);
   const LodQuery q = lodQuery(setup, in);
   const MipSampler s = mipSampler(setup);
   const glm::vec4& got = out[0];
@@ -251,11 +393,8 @@ SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::
       !std::isfinite(d)) {
     v.failure = Failure::NanInf;
   } else if (!p.levelOk) {
-    const double lo = s.linear ? spec.dLo : spec.levelLo;
+    v.failure = levelFailure(d, spec, s);
     v.measure = p.levelOff;
-    v.failure = single && int(d) == s.base && lo > s.base ? Failure::BaseLevelOnly
-                : single && s.linear                      ? Failure::Unblended
-                                                          : Failure::WrongLevel;
   } else if (single && !texel) {
     v.failure = Failure::NotATexel;
   } else if (!p.faceOk) {
@@ -279,7 +418,8 @@ SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::
 
 std::optional<SampleVerdict> quickMip(const ProbeSetup& setup, const glm::vec4* in,
                                       const glm::vec4* out, const JudgeOptions& opt) {
-  if (setup.method == Method::QueryLod) return std::nullopt;  // two numbers: the full verdict
+  // textureQueryLod's two numbers, and bilinear levels: the full verdict.
+  if (setup.method == Method::QueryLod || setup.mip.bilinear) return std::nullopt;
   const glm::vec3 dir = xyz(in[0]);
   const glm::vec4& got = out[0];
   if (!isDefinedDirection(dir)) return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
@@ -341,19 +481,35 @@ std::string describeMip(const ProbeSetup& setup, const glm::vec4* in, const glm:
     ref = fmt::format(" exact d'={:.6g}, level {} texel {}(i {}, j {})", strict.exactD, level,
                       faceName(t.face), t.i, t.j);
   }
+  std::string boxes;
+  if (setup.mip.bilinear && onChain(filteredLevel(got.w), s)) {
+    const FilteredBoxes both =
+        filteredBoxes(q.dir, filteredLevel(got.w), s, setup.seamless, opt.linear);
+    auto box = [&](const FilteredBox& b) {
+      return b.defined ? fmt::format("({:.7g}, {:.7g}, {:.7g}) .. ({:.7g}, {:.7g}, {:.7g})", b.lo.x,
+                                     b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z)
+                       : std::string("undefined");
+    };
+    boxes =
+        fmt::format(" {} blend at d: strict {} spec {}",
+                    setup.seamless ? "seamless" : "non-seamless", box(both.strict), box(both.spec));
+  }
+  const char* filters[2][2] = {{"nearest-mipmap-nearest", "nearest-mipmap-linear"},
+                               {"linear-mipmap-nearest", "linear-mipmap-linear"}};
   return fmt::format(
       "mip {} levels {}..{} of {}x{} {} dir=({}, {}, {}) {} on {} got=(face {}, i {}, j {}, d "
       "{}){} "
-      "strict=[{}] spec=[{}]",
-      s.linear ? "nearest-mipmap-linear" : "nearest-mipmap-nearest", s.base, s.top, s.size, s.size,
+      "strict=[{}] spec=[{}]{}",
+      filters[setup.mip.bilinear][s.linear], s.base, s.top, s.size, s.size,
       methodName(setup.method), q.dir.x, q.dir.y, q.dir.z, by, faceName(face), got.x, got.y, got.z,
-      got.w, ref, levels(strict, s.linear), levels(spec, s.linear));
+      got.w, ref, levels(strict, s.linear), levels(spec, s.linear), boxes);
 }
 
 double viewerMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                  const JudgeOptions&) {
   const glm::vec3 dir = xyz(in[0]);
-  if (!isDefinedDirection(dir) || setup.method == Method::QueryLod) return NAN;  // no texel
+  if (!isDefinedDirection(dir) || setup.method == Method::QueryLod || setup.mip.bilinear)
+    return NAN;                      // no one texel
   if (!whole(out[0].w)) return NAN;  // a blend of two levels: no one texel to score
   const auto t = decodeMipTexel(out[0], setup.faceSize);
   if (!t) return 180.0;

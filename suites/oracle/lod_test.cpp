@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "envmap/linear.hpp"
 #include "envmap/lod.hpp"
 #include "harness/mip_judge.hpp"
 
@@ -226,6 +227,45 @@ TEST_F(MipJudge, QueryLodReportsTheLevelAccessedAndTheUnclampedLambda) {
   EXPECT_NE(query(2.0f, 2.25f).verdict, Verdict::Fail);
   EXPECT_EQ(query(2.25f, 2.25f).failure, Failure::WrongLevel);
   EXPECT_EQ(query(NAN, 2.25f).failure, Failure::NanInf);
+}
+
+// LINEAR within a level: the readback is each level's bilinear blend of its texel ids (the
+// same coordinate on both levels), alpha the level coordinate.
+TEST_F(MipJudge, BilinearLevelsNeedEachLevelsBlendAndSeamlessEdges) {
+  setup.mip = {7, 0, 1000, -1000.0f, 1000.0f, true, 0.0f, true};
+  auto blendAt = [&](const glm::vec3& dir, int level, bool seamless) {
+    return acceptLinear(dir, std::max(1, 64 >> level), seamless, texelIdValue,
+                        LinearPrecision::strict())
+        .exact;
+  };
+  const glm::vec3 dir(in[0]);  // lambda 2.25: levels 2 and 3, delta 1/4
+  const glm::dvec4 b2 = blendAt(dir, 2, true), b3 = blendAt(dir, 3, true);
+  const glm::dvec4 tri = 0.75 * b2 + 0.25 * b3;
+  EXPECT_NE(judge(glm::vec4(float(tri.x), float(tri.y), float(tri.z), 2.25f)).verdict,
+            Verdict::Fail);
+  // NEAREST within the levels (each level's texel id, blended): not filtered.
+  const glm::vec4 ids = 0.75f * texelAt(2) + 0.25f * texelAt(3);
+  EXPECT_EQ(judge(ids).verdict, Verdict::Fail);
+  // Level 3's blend taken one texel over (another coordinate on the coarser level).
+  const glm::dvec4 off = 0.75 * b2 + 0.25 * (b3 + glm::dvec4(0.0, 1.0, 0.0, 0.0));
+  EXPECT_EQ(judge(glm::vec4(float(off.x), float(off.y), float(off.z), 2.25f)).failure,
+            Failure::BeyondBound);
+  // One texel where a single level blends four: unfiltered.
+  setup.mip.linear = false;
+  in[0].w = 2.0f;
+  EXPECT_EQ(judge(texelAt(2)).failure, Failure::Unfiltered);
+  // At an edge of level 2 (16 x 16): the taps across it come from the adjacent face.
+  in[0] = glm::vec4(0.99f, -0.2f, 1.0f, 2.0f);  // +Z, a footprint that crosses to +X
+  const glm::dvec4 clamped = blendAt(glm::vec3(in[0]), 2, false);
+  const glm::dvec4 seam = blendAt(glm::vec3(in[0]), 2, true);
+  ASSERT_GT(std::fabs(seam.x - clamped.x), 0.01);
+  EXPECT_NE(judge(glm::vec4(float(seam.x), float(seam.y), float(seam.z), 2.0f)).verdict,
+            Verdict::Fail);
+  EXPECT_EQ(judge(glm::vec4(float(clamped.x), float(clamped.y), float(clamped.z), 2.0f)).failure,
+            Failure::SeamsOff);
+  setup.seamless = false;  // and the other way round without seamless filtering
+  EXPECT_NE(judge(glm::vec4(float(clamped.x), float(clamped.y), float(clamped.z), 2.0f)).verdict,
+            Verdict::Fail);
 }
 
 }  // namespace

@@ -171,13 +171,20 @@ TEST(Outputs, AVariantRunsUnderItsOwnSettingsInItsOwnProcess) {
   ASSERT_EQ(list.status, 0) << list.err;
   const std::vector<std::string> names = linesOf(list.out);
   ASSERT_FALSE(names.empty());
-  for (const std::string& n : names) {
-    EXPECT_EQ(n.rfind("vulkan.lavapipe+brilinear.", 0), 0u) << n;
-    const std::string item = n.substr(strlen("vulkan.lavapipe+brilinear."));
-    EXPECT_TRUE(item.rfind("lod.", 0) == 0 || item.rfind("grad.", 0) == 0 ||
-                item.rfind("mip.", 0) == 0 || item.rfind("methods.mip.", 0) == 0)
-        << n;
+  // Its items are exactly lavapipe's items of the mipmapped cube (its scope in
+  // drivers/src/driver.cpp's driverVariants()), under its own name.
+  const test::CliRun lavapipe = runCli("run --driver vulkan/lavapipe --list");
+  ASSERT_EQ(lavapipe.status, 0) << lavapipe.err;
+  const std::vector<std::string> prefixes = {"lod.",  "grad.",      "mip.",
+                                             "bias.", "query-lod.", "methods.mip."};
+  std::vector<std::string> expected;
+  for (const std::string& n : linesOf(lavapipe.out)) {
+    const std::string item = n.substr(strlen("vulkan.lavapipe."));
+    if (std::any_of(prefixes.begin(), prefixes.end(),
+                    [&](const std::string& p) { return item.rfind(p, 0) == 0; }))
+      expected.push_back("vulkan.lavapipe+brilinear." + item);
   }
+  EXPECT_EQ(names, expected);
   // brilinear blends two levels only near the middle: out of spec where plain lavapipe passes.
   const fs::path dir = test::freshDir("outputs_variant");
   const std::string run =

@@ -121,6 +121,7 @@ constexpr int kMaxInputVec4s = 3;  // the most any probe reads per sample (mip)
 int outputVec4s(ProbeKind k);
 bool samplesCube(ProbeKind k);    // every probe but reflect and refract
 bool filtersLinear(ProbeKind k);  // linear, linear-corners
+
 bool mipmapped(ProbeKind k);      // mip
 // The face size the probe's cube map uses: faces is always 1x1, linear-corners 2x2, the others
 // `requested`.
@@ -158,13 +159,15 @@ std::span<const uint8_t> texelBytes(const std::vector<float>& rgba32f, TexelForm
 // TEXTURE_BASE_LEVEL and TEXTURE_MAX_LEVEL; Vulkan's view baseMipLevel and levelCount); lambda
 // is clamped to [minLod, maxLod] (GL's TEXTURE_MIN_LOD and TEXTURE_MAX_LOD; Vulkan's sampler
 // minLod and maxLod) after the bias is added (GL's TEXTURE_LOD_BIAS, Vulkan's mipLodBias, plus
-// the shader's). Within a level NEAREST; between levels NEAREST or LINEAR.
+// the shader's). Within a level NEAREST or LINEAR; between levels NEAREST or LINEAR.
 struct MipChain {
   int levels = 1;
   int base = 0, max = 1000;
   float minLod = -1000.0f, maxLod = 1000.0f;
   bool linear = false;  // NEAREST_MIPMAP_LINEAR (VK_SAMPLER_MIPMAP_MODE_LINEAR), else _NEAREST
   float bias = 0.0f;    // the sampler's LOD bias
+  bool bilinear = false;  // LINEAR within each level (LINEAR_MIPMAP_*; Vulkan's min and mag
+                          // filter LINEAR), seamless as ProbeSetup says; else NEAREST
   auto operator<=>(const MipChain&) const = default;
   int top() const { return std::min(max, levels - 1); }  // the last level the sampler sees
 };
@@ -184,6 +187,9 @@ struct ProbeSetup {
   MipChain mip{};  // mip only
   bool operator==(const ProbeSetup&) const = default;
 };
+// Whether the sampler filters LINEAR within a level: the linear kinds, and a mip chain's
+// bilinear levels (GL's TEXTURE_CUBE_MAP_SEAMLESS and Vulkan's non-seamless flag then apply).
+bool filtersLinear(const ProbeSetup& setup);
 
 // A cube map's six faces, layer order +X -X +Y -Y +Z -Z, row j = 0 first, column i.
 struct CubeImage {

@@ -73,6 +73,16 @@ LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValu
 std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,
                                               const Tiers<LinearPrecision>& tiers = {});
 
+// acceptLinear's exact blend and boxes of both tiers where the direction lies clearly on one
+// face and every tier's footprint inside one quad of it (an outer one too, seamless or not),
+// computed once from that quad; nothing elsewhere. [0] strict, [1] spec.
+struct LinearBoxes {
+  glm::dvec4 exact{0.0};
+  glm::dvec4 lo[2], hi[2];
+};
+std::optional<LinearBoxes> quickAcceptLinear(const glm::vec3& r, int size, bool seamless,
+                                             TexelValue value,
+                                             const Tiers<LinearPrecision>& tiers = {});
 // judgeLinear's verdict for any cube where the direction lies clearly on one face and every
 // tier's footprint inside one quad of it (an outer one too, seamless or not): the boxes
 // acceptLinear builds from that quad, computed once for both tiers. Nothing elsewhere.
