@@ -183,28 +183,33 @@ CaseInputs gradDegenerate() {
 // dx and dy. Inputs [1] and [2] hold dx and dy for the oracle, their w the pixel's corner a and
 // b, so that the oracle knows the quad's other pixels (one lambda per quad is allowed). Rows come
 // in pairs, so the count is a multiple of two rows, and the reversed order of the repetition check
-// keeps quads. `edges`: every quad straddles a face edge (its corners select two faces); else all
-// four select one face, its major axis ahead of the others by 2% at least.
+// keeps quads. AcrossEdge: every quad straddles a face edge (its corners select two faces);
+// AtCorner: it is centred on a cube corner and its pixels select three faces; OnFace: all four
+// select one face, its major axis ahead of the others by 2% at least.
 // `bias`: each pixel's own shader bias (w of [0]), uniform in [bias.first, bias.second].
 constexpr int kQuadSize = 512;
 constexpr double kLambdaLo = -2.0, kLambdaHi = 6.0;
-CaseInputs implicitQuads(bool edges, std::pair<double, double> bias = {0.0, 0.0}) {
+enum class QuadPlace { OnFace, AcrossEdge, AtCorner };
+CaseInputs implicitQuads(QuadPlace place, std::pair<double, double> bias = {0.0, 0.0}) {
+  const bool edges = place != QuadPlace::OnFace;
   const int kWidth = int(kTargetWidth), kRows = edges ? 4 : 16;
   auto grid = [](double v) { return float(std::round(v * 0x1p20) * 0x1p-20); };
   auto gridded = [&](const glm::dvec3& v) { return glm::vec4(grid(v.x), grid(v.y), grid(v.z), 0); };
   std::vector<glm::vec4> in(size_t(kWidth) * kRows * 3);
-  uint64_t s = edges ? 60000 : 40000;
+  uint64_t s = place == QuadPlace::AtCorner ? 65000 : edges ? 60000 : 40000;
   for (int qy = 0; qy < kRows / 2; ++qy)
     for (int qx = 0; qx < kWidth / 2; ++qx) {
       glm::vec4 corner[4], fx, fy;
       for (bool fits = false; !fits; s += 7) {
         glm::dvec3 d = randomUnit(s);
-        if (edges) {  // a point of a random edge, the quad centred on it
+        if (place == QuadPlace::AcrossEdge) {  // a point of a random edge, the quad centred on it
           const int a = int(uniform(s + 4) * 3), c = (a + 1 + int(uniform(s + 5) * 2)) % 3;
           d[a] = d[a] < 0 ? -1.0 : 1.0, d[c] = d[c] < 0 ? -1.0 : 1.0;
           d[3 - a - c] = 1.8 * uniform(s + 6) - 0.9;
           d = glm::normalize(d);
         }
+        if (place == QuadPlace::AtCorner)  // a random corner, the quad centred on it
+          d = glm::normalize(glm::dvec3(d.x < 0 ? -1 : 1, d.y < 0 ? -1 : 1, d.z < 0 ? -1 : 1));
         const auto [u, v] = tangents(d);
         const double len =
             std::exp2(kLambdaLo + (kLambdaHi - kLambdaLo) * uniform(s + 1)) * 2.0 / kQuadSize;
@@ -225,7 +230,9 @@ CaseInputs implicitQuads(bool edges, std::pair<double, double> bias = {0.0, 0.0}
                   std::min({m.x == major ? 9.0f : major - m.x, m.y == major ? 9.0f : major - m.y,
                             m.z == major ? 9.0f : major - m.z}) > 0.02f * major;
         }
-        fits = edges ? faces.size() == 2 : faces.size() == 1 && clear;
+        fits = place == QuadPlace::AtCorner     ? faces.size() == 3
+               : place == QuadPlace::AcrossEdge ? faces.size() == 2
+                                                : faces.size() == 1 && clear;
       }
       for (int k = 0; k < 4; ++k) {
         const size_t px = size_t(2 * qy + (k >> 1)) * kWidth + size_t(2 * qx + (k & 1));
@@ -314,11 +321,15 @@ std::vector<CaseSpec> mipCases() {
       mipCase(
           "mip/implicit-quads", Method::Builtin,
           "texture(): 2 x 2 quads of exact planar directions on one face (rho 2^-2 .. 2^6)", large,
-          [] { return implicitQuads(false); }, "", kQuadSize),
+          [] { return implicitQuads(QuadPlace::OnFace); }, "", kQuadSize),
       mipCase(
           "mip/implicit-face-edges", Method::Builtin,
           "texture(): 2 x 2 quads straddling a face edge, each pixel's own face judged", large,
-          [] { return implicitQuads(true); }, "", kQuadSize),
+          [] { return implicitQuads(QuadPlace::AcrossEdge); }, "", kQuadSize),
+      mipCase(
+          "mip/implicit-corners", Method::Builtin,
+          "texture(): 2 x 2 quads centred on a cube corner, their pixels on three faces", large,
+          [] { return implicitQuads(QuadPlace::AtCorner); }, "", kQuadSize),
       mipCase("lod/bilinear-random", L,
               "LINEAR within a level, NEAREST between (LINEAR_MIPMAP_NEAREST), textureLod -2 .. 9",
               bilinear(nearest), [] { return randomLods(78000, -2.0, 9.0); }),
@@ -338,19 +349,19 @@ std::vector<CaseSpec> mipCases() {
       mipCase(
           "mip/implicit-trilinear", Method::Builtin,
           "texture() on quads within one face, LINEAR_MIPMAP_LINEAR", bilinear(large),
-          [] { return implicitQuads(false); }, "", kQuadSize),
+          [] { return implicitQuads(QuadPlace::OnFace); }, "", kQuadSize),
       mipCase(
           "bias/shader-implicit", B,
           "texture(cube, P, bias): quads on one face, each pixel's bias -2 .. 2, LINEAR", large,
           [] {
-            return implicitQuads(false, {-2.0, 2.0});
+            return implicitQuads(QuadPlace::OnFace, {-2.0, 2.0});
           },
           "", kQuadSize),
       mipCase(
           "bias/shader-face-edges", B,
           "texture(cube, P, bias): quads straddling a face edge, bias -2 .. 2", large,
           [] {
-            return implicitQuads(true, {-2.0, 2.0});
+            return implicitQuads(QuadPlace::AcrossEdge, {-2.0, 2.0});
           },
           "", kQuadSize),
       mipCase(
@@ -358,7 +369,7 @@ std::vector<CaseSpec> mipCases() {
           "texture(cube, P, bias -3 .. 1) with a sampler LOD bias of 1: the two add",
           biased(large, 1.0f),
           [] {
-            return implicitQuads(false, {-3.0, 1.0});
+            return implicitQuads(QuadPlace::OnFace, {-3.0, 1.0});
           },
           "", kQuadSize),
       mipCase("bias/sampler-lod", L, "textureLod with a sampler LOD bias of 1.5, LINEAR",
@@ -371,18 +382,18 @@ std::vector<CaseSpec> mipCases() {
       mipCase(
           "query-lod/implicit-quads", Q,
           "textureQueryLod of quads on one face: the level accessed and lambda', LINEAR", large,
-          [] { return implicitQuads(false); }, "", kQuadSize),
+          [] { return implicitQuads(QuadPlace::OnFace); }, "", kQuadSize),
       mipCase(
           "query-lod/nearest", Q, "textureQueryLod, NEAREST between levels: x a whole level",
-          largeNearest, [] { return implicitQuads(false); }, "", kQuadSize),
+          largeNearest, [] { return implicitQuads(QuadPlace::OnFace); }, "", kQuadSize),
       mipCase(
           "query-lod/face-edges", Q, "textureQueryLod of quads straddling a face edge", large,
-          [] { return implicitQuads(true); }, "", kQuadSize),
+          [] { return implicitQuads(QuadPlace::AcrossEdge); }, "", kQuadSize),
       mipCase(
           "query-lod/bias-and-clamps", Q,
           "textureQueryLod, levels 1 .. 6, sampler bias 1, LOD clamps 0.5 .. 4: x clamped and "
           "relative to the base, y not clamped",
-          queryWindow, [] { return implicitQuads(false); }, "", kQuadSize),
+          queryWindow, [] { return implicitQuads(QuadPlace::OnFace); }, "", kQuadSize),
   };
 }
 
