@@ -74,8 +74,12 @@ void runProbe(const Options& opt) {
     for (size_t c = 0; c < rows[s].values.size(); ++c)
       csv += fmt::format("{}{}", c ? "," : "", rows[s].values[c]);
     const glm::vec4& o = out[s * per];
-    if (rawReadback(kind)) {  // the blend itself
-      csv += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g}\n", o.x, o.y, o.z, o.w);
+    if (rawReadback(kind)) {  // the blend itself, or the taps gathered
+      for (int k = 0; k < per; ++k) {
+        const glm::vec4& v = out[s * per + k];
+        csv += fmt::format(",{:.9g},{:.9g},{:.9g},{:.9g}", v.x, v.y, v.z, v.w);
+      }
+      csv += "\n";
       continue;
     }
     if (kind != ProbeKind::Lookup && kind != ProbeKind::Faces)

@@ -35,12 +35,14 @@ void appendInputs(ProbeKind kind, const float* v, std::vector<glm::vec4>& in) {
 }
 
 bool rawReadback(ProbeKind kind) {
-  return filtersLinear(kind) || mipmapped(kind);
+  return filtersLinear(kind) || mipmapped(kind) || kind == ProbeKind::Gather;
 }
 
 std::string probeCsvHeader(ProbeKind kind) {
   const int columns = inputColumns(kind);
   if (mipmapped(kind)) return "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz,r,g,b,a";
+  // gather: the four taps of the method's first component, then of its second (probe.hpp).
+  if (kind == ProbeKind::Gather) return "x,y,z,a0,a1,a2,a3,b0,b1,b2,b3";
   std::string h = columns == 3 ? "x,y,z" : "ix,iy,iz,nx,ny,nz";
   if (columns == 7) h += ",eta";
   if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";
@@ -101,7 +103,8 @@ Readbacks readReadbacks(std::istream& text, const std::string& source, const Pro
     appendInputs(kind, v.data(), r.in);
     size_t k = inputs;
     if (rawReadback(kind)) {
-      r.out.emplace_back(number(k), number(k + 1), number(k + 2), number(k + 3));
+      for (int o = 0; o < outputVec4s(kind); ++o, k += 4)
+        r.out.emplace_back(number(k), number(k + 1), number(k + 2), number(k + 3));
     } else {
       if (!samplesCube(kind) || inputVec4s(kind) == 2) {  // the vector came back
         r.out.emplace_back(number(k), number(k + 1), number(k + 2), 0.0f);

@@ -3,6 +3,7 @@ add_library(envmap_oracles STATIC
   src/batch.cpp
   src/cube.cpp
   src/linear.cpp
+  src/gather.cpp
   src/lod.cpp
   src/materials.cpp
   src/parameterization.cpp

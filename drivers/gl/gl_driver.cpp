@@ -166,7 +166,7 @@ class GlDriver final : public Driver, private GlFunctions {
     if (setup.stage == Stage::Fragment) ensureTargets(chunkSamples);
     // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise. ES has
     // no such state: its cube maps are always seamless (ES 3.2 §8.13.1).
-    if (!es_ && setup.seamless && filtersLinear(setup))
+    if (!es_ && setup.seamless && (filtersLinear(setup) || setup.kind == ProbeKind::Gather))
       glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     else if (!es_)
       glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);

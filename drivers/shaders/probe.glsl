@@ -128,6 +128,14 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
   o1 = vec4(0.0);
 #if defined(PROBE_LOOKUP) || defined(PROBE_FACES)
   o0 = lookup(inputs[s].xyz);
+#elif defined(PROBE_GATHER)
+#if defined(METHOD_BLUE_ALPHA)
+  o0 = textureGather(envmap, inputs[s].xyz, 2);
+  o1 = textureGather(envmap, inputs[s].xyz, 3);
+#else
+  o0 = textureGather(envmap, inputs[s].xyz);  // component 0
+  o1 = textureGather(envmap, inputs[s].xyz, 1);
+#endif
 #elif defined(PROBE_MIP)
   vec4 p = inputs[3u * s];
 #if defined(METHOD_LOD)

@@ -120,6 +120,9 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
                        setup.method == Method::QueryLod ? "textureQueryLod"
                        : setup.method == Method::Bias   ? "texture() with a bias"
                                                         : "texture()");
+  if (setup.kind == ProbeKind::Gather && setup.faceSize > kGatherMaxSize)
+    return fmt::format("the gather cube's packed ids are exact for faces up to {}, not {}",
+                       kGatherMaxSize, setup.faceSize);
   if (mipmapped(setup.kind)) {
     const MipChain& m = setup.mip;
     if (m.levels < 1 || m.levels > fullChain(setup.faceSize) || m.base < 0 || m.base > m.top())
@@ -149,13 +152,14 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "PROBE_REFLECT",        "PROBE_REFRACT",
       "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT",
       "PROBE_LOOKUP",  // linear, linear-corners: the same sample; the sampler filters
-      "PROBE_LOOKUP",         "PROBE_MIP"};
+      "PROBE_LOOKUP",         "PROBE_MIP",
+      "PROBE_GATHER"};
   static constexpr const char* kMethods[kMethodCount] = {
       "METHOD_BUILTIN",         "METHOD_EXPLICIT",   "METHOD_SEED",       "METHOD_EXPLICIT_PRECISE",
       "METHOD_SEED_PRECISE",    "METHOD_HECKBERT",   "METHOD_MEDIUMP",    "METHOD_LOD",
       "METHOD_MANUAL_FACE",     "METHOD_FLOAT16",    "METHOD_SPHERE_MAP", "METHOD_EQUIRECT",
       "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD",       "METHOD_BIAS",
-      "METHOD_QUERY_LOD"};
+      "METHOD_QUERY_LOD",       "METHOD_BLUE_ALPHA"};
   static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
   const bool fragment = setup.stage == Stage::Fragment;
   return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}", version,

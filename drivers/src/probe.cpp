@@ -14,14 +14,14 @@ namespace {
 
 constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
     "lookup",         "faces",  "reflect",        "refract", "envmap-reflect",
-    "envmap-refract", "linear", "linear-corners", "mip"};
+    "envmap-refract", "linear", "linear-corners", "mip",     "gather"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
 constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
     "builtin",         "explicit",   "seed",       "explicit-precise",
     "seed-precise",    "heckbert",   "mediump",    "lod",
     "manual-face",     "float16",    "sphere-map", "equirect",
     "dual-paraboloid", "octahedral", "grad",       "bias",
-    "query-lod"};
+    "query-lod",       "blue-alpha"};
 static_assert(!kMethodNames.back().empty(), "a name for every Method");
 
 constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {"rgba32f", "rgba16f",
@@ -79,6 +79,8 @@ bool methodApplies(ProbeKind k, Method m) {
     case Method::Bias:
     case Method::QueryLod:
       return k == ProbeKind::Mip;
+    case Method::BlueAlpha:
+      return k == ProbeKind::Gather;
     case Method::ManualFace:
     case Method::SphereMap:
     case Method::Equirect:
@@ -141,7 +143,10 @@ std::vector<std::string> methodNames() {
 
 int inputVec4s(ProbeKind k) {
   if (k == ProbeKind::Mip) return 3;
-  return k == ProbeKind::Lookup || k == ProbeKind::Faces || filtersLinear(k) ? 1 : 2;
+  return k == ProbeKind::Lookup || k == ProbeKind::Faces || filtersLinear(k) ||
+                 k == ProbeKind::Gather
+             ? 1
+             : 2;
 }
 bool mipmapped(ProbeKind k) {
   return k == ProbeKind::Mip;
@@ -164,7 +169,9 @@ bool filtersLinear(ProbeKind k) {
   return k == ProbeKind::Linear || k == ProbeKind::LinearCorners;
 }
 int outputVec4s(ProbeKind k) {
-  return k == ProbeKind::EnvmapReflect || k == ProbeKind::EnvmapRefract ? 2 : 1;
+  return k == ProbeKind::EnvmapReflect || k == ProbeKind::EnvmapRefract || k == ProbeKind::Gather
+             ? 2
+             : 1;
 }
 bool samplesCube(ProbeKind k) {
   return k != ProbeKind::Reflect && k != ProbeKind::Refract;
@@ -225,6 +232,13 @@ CubeImage cubeImageFor(ProbeKind k, int faceSize) {
   }
   img.rgba32f.resize(size_t(6) * size * size * 4);
   float* out = img.rgba32f.data();
+  if (k == ProbeKind::Gather) {  // four packed ids
+    for (int f = 0; f < kFaceCount; ++f)
+      for (int j = 0; j < size; ++j)
+        for (int i = 0; i < size; ++i, out += 4)
+          for (int c = 0; c < 4; ++c) out[c] = gatherId({Face(f), i, j}, c, size);
+    return img;
+  }
   if (k != ProbeKind::LinearCorners) {  // texel ids: (face, i, j, 1)
     for (int f = 0; f < kFaceCount; ++f)
       for (int j = 0; j < size; ++j)
@@ -349,6 +363,40 @@ std::optional<Texel> decodeFaceColour(const glm::vec4& v) {
   for (int c = 0; c < 3; ++c)
     if (v[c] != kSeedColours[f][c] / 255.0f) return std::nullopt;  // the others exactly 0
   return Texel{Face(f), 0, 0};
+}
+
+float gatherId(const Texel& t, int component, int size) {
+  const int f = int(t.face), n = size;
+  switch (component) {
+    case 0:
+      return float((f * n + t.j) * n + t.i + 1);
+    case 1:
+      return float((f * n + t.i) * n + t.j + 1);
+    case 2:
+      return float((t.j * n + t.i) * kFaceCount + f + 1);
+    default:
+      return float((t.i * n + t.j) * kFaceCount + f + 1);
+  }
+}
+
+std::optional<Texel> decodeGatherId(float v, int component, int size) {
+  const double total = double(kFaceCount) * size * size;
+  if (!(v >= 1.0f && double(v) <= total && v == std::floor(v))) return std::nullopt;
+  const int64_t k = int64_t(v) - 1, n = size, six = kFaceCount;
+  int64_t f, i, j;
+  if (component == 0)
+    f = k / (n * n), j = k / n % n, i = k % n;
+  else if (component == 1)
+    f = k / (n * n), i = k / n % n, j = k % n;
+  else if (component == 2)
+    f = k % six, i = k / six % n, j = k / six / n;
+  else
+    f = k % six, j = k / six % n, i = k / six / n;
+  return Texel{Face(int(f)), int(i), int(j)};
+}
+
+std::pair<int, int> gatherComponents(Method m) {
+  return m == Method::BlueAlpha ? std::pair{2, 3} : std::pair{0, 1};
 }
 
 std::optional<MipTexel> decodeMipTexel(const glm::vec4& v, int size) {

@@ -193,20 +193,11 @@ LinearAcceptance acceptLinear(const glm::vec3& r, int size, bool seamless, Texel
   acc.lo = glm::dvec4(INFINITY);
   acc.hi = glm::dvec4(-INFINITY);
   double largest = 0.0;
-  const double ma =
-      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
   const double e = p.coordError * size;
-  for (int axis = 0; axis < 3; ++axis) {
-    const float c = axis == 0 ? r.x : axis == 1 ? r.y : r.z;
-    if (std::fabs(double(c)) < ma * (1.0 - p.faceTie)) continue;
-    const Face f = faceOn(axis, std::signbit(c));
-    const FaceCoord st = faceCoord(r, f);
-    const double u = st.s * size - 0.5, v = st.t * size - 0.5;
-    for (int i0 = floorToInt(u - e); i0 <= floorToInt(u + e); ++i0)
-      for (int j0 = floorToInt(v - e); j0 <= floorToInt(v + e); ++j0)
-        foldQuad(quadAt(f, i0, j0, size, seamless, value), weightBox(u, v, i0, j0, e, p),
-                 p.cornerAverage, acc.lo, acc.hi, largest);
-  }
+  forEachReachableQuad(r, size, e, p.faceTie, [&](Face f, double u, double v, int i0, int j0) {
+    foldQuad(quadAt(f, i0, j0, size, seamless, value), weightBox(u, v, i0, j0, e, p),
+             p.cornerAverage, acc.lo, acc.hi, largest);
+  });
   const double slack = p.valueUlps * ulpF32(largest);  // the blend's own float arithmetic
   acc.lo -= slack;
   acc.hi += slack;

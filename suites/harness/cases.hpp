@@ -42,8 +42,10 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples);
 
 // The hard cases alone (hard_cases.cpp).
 std::vector<CaseSpec> hardCases();
-// The mipmapped cube's cases (mip_cases.cpp): lod/, grad/ and mip/.
+// The mipmapped cube's cases (mip_cases.cpp): lod/, grad/, mip/, bias/ and query-lod/.
 std::vector<CaseSpec> mipCases();
+// textureGather's cases (gather_cases.cpp): gather/.
+std::vector<CaseSpec> gatherCases();
 
 // Running the same samples a second time in reverse order: any sample whose bits differ is
 // either nondeterministic (it differs again when run a third time in the original order) or

@@ -2,6 +2,7 @@
 // helpers they share with the case judging in judge.cpp.
 #include "probe_judges.hpp"
 
+#include "gather_judge.hpp"
 #include "mip_judge.hpp"
 
 #include <algorithm>
@@ -398,6 +399,7 @@ constexpr ProbeJudge kByKind[kProbeKindCount] = {
     {judgeLinearSample, describeLinearSample, nullptr, viewerLinear},            // linear
     {judgeLinearSample, describeLinearSample, nullptr, notScored},               // linear-corners
     {judgeMip, describeMip, quickMip, viewerMip},                                // mip
+    {judgeGather, describeGather, quickGather, notScored},                       // gather
 };
 // A lookup of another parameterization than the cube (parameterization.hpp).
 constexpr ProbeJudge kMap = {judgeMap, describeMap, nullptr, viewerMap};

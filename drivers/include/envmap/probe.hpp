@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -31,8 +32,10 @@ enum class ProbeKind : uint8_t {
   LinearCorners,  // LINEAR sample of a 2 x 2 cube whose three texels at each corner are equal
   Mip,            // a mipmapped texel-id cube, the level chosen by the method: the readback names
                   // the level (or the blend of two) and the texel in it
+  Gather,         // textureGather of a cube whose every component holds a packed texel id: the
+                  // readback names the four texels of the 2 x 2 footprint, in the spec's order
 };
-constexpr int kProbeKindCount = 9;
+constexpr int kProbeKindCount = 10;
 
 // The ways a shader author writes an operation (each a shader variant of its probe):
 //   reflect: builtin reflect(); explicit I - 2.0*dot(N,I)*N; seed 2(N.V)N - V with V = -I; and
@@ -47,6 +50,8 @@ constexpr int kProbeKindCount = 9;
 //            emulate cube maps do); sphere-map, equirect, dual-paraboloid, octahedral: another
 //            parameterization of the environment at matched memory (parameterization.hpp),
 //            its formula in the shader and a 2D array sample of its own image.
+//   gather:  builtin, textureGather(cube, P) and textureGather(cube, P, 1) (components 0 and 1);
+//            blue-alpha, components 2 and 3.
 //   mip:     builtin, texture() with the derivatives of each 2 x 2 quad of fragments (the
 //            inputs lay each quad out on a plane: mip_cases.cpp); bias, texture(cube, P, bias)
 //            of such quads; query-lod, textureQueryLod(cube, P) of such quads, its (x, y) the
@@ -73,8 +78,9 @@ enum class Method : uint8_t {
   Grad,
   Bias,
   QueryLod,
+  BlueAlpha,
 };
-constexpr int kMethodCount = 17;
+constexpr int kMethodCount = 18;
 std::string_view methodName(Method m);
 std::optional<Method> methodFromName(std::string_view name);
 // Whether `m` is a way of writing probe `k` (builtin is every probe's).
@@ -104,7 +110,7 @@ std::vector<std::string> methodNames();  // every method's name, in Method order
 
 // Per sample, the shader reads inputVec4s() vec4s (std430):
 //   lookup, faces,
-//   linear*:            [0] = direction (xyz)
+//   linear*, gather:    [0] = direction (xyz)
 //   mip:                [0] = P (xyz), lambda (w, lod) or bias (w, bias); [1] = dPdx; [2] =
 //                       dPdy (xyz, grad)
 //   reflect, refract,
@@ -114,6 +120,8 @@ std::vector<std::string> methodNames();  // every method's name, in Method order
 //   linear*:            [0] = the texel (or blend) as sampled
 //   mip:                [0] = the texel (face, i, j, level), or the blend of two levels';
 //                       query-lod: (x, y, 0, 0) as textureQueryLod returns them
+//   gather:             [0], [1] = textureGather of the method's two components, each the four
+//                       taps (i0, j1), (i1, j1), (i1, j0), (i0, j0) as packed ids
 //   reflect, refract:   [0] = the vector (xyz)
 //   envmap-*:           [0] = the vector (xyz); [1] = the texel sampled with it
 int inputVec4s(ProbeKind k);
@@ -122,7 +130,7 @@ int outputVec4s(ProbeKind k);
 bool samplesCube(ProbeKind k);    // every probe but reflect and refract
 bool filtersLinear(ProbeKind k);  // linear, linear-corners
 
-bool mipmapped(ProbeKind k);      // mip
+bool mipmapped(ProbeKind k);  // mip
 // The face size the probe's cube map uses: faces is always 1x1, linear-corners 2x2, the others
 // `requested`.
 int cubeSize(ProbeKind k, int requested);
@@ -164,8 +172,8 @@ struct MipChain {
   int levels = 1;
   int base = 0, max = 1000;
   float minLod = -1000.0f, maxLod = 1000.0f;
-  bool linear = false;  // NEAREST_MIPMAP_LINEAR (VK_SAMPLER_MIPMAP_MODE_LINEAR), else _NEAREST
-  float bias = 0.0f;    // the sampler's LOD bias
+  bool linear = false;    // NEAREST_MIPMAP_LINEAR (VK_SAMPLER_MIPMAP_MODE_LINEAR), else _NEAREST
+  float bias = 0.0f;      // the sampler's LOD bias
   bool bilinear = false;  // LINEAR within each level (LINEAR_MIPMAP_*; Vulkan's min and mag
                           // filter LINEAR), seamless as ProbeSetup says; else NEAREST
   auto operator<=>(const MipChain&) const = default;
@@ -234,6 +242,16 @@ struct MipTexel {
   int level;
 };
 std::optional<MipTexel> decodeMipTexel(const glm::vec4& v, int size);
+// The gather probe's cube: component c of texel t of a size x size face holds a whole number
+// that names t alone, each component packed another way (so that a tap read from the wrong
+// component decodes as another texel), and none is 0 (so that a tap read as zero is no texel):
+// c0 = (f n + j) n + i + 1, c1 = (f n + i) n + j + 1, c2 = (j n + i) 6 + f + 1,
+// c3 = (i n + j) 6 + f + 1; exact in float up to n = 1672.
+constexpr int kGatherMaxSize = 1672;
+float gatherId(const Texel& t, int component, int size);
+std::optional<Texel> decodeGatherId(float v, int component, int size);
+// The components a gather method reads: builtin 0 and 1, blue-alpha 2 and 3.
+std::pair<int, int> gatherComponents(Method m);
 // The value the probe's cube map holds at texel t: decodeTexel's inverse.
 glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int size);
 

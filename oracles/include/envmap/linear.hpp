@@ -9,12 +9,15 @@
 // requires less: where the three are equal, the result must equal them.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 #include "envmap/cube.hpp"
+#include "envmap/float_bits.hpp"
 #include "envmap/verdict.hpp"
 
 namespace envmap {
@@ -49,6 +52,24 @@ struct LinearPrecision {
   static LinearPrecision strict(int subTexelBits = 8);
   static LinearPrecision spec(int subTexelBits = 4);
 };
+
+// Every quad (i0, j0) a footprint can take: on each face within faceTie (relative) of the
+// direction's major axis, the quads whose corner lies within e texels of (u, v) = (s, t) size -
+// 1/2; fn(face, u, v, i0, j0) for each.
+template <typename Fn>
+void forEachReachableQuad(const glm::vec3& r, int size, double e, double faceTie, Fn&& fn) {
+  const double ma =
+      std::max({std::fabs(double(r.x)), std::fabs(double(r.y)), std::fabs(double(r.z))});
+  for (int axis = 0; axis < 3; ++axis) {
+    const float c = axis == 0 ? r.x : axis == 1 ? r.y : r.z;
+    if (std::fabs(double(c)) < ma * (1.0 - faceTie)) continue;
+    const Face f = faceOn(axis, std::signbit(c));
+    const FaceCoord st = faceCoord(r, f);
+    const double u = st.s * size - 0.5, v = st.t * size - 0.5;
+    for (int i0 = floorToInt(u - e); i0 <= floorToInt(u + e); ++i0)
+      for (int j0 = floorToInt(v - e); j0 <= floorToInt(v + e); ++j0) fn(f, u, v, i0, j0);
+  }
+}
 
 struct LinearAcceptance {
   bool defined = false;
