@@ -27,6 +27,7 @@ struct Options {
   bool mipLinear = false;
   float lodBias = 0.0f;
   bool levelLinear = false;
+  std::string wrap = "clamp-to-edge";
 };
 
 // The probe's layout (probe.hpp) from the text columns: x y z | ix iy iz nx ny nz [eta] |
@@ -50,14 +51,15 @@ std::string texelColumns(const ProbeSetup& setup, const glm::vec4& v, int size) 
 
 void runProbe(const Options& opt) {
   const ProbeKind kind = *probeFromName(opt.probe);
-  const ProbeSetup setup{kind,
-                         *stageFromName(opt.stage),
-                         opt.size,
-                         !opt.nonSeamless,
-                         *methodFromName(opt.method),
-                         *formatFromName(opt.format),
-                         {opt.levels ? opt.levels : fullChain(opt.size), opt.base, opt.max,
-                          opt.minLod, opt.maxLod, opt.mipLinear, opt.lodBias, opt.levelLinear}};
+  ProbeSetup setup{kind,
+                   *stageFromName(opt.stage),
+                   opt.size,
+                   !opt.nonSeamless,
+                   *methodFromName(opt.method),
+                   *formatFromName(opt.format),
+                   {opt.levels ? opt.levels : fullChain(opt.size), opt.base, opt.max, opt.minLod,
+                    opt.maxLod, opt.mipLinear, opt.lodBias, opt.levelLinear}};
+  setup.wrap = *wrapFromName(opt.wrap);
   const std::vector<InputRow> rows = readRowsFrom(opt.input, inputColumns(kind));
   DriverStart start = createDriver(opt.driver, {opt.device});
   if (!start.driver) throw NotSupported(fmt::format("driver {}: {}", opt.driver, start.reason));
@@ -129,6 +131,11 @@ void addProbeCommand(CLI::App& app) {
   sub->add_option("--max-lod", opt->maxLod, "mip: lambda's upper clamp");
   sub->add_option("--lod-bias", opt->lodBias,
                   "mip: the sampler's LOD bias (GL TEXTURE_LOD_BIAS, Vulkan mipLodBias)");
+  std::vector<std::string> wraps;
+  for (int w = 0; w < kWrapCount; ++w) wraps.emplace_back(wrapName(Wrap(w)));
+  sub->add_option("--wrap", opt->wrap, "the cube sampler's wrap mode (seamless cubes ignore it)")
+      ->check(CLI::IsMember(wraps))
+      ->capture_default_str();
   sub->add_flag(
       "--level-linear", opt->levelLinear,
       "mip: LINEAR within each level (LINEAR_MIPMAP_NEAREST, or _LINEAR with --mip-linear)");

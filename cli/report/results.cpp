@@ -87,6 +87,7 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
                       {"digest", fmt::format("{:016x}", r.digest)},
                       {"alternatives", r.alternatives}};
   if (mipmapped(c.setup.kind)) j["mip"] = mipToJson(c.setup.mip);
+  if (c.setup.wrap != Wrap::ClampToEdge) j["wrap"] = wrapName(c.setup.wrap);  // where set
   j["heat"] = nlohmann::json::array();
   for (int cls = 0; cls < 3 && !r.heat.cells.empty(); ++cls)
     for (int f = 0; f < kFaceCount; ++f)
@@ -337,6 +338,7 @@ CaseRecord caseFromImpl(const json& j) {
   if (c.setup.faceSize < 1) throw std::runtime_error("'face_size' is 0");
   c.setup.seamless = flag(j, "seamless");
   if (j.contains("mip")) c.setup.mip = mipFrom(field(j, "mip"));  // the mip probe's
+  if (j.contains("wrap")) c.setup.wrap = required(wrapFromName(text(j, "wrap")), "wrap mode");
   CaseResult& r = c.result;
   r.name = c.name;
   r.setup = c.setup;

@@ -12,6 +12,7 @@
 //                "seamless", "status": a status's name (status.hpp), "reason", "samples",
 //                "counts": {verdict: n}, "max_bound_units", "max_ulps", "max_texels",
 //                "nondeterministic", "position_dependent", "headline": one line on how it fails,
+//                "wrap": the cube sampler's wrap mode where not "clamp-to-edge",
 //                "mip": the mip probe's chain {"levels", "base_level", "max_level", "min_lod",
 //                       "max_lod", "linear", "lod_bias" where the sampler has one,
 //                       "bilinear" where it filters LINEAR within levels} (mip cases and

@@ -166,7 +166,10 @@ class GlDriver final : public Driver, private GlFunctions {
     if (setup.stage == Stage::Fragment) ensureTargets(chunkSamples);
     // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise. ES has
     // no such state: its cube maps are always seamless (ES 3.2 §8.13.1).
-    if (!es_ && setup.seamless && (filtersLinear(setup) || setup.kind == ProbeKind::Gather))
+    // Gather and wrap modes other than CLAMP_TO_EDGE read it too (GL 4.6 §8.13.1).
+    if (!es_ && setup.seamless &&
+        (filtersLinear(setup) || setup.kind == ProbeKind::Gather ||
+         setup.wrap != Wrap::ClampToEdge))
       glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     else if (!es_)
       glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
@@ -319,12 +322,14 @@ class GlDriver final : public Driver, private GlFunctions {
     GLuint cube = 0, layers = 0;
   };
 
-  void sampling(GLenum target, GLint filter) {
+  void sampling(GLenum target, GLint filter, Wrap mode = Wrap::ClampToEdge) {
+    static constexpr GLint kModes[kWrapCount] = {GL_CLAMP_TO_EDGE, GL_REPEAT, GL_MIRRORED_REPEAT,
+                                                 GL_CLAMP_TO_BORDER};
     glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filter);
     glTexParameteri(target, GL_TEXTURE_MAG_FILTER, filter);
     glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
     for (GLenum wrap : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-      glTexParameteri(target, wrap, GL_CLAMP_TO_EDGE);
+      glTexParameteri(target, wrap, kModes[int(mode)]);
   }
 
   // GL 4.6 §8.14.3 (ES 3.2 §8.14.3): levels base .. max, lambda biased (§8.14.1) and clamped
@@ -345,7 +350,7 @@ class GlDriver final : public Driver, private GlFunctions {
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
     const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize),
-                                     map ? int(*map) : -1, setup.format, setup.mip);
+                                     map ? int(*map) : -1, setup.format, setup.mip, setup.wrap);
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
@@ -378,7 +383,7 @@ class GlDriver final : public Driver, private GlFunctions {
                         level + size_t(f) * n * n * texelBytes);
     }
     const GLint filter = filtersLinear(setup) ? GL_LINEAR : GL_NEAREST;
-    sampling(GL_TEXTURE_CUBE_MAP, filter);
+    sampling(GL_TEXTURE_CUBE_MAP, filter, setup.wrap);
     if (mipmapped(setup.kind)) mipSampling(setup.mip);
     glGenTextures(1, &c.layers);
     if (map) {  // a parameterization's own image in place of the cube's layers
@@ -412,7 +417,7 @@ class GlDriver final : public Driver, private GlFunctions {
   std::map<std::tuple<ProbeKind, Stage, Method>, GLuint> programs_;
   std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
   // kind, size, parameterization (-1: none), texel format
-  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain>, Cube> cubes_;
+  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap>, Cube> cubes_;
   std::vector<glm::vec4> staging_;
 };
 

@@ -120,6 +120,16 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
                        setup.method == Method::QueryLod ? "textureQueryLod"
                        : setup.method == Method::Bias   ? "texture() with a bias"
                                                         : "texture()");
+  if (setup.wrap != Wrap::ClampToEdge) {
+    if ((setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear) ||
+        (setup.method != Method::Builtin && setup.method != Method::Lod))
+      return std::string(
+          "wrap modes are set on the cube's sampler: lookup and linear, sampling "
+          "the cube");
+    if (!setup.seamless)
+      return std::string(
+          "wrap modes within a face (non-seamless GL) are not modelled by the oracles yet");
+  }
   if (setup.kind == ProbeKind::Gather && setup.faceSize > kGatherMaxSize)
     return fmt::format("the gather cube's packed ids are exact for faces up to {}, not {}",
                        kGatherMaxSize, setup.faceSize);

@@ -24,6 +24,9 @@ constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
     "query-lod",       "blue-alpha"};
 static_assert(!kMethodNames.back().empty(), "a name for every Method");
 
+constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
+    "clamp-to-edge", "repeat", "mirrored-repeat", "clamp-to-border"};
+
 constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {"rgba32f", "rgba16f",
                                                                           "rgb10a2", "rgba8"};
 
@@ -48,6 +51,13 @@ std::string_view stageName(Stage s) {
 }
 std::optional<Stage> stageFromName(std::string_view name) {
   return fromName<Stage>(kStageNames, name);
+}
+
+std::string_view wrapName(Wrap w) {
+  return kWrapNames[int(w)];
+}
+std::optional<Wrap> wrapFromName(std::string_view name) {
+  return fromName<Wrap>(kWrapNames, name);
 }
 
 std::string_view methodName(Method m) {

@@ -699,7 +699,7 @@ class VulkanDriver final : public Driver {
   VkSampler samplerFor(const ProbeSetup& setup) {
     const int k = !filtersLinear(setup) ? 0 : setup.seamless ? 1 : 2;
     const MipChain mip = mipmapped(setup.kind) ? setup.mip : MipChain{1, 0, 0, 0.0f, 0.0f};
-    VkSampler& sampler = samplers_[{k, mip}];
+    VkSampler& sampler = samplers_[{k, mip, setup.wrap}];
     if (sampler) return sampler;
     VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     s.magFilter = s.minFilter = k == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
@@ -707,7 +707,11 @@ class VulkanDriver final : public Driver {
     s.minLod = mip.minLod;
     s.maxLod = mip.maxLod;
     s.mipLodBias = mip.bias;
-    s.addressModeU = s.addressModeV = s.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    static constexpr VkSamplerAddressMode kModes[kWrapCount] = {
+        VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_REPEAT,
+        VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER};
+    s.addressModeU = s.addressModeV = s.addressModeW = kModes[int(setup.wrap)];
+    s.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;  // ignored by cube images
     if (k == 2) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
     vk(vkCreateSampler(device_, &s, nullptr, &sampler), "vkCreateSampler");
     return sampler;
@@ -890,7 +894,7 @@ class VulkanDriver final : public Driver {
   VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
   // (nearest; linear seamless; linear non-seamless, the mip chain) -> sampler
-  std::map<std::pair<int, MipChain>, VkSampler> samplers_;
+  std::map<std::tuple<int, MipChain, Wrap>, VkSampler> samplers_;
   bool nonSeamless_ = false;  // VK_EXT_non_seamless_cube_map enabled
   bool float16_ = false;      // shaderFloat16 enabled
   bool linearFloat_ = false;  // RGBA32F can be filtered

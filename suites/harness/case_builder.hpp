@@ -51,6 +51,26 @@ struct Builder {
   size_t samples() const { return c.inputs.size() / per; }
 };
 
+// Directions within 1.5 texels of a face edge of a `size` face, a quarter of them of a corner
+// too, where taps come from the adjacent faces.
+inline CaseInputs nearEdges(uint64_t seed, int size, size_t n = 8192) {
+  Builder b(1);
+  const double texel = 2.0 / size;
+  for (size_t k = 0; k < n; ++k) {
+    const uint64_t r = seed + 8 * k;
+    auto nearEdge = [&](uint64_t u) {
+      return (uniform(u) < 0.5 ? -1.0 : 1.0) * (1.0 - 1.5 * texel * uniform(u + 1));
+    };
+    const int a = int(uniform(r) * 3), c = (a + 1) % 3, e = (a + 2) % 3;
+    glm::dvec3 d(0.0);
+    d[a] = uniform(r + 2) < 0.5 ? -1.0 : 1.0;
+    d[c] = nearEdge(r + 3);
+    d[e] = uniform(r + 5) < 0.25 ? nearEdge(r + 6) : 2.0 * uniform(r + 7) - 1.0;
+    b.add(vec(d));
+  }
+  return b.done();
+}
+
 // An explicit case of `setup` (the stage is chosen per run).
 inline CaseSpec explicitCase(std::string name, const ProbeSetup& setup, std::string what,
                              std::function<CaseInputs()> inputs, std::string distanceUnit = "") {

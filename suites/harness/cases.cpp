@@ -197,6 +197,7 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   for (CaseSpec& c : hardCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : mipCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : gatherCases()) cases.push_back(std::move(c));
+  for (CaseSpec& c : wrapCases()) cases.push_back(std::move(c));
   return cases;
 }
 

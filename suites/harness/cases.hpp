@@ -46,6 +46,8 @@ std::vector<CaseSpec> hardCases();
 std::vector<CaseSpec> mipCases();
 // textureGather's cases (gather_cases.cpp): gather/.
 std::vector<CaseSpec> gatherCases();
+// Wrap modes on the seamless cube (wrap_cases.cpp): wrap/.
+std::vector<CaseSpec> wrapCases();
 
 // Running the same samples a second time in reverse order: any sample whose bits differ is
 // either nondeterministic (it differs again when run a third time in the original order) or

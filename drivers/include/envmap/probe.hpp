@@ -182,6 +182,16 @@ struct MipChain {
 // The levels of a full chain for face size n: log2(n) + 1.
 int fullChain(int faceSize);
 
+// The cube sampler's wrap mode (GL TEXTURE_WRAP_S/T/R, Vulkan addressModeU/V/W). Cube maps
+// ignore it where seamless: Vulkan's "Wrapping Operation" ("cube images ignore the wrap modes
+// specified in the sampler" and behave as CLAMP_TO_EDGE without the non-seamless flag), GL 4.6
+// §8.13.1 with TEXTURE_CUBE_MAP_SEAMLESS, OpenGL ES always; so the oracles judge every mode as
+// CLAMP_TO_EDGE there.
+enum class Wrap : uint8_t { ClampToEdge, Repeat, MirroredRepeat, ClampToBorder };
+constexpr int kWrapCount = 4;
+std::string_view wrapName(Wrap w);  // "clamp-to-edge", "repeat", "mirrored-repeat", ...
+std::optional<Wrap> wrapFromName(std::string_view name);
+
 // What to run: which probe, on which stage, with which cube face size, and for LINEAR
 // filtering whether the cube is seamless (Vulkan's default; GL's only with
 // GL_TEXTURE_CUBE_MAP_SEAMLESS). NEAREST never reads across an edge, so there it is moot.
@@ -192,7 +202,8 @@ struct ProbeSetup {
   bool seamless = true;
   Method method = Method::Builtin;
   TexelFormat format = TexelFormat::Rgba32f;
-  MipChain mip{};  // mip only
+  MipChain mip{};                 // mip only
+  Wrap wrap = Wrap::ClampToEdge;  // the cube sampler's (lookup and linear, the cube itself)
   bool operator==(const ProbeSetup&) const = default;
 };
 // Whether the sampler filters LINEAR within a level: the linear kinds, and a mip chain's
