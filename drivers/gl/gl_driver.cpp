@@ -164,12 +164,10 @@ class GlDriver final : public Driver, private GlFunctions {
   void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {
     context_->makeCurrent();  // another driver of this process may have made its own current
     if (setup.stage == Stage::Fragment) ensureTargets(chunkSamples);
-    // Context state in GL: on for seamless LINEAR cases, off (GL's default) otherwise. ES has
-    // no such state: its cube maps are always seamless (ES 3.2 §8.13.1).
-    // Gather and wrap modes other than CLAMP_TO_EDGE read it too (GL 4.6 §8.13.1).
-    if (!es_ && setup.seamless &&
-        (filtersLinear(setup) || setup.kind == ProbeKind::Gather ||
-         setup.wrap != Wrap::ClampToEdge))
+    // Context state in GL: on for seamless cases where it matters (LINEAR, gather, wrap modes),
+    // off (GL's default) otherwise. ES has no such state: its cube maps are always seamless (ES
+    // 3.2 §8.13.1).
+    if (!es_ && setup.seamless && seamlessMatters(setup))
       glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     else if (!es_)
       glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);

@@ -52,8 +52,8 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
                          caps_.maxLodBiasName, caps_.maxLodBias);
     if (setup.method == Method::QueryLod && caps_.noQueryLod) return caps_.noQueryLod;
   }
-  if (!filtersLinear(setup)) return std::nullopt;
-  if (caps_.noLinearFloat) return caps_.noLinearFloat;
+  if (!seamlessMatters(setup)) return std::nullopt;
+  if (filtersLinear(setup) && caps_.noLinearFloat) return caps_.noLinearFloat;
   if (!setup.seamless && caps_.noNonSeamless) return caps_.noNonSeamless;
   return std::nullopt;
 }

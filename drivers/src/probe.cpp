@@ -175,6 +175,10 @@ bool filtersLinear(const ProbeSetup& setup) {
   return filtersLinear(setup.kind) || (mipmapped(setup.kind) && setup.mip.bilinear);
 }
 
+bool seamlessMatters(const ProbeSetup& setup) {
+  return filtersLinear(setup) || setup.kind == ProbeKind::Gather || setup.wrap != Wrap::ClampToEdge;
+}
+
 bool filtersLinear(ProbeKind k) {
   return k == ProbeKind::Linear || k == ProbeKind::LinearCorners;
 }

@@ -691,18 +691,19 @@ class VulkanDriver final : public Driver {
     vkUpdateDescriptorSets(device_, 5, w, 0, nullptr);
   }
 
-  // Clamp to edge: NEAREST; LINEAR, seamless (Vulkan's cube maps always are); LINEAR,
-  // non-seamless through VK_EXT_non_seamless_cube_map. The mip probe's: NEAREST or LINEAR
-  // within a level (as the linear probes),
-  // its chain's mipmap mode and LOD clamps ("Image Level(s) Selection"); every other the base
-  // level only. Made on first use in a case, released with its images.
+  // NEAREST or LINEAR (filtersLinear), seamless (Vulkan's cube maps always are) or, where that
+  // matters (seamlessMatters), non-seamless through VK_EXT_non_seamless_cube_map; the cube's
+  // wrap mode; the mip probe's chain: its mipmap mode and LOD clamps ("Image Level(s)
+  // Selection"), every other the base level only. Made on first use in a case, released with
+  // its images.
   VkSampler samplerFor(const ProbeSetup& setup) {
-    const int k = !filtersLinear(setup) ? 0 : setup.seamless ? 1 : 2;
+    const bool linear = filtersLinear(setup);
+    const bool nonSeamless = !setup.seamless && seamlessMatters(setup);
     const MipChain mip = mipmapped(setup.kind) ? setup.mip : MipChain{1, 0, 0, 0.0f, 0.0f};
-    VkSampler& sampler = samplers_[{k, mip, setup.wrap}];
+    VkSampler& sampler = samplers_[{linear, nonSeamless, mip, setup.wrap}];
     if (sampler) return sampler;
     VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    s.magFilter = s.minFilter = k == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+    s.magFilter = s.minFilter = linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
     s.mipmapMode = mip.linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
     s.minLod = mip.minLod;
     s.maxLod = mip.maxLod;
@@ -712,7 +713,7 @@ class VulkanDriver final : public Driver {
         VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER};
     s.addressModeU = s.addressModeV = s.addressModeW = kModes[int(setup.wrap)];
     s.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;  // ignored by cube images
-    if (k == 2) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
+    if (nonSeamless) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
     vk(vkCreateSampler(device_, &s, nullptr, &sampler), "vkCreateSampler");
     return sampler;
   }
@@ -893,8 +894,8 @@ class VulkanDriver final : public Driver {
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
-  // (nearest; linear seamless; linear non-seamless, the mip chain) -> sampler
-  std::map<std::tuple<int, MipChain, Wrap>, VkSampler> samplers_;
+  // (linear, non-seamless, the mip chain, the wrap mode) -> sampler
+  std::map<std::tuple<bool, bool, MipChain, Wrap>, VkSampler> samplers_;
   bool nonSeamless_ = false;  // VK_EXT_non_seamless_cube_map enabled
   bool float16_ = false;      // shaderFloat16 enabled
   bool linearFloat_ = false;  // RGBA32F can be filtered

@@ -136,7 +136,7 @@ TEST_F(GatherJudge, TheQuickVerdictIsTheFullOne) {
     in[0] = glm::vec4(std::sin(a), std::cos(a) * std::sin(b), std::cos(a) * std::cos(b), 0.0f);
     auto out = readback(exactGather(glm::vec3(in[0]), 64, true));
     if (k % 97 == 0) in[0] = glm::vec4(NAN, 0.0f, 1.0f, 0.0f);  // undefined: settled as such
-    if (k % 3 == 1) out[1].z += 1.0f;  // another texel's id in one tap
+    if (k % 3 == 1) out[1].z += 1.0f;                           // another texel's id in one tap
     const std::optional<SampleVerdict> q = quickGather(setup, in, out.data(), opt);
     const SampleVerdict full = judgeGather(setup, in, out.data(), opt);
     if (q) {

@@ -209,6 +209,11 @@ struct ProbeSetup {
 // Whether the sampler filters LINEAR within a level: the linear kinds, and a mip chain's
 // bilinear levels (GL's TEXTURE_CUBE_MAP_SEAMLESS and Vulkan's non-seamless flag then apply).
 bool filtersLinear(const ProbeSetup& setup);
+// Whether seamless filtering (or its absence) changes what the sampler reads: LINEAR within a
+// level, gather's footprint and wrap modes other than CLAMP_TO_EDGE read across a face edge or
+// are clamped by it (GL 4.6 §8.13.1; Vulkan's "Cube Map Edge Handling", "Wrapping Operation");
+// a NEAREST lookup clamped to the edge never reads across one.
+bool seamlessMatters(const ProbeSetup& setup);
 
 // A cube map's six faces, layer order +X -X +Y -Y +Z -Z, row j = 0 first, column i.
 struct CubeImage {

@@ -62,7 +62,7 @@ struct MipSampler {
   int base = 0, top = 0;
   double minLod = -1000.0, maxLod = 1000.0;
   bool linear = false;  // LINEAR between levels, else NEAREST
-  double bias = 0.0;     // the sampler's LOD bias
+  double bias = 0.0;    // the sampler's LOD bias
   int levelSize(int level) const { return size >> level > 0 ? size >> level : 1; }
 };
 
