@@ -138,6 +138,7 @@ void runBench(const Options& opt) {
           plan.setup.method = Method::Lod;
           plan.setup.mip = {fullChain(64), 0, 1000, -1000.0f, 1000.0f, true};
         }
+        if (compares(kind)) plan.setup.format = TexelFormat::D32f;  // LESS_OR_EQUAL
         plan.seed = opt.seed;
         plan.threads = opt.threads;
         plan.judge = JudgeOptions::forDriver(driver.identity());

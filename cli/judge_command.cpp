@@ -22,16 +22,24 @@ namespace {
 
 struct JudgeArgs {
   std::string probe, stage = "fragment", method = "builtin", input = "-", out, name = "judge";
+  std::string format, compare = "less-or-equal";  // format: rgba32f, d32f for compare
   int size = 64, subTexelBits = 0;
   bool nonSeamless = false, summary = false;
 };
 
 void judgeFile(const JudgeArgs& opt) {
   const ProbeKind kind = *probeFromName(opt.probe);
-  const ProbeSetup setup{kind, *stageFromName(opt.stage), opt.size, !opt.nonSeamless,
-                         *methodFromName(opt.method)};
+  const TexelFormat format = *formatFromName(!opt.format.empty() ? opt.format
+                                             : compares(kind)    ? "d32f"
+                                                                 : "rgba32f");
+  ProbeSetup setup{
+      kind,  *stageFromName(opt.stage), opt.size, !opt.nonSeamless, *methodFromName(opt.method),
+      format};
+  setup.compare = *compareOpFromName(opt.compare);
   if (!methodApplies(kind, setup.method))
     throw InputError(fmt::format("--method {} is not a way of writing {}", opt.method, opt.probe));
+  if (!opt.format.empty() || compares(kind))  // the format and the depth cube's size
+    if (auto why = unsupportedMethod(setup)) throw InputError(*why);
   if (!opt.out.empty()) checkOutDir(opt.out, "--out");
   const int size = cubeSize(kind, opt.size);
   Readbacks r;
@@ -99,6 +107,12 @@ void addJudgeCommand(CLI::App& app) {
       ->check(CLI::IsMember(methodNames()))
       ->capture_default_str();
   sub->add_flag("--non-seamless", opt->nonSeamless, "linear probes: judge as clamped at edges");
+  sub->add_option("--format", opt->format,
+                  "the cube's texel format (default rgba32f; the compare probes' d32f or d16)")
+      ->check(CLI::IsMember(formatNames()));
+  sub->add_option("--compare", opt->compare, "compare probes: the compare function")
+      ->check(CLI::IsMember(compareOpNames()))
+      ->capture_default_str();
   sub->add_option("--sub-texel-bits", opt->subTexelBits,
                   "the device's subTexelPrecisionBits (0: not reported, as GL)")
       ->check(wholeIn(0, 32))

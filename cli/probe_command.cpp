@@ -21,7 +21,8 @@ struct Options {
   int size = 64;
   bool nonSeamless = false;
   std::string method = "builtin";
-  std::string format = "rgba32f";
+  std::string format;  // rgba32f, or d32f for the compare probes
+  std::string compare = "less-or-equal";
   int levels = 0, base = 0, max = 1000;  // mip: levels 0 is the full chain
   float minLod = -1000.0f, maxLod = 1000.0f;
   bool mipLinear = false;
@@ -56,10 +57,13 @@ void runProbe(const Options& opt) {
                    opt.size,
                    !opt.nonSeamless,
                    *methodFromName(opt.method),
-                   *formatFromName(opt.format),
+                   *formatFromName(!opt.format.empty() ? opt.format
+                                   : compares(kind)    ? "d32f"
+                                                       : "rgba32f"),
                    {opt.levels ? opt.levels : fullChain(opt.size), opt.base, opt.max, opt.minLod,
                     opt.maxLod, opt.mipLinear, opt.lodBias, opt.levelLinear}};
   setup.wrap = *wrapFromName(opt.wrap);
+  setup.compare = *compareOpFromName(opt.compare);
   const std::vector<InputRow> rows = readRowsFrom(opt.input, inputColumns(kind));
   DriverStart start = createDriver(opt.driver, {opt.device});
   if (!start.driver) throw NotSupported(fmt::format("driver {}: {}", opt.driver, start.reason));
@@ -113,11 +117,14 @@ void addProbeCommand(CLI::App& app) {
   sub->add_option("--method", opt->method, "how the shader writes the operation (probe.hpp)")
       ->check(CLI::IsMember(methodNames()))
       ->capture_default_str();
-  std::vector<std::string> formats;
-  for (int f = 0; f < kTexelFormatCount; ++f) formats.emplace_back(formatName(TexelFormat(f)));
   sub->add_option("--format", opt->format,
-                  "lookup: the cube's texel format (its ids as the format holds them)")
-      ->check(CLI::IsMember(formats))
+                  "lookup: the cube's texel format (its ids as the format holds them); compare: "
+                  "its depth format (default rgba32f; d32f for compare)")
+      ->check(CLI::IsMember(formatNames()));
+  sub->add_option(
+         "--compare", opt->compare,
+         "compare probes: the compare function (GL TEXTURE_COMPARE_FUNC, Vulkan compareOp)")
+      ->check(CLI::IsMember(compareOpNames()))
       ->capture_default_str();
   sub->add_flag("--non-seamless", opt->nonSeamless,
                 "linear probes: clamp at face edges instead of filtering across them");
@@ -147,7 +154,7 @@ void addProbeCommand(CLI::App& app) {
   sub->add_option("input", opt->input,
                   "input file, or - for standard input; lines 'x y z' for lookup and faces, "
                   "'ix iy iz nx ny nz' for reflect, plus ' eta' for refract; 'x y z lod dPdx "
-                  "dPdy' (10 numbers) for mip")
+                  "dPdy' (10 numbers) for mip; 'x y z ref' for compare")
       ->capture_default_str();
   sub->callback([opt] { runProbe(*opt); });
 }

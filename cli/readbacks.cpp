@@ -30,12 +30,13 @@ void appendInputs(ProbeKind kind, const float* v, std::vector<glm::vec4>& in) {
     in.emplace_back(v[7], v[8], v[9], 0.0f);
     return;
   }
-  in.emplace_back(v[0], v[1], v[2], inputColumns(kind) == 7 ? v[6] : 0.0f);
+  const int columns = inputColumns(kind);  // eta (refract) or D_ref (compare) in w
+  in.emplace_back(v[0], v[1], v[2], columns == 7 ? v[6] : columns == 4 ? v[3] : 0.0f);
   if (inputVec4s(kind) == 2) in.emplace_back(v[3], v[4], v[5], 0.0f);
 }
 
 bool rawReadback(ProbeKind kind) {
-  return filtersLinear(kind) || mipmapped(kind) || kind == ProbeKind::Gather;
+  return filtersLinear(kind) || mipmapped(kind) || kind == ProbeKind::Gather || compares(kind);
 }
 
 std::string probeCsvHeader(ProbeKind kind) {
@@ -43,6 +44,7 @@ std::string probeCsvHeader(ProbeKind kind) {
   if (mipmapped(kind)) return "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz,r,g,b,a";
   // gather: the four taps of the method's first component, then of its second (probe.hpp).
   if (kind == ProbeKind::Gather) return "x,y,z,a0,a1,a2,a3,b0,b1,b2,b3";
+  if (compares(kind)) return "x,y,z,ref,r,g,b,a";  // r: the comparison
   std::string h = columns == 3 ? "x,y,z" : "ix,iy,iz,nx,ny,nz";
   if (columns == 7) h += ",eta";
   if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";

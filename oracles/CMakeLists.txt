@@ -4,6 +4,7 @@ add_library(envmap_oracles STATIC
   src/cube.cpp
   src/linear.cpp
   src/gather.cpp
+  src/compare.cpp
   src/lod.cpp
   src/materials.cpp
   src/parameterization.cpp

@@ -11,6 +11,7 @@ add_executable(oracle_tests
   oracle/linear_test.cpp
   oracle/lod_test.cpp
   oracle/gather_test.cpp
+  oracle/compare_test.cpp
   oracle/parameterization_test.cpp
   oracle/scene_test.cpp
   oracle/position_test.cpp

@@ -198,6 +198,11 @@ std::string diagnose(const CaseRecord& c) {
           "wrong level of detail queried: {} reported a lambda' up to {:.3g} levels from the one "
           "the derivatives and the bias give (textureQueryLod's y)",
           share, worst);
+    case Failure::WrongCompare:
+      return fmt::format(
+          "wrong depth comparison: {} returned a result up to {:.3g} from any the texels it may "
+          "fetch give: the compare function, the reference's clamping or the texels compared",
+          share, worst);
     case Failure::WrongFace:
       return fmt::format(
           "wrong face: {} returned a texel of a face the direction cannot select (up to {:.3g} "

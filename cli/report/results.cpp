@@ -88,6 +88,8 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
                       {"alternatives", r.alternatives}};
   if (mipmapped(c.setup.kind)) j["mip"] = mipToJson(c.setup.mip);
   if (c.setup.wrap != Wrap::ClampToEdge) j["wrap"] = wrapName(c.setup.wrap);  // where set
+  if (c.setup.format != TexelFormat::Rgba32f) j["format"] = formatName(c.setup.format);
+  if (compares(c.setup.kind)) j["compare"] = compareOpName(c.setup.compare);  // the probe's
   j["heat"] = nlohmann::json::array();
   for (int cls = 0; cls < 3 && !r.heat.cells.empty(); ++cls)
     for (int f = 0; f < kFaceCount; ++f)
@@ -339,6 +341,11 @@ CaseRecord caseFromImpl(const json& j) {
   c.setup.seamless = flag(j, "seamless");
   if (j.contains("mip")) c.setup.mip = mipFrom(field(j, "mip"));  // the mip probe's
   if (j.contains("wrap")) c.setup.wrap = required(wrapFromName(text(j, "wrap")), "wrap mode");
+  if (j.contains("format"))
+    c.setup.format = required(formatFromName(text(j, "format")), "format " + text(j, "format"));
+  if (j.contains("compare"))
+    c.setup.compare =
+        required(compareOpFromName(text(j, "compare")), "compare function " + text(j, "compare"));
   CaseResult& r = c.result;
   r.name = c.name;
   r.setup = c.setup;

@@ -13,12 +13,14 @@
 //                "counts": {verdict: n}, "max_bound_units", "max_ulps", "max_texels",
 //                "nondeterministic", "position_dependent", "headline": one line on how it fails,
 //                "wrap": the cube sampler's wrap mode where not "clamp-to-edge",
+//                "format": the cube's texel format where not "rgba32f",
+//                "compare": the compare probes' compare function ("less-or-equal" ...),
 //                "mip": the mip probe's chain {"levels", "base_level", "max_level", "min_lod",
 //                       "max_lod", "linear", "lod_bias" where the sampler has one,
 //                       "bilinear" where it filters LINEAR within levels} (mip cases and
 //                       methods only),
 //                "failures": {a failure class's name (judge.cpp's failureName: "wrong-face" ..
-//                             "wrong-lod"): {"count", "worst"}},
+//                             "wrong-compare"): {"count", "worst"}},
 //                "histograms": {"ulps": [...], "bound_units": [...]},
 //                "timings": {"driver_s", "upload_s", "execute_s", "readback_s", "oracle_s",
 //                            "harness_s", "wall_s"},

@@ -347,20 +347,23 @@ class GlDriver final : public Driver, private GlFunctions {
 
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
-    const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize),
-                                     map ? int(*map) : -1, setup.format, setup.mip, setup.wrap);
+    const auto key =
+        std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), map ? int(*map) : -1,
+                        setup.format, setup.mip, setup.wrap, setup.compare);
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
     // The internal format and the client type of its texels: the seed's 8-bit RGB as the seed
     // uploads it, else the texel format's own bytes (texelBytes).
-    static constexpr GLenum kInternal[kTexelFormatCount] = {GL_RGBA32F, GL_RGBA16F, GL_RGB10_A2,
-                                                            GL_RGBA8};
+    static constexpr GLenum kInternal[kTexelFormatCount] = {
+        GL_RGBA32F, GL_RGBA16F, GL_RGB10_A2, GL_RGBA8, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT16};
     static constexpr GLenum kType[kTexelFormatCount] = {
-        GL_FLOAT, GL_HALF_FLOAT, GL_UNSIGNED_INT_2_10_10_10_REV, GL_UNSIGNED_BYTE};
+        GL_FLOAT,         GL_HALF_FLOAT, GL_UNSIGNED_INT_2_10_10_10_REV,
+        GL_UNSIGNED_BYTE, GL_FLOAT,      GL_UNSIGNED_SHORT};
     const bool rgb8 = img.format == CubeImage::Format::Rgb8;
+    const bool depth = isDepthFormat(setup.format);
     const GLenum internal = rgb8 ? GL_RGB8 : kInternal[int(setup.format)];
-    const GLenum layout = rgb8 ? GL_RGB : GL_RGBA;
+    const GLenum layout = rgb8 ? GL_RGB : depth ? GL_DEPTH_COMPONENT : GL_RGBA;
     const GLenum type = rgb8 ? GL_UNSIGNED_BYTE : kType[int(setup.format)];
     std::vector<uint8_t> packed;
     const std::span<const uint8_t> bytes =
@@ -383,6 +386,14 @@ class GlDriver final : public Driver, private GlFunctions {
     const GLint filter = filtersLinear(setup) ? GL_LINEAR : GL_NEAREST;
     sampling(GL_TEXTURE_CUBE_MAP, filter, setup.wrap);
     if (mipmapped(setup.kind)) mipSampling(setup.mip);
+    if (depth) {  // GL 4.6 §8.23.1: compared with the reference, no view of its layers
+      static constexpr GLenum kFuncs[kCompareOpCount] = {
+          GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+      glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+      glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_COMPARE_FUNC, kFuncs[int(setup.compare)]);
+      check("depth cube map upload");
+      return cubes_[key] = c;
+    }
     glGenTextures(1, &c.layers);
     if (map) {  // a parameterization's own image in place of the cube's layers
       const MapImage m = mapImageFor(*map, setup.faceSize);
@@ -414,8 +425,8 @@ class GlDriver final : public Driver, private GlFunctions {
   size_t inputsBytes_ = 0, outputsBytes_ = 0;  // the storage buffers' sizes now
   std::map<std::tuple<ProbeKind, Stage, Method>, GLuint> programs_;
   std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
-  // kind, size, parameterization (-1: none), texel format
-  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap>, Cube> cubes_;
+  // kind, size, parameterization (-1: none), texel format, chain, wrap mode, compare function
+  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp>, Cube> cubes_;
   std::vector<glm::vec4> staging_;
 };
 

@@ -11,7 +11,11 @@ layout(std140, binding = 1) uniform Params {
   uint count;  // samples in this draw or dispatch
   uint width;  // fragment stage: render target width
 } params;
+#if defined(PROBE_COMPARE)
+layout(binding = 2) uniform samplerCubeShadow envmap;  // the sampler compares (compare.hpp)
+#else
 layout(binding = 2) uniform samplerCube envmap;
+#endif
 #if defined(METHOD_SPHERE_MAP) || defined(METHOD_EQUIRECT) || defined(METHOD_DUAL_PARABOLOID) || \
     defined(METHOD_OCTAHEDRAL)
 #define MAP_METHOD
@@ -70,7 +74,7 @@ vec3 mapCoord(vec3 d) {
 #endif
 }
 vec4 lookup(vec3 r) { return SAMPLE_ARRAY(mapCoord(r)); }
-#else
+#elif !defined(PROBE_COMPARE)
 vec4 lookup(vec3 r) { return SAMPLE_CUBE(r); }
 #endif
 
@@ -128,6 +132,15 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
   o1 = vec4(0.0);
 #if defined(PROBE_LOOKUP) || defined(PROBE_FACES)
   o0 = lookup(inputs[s].xyz);
+#elif defined(PROBE_COMPARE)
+  // P = (direction, D_ref) (GLSL 4.60 §8.9.2). Compute shaders have no implicit derivatives:
+  // zero gradients there (the cube has one level, its minification and magnification filters
+  // the same, so the level of detail changes nothing).
+#if defined(STAGE_FRAGMENT)
+  o0 = vec4(texture(envmap, inputs[s]), 0.0, 0.0, 0.0);
+#else
+  o0 = vec4(textureGrad(envmap, inputs[s], vec3(0.0), vec3(0.0)), 0.0, 0.0, 0.0);
+#endif
 #elif defined(PROBE_GATHER)
 #if defined(METHOD_BLUE_ALPHA)
   o0 = textureGather(envmap, inputs[s].xyz, 2);

@@ -38,6 +38,7 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (setup.faceSize < 1 || setup.faceSize > caps_.maxCubeSize)
     return fmt::format("face size {} outside 1..{}", setup.faceSize, caps_.maxCubeSize);
   if (auto why = unsupportedMethod(setup)) return why;
+  if (const auto& why = caps_.noFormat[int(setup.format)]) return why;
   if (setup.method == Method::Float16 && caps_.noFloat16) return caps_.noFloat16;
   if (setup.method == Method::Mediump && caps_.noMediump) return caps_.noMediump;
   if (const auto map = parameterizationOf(setup.method))
@@ -53,7 +54,10 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
     if (setup.method == Method::QueryLod && caps_.noQueryLod) return caps_.noQueryLod;
   }
   if (!seamlessMatters(setup)) return std::nullopt;
-  if (filtersLinear(setup) && caps_.noLinearFloat) return caps_.noLinearFloat;
+  if (filtersLinear(setup) && setup.format == TexelFormat::Rgba32f && caps_.noLinearFloat)
+    return caps_.noLinearFloat;
+  if (const auto& why = caps_.noLinearFormat[int(setup.format)]; filtersLinear(setup) && why)
+    return why;
   if (!setup.seamless && caps_.noNonSeamless) return caps_.noNonSeamless;
   return std::nullopt;
 }
@@ -104,7 +108,13 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
   if (!methodApplies(setup.kind, setup.method))
     return fmt::format("{} is not a way of writing {}", methodName(setup.method),
                        probeName(setup.kind));
-  if (setup.format != TexelFormat::Rgba32f) {
+  if (compares(setup.kind) != isDepthFormat(setup.format))
+    return compares(setup.kind)
+               ? fmt::format("{} samples a depth cube: d32f or d16, not {}", probeName(setup.kind),
+                             formatName(setup.format))
+               : fmt::format("{} is a depth format: the compare probes' alone, not {}'s",
+                             formatName(setup.format), probeName(setup.kind));
+  if (setup.format != TexelFormat::Rgba32f && !compares(setup.kind)) {
     if (setup.kind != ProbeKind::Lookup || parameterizationOf(setup.method))
       return fmt::format("only the cube lookup takes a texel format other than rgba32f, not {}",
                          probeName(setup.kind));
@@ -130,6 +140,9 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
       return std::string(
           "wrap modes within a face (non-seamless GL) are not modelled by the oracles yet");
   }
+  if (compares(setup.kind) && setup.faceSize > kCompareMaxSize)
+    return fmt::format("the compare cube's depths differ texel to texel for faces up to {}, not {}",
+                       kCompareMaxSize, setup.faceSize);
   if (setup.kind == ProbeKind::Gather && setup.faceSize > kGatherMaxSize)
     return fmt::format("the gather cube's packed ids are exact for faces up to {}, not {}",
                        kGatherMaxSize, setup.faceSize);
@@ -150,6 +163,7 @@ namespace {
 const char* versionLines(bool es) {
   return es ? "#version 320 es\nprecision highp float;\nprecision highp int;\n"
               "precision highp samplerCube;\nprecision highp sampler2DArray;\n"
+              "precision highp samplerCubeShadow;\n"
             : "#version 450\n";
 }
 }  // namespace
@@ -163,7 +177,8 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT",
       "PROBE_LOOKUP",  // linear, linear-corners: the same sample; the sampler filters
       "PROBE_LOOKUP",         "PROBE_MIP",
-      "PROBE_GATHER"};
+      "PROBE_GATHER",         "PROBE_COMPARE",
+      "PROBE_COMPARE"};  // compare-linear: the same sample; the sampler filters
   static constexpr const char* kMethods[kMethodCount] = {
       "METHOD_BUILTIN",         "METHOD_EXPLICIT",   "METHOD_SEED",       "METHOD_EXPLICIT_PRECISE",
       "METHOD_SEED_PRECISE",    "METHOD_HECKBERT",   "METHOD_MEDIUMP",    "METHOD_LOD",

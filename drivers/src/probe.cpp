@@ -13,8 +13,8 @@ namespace envmap {
 namespace {
 
 constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
-    "lookup",         "faces",  "reflect",        "refract", "envmap-reflect",
-    "envmap-refract", "linear", "linear-corners", "mip",     "gather"};
+    "lookup", "faces",          "reflect", "refract", "envmap-reflect", "envmap-refract",
+    "linear", "linear-corners", "mip",     "gather",  "compare",        "compare-linear"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
 constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
     "builtin",         "explicit",   "seed",       "explicit-precise",
@@ -27,8 +27,12 @@ static_assert(!kMethodNames.back().empty(), "a name for every Method");
 constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
     "clamp-to-edge", "repeat", "mirrored-repeat", "clamp-to-border"};
 
-constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {"rgba32f", "rgba16f",
-                                                                          "rgb10a2", "rgba8"};
+constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {
+    "rgba32f", "rgba16f", "rgb10a2", "rgba8", "d32f", "d16"};
+
+constexpr std::array<std::string_view, kCompareOpCount> kCompareOpNames = {
+    "never", "less", "equal", "less-or-equal", "greater", "not-equal", "greater-or-equal",
+    "always"};
 
 // The seed's colours, in layer order +X -X +Y -Y +Z -Z.
 constexpr uint8_t kSeedColours[kFaceCount][3] = {{255, 0, 0},   {0, 255, 0},   {0, 0, 255},
@@ -58,6 +62,13 @@ std::string_view wrapName(Wrap w) {
 }
 std::optional<Wrap> wrapFromName(std::string_view name) {
   return fromName<Wrap>(kWrapNames, name);
+}
+
+std::string_view compareOpName(CompareOp op) {
+  return kCompareOpNames[int(op)];
+}
+std::optional<CompareOp> compareOpFromName(std::string_view name) {
+  return fromName<CompareOp>(kCompareOpNames, name);
 }
 
 std::string_view methodName(Method m) {
@@ -150,16 +161,25 @@ std::vector<std::string> stageNames() {
 std::vector<std::string> methodNames() {
   return {kMethodNames.begin(), kMethodNames.end()};
 }
+std::vector<std::string> formatNames() {
+  return {kFormatNames.begin(), kFormatNames.end()};
+}
+std::vector<std::string> compareOpNames() {
+  return {kCompareOpNames.begin(), kCompareOpNames.end()};
+}
 
 int inputVec4s(ProbeKind k) {
   if (k == ProbeKind::Mip) return 3;
   return k == ProbeKind::Lookup || k == ProbeKind::Faces || filtersLinear(k) ||
-                 k == ProbeKind::Gather
+                 k == ProbeKind::Gather || compares(k)
              ? 1
              : 2;
 }
 bool mipmapped(ProbeKind k) {
   return k == ProbeKind::Mip;
+}
+bool compares(ProbeKind k) {
+  return k == ProbeKind::Compare || k == ProbeKind::CompareLinear;
 }
 int fullChain(int faceSize) {
   int levels = 1;
@@ -172,7 +192,8 @@ size_t CubeImage::levelOffset(int l) const {
   return n;
 }
 bool filtersLinear(const ProbeSetup& setup) {
-  return filtersLinear(setup.kind) || (mipmapped(setup.kind) && setup.mip.bilinear);
+  return filtersLinear(setup.kind) || setup.kind == ProbeKind::CompareLinear ||
+         (mipmapped(setup.kind) && setup.mip.bilinear);
 }
 
 bool seamlessMatters(const ProbeSetup& setup) {
@@ -194,6 +215,7 @@ int cubeSize(ProbeKind k, int requested) {
   return k == ProbeKind::Faces ? 1 : k == ProbeKind::LinearCorners ? 2 : requested;
 }
 int inputColumns(ProbeKind k) {
+  if (compares(k)) return 4;
   if (inputVec4s(k) == 1) return 3;
   if (k == ProbeKind::Mip) return 10;
   return k == ProbeKind::Refract || k == ProbeKind::EnvmapRefract ? 7 : 6;
@@ -246,6 +268,13 @@ CubeImage cubeImageFor(ProbeKind k, int faceSize) {
   }
   img.rgba32f.resize(size_t(6) * size * size * 4);
   float* out = img.rgba32f.data();
+  if (compares(k)) {  // each texel's depth in red
+    for (int f = 0; f < kFaceCount; ++f)
+      for (int j = 0; j < size; ++j)
+        for (int i = 0; i < size; ++i, out += 4)
+          out[0] = float(compareDepthCode({Face(f), i, j}, size) / 65535.0), out[3] = 1.0f;
+    return img;
+  }
   if (k == ProbeKind::Gather) {  // four packed ids
     for (int f = 0; f < kFaceCount; ++f)
       for (int j = 0; j < size; ++j)
@@ -276,8 +305,15 @@ std::optional<TexelFormat> formatFromName(std::string_view name) {
   return fromName<TexelFormat>(kFormatNames, name);
 }
 int formatMaxSize(TexelFormat f) {
-  static constexpr int kMax[kTexelFormatCount] = {1 << 20, 2048, 1024, 256};
+  static constexpr int kMax[kTexelFormatCount] = {1 << 20,         2048,           1024, 256,
+                                                  kCompareMaxSize, kCompareMaxSize};
   return kMax[int(f)];
+}
+bool isDepthFormat(TexelFormat f) {
+  return f == TexelFormat::D32f || f == TexelFormat::D16;
+}
+DepthFormat depthFormat(TexelFormat f) {
+  return {f == TexelFormat::D16 ? 16 : 0};
 }
 
 glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f) {
@@ -330,6 +366,17 @@ std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f
       for (size_t t = 0; t < texels; ++t)
         for (int c = 0; c < 4; ++c)
           out[t * 4 + c] = c < 3 ? uint8_t(unorm(rgba32f[t * 4 + c], 255)) : 255;
+      break;
+    case TexelFormat::D32f:
+      out.resize(texels * 4);
+      for (size_t t = 0; t < texels; ++t) std::memcpy(&out[t * 4], &rgba32f[t * 4], 4);
+      break;
+    case TexelFormat::D16:  // m / 65535 back to m
+      out.resize(texels * 2);
+      for (size_t t = 0; t < texels; ++t) {
+        const auto m = uint16_t(std::lround(double(rgba32f[t * 4]) * 65535.0));
+        std::memcpy(&out[t * 2], &m, 2);
+      }
       break;
   }
   return out;
@@ -411,6 +458,16 @@ std::optional<Texel> decodeGatherId(float v, int component, int size) {
 
 std::pair<int, int> gatherComponents(Method m) {
   return m == Method::BlueAlpha ? std::pair{2, 3} : std::pair{0, 1};
+}
+
+uint16_t compareDepthCode(const Texel& t, int size) {
+  const uint32_t k = uint32_t((int(t.face) * size + t.j) * size + t.i);
+  return uint16_t(k * 40503u);
+}
+
+double compareDepth(const Texel& t, int size, TexelFormat f) {
+  const double d = compareDepthCode(t, size) / 65535.0;
+  return f == TexelFormat::D16 ? d : double(float(d));
 }
 
 std::optional<MipTexel> decodeMipTexel(const glm::vec4& v, int size) {

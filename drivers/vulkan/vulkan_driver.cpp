@@ -46,9 +46,18 @@ struct Buffer {
 struct Image {
   VkImage image = VK_NULL_HANDLE;
   VkDeviceMemory memory = VK_NULL_HANDLE;
-  VkImageView view = VK_NULL_HANDLE;    // 2D, or CUBE for a cube-compatible image
-  VkImageView layers = VK_NULL_HANDLE;  // a cube's six layers as a 2D array
+  VkImageView view = VK_NULL_HANDLE;                      // 2D, or CUBE for a cube-compatible image
+  VkImageView layers = VK_NULL_HANDLE;                    // a cube's six layers as a 2D array
+  VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT;  // DEPTH for a depth format
 };
+
+// Each texel format's Vulkan format.
+constexpr VkFormat kFormats[kTexelFormatCount] = {VK_FORMAT_R32G32B32A32_SFLOAT,
+                                                  VK_FORMAT_R16G16B16A16_SFLOAT,
+                                                  VK_FORMAT_A2B10G10R10_UNORM_PACK32,
+                                                  VK_FORMAT_R8G8B8A8_UNORM,
+                                                  VK_FORMAT_D32_SFLOAT,
+                                                  VK_FORMAT_D16_UNORM};
 
 class VulkanDriver final : public Driver {
  public:
@@ -240,6 +249,29 @@ class VulkanDriver final : public Driver {
       caps_.noLinearFloat = "R32G32B32A32_SFLOAT has no SAMPLED_IMAGE_FILTER_LINEAR on this device";
     if (!nonSeamless_)
       caps_.noNonSeamless = "non-seamless cube maps need VK_EXT_non_seamless_cube_map";
+    for (TexelFormat f : {TexelFormat::D32f, TexelFormat::D16}) {  // optional for sampling
+      vkGetPhysicalDeviceFormatProperties(physical_, kFormats[int(f)], &props);
+      const VkFormatFeatureFlags have = props.optimalTilingFeatures;
+      const char* name = f == TexelFormat::D16 ? "D16_UNORM" : "D32_SFLOAT";
+      // Vulkan 1.3 reports whether the sampler may compare the format (compareEnable).
+      bool comparable = true;
+      if (VK_API_VERSION_MINOR(properties_.apiVersion) >= 3 &&
+          instanceVersion_ >= VK_API_VERSION_1_3) {
+        VkFormatProperties3 p3{VK_STRUCTURE_TYPE_FORMAT_PROPERTIES_3};
+        VkFormatProperties2 p2{VK_STRUCTURE_TYPE_FORMAT_PROPERTIES_2, &p3};
+        vkGetPhysicalDeviceFormatProperties2(physical_, kFormats[int(f)], &p2);
+        comparable =
+            p3.optimalTilingFeatures & VK_FORMAT_FEATURE_2_SAMPLED_IMAGE_DEPTH_COMPARISON_BIT;
+      }
+      if (!(have & VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT))
+        caps_.noFormat[int(f)] = fmt::format("{} has no SAMPLED_IMAGE on this device", name);
+      else if (!comparable)
+        caps_.noFormat[int(f)] =
+            fmt::format("{} has no SAMPLED_IMAGE_DEPTH_COMPARISON on this device", name);
+      if (!(have & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT))
+        caps_.noLinearFormat[int(f)] =
+            fmt::format("{} has no SAMPLED_IMAGE_FILTER_LINEAR on this device", name);
+    }
 
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
@@ -394,6 +426,8 @@ class VulkanDriver final : public Driver {
   Image createImage(VkFormat format, uint32_t w, uint32_t h, uint32_t layers,
                     VkImageUsageFlags usage, bool array = false, const MipChain& mip = {}) {
     Image img;
+    if (format == VK_FORMAT_D32_SFLOAT || format == VK_FORMAT_D16_UNORM)
+      img.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
     VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
     info.flags = layers == 6 ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
     info.imageType = VK_IMAGE_TYPE_2D;
@@ -415,8 +449,8 @@ class VulkanDriver final : public Driver {
                     : array     ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
                                 : VK_IMAGE_VIEW_TYPE_2D;
     view.format = format;
-    view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, uint32_t(mip.base),
-                             uint32_t(mip.top() - mip.base + 1), 0, layers};
+    view.subresourceRange = {img.aspect, uint32_t(mip.base), uint32_t(mip.top() - mip.base + 1), 0,
+                             layers};
     vk(vkCreateImageView(device_, &view, nullptr, &img.view), "vkCreateImageView");
     if (layers == 6) {
       view.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
@@ -578,9 +612,6 @@ class VulkanDriver final : public Driver {
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
     // The texel format's own bytes (texelBytes); the seed's 8-bit RGB as rgb8Format() takes it.
-    static constexpr VkFormat kFormats[kTexelFormatCount] = {
-        VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
-        VK_FORMAT_A2B10G10R10_UNORM_PACK32, VK_FORMAT_R8G8B8A8_UNORM};
     VkFormat format = kFormats[int(setup.format)];
     std::vector<uint8_t> packed;
     std::span<const uint8_t> bytes;
@@ -606,7 +637,7 @@ class VulkanDriver final : public Driver {
     for (int l = 0; l < mip.levels; ++l) {
       VkBufferImageCopy copy{};  // layer 0 (+X) first
       copy.bufferOffset = img.levelOffset(l) / 4 * texelBytes;
-      copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, uint32_t(l), 0, 6};
+      copy.imageSubresource = {cube.aspect, uint32_t(l), 0, 6};
       copy.imageExtent = {uint32_t(img.levelSize(l)), uint32_t(img.levelSize(l)), 1};
       copies.push_back(copy);
     }
@@ -637,8 +668,7 @@ class VulkanDriver final : public Driver {
     const Buffer& staging = staging_;
     std::memcpy(staging.mapped, bytes, size);
     begin();
-    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0,
-                                      VK_REMAINING_ARRAY_LAYERS};
+    const VkImageSubresourceRange all{image.aspect, 0, levels, 0, VK_REMAINING_ARRAY_LAYERS};
     barrier(image.image, all, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
             VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
             VK_PIPELINE_STAGE_TRANSFER_BIT);
@@ -700,7 +730,8 @@ class VulkanDriver final : public Driver {
     const bool linear = filtersLinear(setup);
     const bool nonSeamless = !setup.seamless && seamlessMatters(setup);
     const MipChain mip = mipmapped(setup.kind) ? setup.mip : MipChain{1, 0, 0, 0.0f, 0.0f};
-    VkSampler& sampler = samplers_[{linear, nonSeamless, mip, setup.wrap}];
+    const int compare = compares(setup.kind) ? int(setup.compare) : -1;
+    VkSampler& sampler = samplers_[{linear, nonSeamless, mip, setup.wrap, compare}];
     if (sampler) return sampler;
     VkSamplerCreateInfo s{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     s.magFilter = s.minFilter = linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
@@ -714,6 +745,18 @@ class VulkanDriver final : public Driver {
     s.addressModeU = s.addressModeV = s.addressModeW = kModes[int(setup.wrap)];
     s.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;  // ignored by cube images
     if (nonSeamless) s.flags = VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
+    if (compare >= 0) {  // "Depth Compare Operation"; VkCompareOp numbers them as CompareOp does
+      static constexpr VkCompareOp kOps[kCompareOpCount] = {VK_COMPARE_OP_NEVER,
+                                                            VK_COMPARE_OP_LESS,
+                                                            VK_COMPARE_OP_EQUAL,
+                                                            VK_COMPARE_OP_LESS_OR_EQUAL,
+                                                            VK_COMPARE_OP_GREATER,
+                                                            VK_COMPARE_OP_NOT_EQUAL,
+                                                            VK_COMPARE_OP_GREATER_OR_EQUAL,
+                                                            VK_COMPARE_OP_ALWAYS};
+      s.compareEnable = VK_TRUE;
+      s.compareOp = kOps[compare];
+    }
     vk(vkCreateSampler(device_, &s, nullptr, &sampler), "vkCreateSampler");
     return sampler;
   }
@@ -894,8 +937,8 @@ class VulkanDriver final : public Driver {
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
-  // (linear, non-seamless, the mip chain, the wrap mode) -> sampler
-  std::map<std::tuple<bool, bool, MipChain, Wrap>, VkSampler> samplers_;
+  // (linear, non-seamless, the mip chain, the wrap mode, the compare op or -1) -> sampler
+  std::map<std::tuple<bool, bool, MipChain, Wrap, int>, VkSampler> samplers_;
   bool nonSeamless_ = false;  // VK_EXT_non_seamless_cube_map enabled
   bool float16_ = false;      // shaderFloat16 enabled
   bool linearFloat_ = false;  // RGBA32F can be filtered

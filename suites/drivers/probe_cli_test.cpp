@@ -72,6 +72,8 @@ TEST_P(ProbeCliTest, JudgeTakesWhatProbePrintedAndCatchesAlteredRows) {
   const std::string pairs = "0.2 -1 0.1  0 1 0\n-0.6 -0.8 0  0 1 0\n0.3 0.4 -0.866  0 0 1\n";
   const std::string refracting =
       "0.2 -1 0.1  0 1 0  0.75\n-0.6 -0.8 0  0 1 0  1.5\n0.9 -0.1 0  0 1 0  1.5\n";
+  // LESS_OR_EQUAL: 0.3 <= the depth of -Y's texel, 0 <= any, 1 <= none but the deepest.
+  const std::string references = "-4 3 -1 0.9\n0.1 0.2 1 0\n-0.2 -0.9 0.4 0.3\n";
   struct Probe {
     const char* name;
     const std::string& input;
@@ -84,7 +86,8 @@ TEST_P(ProbeCliTest, JudgeTakesWhatProbePrintedAndCatchesAlteredRows) {
                           {"envmap-reflect", pairs, "+Z", "-Z"},
                           {"envmap-refract", refracting, ",0,0,0,", ",0,0.5,0,"},
                           {"linear", directions, ",1\n", ",0.5\n"},
-                          {"linear-corners", directions, ",1\n", ",0.5\n"}};
+                          {"linear-corners", directions, ",1\n", ",0.5\n"},
+                          {"compare", references, ",0.3,1,", ",0.3,0,"}};
   const std::string dir = testing::TempDir();
   for (const Probe& p : probes) {
     const std::string csv = probe(p.name, p.input, 8);

@@ -37,7 +37,9 @@ std::vector<std::string> characterization(const ProbeSetup& setup, std::span<con
   for (size_t s = 0; s < out.size() / per; ++s) {
     const glm::vec4& v = out[s * per + per - 1];  // the texel where there is one, else the vector
     std::string what;
-    if (samplesCube(setup.kind) && !filtersLinear(setup.kind)) {
+    if (compares(setup.kind)) {
+      what = fmt::format("comparison {}", v.x);
+    } else if (samplesCube(setup.kind) && !filtersLinear(setup.kind)) {
       const std::optional<Texel> t = decodeTexel(setup.kind, v, size);
       what = t ? fmt::format("texel {}({}, {})", faceName(t->face), t->i, t->j) : "not a texel";
     } else {
@@ -197,6 +199,7 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   for (CaseSpec& c : hardCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : mipCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : gatherCases()) cases.push_back(std::move(c));
+  for (CaseSpec& c : compareCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : wrapCases()) cases.push_back(std::move(c));
   return cases;
 }

@@ -46,6 +46,8 @@ std::vector<CaseSpec> hardCases();
 std::vector<CaseSpec> mipCases();
 // textureGather's cases (gather_cases.cpp): gather/.
 std::vector<CaseSpec> gatherCases();
+// Depth comparison's cases (compare_cases.cpp): compare/.
+std::vector<CaseSpec> compareCases();
 // Wrap modes on the seamless cube (wrap_cases.cpp): wrap/.
 std::vector<CaseSpec> wrapCases();
 

@@ -94,6 +94,12 @@ void mipScales(uint32_t key, uint64_t first, std::span<glm::vec4> out) {
   }
 }
 
+// The compare probes': the reference D_ref uniform in [0, 1) in the direction's w.
+void compareReferences(uint32_t key, uint64_t first, std::span<glm::vec4> out) {
+  for (size_t k = 0; k < out.size(); ++k)
+    out[k].w = float(hash32(key ^ 0x27d4eb2fu ^ hash32(uint32_t(first + k))) >> 8) * 0x1p-24f;
+}
+
 }  // namespace
 
 void randomInputs(ProbeKind kind, uint64_t seed, size_t first, std::span<const float> etas,
@@ -107,6 +113,7 @@ void randomInputs(ProbeKind kind, uint64_t seed, size_t first, std::span<const f
   else
     threeUnitVectors(key, first, n, &out[0].x);
   if (mipmapped(kind)) mipScales(key, first, out);
+  if (compares(kind)) compareReferences(key, first, out);
   if ((kind != ProbeKind::Refract && kind != ProbeKind::EnvmapRefract) || etas.empty()) return;
   for (size_t k = 0, e = first % etas.size(); k < n; ++k, e = e + 1 == etas.size() ? 0 : e + 1)
     out[k * per].w = etas[e];

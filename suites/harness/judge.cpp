@@ -19,6 +19,10 @@ namespace {
 
 // A lookup of a cube in a texel format other than RGBA32F as the RGBA32F lookup of the ids it
 // returned (canonicalTexel): fn(setup, outputs) on the setup and outputs to judge.
+bool packedIds(const ProbeSetup& setup) {  // not RGBA32F, nor a depth cube (compare.hpp)
+  return setup.format != TexelFormat::Rgba32f && !isDepthFormat(setup.format);
+}
+
 template <typename Fn>
 auto asRgba32f(const ProbeSetup& setup, const glm::vec4* out, Fn&& fn) {
   const glm::vec4 id = canonicalTexel(out[0], setup.format);
@@ -247,7 +251,7 @@ JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
 
 double viewerDegrees(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                      const JudgeOptions& opt) {
-  if (setup.format != TexelFormat::Rgba32f)
+  if (packedIds(setup))
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return viewerDegrees(p, in, o, opt);
     });
@@ -276,7 +280,7 @@ JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
 
 SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                           const JudgeOptions& opt) {
-  if (setup.format != TexelFormat::Rgba32f)
+  if (packedIds(setup))
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return judgeSample(p, in, o, opt);
     });
@@ -285,7 +289,7 @@ SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const gl
 
 std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                            const JudgeOptions& opt) {
-  if (setup.format != TexelFormat::Rgba32f)
+  if (packedIds(setup))
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return fmt::format("{} ({}, {}, {}, {}) as ", formatName(setup.format), out[0].x, out[0].y,
                          out[0].z, out[0].w) +
@@ -355,9 +359,9 @@ std::string CaseResult::summary() const {
 
 std::string_view failureName(Failure f) {
   static constexpr std::string_view kNames[kFailureCount] = {
-      "none",           "wrong-face",      "wrong-texel", "not-a-texel", "nan-or-inf",
-      "wrong-tir-side", "beyond-bound",    "unfiltered",  "seams-off",   "wrong-level",
-      "unblended",      "base-level-only", "wrong-lod"};
+      "none",           "wrong-face",      "wrong-texel", "not-a-texel",  "nan-or-inf",
+      "wrong-tir-side", "beyond-bound",    "unfiltered",  "seams-off",    "wrong-level",
+      "unblended",      "base-level-only", "wrong-lod",   "wrong-compare"};
   return kNames[int(f)];
 }
 
@@ -385,6 +389,8 @@ std::string CaseResult::headline() const {
   part(Failure::BaseLevelOnly,
        "{} the base level returned where lambda selects a smaller one (up to {:.3g} levels)");
   part(Failure::WrongLod, "{} wrong lambda' queried (up to {:.3g} levels from the allowed ones)");
+  part(Failure::WrongCompare,
+       "{} a depth comparison no allowed texel gives (up to {:.3g} from the allowed results)");
   return fmt::format("{} of {} samples fail: {}", fails, samples, fmt::join(parts, ", "));
 }
 

@@ -60,8 +60,10 @@ enum class Failure : uint8_t {
   BaseLevelOnly,  // mip: the base level where lambda selects a smaller one (no mipmapping);
                   // measure: levels from the allowed ones
   WrongLod,       // query-lod: a lambda' (y) outside the allowed one; measure: levels from it
+  WrongCompare,   // compare: a result no texel the lookup may fetch gives (NEAREST), or outside
+                  // the footprint's interval (LINEAR); measure: distance from the allowed ones
 };
-constexpr int kFailureCount = 13;
+constexpr int kFailureCount = 14;
 std::string_view failureName(Failure f);  // "wrong-face", ..., as results.json spells it
 
 struct SampleVerdict {

@@ -2,6 +2,7 @@
 // helpers they share with the case judging in judge.cpp.
 #include "probe_judges.hpp"
 
+#include "compare_judge.hpp"
 #include "gather_judge.hpp"
 #include "mip_judge.hpp"
 
@@ -37,7 +38,8 @@ glm::vec3 xyz(const glm::vec4& v) {
 // Whether the batch kernels and quick verdicts know the setup: not another parameterization's
 // lookup, nor a cube in another texel format.
 bool hasQuickPath(const ProbeSetup& setup) {
-  return !parameterizationOf(setup.method) && setup.format == TexelFormat::Rgba32f;
+  return !parameterizationOf(setup.method) &&
+         (setup.format == TexelFormat::Rgba32f || isDepthFormat(setup.format));
 }
 
 namespace {
@@ -400,7 +402,10 @@ constexpr ProbeJudge kByKind[kProbeKindCount] = {
     {judgeLinearSample, describeLinearSample, nullptr, notScored},               // linear-corners
     {judgeMip, describeMip, quickMip, viewerMip},                                // mip
     {judgeGather, describeGather, quickGather, notScored},                       // gather
+    {judgeCompare, describeCompare, quickCompare, notScored},                    // compare
+    {judgeCompare, describeCompare, quickCompare, notScored},                    // compare-linear
 };
+static_assert(kByKind[kProbeKindCount - 1].judge != nullptr, "a row for every ProbeKind");
 // A lookup of another parameterization than the cube (parameterization.hpp).
 constexpr ProbeJudge kMap = {judgeMap, describeMap, nullptr, viewerMap};
 

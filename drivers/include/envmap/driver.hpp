@@ -15,6 +15,7 @@
 // A driver is used from one thread at a time. Errors from the API throw DriverError.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <span>
@@ -88,6 +89,9 @@ struct Capabilities {
   std::optional<std::string> noNonSeamless;  // non-seamless cube-map filtering
   std::optional<std::string> noSamplerLodBias;  // a sampler's (texture's) own LOD bias
   std::optional<std::string> noQueryLod;        // textureQueryLod
+  // Per texel format: why the device cannot sample a cube of it, or filter one LINEAR (the
+  // depth formats, which a device reports one by one).
+  std::array<std::optional<std::string>, kTexelFormatCount> noFormat, noLinearFormat;
   float maxLodBias = 2.0f;  // GL_MAX_TEXTURE_LOD_BIAS, maxSamplerLodBias (both at least 2)
   std::string maxLodBiasName;
 };

@@ -16,6 +16,7 @@
 
 #include <glm/vec4.hpp>
 
+#include "envmap/compare.hpp"
 #include "envmap/cube.hpp"
 #include "envmap/parameterization.hpp"
 
@@ -34,8 +35,11 @@ enum class ProbeKind : uint8_t {
                   // the level (or the blend of two) and the texel in it
   Gather,         // textureGather of a cube whose every component holds a packed texel id: the
                   // readback names the four texels of the 2 x 2 footprint, in the spec's order
+  Compare,        // samplerCubeShadow, NEAREST, of a depth cube whose every texel holds its own
+                  // depth: the readback is the comparison with the sample's reference, 0 or 1
+  CompareLinear,  // the same, LINEAR: the comparisons of the 2 x 2 footprint filtered
 };
-constexpr int kProbeKindCount = 10;
+constexpr int kProbeKindCount = 12;
 
 // The ways a shader author writes an operation (each a shader variant of its probe):
 //   reflect: builtin reflect(); explicit I - 2.0*dot(N,I)*N; seed 2(N.V)N - V with V = -I; and
@@ -106,11 +110,14 @@ std::string_view stageName(Stage s);  // "fragment", "compute"
 std::optional<Stage> stageFromName(std::string_view name);
 std::vector<std::string> probeNames();  // every probe's name, in ProbeKind order
 std::vector<std::string> stageNames();
-std::vector<std::string> methodNames();  // every method's name, in Method order
+std::vector<std::string> methodNames();     // every method's name, in Method order
+std::vector<std::string> formatNames();     // every texel format's name, in TexelFormat order
+std::vector<std::string> compareOpNames();  // every compare function's name, in CompareOp order
 
 // Per sample, the shader reads inputVec4s() vec4s (std430):
 //   lookup, faces,
 //   linear*, gather:    [0] = direction (xyz)
+//   compare*:           [0] = direction (xyz), the reference D_ref (w)
 //   mip:                [0] = P (xyz), lambda (w, lod) or bias (w, bias); [1] = dPdx; [2] =
 //                       dPdy (xyz, grad)
 //   reflect, refract,
@@ -120,6 +127,7 @@ std::vector<std::string> methodNames();  // every method's name, in Method order
 //   linear*:            [0] = the texel (or blend) as sampled
 //   mip:                [0] = the texel (face, i, j, level), or the blend of two levels';
 //                       query-lod: (x, y, 0, 0) as textureQueryLod returns them
+//   compare*:           [0] = (the comparison's result, 0, 0, 0)
 //   gather:             [0], [1] = textureGather of the method's two components, each the four
 //                       taps (i0, j1), (i1, j1), (i1, j0), (i0, j0) as packed ids
 //   reflect, refract:   [0] = the vector (xyz)
@@ -131,30 +139,37 @@ bool samplesCube(ProbeKind k);    // every probe but reflect and refract
 bool filtersLinear(ProbeKind k);  // linear, linear-corners
 
 bool mipmapped(ProbeKind k);  // mip
+bool compares(ProbeKind k);   // compare, compare-linear
 // The face size the probe's cube map uses: faces is always 1x1, linear-corners 2x2, the others
 // `requested`.
 int cubeSize(ProbeKind k, int requested);
 // The number of inputs the probe takes on one line of text: 3 for a direction, 6 for I and N,
-// 7 with eta, 10 for mip (P, lambda, dPdx, dPdy).
+// 7 with eta, 10 for mip (P, lambda, dPdx, dPdy), 4 for compare (P, D_ref).
 int inputColumns(ProbeKind k);
 
 // The texel format of the lookup probe's cube map. Its texels hold the id (face, i, j, 1) as
 // the format can: RGBA32F and RGBA16F the whole numbers themselves (exact up to 2^24 and 2048),
 // RGB10A2 and RGBA8 (UNORM) the numbers over 1023 and 255 (alpha 1), so sizes up to 1024 and
 // 256. Only the lookup probe's builtin, lod and manual-face methods take another format than
-// RGBA32F.
-enum class TexelFormat : uint8_t { Rgba32f, Rgba16f, Rgb10a2, Rgba8 };
-constexpr int kTexelFormatCount = 4;
-std::string_view formatName(TexelFormat f);  // "rgba32f", "rgba16f", "rgb10a2", "rgba8"
+// RGBA32F. The depth formats D32F (DEPTH_COMPONENT32F, D32_SFLOAT) and D16 (DEPTH_COMPONENT16,
+// D16_UNORM) are the compare probes' own, and they take no other.
+enum class TexelFormat : uint8_t { Rgba32f, Rgba16f, Rgb10a2, Rgba8, D32f, D16 };
+constexpr int kTexelFormatCount = 6;
+std::string_view formatName(TexelFormat f);  // "rgba32f", "rgba16f", "rgb10a2", "rgba8", ...
 std::optional<TexelFormat> formatFromName(std::string_view name);
-// The largest face size whose texel ids the format holds.
+// The largest face size whose texel ids the format holds (depth formats: compareDepthCode's).
 int formatMaxSize(TexelFormat f);
+bool isDepthFormat(TexelFormat f);  // d32f, d16
+// How the depth format compares (compare.hpp): D16 fixed point of 16 bits, D32F float.
+DepthFormat depthFormat(TexelFormat f);
 // A readback of a cube in format f as the RGBA32F id it stands for: each channel within 2^-10
 // of k / scale (scale 255, 1023 or 3 for 2-bit alpha) becomes k; anything else NaN, so that it
 // decodes as no texel.
 glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f);
 // The cube's RGBA32F ids packed as format f's bytes (RGBA8, RGB10A2 as
-// A2B10G10R10_UNORM_PACK32 / GL_UNSIGNED_INT_2_10_10_10_REV, RGBA16F as binary16 halves).
+// A2B10G10R10_UNORM_PACK32 / GL_UNSIGNED_INT_2_10_10_10_REV, RGBA16F as binary16 halves; the
+// depth formats the red channel alone, D32F as float, D16 as the 16-bit whole number m of
+// m / 65535).
 std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f);
 // The bytes to upload for format f: RGBA32F's own, uncopied (up to 96 MiB at 1024 x 1024), or
 // packTexels' into `packed`.
@@ -192,6 +207,10 @@ constexpr int kWrapCount = 4;
 std::string_view wrapName(Wrap w);  // "clamp-to-edge", "repeat", "mirrored-repeat", ...
 std::optional<Wrap> wrapFromName(std::string_view name);
 
+// The compare probes' compare function (GL TEXTURE_COMPARE_FUNC, Vulkan compareOp).
+std::string_view compareOpName(CompareOp op);  // "never", "less", ..., "always"
+std::optional<CompareOp> compareOpFromName(std::string_view name);
+
 // What to run: which probe, on which stage, with which cube face size, and for LINEAR
 // filtering whether the cube is seamless (Vulkan's default; GL's only with
 // GL_TEXTURE_CUBE_MAP_SEAMLESS). NEAREST never reads across an edge, so there it is moot.
@@ -204,10 +223,12 @@ struct ProbeSetup {
   TexelFormat format = TexelFormat::Rgba32f;
   MipChain mip{};                 // mip only
   Wrap wrap = Wrap::ClampToEdge;  // the cube sampler's (lookup and linear, the cube itself)
+  CompareOp compare = CompareOp::LessOrEqual;  // compare* only
   bool operator==(const ProbeSetup&) const = default;
 };
-// Whether the sampler filters LINEAR within a level: the linear kinds, and a mip chain's
-// bilinear levels (GL's TEXTURE_CUBE_MAP_SEAMLESS and Vulkan's non-seamless flag then apply).
+// Whether the sampler filters LINEAR within a level: the linear kinds, compare-linear, a mip
+// chain's bilinear levels (GL's TEXTURE_CUBE_MAP_SEAMLESS and Vulkan's non-seamless flag then
+// apply).
 bool filtersLinear(const ProbeSetup& setup);
 // Whether seamless filtering (or its absence) changes what the sampler reads: LINEAR within a
 // level, gather's footprint and wrap modes other than CLAMP_TO_EDGE read across a face edge or
@@ -268,6 +289,14 @@ float gatherId(const Texel& t, int component, int size);
 std::optional<Texel> decodeGatherId(float v, int component, int size);
 // The components a gather method reads: builtin 0 and 1, blue-alpha 2 and 3.
 std::pair<int, int> gatherComponents(Method m);
+// The compare probes' depth cube: texel t of a size x size face holds m / 65535 for the 16-bit
+// whole number m = 40503 k mod 2^16, k = (f n + j) n + i: a different depth for every texel up
+// to 6 n^2 <= 2^16 (40503 is odd), and neighbours far apart, so that the texel compared decides
+// the result. D16 stores m, D32F the float nearest m / 65535.
+constexpr int kCompareMaxSize = 104;
+uint16_t compareDepthCode(const Texel& t, int size);
+// The depth texel t holds in format f, exactly: m / 65535 (d16), that as a float (d32f).
+double compareDepth(const Texel& t, int size, TexelFormat f);
 // The value the probe's cube map holds at texel t: decodeTexel's inverse.
 glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int size);
 

@@ -1,0 +1,137 @@
+#include "compare_judge.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "envmap/compare.hpp"
+#include "probe_judges.hpp"
+
+namespace envmap {
+namespace {
+
+// The depths the cube holds (probe.hpp's compareDepth), as the oracle takes them.
+double depthD32f(const Texel& t, int size) {
+  return compareDepth(t, size, TexelFormat::D32f);
+}
+double depthD16(const Texel& t, int size) {
+  return compareDepth(t, size, TexelFormat::D16);
+}
+DepthValue depthOf(const ProbeSetup& setup) {
+  return setup.format == TexelFormat::D16 ? depthD16 : depthD32f;
+}
+
+// Whether `got` is a result the bits allow (compareResults: bit 0 for 0.0, bit 1 for 1.0).
+bool allows(uint8_t bits, float got) {
+  return (got == 0.0f && (bits & 1)) || (got == 1.0f && (bits & 2));
+}
+// How far `got` is from the nearest result the bits allow.
+double distance(uint8_t bits, float got) {
+  double d = INFINITY;
+  if (bits & 1) d = std::min(d, std::fabs(double(got)));
+  if (bits & 2) d = std::min(d, std::fabs(double(got) - 1.0));
+  return d;
+}
+
+// The exact result: the exact texel's comparison (NEAREST), the exact footprint's comparisons
+// blended by the exact weights (LINEAR); nothing for an undefined input.
+std::optional<double> exactResult(const ProbeSetup& setup, const glm::vec3& dir, float ref) {
+  if (!isDefinedDirection(dir) || std::isnan(ref)) return std::nullopt;
+  const int n = setup.faceSize;
+  const DepthFormat f = depthFormat(setup.format);
+  const DepthValue depth = depthOf(setup);
+  if (setup.kind == ProbeKind::Compare)
+    return comparePasses(setup.compare, f.reference(ref), depth(nearestTexel(dir, n), n)) ? 1.0
+                                                                                          : 0.0;
+  return exactCompareLinear(dir, ref, n, setup.seamless, setup.compare, f, depth);
+}
+
+struct Judged {
+  bool defined = false, exact = false, inStrict = false, inSpec = false;
+  double exactValue = 0.0, miss = 0.0, units = 0.0;  // miss: distance outside the spec tier
+  std::string allowed;                               // what each tier allows, for people
+};
+
+Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+              const JudgeOptions& opt) {
+  Judged j;
+  const glm::vec3 dir = xyz(in[0]);
+  const float ref = in[0].w, got = out[0].x;
+  const int n = setup.faceSize;
+  const DepthFormat f = depthFormat(setup.format);
+  const DepthValue depth = depthOf(setup);
+  const std::optional<double> exact = exactResult(setup, dir, ref);
+  if (!exact) return j;
+  j.defined = true;
+  j.exactValue = *exact;
+  if (setup.kind == ProbeKind::Compare) {
+    const Texel t = nearestTexel(dir, n);
+    const uint8_t strict =
+        acceptCompareNearest(dir, ref, n, setup.compare, f, depth, opt.lookup.strict);
+    const uint8_t spec =
+        acceptCompareNearest(dir, ref, n, setup.compare, f, depth, opt.lookup.spec);
+    j.exact = got == float(j.exactValue);
+    j.inStrict = j.exact || allows(strict, got);
+    j.inSpec = j.inStrict || allows(spec, got);
+    j.miss = j.inSpec ? 0.0 : distance(spec, got);
+    j.units = j.exact ? 0.0 : j.inSpec ? 1.0 : 2.0;
+    auto names = [](uint8_t bits) {
+      return bits == 3 ? "0 or 1" : bits == 2 ? "1" : bits == 1 ? "0" : "none";
+    };
+    j.allowed = fmt::format("texel {}({}, {}) depth {:.9g}; allowed: strict {}, spec {}",
+                            faceName(t.face), t.i, t.j, depth(t, n), names(strict), names(spec));
+    return j;
+  }
+  const CompareInterval strict = acceptCompareLinear(dir, ref, n, setup.seamless, setup.compare, f,
+                                                     depth, opt.linear.strict, true);
+  const CompareInterval spec = acceptCompareLinear(dir, ref, n, setup.seamless, setup.compare, f,
+                                                   depth, opt.linear.spec, false);
+  j.exact = got == float(strict.exact);
+  j.inStrict = j.exact || (got >= strict.lo && got <= strict.hi);
+  j.inSpec = j.inStrict || (got >= spec.lo && got <= spec.hi);
+  j.miss = j.inSpec ? 0.0 : std::isfinite(got) ? std::max(spec.lo - got, got - spec.hi) : INFINITY;
+  // Bound units: the distance from the exact blend over the spec interval's reach from it.
+  const double reach = std::max({spec.hi - strict.exact, strict.exact - spec.lo, 0x1p-24});
+  j.units = j.exact ? 0.0 : std::fabs(double(got) - strict.exact) / reach;
+  if (!std::isfinite(j.units)) j.units = 1e9;
+  j.allowed = fmt::format("allowed: strict [{:.9g}, {:.9g}], spec [{:.9g}, {:.9g}]", strict.lo,
+                          strict.hi, spec.lo, spec.hi);
+  return j;
+}
+
+}  // namespace
+
+SampleVerdict judgeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                           const JudgeOptions& opt) {
+  const Judged j = judged(setup, in, out, opt);
+  if (!j.defined) return {Verdict::Undefined, 0.0, 0.0};
+  SampleVerdict v{classify(j.exact, j.inStrict, j.inSpec), j.units, 0.0};
+  v.alternative = j.inSpec && !j.exact;  // another texel or footprint the coordinate allows
+  if (v.verdict != Verdict::Fail) return v;
+  const float got = out[0].x;
+  v.failure = std::isfinite(got) ? Failure::WrongCompare : Failure::NanInf;
+  v.measure = std::isfinite(j.miss) ? j.miss : 0.0;
+  return v;
+}
+
+std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::vec4* in,
+                                          const glm::vec4* out, const JudgeOptions&) {
+  const std::optional<double> exact = exactResult(setup, xyz(in[0]), in[0].w);
+  if (!exact) return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
+  if (out[0].x != float(*exact)) return std::nullopt;
+  return SampleVerdict{Verdict::Exact, 0.0, 0.0};
+}
+
+std::string describeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                            const JudgeOptions& opt) {
+  const Judged j = judged(setup, in, out, opt);
+  return fmt::format("{} {} {} of {}x{}{} dir=({}, {}, {}) ref={:.9g} got={:.9g} exact={:.9g} {}",
+                     setup.kind == ProbeKind::Compare ? "NEAREST" : "LINEAR",
+                     compareOpName(setup.compare), formatName(setup.format), setup.faceSize,
+                     setup.faceSize, setup.seamless ? "" : " non-seamless", in[0].x, in[0].y,
+                     in[0].z, in[0].w, out[0].x, j.exactValue, j.allowed);
+}
+
+}  // namespace envmap

@@ -1,0 +1,22 @@
+// The compare probes' rows of the probe-kind table (probe_judges.hpp): the readback is the
+// depth comparison samplerCubeShadow returned, judged against compare.hpp's results: NEAREST's
+// 0 or 1 of the texels the lookup may fetch, LINEAR's interval of the footprints it may filter.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "judge.hpp"
+
+namespace envmap {
+
+SampleVerdict judgeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                           const JudgeOptions& opt);
+// The full verdict where the readback is the exact result (Exact) or the input is undefined;
+// nothing otherwise.
+std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::vec4* in,
+                                          const glm::vec4* out, const JudgeOptions& opt);
+std::string describeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                            const JudgeOptions& opt);
+
+}  // namespace envmap
