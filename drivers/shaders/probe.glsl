@@ -136,7 +136,9 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
   // P = (direction, D_ref) (GLSL 4.60 §8.9.2). Compute shaders have no implicit derivatives:
   // zero gradients there (the cube has one level, its minification and magnification filters
   // the same, so the level of detail changes nothing).
-#if defined(STAGE_FRAGMENT)
+#if defined(METHOD_GATHER)
+  o0 = textureGather(envmap, inputs[s].xyz, inputs[s].w);  // the four taps compared
+#elif defined(STAGE_FRAGMENT)
   o0 = vec4(texture(envmap, inputs[s]), 0.0, 0.0, 0.0);
 #else
   o0 = vec4(textureGrad(envmap, inputs[s], vec3(0.0), vec3(0.0)), 0.0, 0.0, 0.0);

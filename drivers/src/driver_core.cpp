@@ -184,7 +184,7 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "METHOD_SEED_PRECISE",    "METHOD_HECKBERT",   "METHOD_MEDIUMP",    "METHOD_LOD",
       "METHOD_MANUAL_FACE",     "METHOD_FLOAT16",    "METHOD_SPHERE_MAP", "METHOD_EQUIRECT",
       "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD",       "METHOD_BIAS",
-      "METHOD_QUERY_LOD",       "METHOD_BLUE_ALPHA"};
+      "METHOD_QUERY_LOD",       "METHOD_BLUE_ALPHA", "METHOD_GATHER"};
   static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
   const bool fragment = setup.stage == Stage::Fragment;
   return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}", version,

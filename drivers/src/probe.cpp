@@ -21,7 +21,7 @@ constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
     "seed-precise",    "heckbert",   "mediump",    "lod",
     "manual-face",     "float16",    "sphere-map", "equirect",
     "dual-paraboloid", "octahedral", "grad",       "bias",
-    "query-lod",       "blue-alpha"};
+    "query-lod",       "blue-alpha", "gather"};
 static_assert(!kMethodNames.back().empty(), "a name for every Method");
 
 constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
@@ -102,6 +102,8 @@ bool methodApplies(ProbeKind k, Method m) {
       return k == ProbeKind::Mip;
     case Method::BlueAlpha:
       return k == ProbeKind::Gather;
+    case Method::Gather:
+      return k == ProbeKind::Compare;
     case Method::ManualFace:
     case Method::SphereMap:
     case Method::Equirect:
@@ -197,7 +199,9 @@ bool filtersLinear(const ProbeSetup& setup) {
 }
 
 bool seamlessMatters(const ProbeSetup& setup) {
-  return filtersLinear(setup) || setup.kind == ProbeKind::Gather || setup.wrap != Wrap::ClampToEdge;
+  return filtersLinear(setup) || setup.kind == ProbeKind::Gather ||
+         (compares(setup.kind) && setup.method == Method::Gather) ||
+         setup.wrap != Wrap::ClampToEdge;
 }
 
 bool filtersLinear(ProbeKind k) {

@@ -92,6 +92,23 @@ std::array<double, 4> weights(double a, double b) {
 
 }  // namespace
 
+bool readsCompareGather(const GatherQuad& q, const float got[4], float ref, int size, CompareOp op,
+                        const DepthFormat& f, DepthValue depth, bool strict, bool exact) {
+  double lo = 1.0, hi = 0.0, sum = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    if (k == q.missing) continue;
+    const double d = depth(q.taps[k], size);
+    const bool pass = comparePasses(op, f.reference(ref), d);
+    const uint8_t bits = exact ? uint8_t(pass ? 2 : 1) : compareResults(op, ref, d, f);
+    if (!((got[k] == 0.0f && (bits & 1)) || (got[k] == 1.0f && (bits & 2)))) return false;
+    lo = std::min(lo, double(got[k])), hi = std::max(hi, double(got[k])), sum += got[k];
+  }
+  if (q.missing < 0) return true;
+  // The average in float arithmetic: within 4 ULPs of a third of the sum.
+  const double g = got[q.missing], avg = sum / 3.0;
+  return strict || exact ? std::fabs(g - avg) <= 4.0 * 0x1p-24 : g >= lo && g <= hi;
+}
+
 double exactCompareLinear(const glm::vec3& r, float ref, int size, bool seamless, CompareOp op,
                           const DepthFormat& f, DepthValue depth) {
   const Face face = selectFace(r);

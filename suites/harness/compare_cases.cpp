@@ -79,8 +79,8 @@ CaseInputs beyondRange(uint64_t seed, int size) {
 
 CaseSpec compareCase(std::string name, ProbeKind kind, CompareOp op, TexelFormat f,
                      std::string what, std::function<CaseInputs()> inputs, int size = 64,
-                     bool seamless = true) {
-  ProbeSetup setup{kind, Stage::Fragment, size, seamless, Method::Builtin, f};
+                     bool seamless = true, Method method = Method::Builtin) {
+  ProbeSetup setup{kind, Stage::Fragment, size, seamless, method, f};
   setup.compare = op;
   return explicitCase(std::move(name), setup, std::move(what), std::move(inputs));
 }
@@ -140,6 +140,23 @@ std::vector<CaseSpec> compareCases() {
       "compare/linear-non-seamless", L, LE, D32,
       "the same without seamless filtering: each face's own edge texels clamped",
       [] { return withReferences(edgeDirs(102000, 64), 64, D32); }, 64, false));
+  // textureGather with a reference: the footprint's four comparisons.
+  const Method G = Method::Gather;
+  cases.push_back(compareCase(
+      "compare/gather", N, LE, D32, "textureGather(cubeShadow, P, ref) of random directions",
+      [] { return withReferences(randomDirs(103000), 64, D32); }, 64, true, G));
+  cases.push_back(compareCase(
+      "compare/gather-greater-d16", N, CompareOp::Greater, D16, "the same, GREATER on D16",
+      [] { return withReferences(randomDirs(104000), 64, D16); }, 64, true, G));
+  cases.push_back(compareCase(
+      "compare/gather-face-edges", N, LE, D32,
+      "within 1.5 texels of an edge or corner: taps from the adjacent faces, one missing at a "
+      "corner",
+      [] { return withReferences(edgeDirs(105000, 64), 64, D32); }, 64, true, G));
+  cases.push_back(compareCase(
+      "compare/gather-non-seamless", N, LE, D32,
+      "the same without seamless filtering: each face's own edge texels clamped",
+      [] { return withReferences(edgeDirs(106000, 64), 64, D32); }, 64, false, G));
   return cases;
 }
 

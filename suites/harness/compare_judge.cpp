@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "envmap/compare.hpp"
+#include "envmap/gather.hpp"
 #include "probe_judges.hpp"
 
 namespace envmap {
@@ -54,6 +55,26 @@ struct Judged {
   std::string allowed;                               // what each tier allows, for people
 };
 
+bool gathers(const ProbeSetup& setup) {
+  return setup.method == Method::Gather;
+}
+
+// textureGather with a reference: the footprints gather.hpp allows, each tap compared.
+bool readsAny(const GatherAcceptance& a, const ProbeSetup& setup, const float got[4], float ref,
+              bool strict) {
+  return std::any_of(a.quads.begin(), a.quads.end(), [&](const GatherQuad& q) {
+    return readsCompareGather(q, got, ref, setup.faceSize, setup.compare, depthFormat(setup.format),
+                              depthOf(setup), strict);
+  });
+}
+
+bool readsExactGather(const ProbeSetup& setup, const glm::vec3& dir, float ref,
+                      const float got[4]) {
+  return readsCompareGather(exactGather(dir, setup.faceSize, setup.seamless), got, ref,
+                            setup.faceSize, setup.compare, depthFormat(setup.format),
+                            depthOf(setup), true, true);
+}
+
 Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
               const JudgeOptions& opt) {
   Judged j;
@@ -62,6 +83,29 @@ Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out
   const int n = setup.faceSize;
   const DepthFormat f = depthFormat(setup.format);
   const DepthValue depth = depthOf(setup);
+  if (gathers(setup)) {
+    if (!isDefinedDirection(dir) || std::isnan(ref)) return j;
+    j.defined = true;
+    const float taps[4] = {out[0].x, out[0].y, out[0].z, out[0].w};
+    const GatherAcceptance strict = acceptGather(dir, n, setup.seamless, opt.linear.strict);
+    const GatherAcceptance spec = acceptGather(dir, n, setup.seamless, opt.linear.spec);
+    j.exact = readsExactGather(setup, dir, ref, taps);
+    j.inStrict = j.exact || readsAny(strict, setup, taps, ref, true);
+    j.inSpec = j.inStrict || readsAny(spec, setup, taps, ref, false);
+    j.units = j.exact ? 0.0 : j.inSpec ? 1.0 : 2.0;
+    j.miss = j.inSpec ? 0.0 : 1.0;
+    std::string exactTaps;
+    const GatherQuad& q = strict.exact;
+    for (int k = 0; k < 4; ++k)
+      exactTaps += k == q.missing ? " missing"
+                                  : fmt::format(" {}({}, {}) {:.9g}", faceName(q.taps[k].face),
+                                                q.taps[k].i, q.taps[k].j, depth(q.taps[k], n));
+    j.allowed = fmt::format(
+        "taps got ({}, {}, {}, {}); exact footprint:{}; footprints allowed: "
+        "strict {}, spec {}",
+        taps[0], taps[1], taps[2], taps[3], exactTaps, strict.quads.size(), spec.quads.size());
+    return j;
+  }
   const std::optional<double> exact = exactResult(setup, dir, ref);
   if (!exact) return j;
   j.defined = true;
@@ -110,14 +154,24 @@ SampleVerdict judgeCompare(const ProbeSetup& setup, const glm::vec4* in, const g
   SampleVerdict v{classify(j.exact, j.inStrict, j.inSpec), j.units, 0.0};
   v.alternative = j.inSpec && !j.exact;  // another texel or footprint the coordinate allows
   if (v.verdict != Verdict::Fail) return v;
-  const float got = out[0].x;
-  v.failure = std::isfinite(got) ? Failure::WrongCompare : Failure::NanInf;
+  const glm::vec4& o = out[0];
+  const bool finite =
+      std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.z) && std::isfinite(o.w);
+  v.failure = finite ? Failure::WrongCompare : Failure::NanInf;
   v.measure = std::isfinite(j.miss) ? j.miss : 0.0;
   return v;
 }
 
 std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::vec4* in,
                                           const glm::vec4* out, const JudgeOptions&) {
+  if (gathers(setup)) {
+    const glm::vec3 dir = xyz(in[0]);
+    if (!isDefinedDirection(dir) || std::isnan(in[0].w))
+      return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
+    const float taps[4] = {out[0].x, out[0].y, out[0].z, out[0].w};
+    if (!readsExactGather(setup, dir, in[0].w, taps)) return std::nullopt;
+    return SampleVerdict{Verdict::Exact, 0.0, 0.0};
+  }
   const std::optional<double> exact = exactResult(setup, xyz(in[0]), in[0].w);
   if (!exact) return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
   if (out[0].x != float(*exact)) return std::nullopt;
@@ -127,6 +181,11 @@ std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::ve
 std::string describeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                             const JudgeOptions& opt) {
   const Judged j = judged(setup, in, out, opt);
+  if (gathers(setup))  // the taps and the footprint are in `allowed`
+    return fmt::format("gather {} {} of {}x{}{} dir=({}, {}, {}) ref={:.9g} {}",
+                       compareOpName(setup.compare), formatName(setup.format), setup.faceSize,
+                       setup.faceSize, setup.seamless ? "" : " non-seamless", in[0].x, in[0].y,
+                       in[0].z, in[0].w, j.allowed);
   return fmt::format("{} {} {} of {}x{}{} dir=({}, {}, {}) ref={:.9g} got={:.9g} exact={:.9g} {}",
                      setup.kind == ProbeKind::Compare ? "NEAREST" : "LINEAR",
                      compareOpName(setup.compare), formatName(setup.format), setup.faceSize,

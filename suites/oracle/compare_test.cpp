@@ -8,6 +8,7 @@
 
 #include "compare_judge.hpp"
 #include "envmap/compare.hpp"
+#include "envmap/gather.hpp"
 #include "envmap/probe.hpp"
 
 namespace envmap {
@@ -167,6 +168,39 @@ TEST_F(CompareJudge, LinearWithinTheFootprintsRangeButOffTheBlendIsAQualityWarni
     return;
   }
   FAIL() << "no footprint that compares both ways";
+}
+
+TEST_F(CompareJudge, GatherEachTapItsOwnComparisonAndTheCornerTapBetween) {
+  setup.method = Method::Gather;
+  setup.compare = CompareOp::LessOrEqual;
+  const glm::vec3 d(0.3f, -0.2f, 1.0f);
+  const GatherQuad q = exactGather(d, 64, true);
+  const float ref = float(d32(q.taps[1], 64));  // tap 1 passes at its own depth
+  glm::vec4 exact;
+  for (int k = 0; k < 4; ++k) exact[k] = ref <= d32(q.taps[k], 64) ? 1.0f : 0.0f;
+  const glm::vec4 in(d, ref);
+  EXPECT_EQ(judgeCompare(setup, &in, &exact, opt).verdict, Verdict::Exact);
+  for (int k = 0; k < 4; ++k) {  // any one tap compared otherwise fails
+    glm::vec4 bad = exact;
+    bad[k] = 1.0f - bad[k];
+    const SampleVerdict v = judgeCompare(setup, &in, &bad, opt);
+    EXPECT_EQ(v.verdict, Verdict::Fail) << k;
+    EXPECT_EQ(v.failure, Failure::WrongCompare) << k;
+  }
+  // At a corner the missing tap is the average of the three (strict) or between them (spec).
+  const glm::vec3 c(1.0f, 1.0f, 1.0f);
+  const GatherQuad cq = exactGather(c, 64, true);
+  ASSERT_GE(cq.missing, 0);
+  const glm::vec4 at(c, 0.5f);
+  glm::vec4 taps;
+  float sum = 0.0f;
+  for (int k = 0; k < 4; ++k)
+    if (k != cq.missing) sum += taps[k] = 0.5f <= d32(cq.taps[k], 64) ? 1.0f : 0.0f;
+  if (sum == 0.0f || sum == 3.0f) GTEST_SKIP() << "the corner's three taps compare alike";
+  taps[cq.missing] = sum / 3.0f;
+  EXPECT_EQ(judgeCompare(setup, &at, &taps, opt).verdict, Verdict::Exact);
+  taps[cq.missing] = 1.0f;  // one of the three: the spec tier's, a quality warning
+  EXPECT_EQ(judgeCompare(setup, &at, &taps, opt).verdict, Verdict::QualityWarning);
 }
 
 }  // namespace

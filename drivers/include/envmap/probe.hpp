@@ -56,6 +56,8 @@ constexpr int kProbeKindCount = 12;
 //            its formula in the shader and a 2D array sample of its own image.
 //   gather:  builtin, textureGather(cube, P) and textureGather(cube, P, 1) (components 0 and 1);
 //            blue-alpha, components 2 and 3.
+//   compare: builtin, texture(cubeShadow, vec4(P, D_ref)); gather, textureGather(cubeShadow, P,
+//            D_ref): the comparisons of the 2 x 2 footprint's four taps.
 //   mip:     builtin, texture() with the derivatives of each 2 x 2 quad of fragments (the
 //            inputs lay each quad out on a plane: mip_cases.cpp); bias, texture(cube, P, bias)
 //            of such quads; query-lod, textureQueryLod(cube, P) of such quads, its (x, y) the
@@ -83,8 +85,9 @@ enum class Method : uint8_t {
   Bias,
   QueryLod,
   BlueAlpha,
+  Gather,
 };
-constexpr int kMethodCount = 18;
+constexpr int kMethodCount = 19;
 std::string_view methodName(Method m);
 std::optional<Method> methodFromName(std::string_view name);
 // Whether `m` is a way of writing probe `k` (builtin is every probe's).
@@ -127,7 +130,8 @@ std::vector<std::string> compareOpNames();  // every compare function's name, in
 //   linear*:            [0] = the texel (or blend) as sampled
 //   mip:                [0] = the texel (face, i, j, level), or the blend of two levels';
 //                       query-lod: (x, y, 0, 0) as textureQueryLod returns them
-//   compare*:           [0] = (the comparison's result, 0, 0, 0)
+//   compare*:           [0] = (the comparison's result, 0, 0, 0); gather: the four taps'
+//                       comparisons in textureGather's order
 //   gather:             [0], [1] = textureGather of the method's two components, each the four
 //                       taps (i0, j1), (i1, j1), (i1, j0), (i0, j0) as packed ids
 //   reflect, refract:   [0] = the vector (xyz)

@@ -25,6 +25,7 @@
 #include <glm/vec3.hpp>
 
 #include "envmap/cube.hpp"
+#include "envmap/gather.hpp"
 #include "envmap/linear.hpp"
 
 namespace envmap {
@@ -83,6 +84,15 @@ struct CompareInterval {
   double lo = 0.0, hi = 0.0;
   double exact = 0.0;
 };
+// textureGather with a reference (GL 4.6 §8.14.2's textureGather of a shadow sampler, Vulkan's
+// OpImageDrefGather): each tap of the footprint q (gather.hpp) its own texel's comparison,
+// 1.0 or 0.0. Whether `got` (the four taps, gather's order) is q read so: each real tap a result
+// compareResults allows; the missing corner tap the average of the three real ones' (strict)
+// or between them (spec), as gather's corner rule. `exact`: each tap as exact arithmetic
+// compares it (the missing one the average).
+bool readsCompareGather(const GatherQuad& q, const float got[4], float ref, int size, CompareOp op,
+                        const DepthFormat& f, DepthValue depth, bool strict, bool exact = false);
+
 // acceptCompareLinear's `exact` alone (a defined direction).
 double exactCompareLinear(const glm::vec3& r, float ref, int size, bool seamless, CompareOp op,
                           const DepthFormat& f, DepthValue depth);
