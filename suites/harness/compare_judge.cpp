@@ -75,8 +75,10 @@ bool readsExactGather(const ProbeSetup& setup, const glm::vec3& dir, float ref,
                             depthOf(setup), true, true);
 }
 
+// `describe`: with what each tier allows, for people (a failure's evidence only: it costs more
+// than the judging).
 Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
-              const JudgeOptions& opt) {
+              const JudgeOptions& opt, bool describe = false) {
   Judged j;
   const glm::vec3 dir = xyz(in[0]);
   const float ref = in[0].w, got = out[0].x;
@@ -94,6 +96,7 @@ Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out
     j.inSpec = j.inStrict || readsAny(spec, setup, taps, ref, false);
     j.units = j.exact ? 0.0 : j.inSpec ? 1.0 : 2.0;
     j.miss = j.inSpec ? 0.0 : 1.0;
+    if (!describe) return j;
     std::string exactTaps;
     const GatherQuad& q = strict.exact;
     for (int k = 0; k < 4; ++k)
@@ -121,6 +124,7 @@ Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out
     j.inSpec = j.inStrict || allows(spec, got);
     j.miss = j.inSpec ? 0.0 : distance(spec, got);
     j.units = j.exact ? 0.0 : j.inSpec ? 1.0 : 2.0;
+    if (!describe) return j;
     auto names = [](uint8_t bits) {
       return bits == 3 ? "0 or 1" : bits == 2 ? "1" : bits == 1 ? "0" : "none";
     };
@@ -140,8 +144,9 @@ Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out
   const double reach = std::max({spec.hi - strict.exact, strict.exact - spec.lo, 0x1p-24});
   j.units = j.exact ? 0.0 : std::fabs(double(got) - strict.exact) / reach;
   if (!std::isfinite(j.units)) j.units = 1e9;
-  j.allowed = fmt::format("allowed: strict [{:.9g}, {:.9g}], spec [{:.9g}, {:.9g}]", strict.lo,
-                          strict.hi, spec.lo, spec.hi);
+  if (describe)
+    j.allowed = fmt::format("allowed: strict [{:.9g}, {:.9g}], spec [{:.9g}, {:.9g}]", strict.lo,
+                            strict.hi, spec.lo, spec.hi);
   return j;
 }
 
@@ -180,7 +185,7 @@ std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::ve
 
 std::string describeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                             const JudgeOptions& opt) {
-  const Judged j = judged(setup, in, out, opt);
+  const Judged j = judged(setup, in, out, opt, true);
   if (gathers(setup))  // the taps and the footprint are in `allowed`
     return fmt::format("gather {} {} of {}x{}{} dir=({}, {}, {}) ref={:.9g} {}",
                        compareOpName(setup.compare), formatName(setup.format), setup.faceSize,
