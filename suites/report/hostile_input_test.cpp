@@ -327,6 +327,15 @@ const std::vector<BadInput> kBad = {
      "--method:  not in"},
     {"judge-out-empty", [] { return std::string("judge --probe lookup --out '' -"); },
      "--out: an empty path is not a folder"},
+    // The compare probes' depth cube: its formats alone, its compare functions, its sizes.
+    {"judge-compare-colour", [] { return std::string("judge --probe compare --format rgba32f -"); },
+     "compare samples a depth cube: d32f or d16, not rgba32f"},
+    {"judge-depth-lookup", [] { return std::string("judge --probe lookup --format d16 -"); },
+     "d16 is a depth format: the compare probes' alone, not lookup's"},
+    {"judge-compare-bogus", [] { return std::string("judge --probe compare --compare bogus -"); },
+     "--compare: bogus not in"},
+    {"judge-compare-size", [] { return std::string("judge --probe compare --size 200 -"); },
+     "the compare cube's depths differ texel to texel for faces up to 104, not 200"},
     {"bench-json-empty", [] { return std::string("bench --driver gl-osmesa --json ''"); },
      "--json: an empty path is not a file"},
     // scene's numbers: whole decimal digits, finite.
