@@ -29,9 +29,7 @@ struct JudgeArgs {
 
 void judgeFile(const JudgeArgs& opt) {
   const ProbeKind kind = *probeFromName(opt.probe);
-  const TexelFormat format = *formatFromName(!opt.format.empty() ? opt.format
-                                             : compares(kind)    ? "d32f"
-                                                                 : "rgba32f");
+  const TexelFormat format = opt.format.empty() ? defaultFormat(kind) : *formatFromName(opt.format);
   ProbeSetup setup{
       kind,  *stageFromName(opt.stage), opt.size, !opt.nonSeamless, *methodFromName(opt.method),
       format};

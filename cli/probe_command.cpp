@@ -57,9 +57,7 @@ void runProbe(const Options& opt) {
                    opt.size,
                    !opt.nonSeamless,
                    *methodFromName(opt.method),
-                   *formatFromName(!opt.format.empty() ? opt.format
-                                   : compares(kind)    ? "d32f"
-                                                       : "rgba32f"),
+                   opt.format.empty() ? defaultFormat(kind) : *formatFromName(opt.format),
                    {opt.levels ? opt.levels : fullChain(opt.size), opt.base, opt.max, opt.minLod,
                     opt.maxLod, opt.mipLinear, opt.lodBias, opt.levelLinear}};
   setup.wrap = *wrapFromName(opt.wrap);

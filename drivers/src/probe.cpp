@@ -316,6 +316,9 @@ int formatMaxSize(TexelFormat f) {
 bool isDepthFormat(TexelFormat f) {
   return f == TexelFormat::D32f || f == TexelFormat::D16;
 }
+TexelFormat defaultFormat(ProbeKind k) {
+  return compares(k) ? TexelFormat::D32f : TexelFormat::Rgba32f;
+}
 DepthFormat depthFormat(TexelFormat f) {
   return {f == TexelFormat::D16 ? 16 : 0};
 }

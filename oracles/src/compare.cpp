@@ -133,7 +133,6 @@ CompareInterval acceptCompareLinear(const glm::vec3& r, float ref, int size, boo
   CompareInterval acc;
   if (!isDefinedDirection(r)) return acc;
   acc.defined = true;
-  acc.exact = exactCompareLinear(r, ref, size, seamless, op, f, depth);
   acc.lo = INFINITY, acc.hi = -INFINITY;
   const double e = p.coordError * size + p.weightError;
   forEachReachableQuad(r, size, e, p.faceTie, [&](Face face, double u, double v, int i0, int j0) {

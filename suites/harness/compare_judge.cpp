@@ -136,13 +136,13 @@ Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out
                                                      depth, opt.linear.strict, true);
   const CompareInterval spec = acceptCompareLinear(dir, ref, n, setup.seamless, setup.compare, f,
                                                    depth, opt.linear.spec, false);
-  j.exact = got == float(strict.exact);
+  j.exact = got == float(j.exactValue);
   j.inStrict = j.exact || (got >= strict.lo && got <= strict.hi);
   j.inSpec = j.inStrict || (got >= spec.lo && got <= spec.hi);
   j.miss = j.inSpec ? 0.0 : std::isfinite(got) ? std::max(spec.lo - got, got - spec.hi) : INFINITY;
   // Bound units: the distance from the exact blend over the spec interval's reach from it.
-  const double reach = std::max({spec.hi - strict.exact, strict.exact - spec.lo, 0x1p-24});
-  j.units = j.exact ? 0.0 : std::fabs(double(got) - strict.exact) / reach;
+  const double reach = std::max({spec.hi - j.exactValue, j.exactValue - spec.lo, 0x1p-24});
+  j.units = j.exact ? 0.0 : std::fabs(double(got) - j.exactValue) / reach;
   if (!std::isfinite(j.units)) j.units = 1e9;
   if (describe)
     j.allowed = fmt::format("allowed: strict [{:.9g}, {:.9g}], spec [{:.9g}, {:.9g}]", strict.lo,

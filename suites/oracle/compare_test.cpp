@@ -100,8 +100,9 @@ TEST(AcceptCompareLinear, HoldsEveryBlendOfItsWeightsAndNoMore) {
     const CompareInterval in =
         acceptCompareLinear(r, ref, n, true, CompareOp::LessOrEqual, {0}, d32, p, true);
     ASSERT_TRUE(in.defined);
-    EXPECT_GE(in.exact, in.lo);
-    EXPECT_LE(in.exact, in.hi);
+    const double exact = exactCompareLinear(r, ref, n, true, CompareOp::LessOrEqual, {0}, d32);
+    EXPECT_GE(exact, in.lo);
+    EXPECT_LE(exact, in.hi);
     double lo = INFINITY, hi = -INFINITY;
     const double e = p.coordError * n + p.weightError;
     const FaceCoord st = faceCoord(r, Face::PosZ);
@@ -160,9 +161,10 @@ TEST_F(CompareJudge, LinearWithinTheFootprintsRangeButOffTheBlendIsAQualityWarni
     const float ref = 0.5f;
     const CompareInterval s =
         acceptCompareLinear(d, ref, 64, true, setup.compare, {0}, d32, opt.linear.strict, true);
-    if (s.hi - s.lo > 0.1 || s.exact < 0.3 || s.exact > 0.7) continue;
-    EXPECT_EQ(judge(d, ref, float(s.exact)).verdict, Verdict::Exact);
-    const float off = float(s.exact < 0.5 ? s.exact + 0.25 : s.exact - 0.25);
+    const double exact = exactCompareLinear(d, ref, 64, true, setup.compare, {0}, d32);
+    if (s.hi - s.lo > 0.1 || exact < 0.3 || exact > 0.7) continue;
+    EXPECT_EQ(judge(d, ref, float(exact)).verdict, Verdict::Exact);
+    const float off = float(exact < 0.5 ? exact + 0.25 : exact - 0.25);
     EXPECT_EQ(judge(d, ref, off).verdict, Verdict::QualityWarning) << k;
     EXPECT_EQ(judge(d, ref, 1.5f).verdict, Verdict::Fail);
     return;

@@ -164,6 +164,8 @@ std::optional<TexelFormat> formatFromName(std::string_view name);
 // The largest face size whose texel ids the format holds (depth formats: compareDepthCode's).
 int formatMaxSize(TexelFormat f);
 bool isDepthFormat(TexelFormat f);  // d32f, d16
+// The format a probe takes where none is asked for: d32f for the compare probes, else rgba32f.
+TexelFormat defaultFormat(ProbeKind k);
 // How the depth format compares (compare.hpp): D16 fixed point of 16 bits, D32F float.
 DepthFormat depthFormat(TexelFormat f);
 // A readback of a cube in format f as the RGBA32F id it stands for: each channel within 2^-10

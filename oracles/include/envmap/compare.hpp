@@ -77,12 +77,10 @@ uint8_t acceptCompareNearest(const glm::vec3& r, float ref, int size, CompareOp 
 
 // The interval a LINEAR comparison may return under one LINEAR tier (the strict tier's
 // bilinear blend; the spec tier's range of the footprint's comparisons), over every footprint
-// and weight the tier allows. `exact`: the blend of the exact footprint and weights, with each
-// comparison as exact arithmetic gives it.
+// and weight the tier allows.
 struct CompareInterval {
   bool defined = false;
   double lo = 0.0, hi = 0.0;
-  double exact = 0.0;
 };
 // textureGather with a reference (GL 4.6 §8.14.2's textureGather of a shadow sampler, Vulkan's
 // OpImageDrefGather): each tap of the footprint q (gather.hpp) its own texel's comparison,
@@ -93,7 +91,8 @@ struct CompareInterval {
 bool readsCompareGather(const GatherQuad& q, const float got[4], float ref, int size, CompareOp op,
                         const DepthFormat& f, DepthValue depth, bool strict, bool exact = false);
 
-// acceptCompareLinear's `exact` alone (a defined direction).
+// The blend of the exact footprint and weights, each comparison as exact arithmetic gives it
+// (a defined direction).
 double exactCompareLinear(const glm::vec3& r, float ref, int size, bool seamless, CompareOp op,
                           const DepthFormat& f, DepthValue depth);
 CompareInterval acceptCompareLinear(const glm::vec3& r, float ref, int size, bool seamless,
