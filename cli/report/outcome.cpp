@@ -203,6 +203,11 @@ std::string diagnose(const CaseRecord& c) {
           "wrong depth comparison: {} returned a result up to {:.3g} from any the texels it may "
           "fetch give: the compare function, the reference's clamping or the texels compared",
           share, worst);
+    case Failure::WrongLayer:
+      return fmt::format(
+          "wrong cube map array layer: {} read a layer up to {:.3g} layers from the one the "
+          "fourth coordinate selects (its rounding or clamping), or blended two layers",
+          share, worst);
     case Failure::WrongFace:
       return fmt::format(
           "wrong face: {} returned a texel of a face the direction cannot select (up to {:.3g} "

@@ -90,6 +90,7 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
   if (c.setup.wrap != Wrap::ClampToEdge) j["wrap"] = wrapName(c.setup.wrap);  // where set
   if (c.setup.format != TexelFormat::Rgba32f) j["format"] = formatName(c.setup.format);
   if (compares(c.setup.kind)) j["compare"] = compareOpName(c.setup.compare);  // the probe's
+  if (c.setup.cubeLayers > 0) j["cube_layers"] = c.setup.cubeLayers;          // a cube map array's
   j["heat"] = nlohmann::json::array();
   for (int cls = 0; cls < 3 && !r.heat.cells.empty(); ++cls)
     for (int f = 0; f < kFaceCount; ++f)
@@ -346,6 +347,7 @@ CaseRecord caseFromImpl(const json& j) {
   if (j.contains("compare"))
     c.setup.compare =
         required(compareOpFromName(text(j, "compare")), "compare function " + text(j, "compare"));
+  if (j.contains("cube_layers")) c.setup.cubeLayers = int(whole(j, "cube_layers", 2048));
   CaseResult& r = c.result;
   r.name = c.name;
   r.setup = c.setup;

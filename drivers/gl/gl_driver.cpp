@@ -45,6 +45,8 @@ class GlDriver final : public Driver, private GlFunctions {
     glGetIntegerv(GL_MAX_CUBE_MAP_TEXTURE_SIZE, &caps_.maxCubeSize);
     glGetIntegerv(GL_MAX_TEXTURE_SIZE, &caps_.max2dSize);
     caps_.max2dName = "GL_MAX_TEXTURE_SIZE";
+    glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &caps_.maxArrayLayers);  // cube map arrays: GL
+    caps_.maxArrayLayersName = "GL_MAX_ARRAY_TEXTURE_LAYERS";           // 4.0, ES 3.2 core
     caps_.noFloat16 =
         "GLSL for OpenGL and OpenGL ES has no explicit 16-bit float arithmetic outside vendor "
         "extensions";
@@ -174,7 +176,7 @@ class GlDriver final : public Driver, private GlFunctions {
     glUseProgram(program(setup));
     const Cube& c = cube(setup);
     glActiveTexture(GL_TEXTURE2);
-    glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
+    glBindTexture(c.target, c.cube);
     glActiveTexture(GL_TEXTURE4);
     glBindTexture(GL_TEXTURE_2D_ARRAY, c.layers);
   }
@@ -304,7 +306,7 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
   GLuint program(const ProbeSetup& setup) {
-    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method);
+    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method, setup.cubeLayers > 0);
     if (auto it = programs_.find(key); it != programs_.end()) return it->second;
     const GLuint p = setup.stage == Stage::Fragment
                          ? link({compile(GL_VERTEX_SHADER, probeShaderSource(setup, true, es_)),
@@ -318,6 +320,7 @@ class GlDriver final : public Driver, private GlFunctions {
   // only. GL's cube maps are not seamless unless GL_TEXTURE_CUBE_MAP_SEAMLESS is enabled.
   struct Cube {
     GLuint cube = 0, layers = 0;
+    GLenum target = GL_TEXTURE_CUBE_MAP;  // or GL_TEXTURE_CUBE_MAP_ARRAY
   };
 
   void sampling(GLenum target, GLint filter, Wrap mode = Wrap::ClampToEdge) {
@@ -345,14 +348,33 @@ class GlDriver final : public Driver, private GlFunctions {
     if (!es_) glTexParameterf(target, GL_TEXTURE_LOD_BIAS, m.bias);  // §8.14.1's bias_texobj
   }
 
+  // A cube map array of RGBA32F (GL 4.6 §8.5.3: layer-face 6 l + f), one level, every
+  // layer-face in one sub-image; no view of its layers.
+  Cube cubeArray(const ProbeSetup& setup, const CubeImage& img) {
+    const std::vector<float> texels = cubeArrayTexels(img, setup.kind, setup.cubeLayers);
+    Cube c;
+    c.target = GL_TEXTURE_CUBE_MAP_ARRAY;
+    glGenTextures(1, &c.cube);
+    glBindTexture(c.target, c.cube);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    const GLsizei depth = GLsizei(kFaceCount * setup.cubeLayers);
+    glTexStorage3D(c.target, 1, GL_RGBA32F, img.size, img.size, depth);
+    glTexSubImage3D(c.target, 0, 0, 0, 0, img.size, img.size, depth, GL_RGBA, GL_FLOAT,
+                    texels.data());
+    sampling(c.target, filtersLinear(setup) ? GL_LINEAR : GL_NEAREST);
+    check("cube map array upload");
+    return c;
+  }
+
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
     const auto key =
         std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), map ? int(*map) : -1,
-                        setup.format, setup.mip, setup.wrap, setup.compare);
+                        setup.format, setup.mip, setup.wrap, setup.compare, setup.cubeLayers);
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
+    if (setup.cubeLayers > 0) return cubes_[key] = cubeArray(setup, img);
     // The internal format and the client type of its texels: the seed's 8-bit RGB as the seed
     // uploads it, else the texel format's own bytes (texelBytes).
     static constexpr GLenum kInternal[kTexelFormatCount] = {
@@ -423,10 +445,12 @@ class GlDriver final : public Driver, private GlFunctions {
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
   uint32_t rows_ = 0;                          // rows of the render targets now
   size_t inputsBytes_ = 0, outputsBytes_ = 0;  // the storage buffers' sizes now
-  std::map<std::tuple<ProbeKind, Stage, Method>, GLuint> programs_;
-  std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
-  // kind, size, parameterization (-1: none), texel format, chain, wrap mode, compare function
-  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp>, Cube> cubes_;
+  std::map<std::tuple<ProbeKind, Stage, Method, bool>, GLuint> programs_;  // bool: an array
+  std::map<std::pair<bool, bool>, GLuint> scenePrograms_;                  // per vertex?, refract?
+  // kind, size, parameterization (-1: none), texel format, chain, wrap mode, compare function,
+  // cube layers (0: no array)
+  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp, int>, Cube>
+      cubes_;
   std::vector<glm::vec4> staging_;
 };
 

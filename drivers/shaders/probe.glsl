@@ -1,5 +1,6 @@
 // The probe body, shared by GL and Vulkan and by both stages. Defines set by the driver:
-// PROBE_<KIND>, METHOD_<METHOD>, STAGE_FRAGMENT or STAGE_COMPUTE, OUT_VEC4S.
+// PROBE_<KIND>, METHOD_<METHOD>, STAGE_FRAGMENT or STAGE_COMPUTE, OUT_VEC4S; CUBE_ARRAY for a
+// cube map array, its layer coordinate the input's w.
 // Layouts and methods: drivers/include/envmap/probe.hpp.
 
 #ifdef METHOD_FLOAT16
@@ -13,6 +14,8 @@ layout(std140, binding = 1) uniform Params {
 } params;
 #if defined(PROBE_COMPARE)
 layout(binding = 2) uniform samplerCubeShadow envmap;  // the sampler compares (compare.hpp)
+#elif defined(CUBE_ARRAY)
+layout(binding = 2) uniform samplerCubeArray envmap;  // P = (direction, layer)
 #else
 layout(binding = 2) uniform samplerCube envmap;
 #endif
@@ -74,8 +77,15 @@ vec3 mapCoord(vec3 d) {
 #endif
 }
 vec4 lookup(vec3 r) { return SAMPLE_ARRAY(mapCoord(r)); }
+#elif defined(CUBE_ARRAY)
+vec4 lookup(vec4 p) { return SAMPLE_CUBE(p); }
 #elif !defined(PROBE_COMPARE)
 vec4 lookup(vec3 r) { return SAMPLE_CUBE(r); }
+#endif
+#ifdef CUBE_ARRAY
+#define CUBE_P(s) inputs[s]  // (direction, layer coordinate)
+#else
+#define CUBE_P(s) inputs[s].xyz
 #endif
 
 vec3 reflectBy(vec3 I, vec3 N) {
@@ -131,7 +141,7 @@ vec3 refractBy(vec3 I, vec3 N, float eta) {
 void probe(uint s, out vec4 o0, out vec4 o1) {
   o1 = vec4(0.0);
 #if defined(PROBE_LOOKUP) || defined(PROBE_FACES)
-  o0 = lookup(inputs[s].xyz);
+  o0 = lookup(CUBE_P(s));
 #elif defined(PROBE_COMPARE)
   // P = (direction, D_ref) (GLSL 4.60 §8.9.2). Compute shaders have no implicit derivatives:
   // zero gradients there (the cube has one level, its minification and magnification filters
@@ -145,11 +155,11 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
 #endif
 #elif defined(PROBE_GATHER)
 #if defined(METHOD_BLUE_ALPHA)
-  o0 = textureGather(envmap, inputs[s].xyz, 2);
-  o1 = textureGather(envmap, inputs[s].xyz, 3);
+  o0 = textureGather(envmap, CUBE_P(s), 2);
+  o1 = textureGather(envmap, CUBE_P(s), 3);
 #else
-  o0 = textureGather(envmap, inputs[s].xyz);  // component 0
-  o1 = textureGather(envmap, inputs[s].xyz, 1);
+  o0 = textureGather(envmap, CUBE_P(s));  // component 0
+  o1 = textureGather(envmap, CUBE_P(s), 1);
 #endif
 #elif defined(PROBE_MIP)
   vec4 p = inputs[3u * s];

@@ -40,6 +40,11 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (auto why = unsupportedMethod(setup)) return why;
   if (const auto& why = caps_.noFormat[int(setup.format)]) return why;
   if (setup.method == Method::Float16 && caps_.noFloat16) return caps_.noFloat16;
+  if (setup.cubeLayers > 0 && caps_.noCubeArray) return caps_.noCubeArray;
+  if (setup.cubeLayers > 0 && int64_t(kFaceCount) * setup.cubeLayers > caps_.maxArrayLayers)
+    return fmt::format("{} cubes are {} layer-faces, beyond {} {}", setup.cubeLayers,
+                       kFaceCount * setup.cubeLayers, caps_.maxArrayLayersName,
+                       caps_.maxArrayLayers);
   if (setup.method == Method::Mediump && caps_.noMediump) return caps_.noMediump;
   if (const auto map = parameterizationOf(setup.method))
     if (const MapLayout m = mapLayout(*map, setup.faceSize);
@@ -140,6 +145,21 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
       return std::string(
           "wrap modes within a face (non-seamless GL) are not modelled by the oracles yet");
   }
+  if (setup.cubeLayers != 0) {
+    const bool kind = setup.kind == ProbeKind::Lookup || setup.kind == ProbeKind::Linear ||
+                      setup.kind == ProbeKind::Gather;
+    if (!kind || setup.format != TexelFormat::Rgba32f ||
+        (setup.method != Method::Builtin && setup.method != Method::Lod &&
+         setup.method != Method::BlueAlpha))
+      return std::string(
+          "cube map arrays are sampled by lookup, linear and gather (builtin, lod, blue-alpha), "
+          "RGBA32F");
+    if (setup.cubeLayers < 0 || setup.cubeLayers > maxCubeLayers(setup.kind, setup.faceSize))
+      return fmt::format("a cube map array of {} x {} faces holds 1 .. {} cubes here, not {}",
+                         setup.faceSize, setup.faceSize, maxCubeLayers(setup.kind, setup.faceSize),
+                         setup.cubeLayers);
+    if (setup.wrap != Wrap::ClampToEdge) return std::string("wrap modes are judged on plain cubes");
+  }
   if (compares(setup.kind) && setup.faceSize > kCompareMaxSize)
     return fmt::format("the compare cube's depths differ texel to texel for faces up to {}, not {}",
                        kCompareMaxSize, setup.faceSize);
@@ -163,7 +183,7 @@ namespace {
 const char* versionLines(bool es) {
   return es ? "#version 320 es\nprecision highp float;\nprecision highp int;\n"
               "precision highp samplerCube;\nprecision highp sampler2DArray;\n"
-              "precision highp samplerCubeShadow;\n"
+              "precision highp samplerCubeShadow;\nprecision highp samplerCubeArray;\n"
             : "#version 450\n";
 }
 }  // namespace
@@ -187,10 +207,11 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "METHOD_QUERY_LOD",       "METHOD_BLUE_ALPHA", "METHOD_GATHER"};
   static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
   const bool fragment = setup.stage == Stage::Fragment;
-  return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}\n{}", version,
-                     kDefines[int(setup.kind)], kMethods[int(setup.method)],
+  return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}{}\n{}",
+                     version, kDefines[int(setup.kind)], kMethods[int(setup.method)],
                      fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind),
-                     probe_glsl, fragment ? probe_frag_glsl : probe_comp_glsl);
+                     setup.cubeLayers > 0 ? "#define CUBE_ARRAY\n" : "", probe_glsl,
+                     fragment ? probe_frag_glsl : probe_comp_glsl);
 }
 
 std::string sceneShaderSource(const SceneDraw& draw, bool vertex, bool es) {

@@ -2,6 +2,7 @@
 
 #include "envmap/names.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -413,6 +414,28 @@ std::shared_ptr<const CubeImage> hostCubeImage(ProbeKind k, int faceSize) {
   kept.emplace_front(key, std::make_shared<const CubeImage>(cubeImageFor(k, faceSize)));
   if (kept.size() > 2) kept.pop_back();
   return kept.front().second;
+}
+
+std::vector<float> cubeArrayTexels(const CubeImage& cube, ProbeKind k, int layers) {
+  const size_t perLayer = size_t(kFaceCount) * cube.size * cube.size * 4;
+  const double ids = double(kFaceCount) * cube.size * cube.size;  // gather's ids per layer
+  std::vector<float> out;
+  out.reserve(perLayer * size_t(layers));
+  for (int l = 0; l < layers; ++l)
+    for (size_t c = 0; c < perLayer; ++c) {
+      const float v = cube.rgba32f[c];
+      if (k == ProbeKind::Gather)  // every component names the layer too
+        out.push_back(float(double(v) + l * ids));
+      else  // (face, i, j, 1 + l)
+        out.push_back(c % 4 == 3 ? float(1 + l) : v);
+    }
+  return out;
+}
+
+int maxCubeLayers(ProbeKind k, int faceSize) {
+  if (k != ProbeKind::Gather) return 2048;  // whole numbers in alpha, far past any device's
+  return int(
+      std::min<int64_t>(2048, (int64_t(1) << 24) / (int64_t(kFaceCount) * faceSize * faceSize)));
 }
 
 std::optional<Texel> decodeTexelId(const glm::vec4& v, int size) {

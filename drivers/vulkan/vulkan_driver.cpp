@@ -243,6 +243,12 @@ class VulkanDriver final : public Driver {
     caps_.max2dName = "maxImageDimension2D";
     caps_.maxLodBias = limits_.maxSamplerLodBias;
     caps_.maxLodBiasName = "maxSamplerLodBias";
+    VkPhysicalDeviceFeatures features{};
+    vkGetPhysicalDeviceFeatures(physical_, &features);
+    cubeArray_ = features.imageCubeArray;
+    caps_.maxArrayLayers = int(std::min<uint32_t>(limits_.maxImageArrayLayers, INT32_MAX));
+    caps_.maxArrayLayersName = "maxImageArrayLayers";
+    if (!cubeArray_) caps_.noCubeArray = "the device has no imageCubeArray (cube map arrays)";
     if (!float16_)
       caps_.noFloat16 = "the device has no shaderFloat16 (Vulkan 1.2 16-bit float arithmetic)";
     if (!linearFloat_)
@@ -282,6 +288,9 @@ class VulkanDriver final : public Driver {
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     info.queueCreateInfoCount = 1;
     info.pQueueCreateInfos = &queue;
+    VkPhysicalDeviceFeatures enabled{};  // the one core feature asked for
+    enabled.imageCubeArray = cubeArray_;
+    info.pEnabledFeatures = &enabled;
     const void* chain = nullptr;
     if (float16_) {  // only the feature asked for: a Vulkan 1.2 core struct, no extension
       float16 = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_FLOAT16_INT8_FEATURES};
@@ -423,13 +432,16 @@ class VulkanDriver final : public Driver {
 
   // Six layers: a cube map with a 2D array view of its layers too; else a 2D image, or with
   // `array` a 2D array. `mip`: its levels, and the levels its views show (the mip probe's).
+  // `cubeArray`: 6 n layers viewed as a cube map array (and as a 2D array).
   Image createImage(VkFormat format, uint32_t w, uint32_t h, uint32_t layers,
-                    VkImageUsageFlags usage, bool array = false, const MipChain& mip = {}) {
+                    VkImageUsageFlags usage, bool array = false, const MipChain& mip = {},
+                    bool cubeArray = false) {
+    const bool cube = layers == 6 || cubeArray;
     Image img;
     if (format == VK_FORMAT_D32_SFLOAT || format == VK_FORMAT_D16_UNORM)
       img.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
     VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-    info.flags = layers == 6 ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
+    info.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
     info.imageType = VK_IMAGE_TYPE_2D;
     info.format = format;
     info.extent = {w, h, 1};
@@ -445,14 +457,15 @@ class VulkanDriver final : public Driver {
     vk(vkBindImageMemory(device_, img.image, img.memory, 0), "vkBindImageMemory");
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = img.image;
-    view.viewType = layers == 6 ? VK_IMAGE_VIEW_TYPE_CUBE
-                    : array     ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
-                                : VK_IMAGE_VIEW_TYPE_2D;
+    view.viewType = cubeArray     ? VK_IMAGE_VIEW_TYPE_CUBE_ARRAY
+                    : layers == 6 ? VK_IMAGE_VIEW_TYPE_CUBE
+                    : array       ? VK_IMAGE_VIEW_TYPE_2D_ARRAY
+                                  : VK_IMAGE_VIEW_TYPE_2D;
     view.format = format;
     view.subresourceRange = {img.aspect, uint32_t(mip.base), uint32_t(mip.top() - mip.base + 1), 0,
                              layers};
     vk(vkCreateImageView(device_, &view, nullptr, &img.view), "vkCreateImageView");
-    if (layers == 6) {
+    if (cube) {
       view.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
       vk(vkCreateImageView(device_, &view, nullptr, &img.layers), "vkCreateImageView");
     }
@@ -520,7 +533,7 @@ class VulkanDriver final : public Driver {
   }
 
   VkPipeline pipelineFor(const ProbeSetup& setup) {
-    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method);
+    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method, setup.cubeLayers > 0);
     if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second;
     VkPipeline p;
     if (setup.stage == Stage::Compute) {
@@ -606,11 +619,20 @@ class VulkanDriver final : public Driver {
   }
 
   const Image& cubeFor(const ProbeSetup& setup) {
-    const auto key =
-        std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), setup.format, setup.mip);
+    const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), setup.format,
+                                     setup.mip, setup.cubeLayers);
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
+    if (setup.cubeLayers > 0) {  // RGBA32F, one level, layer-face 6 l + f
+      const std::vector<float> texels = cubeArrayTexels(img, setup.kind, setup.cubeLayers);
+      const uint32_t n = uint32_t(img.size), layers = uint32_t(kFaceCount * setup.cubeLayers);
+      Image array = createImage(kFormats[int(TexelFormat::Rgba32f)], n, n, layers,
+                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false,
+                                {}, true);
+      upload(array, texels.data(), texels.size() * sizeof(float), n, n, layers);
+      return cubes_[key] = array;
+    }
     // The texel format's own bytes (texelBytes); the seed's 8-bit RGB as rgb8Format() takes it.
     VkFormat format = kFormats[int(setup.format)];
     std::vector<uint8_t> packed;
@@ -939,19 +961,21 @@ class VulkanDriver final : public Driver {
   VkDescriptorSet set_ = VK_NULL_HANDLE;
   // (linear, non-seamless, the mip chain, the wrap mode, the compare op or -1) -> sampler
   std::map<std::tuple<bool, bool, MipChain, Wrap, int>, VkSampler> samplers_;
-  bool nonSeamless_ = false;  // VK_EXT_non_seamless_cube_map enabled
-  bool float16_ = false;      // shaderFloat16 enabled
-  bool linearFloat_ = false;  // RGBA32F can be filtered
+  bool nonSeamless_ = false;       // VK_EXT_non_seamless_cube_map enabled
+  bool float16_ = false;           // shaderFloat16 enabled
+  VkBool32 cubeArray_ = VK_FALSE;  // imageCubeArray enabled
+  bool linearFloat_ = false;       // RGBA32F can be filtered
   Buffer inputs_, params_, outputs_, readback_, staging_;
   Image targets_[2];
   VkRenderPass renderPasses_[2] = {};  // one and two colour attachments
   VkFramebuffer framebuffers_[2] = {};
-  std::map<std::tuple<ProbeKind, Stage, Method>, VkPipeline> pipelines_;
+  std::map<std::tuple<ProbeKind, Stage, Method, bool>, VkPipeline> pipelines_;  // bool: array
   std::map<std::pair<bool, bool>, VkPipeline> scenePipelines_;  // per vertex?, refract?
   VkPipeline pipeline_ = VK_NULL_HANDLE;                        // the prepared probe's
   uint32_t rows_ = 0;             // render target rows the buffers now hold
   VkDeviceSize targetBytes_ = 0;  // one attachment of rows_ rows
-  std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain>, Image> cubes_;
+  // kind, size, format, chain, cube layers (0: no array)
+  std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain, int>, Image> cubes_;
   std::map<std::pair<Parameterization, int>, Image> maps_;
 };
 

@@ -201,6 +201,7 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   for (CaseSpec& c : gatherCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : compareCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : wrapCases()) cases.push_back(std::move(c));
+  for (CaseSpec& c : arrayCases()) cases.push_back(std::move(c));
   return cases;
 }
 

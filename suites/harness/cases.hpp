@@ -50,6 +50,8 @@ std::vector<CaseSpec> gatherCases();
 std::vector<CaseSpec> compareCases();
 // Wrap modes on the seamless cube (wrap_cases.cpp): wrap/.
 std::vector<CaseSpec> wrapCases();
+// Cube map arrays (array_cases.cpp): array/.
+std::vector<CaseSpec> arrayCases();
 
 // Running the same samples a second time in reverse order: any sample whose bits differ is
 // either nondeterministic (it differs again when run a third time in the original order) or

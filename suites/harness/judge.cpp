@@ -1,5 +1,6 @@
 #include "judge.hpp"
 
+#include "array_judge.hpp"
 #include "mip_judge.hpp"
 #include "probe_judges.hpp"
 
@@ -29,6 +30,18 @@ auto asRgba32f(const ProbeSetup& setup, const glm::vec4* out, Fn&& fn) {
   ProbeSetup plain = setup;
   plain.format = TexelFormat::Rgba32f;
   return fn(plain, &id);
+}
+
+// A cube map array's sample as the plain cube's (array_judge.hpp): fn(setup, inputs, outputs,
+// reading) on the setup without the array, the input without its layer coordinate, and the
+// readback with its layer taken out.
+template <typename Fn>
+auto asPlainCube(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out, Fn&& fn) {
+  const LayerReading r = readLayer(setup, in, out);
+  ProbeSetup plain = setup;
+  plain.cubeLayers = 0;
+  const glm::vec4 direction(in[0].x, in[0].y, in[0].z, 0.0f);
+  return fn(plain, &direction, r.plain, r);
 }
 
 std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec4* in,
@@ -251,6 +264,10 @@ JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
 
 double viewerDegrees(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                      const JudgeOptions& opt) {
+  if (setup.cubeLayers > 0)
+    return asPlainCube(setup, in, out,
+                       [&](const ProbeSetup& p, const glm::vec4* i, const glm::vec4* o,
+                           const LayerReading&) { return viewerDegrees(p, i, o, opt); });
   if (packedIds(setup))
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return viewerDegrees(p, in, o, opt);
@@ -280,6 +297,16 @@ JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
 
 SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                           const JudgeOptions& opt) {
+  if (setup.cubeLayers > 0)
+    return asPlainCube(
+        setup, in, out,
+        [&](const ProbeSetup& p, const glm::vec4* i, const glm::vec4* o, const LayerReading& r) {
+          const std::optional<SampleVerdict> wrong = layerVerdict(setup, in, r);
+          const SampleVerdict asRead = judgeSample(p, i, o, opt);
+          if (!wrong) return asRead;
+          if (asRead.verdict != Verdict::Fail) return *wrong;  // a good lookup of another layer
+          return judgeSample(p, i, r.asAllowed, opt);
+        });
   if (packedIds(setup))
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return judgeSample(p, in, o, opt);
@@ -289,6 +316,12 @@ SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const gl
 
 std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                            const JudgeOptions& opt) {
+  if (setup.cubeLayers > 0)
+    return asPlainCube(
+        setup, in, out,
+        [&](const ProbeSetup& p, const glm::vec4* i, const glm::vec4* o, const LayerReading& r) {
+          return describeLayer(setup, in, r) + describeSample(p, i, o, opt);
+        });
   if (packedIds(setup))
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return fmt::format("{} ({}, {}, {}, {}) as ", formatName(setup.format), out[0].x, out[0].y,
@@ -359,9 +392,9 @@ std::string CaseResult::summary() const {
 
 std::string_view failureName(Failure f) {
   static constexpr std::string_view kNames[kFailureCount] = {
-      "none",           "wrong-face",      "wrong-texel", "not-a-texel",  "nan-or-inf",
-      "wrong-tir-side", "beyond-bound",    "unfiltered",  "seams-off",    "wrong-level",
-      "unblended",      "base-level-only", "wrong-lod",   "wrong-compare"};
+      "none",           "wrong-face",      "wrong-texel", "not-a-texel",   "nan-or-inf",
+      "wrong-tir-side", "beyond-bound",    "unfiltered",  "seams-off",     "wrong-level",
+      "unblended",      "base-level-only", "wrong-lod",   "wrong-compare", "wrong-layer"};
   return kNames[int(f)];
 }
 
@@ -391,6 +424,8 @@ std::string CaseResult::headline() const {
   part(Failure::WrongLod, "{} wrong lambda' queried (up to {:.3g} levels from the allowed ones)");
   part(Failure::WrongCompare,
        "{} a depth comparison no allowed texel gives (up to {:.3g} from the allowed results)");
+  part(Failure::WrongLayer,
+       "{} a cube map array layer the coordinate cannot select (up to {:.3g} layers off)");
   return fmt::format("{} of {} samples fail: {}", fails, samples, fmt::join(parts, ", "));
 }
 

@@ -62,8 +62,10 @@ enum class Failure : uint8_t {
   WrongLod,       // query-lod: a lambda' (y) outside the allowed one; measure: levels from it
   WrongCompare,   // compare: a result no texel the lookup may fetch gives (NEAREST), or outside
                   // the footprint's interval (LINEAR); measure: distance from the allowed ones
+  WrongLayer,     // a cube map array: a texel of a layer the layer coordinate cannot select, or
+                  // of two layers at once; measure: layers from the allowed ones
 };
-constexpr int kFailureCount = 14;
+constexpr int kFailureCount = 15;
 std::string_view failureName(Failure f);  // "wrong-face", ..., as results.json spells it
 
 struct SampleVerdict {

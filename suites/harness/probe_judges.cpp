@@ -38,7 +38,7 @@ glm::vec3 xyz(const glm::vec4& v) {
 // Whether the batch kernels and quick verdicts know the setup: not another parameterization's
 // lookup, nor a cube in another texel format.
 bool hasQuickPath(const ProbeSetup& setup) {
-  return !parameterizationOf(setup.method) &&
+  return !parameterizationOf(setup.method) && setup.cubeLayers == 0 &&  // arrays: judge.cpp
          (setup.format == TexelFormat::Rgba32f || isDepthFormat(setup.format));
 }
 

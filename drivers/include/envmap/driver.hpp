@@ -92,6 +92,9 @@ struct Capabilities {
   // Per texel format: why the device cannot sample a cube of it, or filter one LINEAR (the
   // depth formats, which a device reports one by one).
   std::array<std::optional<std::string>, kTexelFormatCount> noFormat, noLinearFormat;
+  std::optional<std::string> noCubeArray;  // cube map arrays (Vulkan's imageCubeArray)
+  int maxArrayLayers = 0;                  // a cube map array's layer-faces at most (6 per cube)
+  std::string maxArrayLayersName;          // "GL_MAX_ARRAY_TEXTURE_LAYERS", "maxImageArrayLayers"
   float maxLodBias = 2.0f;  // GL_MAX_TEXTURE_LOD_BIAS, maxSamplerLodBias (both at least 2)
   std::string maxLodBiasName;
 };

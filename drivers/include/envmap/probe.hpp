@@ -119,7 +119,8 @@ std::vector<std::string> compareOpNames();  // every compare function's name, in
 
 // Per sample, the shader reads inputVec4s() vec4s (std430):
 //   lookup, faces,
-//   linear*, gather:    [0] = direction (xyz)
+//   linear*, gather:    [0] = direction (xyz); on a cube map array (ProbeSetup::cubeLayers),
+//                       the layer coordinate (w)
 //   compare*:           [0] = direction (xyz), the reference D_ref (w)
 //   mip:                [0] = P (xyz), lambda (w, lod) or bias (w, bias); [1] = dPdx; [2] =
 //                       dPdy (xyz, grad)
@@ -230,6 +231,10 @@ struct ProbeSetup {
   MipChain mip{};                 // mip only
   Wrap wrap = Wrap::ClampToEdge;  // the cube sampler's (lookup and linear, the cube itself)
   CompareOp compare = CompareOp::LessOrEqual;  // compare* only
+  // > 0: a cube map array of this many cubes (samplerCubeArray; GL TEXTURE_CUBE_MAP_ARRAY,
+  // Vulkan VK_IMAGE_VIEW_TYPE_CUBE_ARRAY), each sample's layer coordinate in its input's w;
+  // lookup, linear and gather, RGBA32F, one level (cubeArrayTexels says what each layer holds).
+  int cubeLayers = 0;
   bool operator==(const ProbeSetup&) const = default;
 };
 // Whether the sampler filters LINEAR within a level: the linear kinds, compare-linear, a mip
@@ -303,6 +308,13 @@ constexpr int kCompareMaxSize = 104;
 uint16_t compareDepthCode(const Texel& t, int size);
 // The depth texel t holds in format f, exactly: m / 65535 (d16), that as a float (d32f).
 double compareDepth(const Texel& t, int size, TexelFormat f);
+// A cube map array's texels, layer-face after layer-face (layer-face 6 l + f: GL 4.6 §8.5.3's
+// "layer-faces", Vulkan's array layers of a cube array): layer l the probe's cube with its ids
+// moved to name l too. Lookup and linear: (face, i, j, 1 + l), the alpha naming the layer;
+// gather: each component's packed id plus l 6 n^2 (exact in float while (l + 1) 6 n^2 <= 2^24).
+std::vector<float> cubeArrayTexels(const CubeImage& cube, ProbeKind k, int layers);
+// The most layers a cube map array of the probe's may have at face size n (gather's ids).
+int maxCubeLayers(ProbeKind k, int faceSize);
 // The value the probe's cube map holds at texel t: decodeTexel's inverse.
 glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int size);
 
