@@ -91,6 +91,7 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
   if (c.setup.format != TexelFormat::Rgba32f) j["format"] = formatName(c.setup.format);
   if (compares(c.setup.kind)) j["compare"] = compareOpName(c.setup.compare);  // the probe's
   if (c.setup.cubeLayers > 0) j["cube_layers"] = c.setup.cubeLayers;          // a cube map array's
+  if (c.setup.cubeLayers > 0 && compares(c.setup.kind)) j["array_layer"] = c.setup.arrayLayer;
   j["heat"] = nlohmann::json::array();
   for (int cls = 0; cls < 3 && !r.heat.cells.empty(); ++cls)
     for (int f = 0; f < kFaceCount; ++f)
@@ -348,6 +349,7 @@ CaseRecord caseFromImpl(const json& j) {
     c.setup.compare =
         required(compareOpFromName(text(j, "compare")), "compare function " + text(j, "compare"));
   if (j.contains("cube_layers")) c.setup.cubeLayers = int(whole(j, "cube_layers", 2048));
+  if (j.contains("array_layer")) c.setup.arrayLayer = float(numberFrom(j, "array_layer"));
   CaseResult& r = c.result;
   r.name = c.name;
   r.setup = c.setup;

@@ -2,6 +2,7 @@
 // (gl_context.hpp). It renders into its own FBO of RGBA32F textures (fragment stage) or writes
 // an SSBO (compute stage, GL 4.3 / ES 3.1). Where ES differs, the code says so and cites it.
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <map>
@@ -187,7 +188,7 @@ class GlDriver final : public Driver, private GlFunctions {
     auto start = Clock::now();
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, inputs_);
     fill(inputsBytes_, in.size_bytes(), in.data(), GL_STREAM_DRAW);
-    const uint32_t params[4] = {n, kTargetWidth, 0, 0};
+    const uint32_t params[4] = {n, kTargetWidth, std::bit_cast<uint32_t>(setup.arrayLayer), 0};
     glBindBufferBase(GL_UNIFORM_BUFFER, 1, params_);
     glBufferData(GL_UNIFORM_BUFFER, sizeof params, params, GL_STREAM_DRAW);
     glFinish();
@@ -348,23 +349,43 @@ class GlDriver final : public Driver, private GlFunctions {
     if (!es_) glTexParameterf(target, GL_TEXTURE_LOD_BIAS, m.bias);  // §8.14.1's bias_texobj
   }
 
-  // A cube map array of RGBA32F (GL 4.6 §8.5.3: layer-face 6 l + f), one level, every
-  // layer-face in one sub-image; no view of its layers.
+  // A cube map array (GL 4.6 §8.5.3: layer-face 6 l + f) of RGBA32F or a depth format
+  // (compared, as the depth cube), one level, every layer-face in one sub-image; no view of
+  // its layers.
   Cube cubeArray(const ProbeSetup& setup, const CubeImage& img) {
     const std::vector<float> texels = cubeArrayTexels(img, setup.kind, setup.cubeLayers);
+    std::vector<uint8_t> packed;
+    const std::span<const uint8_t> bytes = texelBytes(texels, setup.format, packed);
+    const bool depth = isDepthFormat(setup.format);
     Cube c;
     c.target = GL_TEXTURE_CUBE_MAP_ARRAY;
     glGenTextures(1, &c.cube);
     glBindTexture(c.target, c.cube);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    const GLsizei depth = GLsizei(kFaceCount * setup.cubeLayers);
-    glTexStorage3D(c.target, 1, GL_RGBA32F, img.size, img.size, depth);
-    glTexSubImage3D(c.target, 0, 0, 0, 0, img.size, img.size, depth, GL_RGBA, GL_FLOAT,
-                    texels.data());
+    const GLsizei layerFaces = GLsizei(kFaceCount * setup.cubeLayers);
+    glTexStorage3D(c.target, 1, kInternal[int(setup.format)], img.size, img.size, layerFaces);
+    glTexSubImage3D(c.target, 0, 0, 0, 0, img.size, img.size, layerFaces,
+                    depth ? GL_DEPTH_COMPONENT : GL_RGBA, kType[int(setup.format)], bytes.data());
     sampling(c.target, filtersLinear(setup) ? GL_LINEAR : GL_NEAREST);
+    if (depth) compareSampling(c.target, setup.compare);
     check("cube map array upload");
     return c;
   }
+
+  // GL 4.6 §8.23.1: compared with the reference.
+  void compareSampling(GLenum target, CompareOp op) {
+    static constexpr GLenum kFuncs[kCompareOpCount] = {
+        GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+    glTexParameteri(target, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+    glTexParameteri(target, GL_TEXTURE_COMPARE_FUNC, kFuncs[int(op)]);
+  }
+
+  // The internal format and the client type of each texel format's texels (texelBytes).
+  static constexpr GLenum kInternal[kTexelFormatCount] = {
+      GL_RGBA32F, GL_RGBA16F, GL_RGB10_A2, GL_RGBA8, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT16};
+  static constexpr GLenum kType[kTexelFormatCount] = {
+      GL_FLOAT,         GL_HALF_FLOAT, GL_UNSIGNED_INT_2_10_10_10_REV,
+      GL_UNSIGNED_BYTE, GL_FLOAT,      GL_UNSIGNED_SHORT};
 
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
@@ -375,13 +396,7 @@ class GlDriver final : public Driver, private GlFunctions {
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
     if (setup.cubeLayers > 0) return cubes_[key] = cubeArray(setup, img);
-    // The internal format and the client type of its texels: the seed's 8-bit RGB as the seed
-    // uploads it, else the texel format's own bytes (texelBytes).
-    static constexpr GLenum kInternal[kTexelFormatCount] = {
-        GL_RGBA32F, GL_RGBA16F, GL_RGB10_A2, GL_RGBA8, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT16};
-    static constexpr GLenum kType[kTexelFormatCount] = {
-        GL_FLOAT,         GL_HALF_FLOAT, GL_UNSIGNED_INT_2_10_10_10_REV,
-        GL_UNSIGNED_BYTE, GL_FLOAT,      GL_UNSIGNED_SHORT};
+    // The seed's 8-bit RGB as the seed uploads it, else the texel format's own bytes.
     const bool rgb8 = img.format == CubeImage::Format::Rgb8;
     const bool depth = isDepthFormat(setup.format);
     const GLenum internal = rgb8 ? GL_RGB8 : kInternal[int(setup.format)];
@@ -408,11 +423,8 @@ class GlDriver final : public Driver, private GlFunctions {
     const GLint filter = filtersLinear(setup) ? GL_LINEAR : GL_NEAREST;
     sampling(GL_TEXTURE_CUBE_MAP, filter, setup.wrap);
     if (mipmapped(setup.kind)) mipSampling(setup.mip);
-    if (depth) {  // GL 4.6 §8.23.1: compared with the reference, no view of its layers
-      static constexpr GLenum kFuncs[kCompareOpCount] = {
-          GL_NEVER, GL_LESS, GL_EQUAL, GL_LEQUAL, GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
-      glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-      glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_COMPARE_FUNC, kFuncs[int(setup.compare)]);
+    if (depth) {  // compared with the reference, no view of its layers
+      compareSampling(GL_TEXTURE_CUBE_MAP, setup.compare);
       check("depth cube map upload");
       return cubes_[key] = c;
     }

@@ -11,10 +11,13 @@ layout(std430, binding = 0) readonly buffer Inputs { vec4 inputs[]; };
 layout(std140, binding = 1) uniform Params {
   uint count;  // samples in this draw or dispatch
   uint width;  // fragment stage: render target width
+  uint layer;  // a shadow cube array's layer coordinate, as float bits (probe.hpp)
 } params;
-#if defined(PROBE_COMPARE)
+#if defined(PROBE_COMPARE) && defined(CUBE_ARRAY)
+layout(binding = 2) uniform samplerCubeArrayShadow envmap;  // P = (direction, layer)
+#elif defined(PROBE_COMPARE)
 layout(binding = 2) uniform samplerCubeShadow envmap;  // the sampler compares (compare.hpp)
-#elif defined(CUBE_ARRAY)
+#elif defined(CUBE_ARRAY) && !defined(PROBE_COMPARE)
 layout(binding = 2) uniform samplerCubeArray envmap;  // P = (direction, layer)
 #else
 layout(binding = 2) uniform samplerCube envmap;
@@ -77,7 +80,7 @@ vec3 mapCoord(vec3 d) {
 #endif
 }
 vec4 lookup(vec3 r) { return SAMPLE_ARRAY(mapCoord(r)); }
-#elif defined(CUBE_ARRAY)
+#elif defined(CUBE_ARRAY) && !defined(PROBE_COMPARE)
 vec4 lookup(vec4 p) { return SAMPLE_CUBE(p); }
 #elif !defined(PROBE_COMPARE)
 vec4 lookup(vec3 r) { return SAMPLE_CUBE(r); }
@@ -146,7 +149,16 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
   // P = (direction, D_ref) (GLSL 4.60 §8.9.2). Compute shaders have no implicit derivatives:
   // zero gradients there (the cube has one level, its minification and magnification filters
   // the same, so the level of detail changes nothing).
+#if defined(CUBE_ARRAY)
+  // texture(samplerCubeArrayShadow, P, D_ref): no textureLod or textureGrad form (compute
+  // runs gather alone).
+  vec4 p = vec4(inputs[s].xyz, uintBitsToFloat(params.layer));
 #if defined(METHOD_GATHER)
+  o0 = textureGather(envmap, p, inputs[s].w);
+#else
+  o0 = vec4(texture(envmap, p, inputs[s].w), 0.0, 0.0, 0.0);
+#endif
+#elif defined(METHOD_GATHER)
   o0 = textureGather(envmap, inputs[s].xyz, inputs[s].w);  // the four taps compared
 #elif defined(STAGE_FRAGMENT)
   o0 = vec4(texture(envmap, inputs[s]), 0.0, 0.0, 0.0);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "envmap/driver.hpp"
+#include "envmap/layer.hpp"
 
 namespace envmap {
 
@@ -147,13 +148,23 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
   }
   if (setup.cubeLayers != 0) {
     const bool kind = setup.kind == ProbeKind::Lookup || setup.kind == ProbeKind::Linear ||
-                      setup.kind == ProbeKind::Gather;
-    if (!kind || setup.format != TexelFormat::Rgba32f ||
+                      setup.kind == ProbeKind::Gather || compares(setup.kind);
+    if (!kind || (setup.format != TexelFormat::Rgba32f && !compares(setup.kind)) ||
         (setup.method != Method::Builtin && setup.method != Method::Lod &&
-         setup.method != Method::BlueAlpha))
+         setup.method != Method::BlueAlpha && setup.method != Method::Gather))
       return std::string(
-          "cube map arrays are sampled by lookup, linear and gather (builtin, lod, blue-alpha), "
-          "RGBA32F");
+          "cube map arrays are sampled by lookup, linear, gather (builtin, lod, blue-alpha; "
+          "RGBA32F) and the compare probes (builtin, gather)");
+    if (compares(setup.kind)) {
+      const LayerRange l = selectLayers(setup.arrayLayer, std::max(1, setup.cubeLayers));
+      if (l.lo != l.hi)
+        return fmt::format("a shadow cube array's layer coordinate selects one layer, not {}",
+                           setup.arrayLayer);
+      if (setup.stage == Stage::Compute && setup.method != Method::Gather)
+        return std::string(
+            "GLSL has no textureLod or textureGrad of samplerCubeArrayShadow (EXT_texture_"
+            "shadow_lod adds them) and compute shaders no implicit derivatives");
+    }
     if (setup.cubeLayers < 0 || setup.cubeLayers > maxCubeLayers(setup.kind, setup.faceSize))
       return fmt::format("a cube map array of {} x {} faces holds 1 .. {} cubes here, not {}",
                          setup.faceSize, setup.faceSize, maxCubeLayers(setup.kind, setup.faceSize),
@@ -184,6 +195,7 @@ const char* versionLines(bool es) {
   return es ? "#version 320 es\nprecision highp float;\nprecision highp int;\n"
               "precision highp samplerCube;\nprecision highp sampler2DArray;\n"
               "precision highp samplerCubeShadow;\nprecision highp samplerCubeArray;\n"
+              "precision highp samplerCubeArrayShadow;\n"
             : "#version 450\n";
 }
 }  // namespace

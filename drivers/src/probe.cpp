@@ -424,7 +424,13 @@ std::vector<float> cubeArrayTexels(const CubeImage& cube, ProbeKind k, int layer
   for (int l = 0; l < layers; ++l)
     for (size_t c = 0; c < perLayer; ++c) {
       const float v = cube.rgba32f[c];
-      if (k == ProbeKind::Gather)  // every component names the layer too
+      const int n = cube.size, t = int(c / 4);
+      if (compares(k))  // each texel's own depth, counted on through the layers
+        out.push_back(
+            c % 4 == 0
+                ? float(compareDepthCode({Face(t / (n * n)), t % n, t / n % n}, n, l) / 65535.0)
+                : v);
+      else if (k == ProbeKind::Gather)  // every component names the layer too
         out.push_back(float(double(v) + l * ids));
       else  // (face, i, j, 1 + l)
         out.push_back(c % 4 == 3 ? float(1 + l) : v);
@@ -433,6 +439,8 @@ std::vector<float> cubeArrayTexels(const CubeImage& cube, ProbeKind k, int layer
 }
 
 int maxCubeLayers(ProbeKind k, int faceSize) {
+  if (compares(k))  // distinct depths
+    return int((int64_t(1) << 16) / (int64_t(kFaceCount) * faceSize * faceSize));
   if (k != ProbeKind::Gather) return 2048;  // whole numbers in alpha, far past any device's
   return int(
       std::min<int64_t>(2048, (int64_t(1) << 24) / (int64_t(kFaceCount) * faceSize * faceSize)));
@@ -490,13 +498,13 @@ std::pair<int, int> gatherComponents(Method m) {
   return m == Method::BlueAlpha ? std::pair{2, 3} : std::pair{0, 1};
 }
 
-uint16_t compareDepthCode(const Texel& t, int size) {
-  const uint32_t k = uint32_t((int(t.face) * size + t.j) * size + t.i);
+uint16_t compareDepthCode(const Texel& t, int size, int layer) {
+  const uint32_t k = uint32_t(((layer * kFaceCount + int(t.face)) * size + t.j) * size + t.i);
   return uint16_t(k * 40503u);
 }
 
-double compareDepth(const Texel& t, int size, TexelFormat f) {
-  const double d = compareDepthCode(t, size) / 65535.0;
+double compareDepth(const Texel& t, int size, TexelFormat f, int layer) {
+  const double d = compareDepthCode(t, size, layer) / 65535.0;
   return f == TexelFormat::D16 ? d : double(float(d));
 }
 

@@ -5,6 +5,7 @@
 #include <vulkan/vulkan.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstring>
 #include <map>
@@ -624,13 +625,18 @@ class VulkanDriver final : public Driver {
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
-    if (setup.cubeLayers > 0) {  // RGBA32F, one level, layer-face 6 l + f
+    if (setup.cubeLayers > 0) {  // one level, layer-face 6 l + f
       const std::vector<float> texels = cubeArrayTexels(img, setup.kind, setup.cubeLayers);
+      std::vector<uint8_t> packed;
+      const std::span<const uint8_t> bytes = texelBytes(texels, setup.format, packed);
       const uint32_t n = uint32_t(img.size), layers = uint32_t(kFaceCount * setup.cubeLayers);
-      Image array = createImage(kFormats[int(TexelFormat::Rgba32f)], n, n, layers,
+      Image array = createImage(kFormats[int(setup.format)], n, n, layers,
                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false,
                                 {}, true);
-      upload(array, texels.data(), texels.size() * sizeof(float), n, n, layers);
+      VkBufferImageCopy copy{};
+      copy.imageSubresource = {array.aspect, 0, 0, layers};
+      copy.imageExtent = {n, n, 1};
+      upload(array, bytes.data(), bytes.size(), {copy}, 1);
       return cubes_[key] = array;
     }
     // The texel format's own bytes (texelBytes); the seed's 8-bit RGB as rgb8Format() takes it.
@@ -851,7 +857,7 @@ class VulkanDriver final : public Driver {
     const uint32_t outVec4s = uint32_t(outputVec4s(setup.kind));
     auto start = Clock::now();
     std::memcpy(inputs_.mapped, in.data(), in.size_bytes());
-    const uint32_t params[4] = {n, kTargetWidth, 0, 0};
+    const uint32_t params[4] = {n, kTargetWidth, std::bit_cast<uint32_t>(setup.arrayLayer), 0};
     std::memcpy(params_.mapped, params, sizeof params);
     t.upload += since(start);
 

@@ -18,10 +18,10 @@ namespace {
 // at it, 1 ULP above and below, 1.5 D16 steps above and below (where D16 compares as exact
 // arithmetic does, however it quantizes the reference), 2^-8 above, anywhere in [0, 1],
 // and at the depth of the next texel along the face (where a lookup one texel off compares
-// otherwise).
-float referenceFor(const glm::vec3& d, int size, TexelFormat f, uint64_t k) {
+// otherwise); of cube map array layer `layer`.
+float referenceFor(const glm::vec3& d, int size, TexelFormat f, uint64_t k, int layer) {
   const Texel t = nearestTexel(d, size);
-  const double depth = compareDepth(t, size, f), step = 1.0 / 65535.0;
+  const double depth = compareDepth(t, size, f, layer), step = 1.0 / 65535.0;
   const float at = float(depth);
   switch (k % 8) {
     case 0:
@@ -39,14 +39,15 @@ float referenceFor(const glm::vec3& d, int size, TexelFormat f, uint64_t k) {
     case 6:
       return float(uniform(k));
     default:
-      return float(compareDepth({t.face, t.i + 1 < size ? t.i + 1 : t.i - 1, t.j}, size, f));
+      return float(compareDepth({t.face, t.i + 1 < size ? t.i + 1 : t.i - 1, t.j}, size, f, layer));
   }
 }
 
-CaseInputs withReferences(const std::vector<glm::vec3>& dirs, int size, TexelFormat f) {
+CaseInputs withReferences(const std::vector<glm::vec3>& dirs, int size, TexelFormat f,
+                          int layer = 0) {
   Builder b(1);
   for (size_t k = 0; k < dirs.size(); ++k)
-    b.add(glm::vec4(dirs[k], referenceFor(dirs[k], size, f, k)));
+    b.add(glm::vec4(dirs[k], referenceFor(dirs[k], size, f, k, layer)));
   return b.done();
 }
 
@@ -157,6 +158,43 @@ std::vector<CaseSpec> compareCases() {
       "compare/gather-non-seamless", N, LE, D32,
       "the same without seamless filtering: each face's own edge texels clamped",
       [] { return withReferences(edgeDirs(106000, 64), 64, D32); }, 64, false, G));
+  // samplerCubeArrayShadow: an array of 6 cubes of 32 x 32, every texel of every layer its own
+  // depth, the layer the case's coordinate selects (probe.hpp's arrayLayer).
+  auto array = [&](std::string name, ProbeKind kind, CompareOp op, TexelFormat f, float layer,
+                   std::string what, std::function<CaseInputs()> inputs, Method m) {
+    CaseSpec c =
+        compareCase(std::move(name), kind, op, f, std::move(what), std::move(inputs), 32, true, m);
+    c.setup.cubeLayers = 6, c.setup.arrayLayer = layer;
+    cases.push_back(std::move(c));
+  };
+  const Method B = Method::Builtin;
+  array(
+      "compare/array-less-or-equal", N, LE, D32, 2.75f,
+      "a shadow cube array, layer 3 (coordinate 2.75), NEAREST at random: references about that "
+      "layer's depths",
+      [] { return withReferences(randomDirs(107000), 32, D32, 3); }, B);
+  array(
+      "compare/array-greater-d16", N, CompareOp::Greater, D16, 4.375f,
+      "the same, GREATER on D16, layer 4 (coordinate 4.375), near the edges too",
+      [] {
+        std::vector<glm::vec3> d = randomDirs(108000, 2048), e = edgeDirs(108500, 32, 2048);
+        d.insert(d.end(), e.begin(), e.end());
+        return withReferences(d, 32, D16, 4);
+      },
+      B);
+  array(
+      "compare/array-linear-face-edges", L, LE, D32, 5.0f,
+      "LINEAR on the last layer within 1.5 texels of an edge or corner",
+      [] { return withReferences(edgeDirs(109000, 32), 32, D32, 5); }, B);
+  array(
+      "compare/array-gather", N, LE, D32, 1.25f,
+      "textureGather(cubeArrayShadow, P, ref) on layer 1, random and near the edges and corners",
+      [] {
+        std::vector<glm::vec3> d = randomDirs(110000, 2048), e = edgeDirs(110500, 32, 2048);
+        d.insert(d.end(), e.begin(), e.end());
+        return withReferences(d, 32, D32, 1);
+      },
+      G);
   return cases;
 }
 

@@ -8,20 +8,23 @@
 
 #include "envmap/compare.hpp"
 #include "envmap/gather.hpp"
+#include "envmap/layer.hpp"
 #include "probe_judges.hpp"
 
 namespace envmap {
 namespace {
 
-// The depths the cube holds (probe.hpp's compareDepth), as the oracle takes them.
-double depthD32f(const Texel& t, int size) {
-  return compareDepth(t, size, TexelFormat::D32f);
+// The depths the cube holds (probe.hpp's compareDepth), as the oracle takes them: on a cube
+// map array, those of the one layer the case's coordinate selects (layer.hpp).
+double depthD32f(const Texel& t, int size, int layer) {
+  return compareDepth(t, size, TexelFormat::D32f, layer);
 }
-double depthD16(const Texel& t, int size) {
-  return compareDepth(t, size, TexelFormat::D16);
+double depthD16(const Texel& t, int size, int layer) {
+  return compareDepth(t, size, TexelFormat::D16, layer);
 }
 DepthValue depthOf(const ProbeSetup& setup) {
-  return setup.format == TexelFormat::D16 ? depthD16 : depthD32f;
+  const int layer = setup.cubeLayers > 0 ? selectLayers(setup.arrayLayer, setup.cubeLayers).lo : 0;
+  return {setup.format == TexelFormat::D16 ? depthD16 : depthD32f, layer};
 }
 
 // Whether `got` is a result the bits allow (compareResults: bit 0 for 0.0, bit 1 for 1.0).

@@ -32,6 +32,12 @@ auto asRgba32f(const ProbeSetup& setup, const glm::vec4* out, Fn&& fn) {
   return fn(plain, &id);
 }
 
+// Whether the sample's readback names its cube map array layer (array_judge.hpp): every array
+// but the compare probes', which compare against the case's one layer (compare_judge.cpp).
+bool plainCubeOf(const ProbeSetup& setup) {
+  return setup.cubeLayers > 0 && !compares(setup.kind);
+}
+
 // A cube map array's sample as the plain cube's (array_judge.hpp): fn(setup, inputs, outputs,
 // reading) on the setup without the array, the input without its layer coordinate, and the
 // readback with its layer taken out.
@@ -264,7 +270,7 @@ JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
 
 double viewerDegrees(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                      const JudgeOptions& opt) {
-  if (setup.cubeLayers > 0)
+  if (plainCubeOf(setup))
     return asPlainCube(setup, in, out,
                        [&](const ProbeSetup& p, const glm::vec4* i, const glm::vec4* o,
                            const LayerReading&) { return viewerDegrees(p, i, o, opt); });
@@ -297,7 +303,7 @@ JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
 
 SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                           const JudgeOptions& opt) {
-  if (setup.cubeLayers > 0)
+  if (plainCubeOf(setup))
     return asPlainCube(
         setup, in, out,
         [&](const ProbeSetup& p, const glm::vec4* i, const glm::vec4* o, const LayerReading& r) {
@@ -316,7 +322,7 @@ SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const gl
 
 std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                            const JudgeOptions& opt) {
-  if (setup.cubeLayers > 0)
+  if (plainCubeOf(setup))
     return asPlainCube(
         setup, in, out,
         [&](const ProbeSetup& p, const glm::vec4* i, const glm::vec4* o, const LayerReading& r) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "array_judge.hpp"
+#include "envmap/compare.hpp"
 #include "envmap/float_bits.hpp"
 #include "envmap/gather.hpp"
 #include "envmap/layer.hpp"
@@ -155,6 +156,26 @@ TEST_F(ArrayJudge, GatherTapsOfTwoLayersFail) {
   EXPECT_EQ(judgeSample(s, &in, out, opt).verdict, Verdict::Exact);
   out[1][2] -= float(ids);  // one tap from layer 3
   EXPECT_EQ(judgeSample(s, &in, out, opt).failure, Failure::WrongLayer);
+}
+
+// A shadow cube array compares with the depths of the case's one layer: a readback of the
+// layer coordinate's layer passes, the same readback judged for another layer fails.
+TEST_F(ArrayJudge, AShadowArrayComparesWithItsLayersDepths) {
+  ProbeSetup s{ProbeKind::Compare, Stage::Fragment, 32, true, Method::Builtin, TexelFormat::D32f};
+  s.cubeLayers = kLayers, s.arrayLayer = 3.0f, s.compare = CompareOp::Equal;
+  int failsOnAnother = 0;
+  for (int k = 0; k < 256; ++k) {
+    const float a = float(k) * 0.61803398f, b = float(k) * 0.41421356f;
+    const glm::vec3 dir(std::sin(a), std::cos(a) * std::sin(b), std::cos(a) * std::cos(b));
+    const Texel t = nearestTexel(dir, 32);
+    const glm::vec4 in(dir, float(compareDepth(t, 32, TexelFormat::D32f, 3)));
+    const glm::vec4 out(1.0f, 0.0f, 0.0f, 0.0f);  // EQUAL to layer 3's depth
+    s.arrayLayer = 3.0f;
+    ASSERT_NE(judgeSample(s, &in, &out, opt).verdict, Verdict::Fail) << k;
+    s.arrayLayer = 2.0f;
+    failsOnAnother += judgeSample(s, &in, &out, opt).failure == Failure::WrongCompare;
+  }
+  EXPECT_GT(failsOnAnother, 200);  // layer 2's depths differ texel by texel
 }
 
 }  // namespace

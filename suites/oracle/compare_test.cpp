@@ -14,8 +14,8 @@
 namespace envmap {
 namespace {
 
-double d32(const Texel& t, int n) {
-  return compareDepth(t, n, TexelFormat::D32f);
+double d32(const Texel& t, int n, int layer = 0) {
+  return compareDepth(t, n, TexelFormat::D32f, layer);
 }
 
 TEST(CompareDepths, EveryTexelItsOwnDepthUpToTheLargestSize) {

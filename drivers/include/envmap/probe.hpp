@@ -121,7 +121,8 @@ std::vector<std::string> compareOpNames();  // every compare function's name, in
 //   lookup, faces,
 //   linear*, gather:    [0] = direction (xyz); on a cube map array (ProbeSetup::cubeLayers),
 //                       the layer coordinate (w)
-//   compare*:           [0] = direction (xyz), the reference D_ref (w)
+//   compare*:           [0] = direction (xyz), the reference D_ref (w); on a cube map array the
+//                       layer coordinate is the case's (ProbeSetup::arrayLayer)
 //   mip:                [0] = P (xyz), lambda (w, lod) or bias (w, bias); [1] = dPdx; [2] =
 //                       dPdy (xyz, grad)
 //   reflect, refract,
@@ -234,7 +235,10 @@ struct ProbeSetup {
   // > 0: a cube map array of this many cubes (samplerCubeArray; GL TEXTURE_CUBE_MAP_ARRAY,
   // Vulkan VK_IMAGE_VIEW_TYPE_CUBE_ARRAY), each sample's layer coordinate in its input's w;
   // lookup, linear and gather, RGBA32F, one level (cubeArrayTexels says what each layer holds).
+  // The compare probes (samplerCubeArrayShadow), whose w is the reference, take the case's
+  // layer coordinate `arrayLayer` instead (one layer, not a tie).
   int cubeLayers = 0;
+  float arrayLayer = 0.0f;
   bool operator==(const ProbeSetup&) const = default;
 };
 // Whether the sampler filters LINEAR within a level: the linear kinds, compare-linear, a mip
@@ -305,13 +309,17 @@ std::pair<int, int> gatherComponents(Method m);
 // to 6 n^2 <= 2^16 (40503 is odd), and neighbours far apart, so that the texel compared decides
 // the result. D16 stores m, D32F the float nearest m / 65535.
 constexpr int kCompareMaxSize = 104;
-uint16_t compareDepthCode(const Texel& t, int size);
-// The depth texel t holds in format f, exactly: m / 65535 (d16), that as a float (d32f).
-double compareDepth(const Texel& t, int size, TexelFormat f);
+// On a cube map array k counts on through the layers, (((l 6 + f) n + j) n + i): distinct while
+// 6 n^2 layers <= 2^16.
+uint16_t compareDepthCode(const Texel& t, int size, int layer = 0);
+// The depth texel t (of array layer `layer`) holds in format f, exactly: m / 65535 (d16), that
+// as a float (d32f).
+double compareDepth(const Texel& t, int size, TexelFormat f, int layer = 0);
 // A cube map array's texels, layer-face after layer-face (layer-face 6 l + f: GL 4.6 §8.5.3's
 // "layer-faces", Vulkan's array layers of a cube array): layer l the probe's cube with its ids
 // moved to name l too. Lookup and linear: (face, i, j, 1 + l), the alpha naming the layer;
-// gather: each component's packed id plus l 6 n^2 (exact in float while (l + 1) 6 n^2 <= 2^24).
+// gather: each component's packed id plus l 6 n^2 (exact in float while (l + 1) 6 n^2 <= 2^24);
+// compare: each texel's own depth in layer l (compareDepthCode's).
 std::vector<float> cubeArrayTexels(const CubeImage& cube, ProbeKind k, int layers);
 // The most layers a cube map array of the probe's may have at face size n (gather's ids).
 int maxCubeLayers(ProbeKind k, int faceSize);

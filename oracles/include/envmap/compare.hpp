@@ -67,8 +67,15 @@ struct DepthFormat {
 // zero: the shader that passes it on may flush it (GLSL 4.60 §4.7.1).
 uint8_t compareResults(CompareOp op, float ref, double depth, const DepthFormat& f);
 
-// What the cube holds: the depth of texel t, exactly.
-using DepthValue = double (*)(const Texel& t, int size);
+// What the cube holds: the depth of texel t, exactly, in layer `layer` of a cube map array
+// (0 for a cube).
+struct DepthValue {
+  using Fn = double (*)(const Texel& t, int size, int layer);
+  DepthValue(Fn fn, int layer = 0) : fn(fn), layer(layer) {}
+  double operator()(const Texel& t, int size) const { return fn(t, size, layer); }
+  Fn fn;
+  int layer;
+};
 
 // The results a NEAREST comparison may give under one lookup tier: compareResults over every
 // texel the lookup may fetch. Nothing (0) for an undefined direction.
