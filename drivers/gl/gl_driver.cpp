@@ -307,7 +307,7 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
   GLuint program(const ProbeSetup& setup) {
-    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method, setup.cubeLayers > 0);
+    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method, samplerType(setup));
     if (auto it = programs_.find(key); it != programs_.end()) return it->second;
     const GLuint p = setup.stage == Stage::Fragment
                          ? link({compile(GL_VERTEX_SHADER, probeShaderSource(setup, true, es_)),
@@ -356,7 +356,6 @@ class GlDriver final : public Driver, private GlFunctions {
     const std::vector<float> texels = cubeArrayTexels(img, setup.kind, setup.cubeLayers);
     std::vector<uint8_t> packed;
     const std::span<const uint8_t> bytes = texelBytes(texels, setup.format, packed);
-    const bool depth = isDepthFormat(setup.format);
     Cube c;
     c.target = GL_TEXTURE_CUBE_MAP_ARRAY;
     glGenTextures(1, &c.cube);
@@ -365,9 +364,9 @@ class GlDriver final : public Driver, private GlFunctions {
     const GLsizei layerFaces = GLsizei(kFaceCount * setup.cubeLayers);
     glTexStorage3D(c.target, 1, kInternal[int(setup.format)], img.size, img.size, layerFaces);
     glTexSubImage3D(c.target, 0, 0, 0, 0, img.size, img.size, layerFaces,
-                    depth ? GL_DEPTH_COMPONENT : GL_RGBA, kType[int(setup.format)], bytes.data());
+                    kLayout[int(setup.format)], kType[int(setup.format)], bytes.data());
     sampling(c.target, filtersLinear(setup) ? GL_LINEAR : GL_NEAREST);
-    if (depth) compareSampling(c.target, setup.compare);
+    if (isDepthFormat(setup.format)) compareSampling(c.target, setup.compare);
     check("cube map array upload");
     return c;
   }
@@ -380,12 +379,47 @@ class GlDriver final : public Driver, private GlFunctions {
     glTexParameteri(target, GL_TEXTURE_COMPARE_FUNC, kFuncs[int(op)]);
   }
 
-  // The internal format and the client type of each texel format's texels (texelBytes).
+  // The internal format, the client layout and the client type of each texel format's texels
+  // (texelBytes; packed types with R in the high bits unless _REV).
   static constexpr GLenum kInternal[kTexelFormatCount] = {
-      GL_RGBA32F, GL_RGBA16F, GL_RGB10_A2, GL_RGBA8, GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT16};
-  static constexpr GLenum kType[kTexelFormatCount] = {
-      GL_FLOAT,         GL_HALF_FLOAT, GL_UNSIGNED_INT_2_10_10_10_REV,
-      GL_UNSIGNED_BYTE, GL_FLOAT,      GL_UNSIGNED_SHORT};
+      GL_RGBA32F,           GL_RGBA16F,     GL_RGB10_A2,       GL_RGBA8,   GL_DEPTH_COMPONENT32F,
+      GL_DEPTH_COMPONENT16, GL_RGBA8_SNORM, GL_RGB565,         GL_RGBA4,   GL_RGB5_A1,
+      GL_SRGB8_ALPHA8,      GL_RGB9_E5,     GL_R11F_G11F_B10F, GL_RGBA8UI, GL_RGBA8I,
+      GL_RGBA32UI,          GL_RGBA32I};
+  static constexpr GLenum kLayout[kTexelFormatCount] = {GL_RGBA,
+                                                        GL_RGBA,
+                                                        GL_RGBA,
+                                                        GL_RGBA,
+                                                        GL_DEPTH_COMPONENT,
+                                                        GL_DEPTH_COMPONENT,
+                                                        GL_RGBA,
+                                                        GL_RGB,
+                                                        GL_RGBA,
+                                                        GL_RGBA,
+                                                        GL_RGBA,
+                                                        GL_RGB,
+                                                        GL_RGB,
+                                                        GL_RGBA_INTEGER,
+                                                        GL_RGBA_INTEGER,
+                                                        GL_RGBA_INTEGER,
+                                                        GL_RGBA_INTEGER};
+  static constexpr GLenum kType[kTexelFormatCount] = {GL_FLOAT,
+                                                      GL_HALF_FLOAT,
+                                                      GL_UNSIGNED_INT_2_10_10_10_REV,
+                                                      GL_UNSIGNED_BYTE,
+                                                      GL_FLOAT,
+                                                      GL_UNSIGNED_SHORT,
+                                                      GL_BYTE,
+                                                      GL_UNSIGNED_SHORT_5_6_5,
+                                                      GL_UNSIGNED_SHORT_4_4_4_4,
+                                                      GL_UNSIGNED_SHORT_5_5_5_1,
+                                                      GL_UNSIGNED_BYTE,
+                                                      GL_UNSIGNED_INT_5_9_9_9_REV,
+                                                      GL_UNSIGNED_INT_10F_11F_11F_REV,
+                                                      GL_UNSIGNED_BYTE,
+                                                      GL_BYTE,
+                                                      GL_UNSIGNED_INT,
+                                                      GL_INT};
 
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
@@ -400,7 +434,7 @@ class GlDriver final : public Driver, private GlFunctions {
     const bool rgb8 = img.format == CubeImage::Format::Rgb8;
     const bool depth = isDepthFormat(setup.format);
     const GLenum internal = rgb8 ? GL_RGB8 : kInternal[int(setup.format)];
-    const GLenum layout = rgb8 ? GL_RGB : depth ? GL_DEPTH_COMPONENT : GL_RGBA;
+    const GLenum layout = rgb8 ? GL_RGB : kLayout[int(setup.format)];
     const GLenum type = rgb8 ? GL_UNSIGNED_BYTE : kType[int(setup.format)];
     std::vector<uint8_t> packed;
     const std::span<const uint8_t> bytes =
@@ -457,8 +491,8 @@ class GlDriver final : public Driver, private GlFunctions {
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
   uint32_t rows_ = 0;                          // rows of the render targets now
   size_t inputsBytes_ = 0, outputsBytes_ = 0;  // the storage buffers' sizes now
-  std::map<std::tuple<ProbeKind, Stage, Method, bool>, GLuint> programs_;  // bool: an array
-  std::map<std::pair<bool, bool>, GLuint> scenePrograms_;                  // per vertex?, refract?
+  std::map<std::tuple<ProbeKind, Stage, Method, SamplerType>, GLuint> programs_;
+  std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
   // kind, size, parameterization (-1: none), texel format, chain, wrap mode, compare function,
   // cube layers (0: no array)
   std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp, int>, Cube>

@@ -1,6 +1,7 @@
 // The probe body, shared by GL and Vulkan and by both stages. Defines set by the driver:
 // PROBE_<KIND>, METHOD_<METHOD>, STAGE_FRAGMENT or STAGE_COMPUTE, OUT_VEC4S; CUBE_ARRAY for a
-// cube map array, its layer coordinate the input's w.
+// cube map array, its layer coordinate the input's w; SAMPLER_UINT or SAMPLER_INT for a cube of
+// an integer format (its numbers returned as floats, exact below 2^24).
 // Layouts and methods: drivers/include/envmap/probe.hpp.
 
 #ifdef METHOD_FLOAT16
@@ -19,6 +20,10 @@ layout(binding = 2) uniform samplerCubeArrayShadow envmap;  // P = (direction, l
 layout(binding = 2) uniform samplerCubeShadow envmap;  // the sampler compares (compare.hpp)
 #elif defined(CUBE_ARRAY) && !defined(PROBE_COMPARE)
 layout(binding = 2) uniform samplerCubeArray envmap;  // P = (direction, layer)
+#elif defined(SAMPLER_UINT)
+layout(binding = 2) uniform usamplerCube envmap;
+#elif defined(SAMPLER_INT)
+layout(binding = 2) uniform isamplerCube envmap;
 #else
 layout(binding = 2) uniform samplerCube envmap;
 #endif
@@ -83,7 +88,7 @@ vec4 lookup(vec3 r) { return SAMPLE_ARRAY(mapCoord(r)); }
 #elif defined(CUBE_ARRAY) && !defined(PROBE_COMPARE)
 vec4 lookup(vec4 p) { return SAMPLE_CUBE(p); }
 #elif !defined(PROBE_COMPARE)
-vec4 lookup(vec3 r) { return SAMPLE_CUBE(r); }
+vec4 lookup(vec3 r) { return vec4(SAMPLE_CUBE(r)); }
 #endif
 #ifdef CUBE_ARRAY
 #define CUBE_P(s) inputs[s]  // (direction, layer coordinate)
@@ -167,11 +172,11 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
 #endif
 #elif defined(PROBE_GATHER)
 #if defined(METHOD_BLUE_ALPHA)
-  o0 = textureGather(envmap, CUBE_P(s), 2);
-  o1 = textureGather(envmap, CUBE_P(s), 3);
+  o0 = vec4(textureGather(envmap, CUBE_P(s), 2));
+  o1 = vec4(textureGather(envmap, CUBE_P(s), 3));
 #else
-  o0 = textureGather(envmap, CUBE_P(s));  // component 0
-  o1 = textureGather(envmap, CUBE_P(s), 1);
+  o0 = vec4(textureGather(envmap, CUBE_P(s)));  // component 0
+  o1 = vec4(textureGather(envmap, CUBE_P(s), 1));
 #endif
 #elif defined(PROBE_MIP)
   vec4 p = inputs[3u * s];

@@ -120,10 +120,20 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
                              formatName(setup.format))
                : fmt::format("{} is a depth format: the compare probes' alone, not {}'s",
                              formatName(setup.format), probeName(setup.kind));
+  const bool wideInteger =
+      setup.format == TexelFormat::Rgba32ui || setup.format == TexelFormat::Rgba32i;
   if (setup.format != TexelFormat::Rgba32f && !compares(setup.kind)) {
-    if (setup.kind != ProbeKind::Lookup || parameterizationOf(setup.method))
-      return fmt::format("only the cube lookup takes a texel format other than rgba32f, not {}",
-                         probeName(setup.kind));
+    if ((setup.kind != ProbeKind::Lookup && !(setup.kind == ProbeKind::Gather && wideInteger)) ||
+        parameterizationOf(setup.method))
+      return fmt::format(
+          "only the cube lookup (and gather, of rgba32ui or rgba32i) takes a texel format other "
+          "than rgba32f, not {}",
+          probeName(setup.kind));
+    if (setup.format > TexelFormat::D16 && setup.method == Method::ManualFace)
+      return fmt::format(
+          "manual-face samples the cube's layers as RGBA32F, RGBA16F, RGB10A2 or "
+          "RGBA8, not {}",
+          formatName(setup.format));
     if (setup.faceSize > formatMaxSize(setup.format))
       return fmt::format("{} holds texel ids of faces up to {}, not {}", formatName(setup.format),
                          formatMaxSize(setup.format), setup.faceSize);
@@ -195,7 +205,8 @@ const char* versionLines(bool es) {
   return es ? "#version 320 es\nprecision highp float;\nprecision highp int;\n"
               "precision highp samplerCube;\nprecision highp sampler2DArray;\n"
               "precision highp samplerCubeShadow;\nprecision highp samplerCubeArray;\n"
-              "precision highp samplerCubeArrayShadow;\n"
+              "precision highp samplerCubeArrayShadow;\nprecision highp usamplerCube;\n"
+              "precision highp isamplerCube;\n"
             : "#version 450\n";
 }
 }  // namespace
@@ -218,11 +229,13 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD",       "METHOD_BIAS",
       "METHOD_QUERY_LOD",       "METHOD_BLUE_ALPHA", "METHOD_GATHER"};
   static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
+  static constexpr const char* kSamplers[] = {"", "#define CUBE_ARRAY\n", "#define SAMPLER_UINT\n",
+                                              "#define SAMPLER_INT\n"};
   const bool fragment = setup.stage == Stage::Fragment;
   return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}{}\n{}",
                      version, kDefines[int(setup.kind)], kMethods[int(setup.method)],
                      fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind),
-                     setup.cubeLayers > 0 ? "#define CUBE_ARRAY\n" : "", probe_glsl,
+                     kSamplers[int(samplerType(setup))], probe_glsl,
                      fragment ? probe_frag_glsl : probe_comp_glsl);
 }
 

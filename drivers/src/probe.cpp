@@ -29,7 +29,10 @@ constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
     "clamp-to-edge", "repeat", "mirrored-repeat", "clamp-to-border"};
 
 constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {
-    "rgba32f", "rgba16f", "rgb10a2", "rgba8", "d32f", "d16"};
+    "rgba32f",     "rgba16f", "rgb10a2", "rgba8",    "d32f",     "d16",
+    "rgba8-snorm", "rgb565",  "rgba4",   "rgb5a1",   "srgb8-a8", "rgb9e5",
+    "r11g11b10f",  "rgba8ui", "rgba8i",  "rgba32ui", "rgba32i"};
+static_assert(!kFormatNames.back().empty(), "a name for every TexelFormat");
 
 constexpr std::array<std::string_view, kCompareOpCount> kCompareOpNames = {
     "never", "less", "equal", "less-or-equal", "greater", "not-equal", "greater-or-equal",
@@ -310,12 +313,27 @@ std::optional<TexelFormat> formatFromName(std::string_view name) {
   return fromName<TexelFormat>(kFormatNames, name);
 }
 int formatMaxSize(TexelFormat f) {
-  static constexpr int kMax[kTexelFormatCount] = {1 << 20,         2048,           1024, 256,
-                                                  kCompareMaxSize, kCompareMaxSize};
+  // The largest i + 1 (and j + 1) every channel holds exactly: SNORM8 127, RGB565 B's 5 bits,
+  // RGBA4 4 bits, RGB5A1 5 bits, RGB9E5 9 mantissa bits at exponent 0, R11G11B10F B's 6
+  // significant bits (whole numbers to 64), RGBA8I 127.
+  static constexpr int kMax[kTexelFormatCount] = {
+      1 << 20, 2048, 1024, 256, kCompareMaxSize, kCompareMaxSize, 128, 32, 16, 32, 256,
+      512,     64,   256,  128, 1 << 20,         1 << 20};
   return kMax[int(f)];
 }
 bool isDepthFormat(TexelFormat f) {
   return f == TexelFormat::D32f || f == TexelFormat::D16;
+}
+bool isIntegerFormat(TexelFormat f) {
+  return f >= TexelFormat::Rgba8ui;
+}
+bool isSignedInteger(TexelFormat f) {
+  return f == TexelFormat::Rgba8i || f == TexelFormat::Rgba32i;
+}
+size_t formatBytes(TexelFormat f) {
+  static constexpr size_t kBytes[kTexelFormatCount] = {16, 8, 4, 4, 4, 2, 4,  2, 2,
+                                                       2,  4, 4, 4, 4, 4, 16, 16};
+  return kBytes[int(f)];
 }
 TexelFormat defaultFormat(ProbeKind k) {
   return compares(k) ? TexelFormat::D32f : TexelFormat::Rgba32f;
@@ -324,17 +342,122 @@ DepthFormat depthFormat(TexelFormat f) {
   return {f == TexelFormat::D16 ? 16 : 0};
 }
 
-glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f) {
-  if (f == TexelFormat::Rgba32f || f == TexelFormat::Rgba16f) return v;
+namespace {
+
+// The sRGB decode of code k (the sRGB EOTF: GL 4.6 §8.24, Vulkan's "sRGB EOTF").
+double srgbDecode(int k) {
+  const double c = k / 255.0;
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+// The code whose decode a readback channel stands for: the nearest, where the readback lies
+// within a quarter of the gap to either neighbour's decode (`exact`), or nearer it than halfway
+// (neither spec states the decode's precision: the quarter keeps room between codes, the half
+// is the loosest rule that still names one code); NaN otherwise.
+float srgbCode(float v, bool exact) {
+  static const std::array<double, 256> decoded = [] {
+    std::array<double, 256> d{};
+    for (int k = 0; k < 256; ++k) d[size_t(k)] = srgbDecode(k);
+    return d;
+  }();
+  const auto it = std::lower_bound(decoded.begin(), decoded.end(), double(v));
+  int k = int(it - decoded.begin());
+  if (k == 256 || (k > 0 && double(v) - decoded[size_t(k - 1)] < decoded[size_t(k)] - double(v)))
+    --k;
+  const double lo = k > 0 ? decoded[size_t(k - 1)] : -1.0,
+               hi = k < 255 ? decoded[size_t(k + 1)] : 2.0;
+  const double d = decoded[size_t(k)];
+  const double part = exact ? 0.25 : 0.5;
+  const bool near = double(v) >= d - (d - lo) * part && double(v) <= d + (hi - d) * part;
+  return near ? float(k) : NAN;
+}
+
+}  // namespace
+
+glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f, bool exact) {
+  // Per channel the UNORM or SNORM scale (0: the channel holds the number as is).
+  static constexpr double kScale[kTexelFormatCount][4] = {
+      {0, 0, 0, 0},     {0, 0, 0, 0},    {1023, 1023, 1023, 3}, {255, 255, 255, 255},
+      {0, 0, 0, 0},     {0, 0, 0, 0},    {127, 127, 127, 127},  {31, 63, 31, 0},
+      {15, 15, 15, 15}, {31, 31, 31, 1}, {0, 0, 0, 255},        {0, 0, 0, 0},
+      {0, 0, 0, 0},     {0, 0, 0, 0},    {0, 0, 0, 0},          {0, 0, 0, 0},
+      {0, 0, 0, 0}};
   glm::vec4 out;
   for (int c = 0; c < 4; ++c) {
-    const double scale = f == TexelFormat::Rgba8 ? 255.0 : c < 3 ? 1023.0 : 3.0;
-    const double k = std::round(double(v[c]) * scale);
-    out[c] =
-        std::fabs(double(v[c]) * scale - k) <= 0x1p-10 ? float(k / (c < 3 ? 1.0 : scale)) : NAN;
+    const double scale = kScale[int(f)][c];
+    if (f == TexelFormat::Srgb8A8 && c < 3) {
+      out[c] = srgbCode(v[c], exact);
+    } else if (scale == 0.0) {
+      out[c] = v[c];
+    } else {
+      // A UNORM channel of fewer than 8 bits may come back through 8 bits (k bit-replicated,
+      // over 255): GL 4.6 §8.5.1 lets the GL store a sized internal format at another
+      // resolution, so the readback may lie up to one 8-bit step from k / (2^b - 1); `exact`,
+      // the conversion's own c / (2^b - 1) (GL 4.6 §2.3.5.1, Vulkan's "Conversion from
+      // Normalized Fixed-Point to Floating-Point").
+      const bool narrow =
+          f == TexelFormat::Rgb565 || f == TexelFormat::Rgba4 || f == TexelFormat::Rgb5a1;
+      const double slack = 0x1p-10 + (narrow && !exact && scale > 1.0 ? scale / 255.0 : 0.0);
+      const double k = std::round(double(v[c]) * scale);
+      out[c] = std::fabs(double(v[c]) * scale - k) <= slack ? float(c < 3 ? k : k / scale) : NAN;
+    }
   }
   return out;
 }
+
+namespace {
+
+// An unsigned float of `mantissa` bits and a 5-bit exponent (bias 15) holding whole number n
+// exactly (n < 2^(mantissa + 1)): R11G11B10F's channels.
+uint32_t smallFloat(uint32_t n, int mantissa) {
+  if (n == 0) return 0;
+  const int e = 31 - __builtin_clz(n);  // n = 1.m * 2^e
+  return uint32_t(e + 15) << mantissa | ((n << (mantissa - e)) & ((1u << mantissa) - 1));
+}
+
+// Texel id (r, g, b, 1) as format f's bytes, for the formats after D16: each channel the whole
+// number itself (canonicalTexel's inverse), alpha the format's 1.
+void packId(const float* id, TexelFormat f, uint8_t* out) {
+  const uint32_t r = uint32_t(id[0]), g = uint32_t(id[1]), b = uint32_t(id[2]);
+  auto put16 = [&](uint32_t v) {
+    const auto h = uint16_t(v);
+    std::memcpy(out, &h, 2);
+  };
+  auto put32 = [&](uint32_t v) { std::memcpy(out, &v, 4); };
+  switch (f) {
+    case TexelFormat::Rgba8Snorm:  // k / 127, alpha 127
+      out[0] = uint8_t(r), out[1] = uint8_t(g), out[2] = uint8_t(b), out[3] = 127;
+      break;
+    case TexelFormat::Rgb565:  // R5 G6 B5, R in the high bits
+      put16(r << 11 | g << 5 | b);
+      break;
+    case TexelFormat::Rgba4:  // R4 G4 B4 A4, alpha 15
+      put16(r << 12 | g << 8 | b << 4 | 15u);
+      break;
+    case TexelFormat::Rgb5a1:  // R5 G5 B5 A1, alpha 1
+      put16(r << 11 | g << 6 | b << 1 | 1u);
+      break;
+    case TexelFormat::Srgb8A8:  // the codes; alpha 255 (linear)
+    case TexelFormat::Rgba8ui:
+    case TexelFormat::Rgba8i:  // alpha the number 1 for the integer formats
+      out[0] = uint8_t(r), out[1] = uint8_t(g), out[2] = uint8_t(b);
+      out[3] = f == TexelFormat::Srgb8A8 ? 255 : 1;
+      break;
+    case TexelFormat::Rgb9e5:  // mantissas of 9 bits at exponent 24 - 15 - 9 = 0: n itself
+      put32(r | g << 9 | b << 18 | 24u << 27);
+      break;
+    case TexelFormat::R11g11b10f:  // R in the low bits
+      put32(smallFloat(r, 6) | smallFloat(g, 6) << 11 | smallFloat(b, 5) << 22);
+      break;
+    default: {  // RGBA32UI, RGBA32I: the numbers, alpha 1
+      const uint32_t v[4] = {r, g, b, uint32_t(id[3])};
+      std::memcpy(out, v, 16);
+      break;
+    }
+  }
+}
+
+}  // namespace
 
 std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f) {
   std::vector<uint8_t> out;
@@ -386,6 +509,10 @@ std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f
         std::memcpy(&out[t * 2], &m, 2);
       }
       break;
+    default:
+      out.resize(texels * formatBytes(f));
+      for (size_t t = 0; t < texels; ++t) packId(&rgba32f[t * 4], f, &out[t * formatBytes(f)]);
+      break;
   }
   return out;
 }
@@ -414,6 +541,12 @@ std::shared_ptr<const CubeImage> hostCubeImage(ProbeKind k, int faceSize) {
   kept.emplace_front(key, std::make_shared<const CubeImage>(cubeImageFor(k, faceSize)));
   if (kept.size() > 2) kept.pop_back();
   return kept.front().second;
+}
+
+SamplerType samplerType(const ProbeSetup& setup) {
+  if (setup.cubeLayers > 0) return SamplerType::CubeArray;
+  if (!isIntegerFormat(setup.format)) return SamplerType::Cube;
+  return isSignedInteger(setup.format) ? SamplerType::IntCube : SamplerType::UintCube;
 }
 
 std::vector<float> cubeArrayTexels(const CubeImage& cube, ProbeKind k, int layers) {

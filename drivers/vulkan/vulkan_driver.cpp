@@ -58,7 +58,27 @@ constexpr VkFormat kFormats[kTexelFormatCount] = {VK_FORMAT_R32G32B32A32_SFLOAT,
                                                   VK_FORMAT_A2B10G10R10_UNORM_PACK32,
                                                   VK_FORMAT_R8G8B8A8_UNORM,
                                                   VK_FORMAT_D32_SFLOAT,
-                                                  VK_FORMAT_D16_UNORM};
+                                                  VK_FORMAT_D16_UNORM,
+                                                  VK_FORMAT_R8G8B8A8_SNORM,
+                                                  VK_FORMAT_R5G6B5_UNORM_PACK16,
+                                                  VK_FORMAT_R4G4B4A4_UNORM_PACK16,
+                                                  VK_FORMAT_R5G5B5A1_UNORM_PACK16,
+                                                  VK_FORMAT_R8G8B8A8_SRGB,
+                                                  VK_FORMAT_E5B9G9R9_UFLOAT_PACK32,
+                                                  VK_FORMAT_B10G11R11_UFLOAT_PACK32,
+                                                  VK_FORMAT_R8G8B8A8_UINT,
+                                                  VK_FORMAT_R8G8B8A8_SINT,
+                                                  VK_FORMAT_R32G32B32A32_UINT,
+                                                  VK_FORMAT_R32G32B32A32_SINT};
+static_assert(kFormats[kTexelFormatCount - 1] != VK_FORMAT_UNDEFINED, "a format for each");
+// Their names, for a reason the device gives none.
+constexpr const char* kFormatNames[kTexelFormatCount] = {
+    "R32G32B32A32_SFLOAT",     "R16G16B16A16_SFLOAT", "A2B10G10R10_UNORM_PACK32",
+    "R8G8B8A8_UNORM",          "D32_SFLOAT",          "D16_UNORM",
+    "R8G8B8A8_SNORM",          "R5G6B5_UNORM_PACK16", "R4G4B4A4_UNORM_PACK16",
+    "R5G5B5A1_UNORM_PACK16",   "R8G8B8A8_SRGB",       "E5B9G9R9_UFLOAT_PACK32",
+    "B10G11R11_UFLOAT_PACK32", "R8G8B8A8_UINT",       "R8G8B8A8_SINT",
+    "R32G32B32A32_UINT",       "R32G32B32A32_SINT"};
 
 class VulkanDriver final : public Driver {
  public:
@@ -256,10 +276,16 @@ class VulkanDriver final : public Driver {
       caps_.noLinearFloat = "R32G32B32A32_SFLOAT has no SAMPLED_IMAGE_FILTER_LINEAR on this device";
     if (!nonSeamless_)
       caps_.noNonSeamless = "non-seamless cube maps need VK_EXT_non_seamless_cube_map";
+    for (int k = int(TexelFormat::D16) + 1; k < kTexelFormatCount; ++k) {  // some optional
+      vkGetPhysicalDeviceFormatProperties(physical_, kFormats[k], &props);
+      if (!(props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT))
+        caps_.noFormat[size_t(k)] =
+            fmt::format("{} has no SAMPLED_IMAGE on this device", kFormatNames[k]);
+    }
     for (TexelFormat f : {TexelFormat::D32f, TexelFormat::D16}) {  // optional for sampling
       vkGetPhysicalDeviceFormatProperties(physical_, kFormats[int(f)], &props);
       const VkFormatFeatureFlags have = props.optimalTilingFeatures;
-      const char* name = f == TexelFormat::D16 ? "D16_UNORM" : "D32_SFLOAT";
+      const char* name = kFormatNames[int(f)];
       // Vulkan 1.3 reports whether the sampler may compare the format (compareEnable).
       bool comparable = true;
       if (VK_API_VERSION_MINOR(properties_.apiVersion) >= 3 &&
@@ -534,7 +560,7 @@ class VulkanDriver final : public Driver {
   }
 
   VkPipeline pipelineFor(const ProbeSetup& setup) {
-    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method, setup.cubeLayers > 0);
+    const auto key = std::make_tuple(setup.kind, setup.stage, setup.method, samplerType(setup));
     if (auto it = pipelines_.find(key); it != pipelines_.end()) return it->second;
     VkPipeline p;
     if (setup.stage == Stage::Compute) {
@@ -975,7 +1001,7 @@ class VulkanDriver final : public Driver {
   Image targets_[2];
   VkRenderPass renderPasses_[2] = {};  // one and two colour attachments
   VkFramebuffer framebuffers_[2] = {};
-  std::map<std::tuple<ProbeKind, Stage, Method, bool>, VkPipeline> pipelines_;  // bool: array
+  std::map<std::tuple<ProbeKind, Stage, Method, SamplerType>, VkPipeline> pipelines_;
   std::map<std::pair<bool, bool>, VkPipeline> scenePipelines_;  // per vertex?, refract?
   VkPipeline pipeline_ = VK_NULL_HANDLE;                        // the prepared probe's
   uint32_t rows_ = 0;             // render target rows the buffers now hold

@@ -202,6 +202,7 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   for (CaseSpec& c : compareCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : wrapCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : arrayCases()) cases.push_back(std::move(c));
+  for (CaseSpec& c : formatCases()) cases.push_back(std::move(c));
   return cases;
 }
 

@@ -52,6 +52,8 @@ std::vector<CaseSpec> compareCases();
 std::vector<CaseSpec> wrapCases();
 // Cube map arrays (array_cases.cpp): array/.
 std::vector<CaseSpec> arrayCases();
+// Texel formats (format_cases.cpp): format/.
+std::vector<CaseSpec> formatCases();
 
 // Running the same samples a second time in reverse order: any sample whose bits differ is
 // either nondeterministic (it differs again when run a third time in the original order) or

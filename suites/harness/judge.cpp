@@ -26,10 +26,11 @@ bool packedIds(const ProbeSetup& setup) {  // not RGBA32F, nor a depth cube (com
 
 template <typename Fn>
 auto asRgba32f(const ProbeSetup& setup, const glm::vec4* out, Fn&& fn) {
-  const glm::vec4 id = canonicalTexel(out[0], setup.format);
+  glm::vec4 ids[2];  // the lookup's texel; gather's two components' taps
+  for (int k = 0; k < outputVec4s(setup.kind); ++k) ids[k] = canonicalTexel(out[k], setup.format);
   ProbeSetup plain = setup;
   plain.format = TexelFormat::Rgba32f;
-  return fn(plain, &id);
+  return fn(plain, ids);
 }
 
 // Whether the sample's readback names its cube map array layer (array_judge.hpp): every array
@@ -303,6 +304,17 @@ JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
 
 SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                           const JudgeOptions& opt) {
+  const TexelFormat f = setup.format;
+  const bool tiered = f == TexelFormat::Rgb565 || f == TexelFormat::Rgba4 ||
+                      f == TexelFormat::Rgb5a1 || f == TexelFormat::Srgb8A8;
+  if (tiered && canonicalTexel(out[0], f, true) != canonicalTexel(out[0], f)) {
+    SampleVerdict v = asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
+      return judgeSample(p, in, o, opt);
+    });
+    if (v.verdict == Verdict::Exact || v.verdict == Verdict::Allowed)
+      v.verdict = Verdict::QualityWarning;  // the spec tier's decode, not the strict one's
+    return v;
+  }
   if (plainCubeOf(setup))
     return asPlainCube(
         setup, in, out,

@@ -197,8 +197,7 @@ size_t sceneTriangles(const SceneSetup& s) {
 
 size_t mapBytes(const SceneSetup& s) {
   if (s.seedMap) return 6 * 3;
-  static constexpr size_t kBytes[kTexelFormatCount] = {16, 8, 4, 4, 4, 2};
-  return size_t(6) * s.mapSize * s.mapSize * kBytes[int(s.format)];
+  return size_t(6) * s.mapSize * s.mapSize * formatBytes(s.format);
 }
 
 ProbeSetup lookupOf(const SceneSetup& s) {

@@ -159,21 +159,52 @@ int inputColumns(ProbeKind k);
 // 256. Only the lookup probe's builtin, lod and manual-face methods take another format than
 // RGBA32F. The depth formats D32F (DEPTH_COMPONENT32F, D32_SFLOAT) and D16 (DEPTH_COMPONENT16,
 // D16_UNORM) are the compare probes' own, and they take no other.
-enum class TexelFormat : uint8_t { Rgba32f, Rgba16f, Rgb10a2, Rgba8, D32f, D16 };
-constexpr int kTexelFormatCount = 6;
+// The rest, for the lookup's builtin and lod methods (NEAREST), each id as the format holds a
+// whole number: RGBA8_SNORM k / 127; RGB565, RGBA4 and RGB5A1 (packed UNORM, R in the high
+// bits) k over 31, 63 or 15 per channel, alpha 1 where there is none; SRGB8_ALPHA8 the code k,
+// decoded by the sRGB curve; RGB9E5 (one shared exponent) and R11G11B10F (unsigned floats of
+// 6, 6 and 5 mantissa bits) the numbers exactly; and the integer formats RGBA8UI, RGBA8I,
+// RGBA32UI, RGBA32I (usamplerCube, isamplerCube) the numbers themselves, the 32-bit ones for
+// the gather probe's packed ids too.
+enum class TexelFormat : uint8_t {
+  Rgba32f,
+  Rgba16f,
+  Rgb10a2,
+  Rgba8,
+  D32f,
+  D16,
+  Rgba8Snorm,
+  Rgb565,
+  Rgba4,
+  Rgb5a1,
+  Srgb8A8,
+  Rgb9e5,
+  R11g11b10f,
+  Rgba8ui,
+  Rgba8i,
+  Rgba32ui,
+  Rgba32i,
+};
+constexpr int kTexelFormatCount = 17;
 std::string_view formatName(TexelFormat f);  // "rgba32f", "rgba16f", "rgb10a2", "rgba8", ...
 std::optional<TexelFormat> formatFromName(std::string_view name);
 // The largest face size whose texel ids the format holds (depth formats: compareDepthCode's).
 int formatMaxSize(TexelFormat f);
-bool isDepthFormat(TexelFormat f);  // d32f, d16
+bool isDepthFormat(TexelFormat f);    // d32f, d16
+bool isIntegerFormat(TexelFormat f);  // rgba8ui, rgba8i, rgba32ui, rgba32i (NEAREST only)
+bool isSignedInteger(TexelFormat f);  // rgba8i, rgba32i
+size_t formatBytes(TexelFormat f);    // bytes a texel
 // The format a probe takes where none is asked for: d32f for the compare probes, else rgba32f.
 TexelFormat defaultFormat(ProbeKind k);
 // How the depth format compares (compare.hpp): D16 fixed point of 16 bits, D32F float.
 DepthFormat depthFormat(TexelFormat f);
 // A readback of a cube in format f as the RGBA32F id it stands for: each channel within 2^-10
-// of k / scale (scale 255, 1023 or 3 for 2-bit alpha) becomes k; anything else NaN, so that it
-// decodes as no texel.
-glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f);
+// of k / scale (scale 255, 1023 or 3 for 2-bit alpha; 127 SNORM; 31, 63, 15 and 1 for the
+// 16-bit packed formats, within one 8-bit step more unless `exact`, as an 8-bit store gives
+// them) becomes k; an sRGB channel the code whose decode it stands nearest, within a quarter
+// of the gap to either neighbour's if `exact`, else within half; anything else NaN, so that it
+// decodes as no texel. The `exact` decode is the strict tier's, the other the spec tier's.
+glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f, bool exact = false);
 // The cube's RGBA32F ids packed as format f's bytes (RGBA8, RGB10A2 as
 // A2B10G10R10_UNORM_PACK32 / GL_UNSIGNED_INT_2_10_10_10_REV, RGBA16F as binary16 halves; the
 // depth formats the red channel alone, D32F as float, D16 as the 16-bit whole number m of
@@ -241,6 +272,12 @@ struct ProbeSetup {
   float arrayLayer = 0.0f;
   bool operator==(const ProbeSetup&) const = default;
 };
+// The probe shader's sampler type beyond its kind's: the float cube (or shadow cube), a cube map
+// array (CUBE_ARRAY), or a cube of an unsigned or signed integer format (SAMPLER_UINT,
+// SAMPLER_INT). Shaders differ by it, so their caches key on it.
+enum class SamplerType : uint8_t { Cube, CubeArray, UintCube, IntCube };
+SamplerType samplerType(const ProbeSetup& setup);
+
 // Whether the sampler filters LINEAR within a level: the linear kinds, compare-linear, a mip
 // chain's bilinear levels (GL's TEXTURE_CUBE_MAP_SEAMLESS and Vulkan's non-seamless flag then
 // apply).

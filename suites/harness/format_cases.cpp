@@ -1,0 +1,53 @@
+// Texel formats (probe.hpp's TexelFormat): the lookup of a cube in each format the lookup
+// takes, its texel ids decoded exactly (canonicalTexel), NEAREST at random and near the face
+// edges and corners; and textureGather of integer cubes (RGBA32UI, RGBA32I), where the ids are
+// whole numbers that no filter touches.
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "case_builder.hpp"
+
+namespace envmap {
+namespace {
+
+CaseInputs randomAndEdges(uint64_t seed, int size) {
+  Builder b(1);
+  for (size_t k = 0; k < 4096; ++k) b.add(vec(randomUnit(seed + k)));
+  CaseInputs c = b.done();
+  const CaseInputs e = nearEdges(seed + 5000, size, 4096);
+  c.inputs.insert(c.inputs.end(), e.inputs.begin(), e.inputs.end());
+  return c;
+}
+
+}  // namespace
+
+std::vector<CaseSpec> formatCases() {
+  std::vector<CaseSpec> cases;
+  uint64_t seed = 120000;
+  for (int k = 0; k < kTexelFormatCount; ++k) {
+    const TexelFormat f = TexelFormat(k);
+    if (f == TexelFormat::Rgba32f || isDepthFormat(f)) continue;
+    const int size = std::min(64, formatMaxSize(f));
+    ProbeSetup setup{ProbeKind::Lookup, Stage::Fragment, size, true, Method::Builtin, f};
+    cases.push_back(explicitCase(
+        fmt::format("format/{}", formatName(f)), setup,
+        fmt::format("NEAREST lookup of a {} x {} {} cube: random directions and near the edges "
+                    "and corners, each texel id decoded exactly",
+                    size, size, formatName(f)),
+        [s = seed += 10000, size] { return randomAndEdges(s, size); }));
+  }
+  for (TexelFormat f : {TexelFormat::Rgba32ui, TexelFormat::Rgba32i}) {
+    ProbeSetup setup{ProbeKind::Gather, Stage::Fragment, 64, true, Method::Builtin, f};
+    if (f == TexelFormat::Rgba32i) setup.method = Method::BlueAlpha;
+    cases.push_back(explicitCase(
+        fmt::format("format/gather-{}", formatName(f)), setup,
+        fmt::format("textureGather of a {} cube ({}), random and near the edges and corners",
+                    formatName(f),
+                    f == TexelFormat::Rgba32i ? "components 2, 3" : "components 0, 1"),
+        [s = seed += 10000] { return randomAndEdges(s, 64); }));
+  }
+  return cases;
+}
+
+}  // namespace envmap

@@ -1,0 +1,108 @@
+// Texel formats: every format's bytes (packTexels) decoded here as each format's definition
+// reads them (independently of canonicalTexel) give back the id, and canonicalTexel names the
+// id from the decoded value, exactly or through an 8-bit store, and no other.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "envmap/probe.hpp"
+
+namespace envmap {
+namespace {
+
+uint32_t word(const std::vector<uint8_t>& b, size_t bytes) {
+  uint32_t v = 0;
+  std::memcpy(&v, b.data(), bytes);
+  return v;
+}
+
+// An unsigned float of e exponent bits (bias 15) and m mantissa bits.
+double unsignedFloat(uint32_t bits, int m) {
+  const uint32_t e = bits >> m, f = bits & ((1u << m) - 1);
+  if (e == 0) return std::ldexp(double(f), -14 - m);
+  return std::ldexp(1.0 + double(f) / double(1u << m), int(e) - 15);
+}
+
+double srgb(double c) {  // the sRGB EOTF
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+// The value a sampler returns for format f's bytes: each format as its definition reads it.
+glm::vec4 decode(const std::vector<uint8_t>& b, TexelFormat f) {
+  const uint32_t w16 = word(b, 2), w32 = word(b, 4);
+  auto u = [](uint32_t v, int bits) { return float(double(v) / double((1u << bits) - 1)); };
+  switch (f) {
+    case TexelFormat::Rgba8Snorm:
+      return {std::max(int8_t(b[0]) / 127.0f, -1.0f), std::max(int8_t(b[1]) / 127.0f, -1.0f),
+              std::max(int8_t(b[2]) / 127.0f, -1.0f), std::max(int8_t(b[3]) / 127.0f, -1.0f)};
+    case TexelFormat::Rgb565:
+      return {u(w16 >> 11, 5), u(w16 >> 5 & 63, 6), u(w16 & 31, 5), 1.0f};
+    case TexelFormat::Rgba4:
+      return {u(w16 >> 12, 4), u(w16 >> 8 & 15, 4), u(w16 >> 4 & 15, 4), u(w16 & 15, 4)};
+    case TexelFormat::Rgb5a1:
+      return {u(w16 >> 11, 5), u(w16 >> 6 & 31, 5), u(w16 >> 1 & 31, 5), float(w16 & 1)};
+    case TexelFormat::Srgb8A8:
+      return {float(srgb(b[0] / 255.0)), float(srgb(b[1] / 255.0)), float(srgb(b[2] / 255.0)),
+              b[3] / 255.0f};
+    case TexelFormat::Rgb9e5: {
+      const double scale = std::ldexp(1.0, int(w32 >> 27) - 15 - 9);
+      return {float((w32 & 511) * scale), float((w32 >> 9 & 511) * scale),
+              float((w32 >> 18 & 511) * scale), 1.0f};
+    }
+    case TexelFormat::R11g11b10f:
+      return {float(unsignedFloat(w32 & 2047, 6)), float(unsignedFloat(w32 >> 11 & 2047, 6)),
+              float(unsignedFloat(w32 >> 22, 5)), 1.0f};
+    case TexelFormat::Rgba8ui:
+      return {float(b[0]), float(b[1]), float(b[2]), float(b[3])};
+    case TexelFormat::Rgba8i:
+      return {float(int8_t(b[0])), float(int8_t(b[1])), float(int8_t(b[2])), float(int8_t(b[3]))};
+    default: {  // RGBA32UI, RGBA32I
+      uint32_t v[4];
+      std::memcpy(v, b.data(), 16);
+      return {float(v[0]), float(v[1]), float(v[2]), float(v[3])};
+    }
+  }
+}
+
+TEST(TexelFormats, EveryFormatsBytesDecodeToTheId) {
+  for (int k = int(TexelFormat::D16) + 1; k < kTexelFormatCount; ++k) {
+    const TexelFormat f = TexelFormat(k);
+    const int n = std::min(64, formatMaxSize(f));
+    for (int face = 0; face < kFaceCount; ++face)
+      for (int j = 0; j < n; j += 3)
+        for (int i = 0; i < n; i += 5) {
+          const std::vector<float> id = {float(face), float(i), float(j), 1.0f};
+          const std::vector<uint8_t> bytes = packTexels(id, f);
+          ASSERT_EQ(bytes.size(), formatBytes(f)) << formatName(f);
+          const glm::vec4 got = canonicalTexel(decode(bytes, f), f, true);
+          ASSERT_EQ(got, glm::vec4(id[0], id[1], id[2], id[3]))
+              << formatName(f) << " " << face << " " << i << " " << j;
+        }
+  }
+}
+
+// RGB565's 6-bit channel through 8 bits by bit replication: one 8-bit step off the exact
+// conversion, named by the relaxed decode alone.
+TEST(TexelFormats, ANarrowChannelThroughEightBitsIsItsIdOnlyWhenRelaxed) {
+  const int k = 15;                        // 15 / 63 = 0.238
+  const float stored = float(60 / 255.0);  // (15 << 2 | 15 >> 4) / 255
+  const glm::vec4 v(5 / 31.0f, stored, 7 / 31.0f, 1.0f);
+  EXPECT_EQ(canonicalTexel(v, TexelFormat::Rgb565).y, float(k));
+  EXPECT_TRUE(std::isnan(canonicalTexel(v, TexelFormat::Rgb565, true).y));
+  // Half way to the next code is no code at all.
+  EXPECT_TRUE(std::isnan(canonicalTexel({5.5f / 31, 0, 0, 1}, TexelFormat::Rgb565).x));
+  // An sRGB readback a third of the way to the next code's decode is its code only when
+  // relaxed; half way, neither strictly.
+  const double lo = srgb(100 / 255.0), hi = srgb(101 / 255.0);
+  const glm::vec4 third(float(lo + (hi - lo) / 3), 0, 0, 1), mid(float((lo + hi) / 2), 0, 0, 1);
+  EXPECT_EQ(canonicalTexel(third, TexelFormat::Srgb8A8).x, 100.0f);
+  EXPECT_TRUE(std::isnan(canonicalTexel(third, TexelFormat::Srgb8A8, true).x));
+  EXPECT_TRUE(std::isnan(canonicalTexel(mid, TexelFormat::Srgb8A8, true).x));
+  EXPECT_EQ(canonicalTexel({float(srgb(100 / 255.0)), 0, 0, 1}, TexelFormat::Srgb8A8).x, 100.0f);
+}
+
+}  // namespace
+}  // namespace envmap
