@@ -76,10 +76,17 @@ int driversStarted = 0;
 }  // namespace
 
 const std::vector<DriverVariant>& driverVariants() {
-  // Mesa reads these as its libraries load: zink's loader override (Mesa's "zink" page), and
-  // gallivm's performance switches (Mesa's "GALLIVM_PERF" in its environment variables list).
+  // Mesa reads these as its libraries load: zink's loader override (Mesa's "zink" page),
+  // softpipe's driver choice and the version override it needs (GALLIUM_DRIVER,
+  // MESA_GL_VERSION_OVERRIDE in Mesa's environment variables list), and gallivm's performance
+  // switches (GALLIVM_PERF there).
   static const std::vector<std::string> kMip = {"lod/*",  "grad/*",      "mip/*",
                                                 "bias/*", "query-lod/*", "methods/mip/*"};
+  // softpipe's: the cube sampler without the mip chain (its level of detail, methods and scenes
+  // not yet triaged).
+  static const std::vector<std::string> kSampler = {"lookup/*", "linear/*",  "linear-corners/*",
+                                                    "gather/*", "compare/*", "wrap/*",
+                                                    "array/*",  "format/*"};
   static const std::vector<DriverVariant> table = {
       {"gl-egl/zink",
        "gl-egl/zink",
@@ -93,6 +100,17 @@ const std::vector<DriverVariant>& driverVariants() {
        {{"MESA_LOADER_DRIVER_OVERRIDE", "zink"}, {"LIBGL_ALWAYS_SOFTWARE", "1"}},
        "zink: OpenGL ES 3.2 over lavapipe's Vulkan, through EGL",
        {}},
+      {"gl-egl/softpipe",
+       "gl-egl/softpipe",
+       {"gl-egl/llvmpipe"},
+       {{"GALLIUM_DRIVER", "softpipe"},
+        {"LIBGL_ALWAYS_SOFTWARE", "1"},
+        {"MESA_GL_VERSION_OVERRIDE", "4.5"},
+        {"MESA_GLSL_VERSION_OVERRIDE", "450"}},
+       "softpipe: Mesa's reference rasterizer through EGL, its OpenGL version raised to 4.5 core "
+       "by MESA_GL_VERSION_OVERRIDE (it offers no 4.5 core context alone); the cube sampler's "
+       "cases",
+       kSampler},
       {"vulkan/lavapipe+brilinear",
        "vulkan/lavapipe",
        {"vulkan/lavapipe"},

@@ -60,8 +60,8 @@ TEST_P(GoldenTest, NoRegressionAgainstTheGolden) {
 INSTANTIATE_TEST_SUITE_P(Goldens, GoldenTest,
                          testing::Values("gl-osmesa", "gl-egl/llvmpipe", "gles-egl/llvmpipe",
                                          "vulkan/lavapipe", "vulkan/swiftshader", "gl-egl/zink",
-                                         "gles-egl/zink", "vulkan/lavapipe+brilinear",
-                                         "vulkan/lavapipe+rho-approx",
+                                         "gles-egl/zink", "gl-egl/softpipe",
+                                         "vulkan/lavapipe+brilinear", "vulkan/lavapipe+rho-approx",
                                          "vulkan/lavapipe+no-quad-lod"),
                          [](const auto& info) {
                            std::string n = info.param;
