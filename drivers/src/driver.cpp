@@ -179,7 +179,10 @@ DriverStart createDriver(std::string_view name, const DriverOptions& options) {
     if (start.driver && start.driver->identity().name != v->start)
       return {nullptr, fmt::format("not available here: {} started as {}", v->name,
                                    start.driver->identity().name)};
-    if (start.driver) start.driver->answerAs(v->name);
+    std::string note;  // a version the suite raised, not the driver's own
+    for (const auto& [key, value] : v->env)
+      if (key == "MESA_GL_VERSION_OVERRIDE") note = "raised by " + key + "=" + value;
+    if (start.driver) start.driver->answerAs(v->name, note);
     return start;
   }
   return startBackend(name, options);

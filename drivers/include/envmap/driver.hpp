@@ -103,8 +103,12 @@ class Driver {
  public:
   virtual ~Driver() = default;
   const DriverIdentity& identity() const { return id_; }
-  // Answers to `name` from now on: a variant's (driverVariants()), started from its base.
-  void answerAs(std::string name) { id_.name = std::move(name); }
+  // Answers to `name` from now on: a variant's (driverVariants()), started from its base; a
+  // variant that overrides the API version the driver reports says so after it (`apiNote`).
+  void answerAs(std::string name, const std::string& apiNote = "") {
+    id_.name = std::move(name);
+    if (!apiNote.empty()) id_.api += " (" + apiNote + ")";
+  }
   // Why this driver cannot run `setup`, or nothing when it can: the capabilities, read by one
   // policy for every backend.
   std::optional<std::string> unsupported(const ProbeSetup& setup) const;
