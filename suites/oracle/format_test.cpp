@@ -1,6 +1,7 @@
 // Texel formats: every format's bytes (packTexels) decoded here as each format's definition
 // reads them (independently of canonicalTexel) give back the id, and canonicalTexel names the
 // id from the decoded value, exactly or through an 8-bit store, and no other.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -13,9 +14,10 @@
 namespace envmap {
 namespace {
 
+// The first `bytes` bytes (at most the texel's) as a little-endian word.
 uint32_t word(const std::vector<uint8_t>& b, size_t bytes) {
   uint32_t v = 0;
-  std::memcpy(&v, b.data(), bytes);
+  std::memcpy(&v, b.data(), std::min(bytes, b.size()));
   return v;
 }
 
