@@ -18,7 +18,7 @@ layout(std140, binding = 1) uniform Params {
 layout(binding = 2) uniform samplerCubeArrayShadow envmap;  // P = (direction, layer)
 #elif defined(PROBE_COMPARE)
 layout(binding = 2) uniform samplerCubeShadow envmap;  // the sampler compares (compare.hpp)
-#elif defined(CUBE_ARRAY) && !defined(PROBE_COMPARE)
+#elif defined(CUBE_ARRAY)
 layout(binding = 2) uniform samplerCubeArray envmap;  // P = (direction, layer)
 #elif defined(SAMPLER_UINT)
 layout(binding = 2) uniform usamplerCube envmap;

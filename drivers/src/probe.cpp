@@ -374,6 +374,11 @@ float srgbCode(float v, bool exact) {
 
 }  // namespace
 
+bool hasTieredDecode(TexelFormat f) {
+  return f == TexelFormat::Rgb565 || f == TexelFormat::Rgba4 || f == TexelFormat::Rgb5a1 ||
+         f == TexelFormat::Srgb8A8;
+}
+
 glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f, bool exact) {
   // Per channel the UNORM or SNORM scale (0: the channel holds the number as is).
   static constexpr double kScale[kTexelFormatCount][4] = {
@@ -395,9 +400,9 @@ glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f, bool exact) {
       // resolution, so the readback may lie up to one 8-bit step from k / (2^b - 1); `exact`,
       // the conversion's own c / (2^b - 1) (GL 4.6 §2.3.5.1, Vulkan's "Conversion from
       // Normalized Fixed-Point to Floating-Point").
-      const bool narrow =
-          f == TexelFormat::Rgb565 || f == TexelFormat::Rgba4 || f == TexelFormat::Rgb5a1;
-      const double slack = 0x1p-10 + (narrow && !exact && scale > 1.0 ? scale / 255.0 : 0.0);
+      const double slack =
+          0x1p-10 +
+          (hasTieredDecode(f) && !exact && scale > 1.0 && scale < 255.0 ? scale / 255.0 : 0.0);
       const double k = std::round(double(v[c]) * scale);
       out[c] = std::fabs(double(v[c]) * scale - k) <= slack ? float(c < 3 ? k : k / scale) : NAN;
     }

@@ -659,10 +659,7 @@ class VulkanDriver final : public Driver {
       Image array = createImage(kFormats[int(setup.format)], n, n, layers,
                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false,
                                 {}, true);
-      VkBufferImageCopy copy{};
-      copy.imageSubresource = {array.aspect, 0, 0, layers};
-      copy.imageExtent = {n, n, 1};
-      upload(array, bytes.data(), bytes.size(), {copy}, 1);
+      upload(array, bytes.data(), bytes.size(), n, n, layers);
       return cubes_[key] = array;
     }
     // The texel format's own bytes (texelBytes); the seed's 8-bit RGB as rgb8Format() takes it.
@@ -704,7 +701,7 @@ class VulkanDriver final : public Driver {
   void upload(const Image& image, const void* bytes, size_t size, uint32_t w, uint32_t h,
               uint32_t layers) {
     VkBufferImageCopy copy{};  // layer 0 (+X for a cube) first
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, layers};
+    copy.imageSubresource = {image.aspect, 0, 0, layers};
     copy.imageExtent = {w, h, 1};
     upload(image, bytes, size, {copy}, 1);
   }

@@ -305,9 +305,7 @@ JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
 SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                           const JudgeOptions& opt) {
   const TexelFormat f = setup.format;
-  const bool tiered = f == TexelFormat::Rgb565 || f == TexelFormat::Rgba4 ||
-                      f == TexelFormat::Rgb5a1 || f == TexelFormat::Srgb8A8;
-  if (tiered && canonicalTexel(out[0], f, true) != canonicalTexel(out[0], f)) {
+  if (hasTieredDecode(f) && canonicalTexel(out[0], f, true) != canonicalTexel(out[0], f)) {
     SampleVerdict v = asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return judgeSample(p, in, o, opt);
     });

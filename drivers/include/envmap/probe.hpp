@@ -205,6 +205,9 @@ DepthFormat depthFormat(TexelFormat f);
 // of the gap to either neighbour's if `exact`, else within half; anything else NaN, so that it
 // decodes as no texel. The `exact` decode is the strict tier's, the other the spec tier's.
 glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f, bool exact = false);
+// Whether the `exact` decode of format f differs from the other (the 16-bit packed UNORM
+// formats and sRGB): the strict and spec tiers of its decode.
+bool hasTieredDecode(TexelFormat f);
 // The cube's RGBA32F ids packed as format f's bytes (RGBA8, RGB10A2 as
 // A2B10G10R10_UNORM_PACK32 / GL_UNSIGNED_INT_2_10_10_10_REV, RGBA16F as binary16 halves; the
 // depth formats the red channel alone, D32F as float, D16 as the 16-bit whole number m of
