@@ -1,6 +1,7 @@
 # The GPU-free oracle library: exact references and precision-aware acceptance sets.
 add_library(envmap_oracles STATIC
   src/batch.cpp
+  src/block.cpp
   src/cube.cpp
   src/linear.cpp
   src/gather.cpp

@@ -14,6 +14,7 @@ add_executable(oracle_tests
   oracle/compare_test.cpp
   oracle/array_test.cpp
   oracle/format_test.cpp
+  oracle/block_test.cpp
   oracle/wrap_test.cpp
   oracle/parameterization_test.cpp
   oracle/scene_test.cpp

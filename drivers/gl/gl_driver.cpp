@@ -64,6 +64,7 @@ class GlDriver final : public Driver, private GlFunctions {
       glGetFloatv(GL_MAX_TEXTURE_LOD_BIAS, &caps_.maxLodBias);
     }
     caps_.maxLodBiasName = "GL_MAX_TEXTURE_LOD_BIAS";
+    compressedSupport();
     if (es_)
       caps_.noNonSeamless =
           "OpenGL ES cube maps are always seamless (ES 3.2 §8.13.1): there is no non-seamless "
@@ -90,6 +91,28 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
  private:
+  // The compressed formats where the context offers them: S3TC (BC1, BC3) by
+  // EXT_texture_compression_s3tc; BPTC (BC7) core since GL 4.2, on ES by
+  // EXT_texture_compression_bptc; ETC2 core since GL 4.3 and ES 3.0.
+  void compressedSupport() {
+    GLint major = 0, minor = 0;
+    glGetIntegerv(GL_MAJOR_VERSION, &major);
+    glGetIntegerv(GL_MINOR_VERSION, &minor);
+    const int version = major * 10 + minor;
+    const bool s3tc = hasExtension("GL_EXT_texture_compression_s3tc");
+    const bool bptc = es_ ? hasExtension("GL_EXT_texture_compression_bptc")
+                          : version >= 42 || hasExtension("GL_ARB_texture_compression_bptc");
+    const bool etc2 = es_ || version >= 43 || hasExtension("GL_ARB_ES3_compatibility");
+    for (TexelFormat f : {TexelFormat::Bc1, TexelFormat::Bc3})
+      if (!s3tc) caps_.noFormat[int(f)] = "BC1 and BC3 need GL_EXT_texture_compression_s3tc";
+    if (!bptc)
+      caps_.noFormat[int(TexelFormat::Bc7)] =
+          es_ ? "BC7 needs GL_EXT_texture_compression_bptc"
+              : "BC7 needs GL 4.2 or ARB_texture_compression_bptc";
+    if (!etc2)
+      caps_.noFormat[int(TexelFormat::Etc2Rgba8)] = "ETC2 needs GL 4.3 or ARB_ES3_compatibility";
+  }
+
   bool hasExtension(const char* name) {
     GLint n = 0;
     glGetIntegerv(GL_NUM_EXTENSIONS, &n);
@@ -373,6 +396,25 @@ class GlDriver final : public Driver, private GlFunctions {
     return c;
   }
 
+  // A block-compressed cube (texelBytes: its blocks, face after face), one level, each face by
+  // CompressedTexSubImage2D (GL 4.6 §8.7); no view of its layers (manual-face takes none).
+  Cube compressedCube(const ProbeSetup& setup, const CubeImage& img) {
+    std::vector<uint8_t> packed;
+    const std::span<const uint8_t> bytes = texelBytes(img.rgba32f, setup.format, packed);
+    const GLenum internal = kInternal[int(setup.format)];
+    Cube c;
+    glGenTextures(1, &c.cube);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
+    glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, internal, img.size, img.size);
+    const size_t face = bytes.size() / kFaceCount;
+    for (int f = 0; f < kFaceCount; ++f)
+      glCompressedTexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, 0, 0, 0, img.size, img.size,
+                                internal, GLsizei(face), bytes.data() + f * face);
+    sampling(GL_TEXTURE_CUBE_MAP, filtersLinear(setup) ? GL_LINEAR : GL_NEAREST, setup.wrap);
+    check("compressed cube map upload");
+    return c;
+  }
+
   // GL 4.6 §8.23.1: compared with the reference.
   void compareSampling(GLenum target, CompareOp op) {
     static constexpr GLenum kFuncs[kCompareOpCount] = {
@@ -384,10 +426,27 @@ class GlDriver final : public Driver, private GlFunctions {
   // The internal format, the client layout and the client type of each texel format's texels
   // (texelBytes; packed types with R in the high bits unless _REV).
   static constexpr GLenum kInternal[kTexelFormatCount] = {
-      GL_RGBA32F,           GL_RGBA16F,     GL_RGB10_A2,       GL_RGBA8,   GL_DEPTH_COMPONENT32F,
-      GL_DEPTH_COMPONENT16, GL_RGBA8_SNORM, GL_RGB565,         GL_RGBA4,   GL_RGB5_A1,
-      GL_SRGB8_ALPHA8,      GL_RGB9_E5,     GL_R11F_G11F_B10F, GL_RGBA8UI, GL_RGBA8I,
-      GL_RGBA32UI,          GL_RGBA32I};
+      GL_RGBA32F,
+      GL_RGBA16F,
+      GL_RGB10_A2,
+      GL_RGBA8,
+      GL_DEPTH_COMPONENT32F,
+      GL_DEPTH_COMPONENT16,
+      GL_RGBA8_SNORM,
+      GL_RGB565,
+      GL_RGBA4,
+      GL_RGB5_A1,
+      GL_SRGB8_ALPHA8,
+      GL_RGB9_E5,
+      GL_R11F_G11F_B10F,
+      GL_RGBA8UI,
+      GL_RGBA8I,
+      GL_RGBA32UI,
+      GL_RGBA32I,
+      0x83F0,  // GL_COMPRESSED_RGB_S3TC_DXT1_EXT
+      0x83F3,  // GL_COMPRESSED_RGBA_S3TC_DXT5_EXT
+      GL_COMPRESSED_RGBA_BPTC_UNORM,
+      GL_COMPRESSED_RGBA8_ETC2_EAC};
   static constexpr GLenum kLayout[kTexelFormatCount] = {GL_RGBA,
                                                         GL_RGBA,
                                                         GL_RGBA,
@@ -404,7 +463,11 @@ class GlDriver final : public Driver, private GlFunctions {
                                                         GL_RGBA_INTEGER,
                                                         GL_RGBA_INTEGER,
                                                         GL_RGBA_INTEGER,
-                                                        GL_RGBA_INTEGER};
+                                                        GL_RGBA_INTEGER,
+                                                        0,
+                                                        0,
+                                                        0,
+                                                        0};  // compressed: no client layout
   static constexpr GLenum kType[kTexelFormatCount] = {GL_FLOAT,
                                                       GL_HALF_FLOAT,
                                                       GL_UNSIGNED_INT_2_10_10_10_REV,
@@ -421,7 +484,11 @@ class GlDriver final : public Driver, private GlFunctions {
                                                       GL_UNSIGNED_BYTE,
                                                       GL_BYTE,
                                                       GL_UNSIGNED_INT,
-                                                      GL_INT};
+                                                      GL_INT,
+                                                      0,
+                                                      0,
+                                                      0,
+                                                      0};
 
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
@@ -432,6 +499,7 @@ class GlDriver final : public Driver, private GlFunctions {
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
     if (setup.cubeLayers > 0) return cubes_[key] = cubeArray(setup, img);
+    if (isCompressedFormat(setup.format)) return cubes_[key] = compressedCube(setup, img);
     // The seed's 8-bit RGB as the seed uploads it, else the texel format's own bytes.
     const bool rgb8 = img.format == CubeImage::Format::Rgb8;
     const bool depth = isDepthFormat(setup.format);

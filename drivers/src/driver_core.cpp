@@ -142,6 +142,9 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
           "manual-face samples the cube's layers as RGBA32F, RGBA16F, RGB10A2 or "
           "RGBA8, not {}",
           formatName(setup.format));
+    if (isCompressedFormat(setup.format) && setup.faceSize % 4 != 0)
+      return fmt::format("{} faces are whole 4 x 4 blocks: a multiple of 4, not {}",
+                         formatName(setup.format), setup.faceSize);
     if (setup.faceSize > formatMaxSize(setup.format))
       return fmt::format("{} holds texel ids of faces up to {}, not {}", formatName(setup.format),
                          formatMaxSize(setup.format), setup.faceSize);

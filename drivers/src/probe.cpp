@@ -29,9 +29,9 @@ constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
     "clamp-to-edge", "repeat", "mirrored-repeat", "clamp-to-border"};
 
 constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {
-    "rgba32f",     "rgba16f", "rgb10a2", "rgba8",    "d32f",     "d16",
-    "rgba8-snorm", "rgb565",  "rgba4",   "rgb5a1",   "srgb8-a8", "rgb9e5",
-    "r11g11b10f",  "rgba8ui", "rgba8i",  "rgba32ui", "rgba32i"};
+    "rgba32f", "rgba16f",  "rgb10a2", "rgba8",    "d32f",   "d16",        "rgba8-snorm",
+    "rgb565",  "rgba4",    "rgb5a1",  "srgb8-a8", "rgb9e5", "r11g11b10f", "rgba8ui",
+    "rgba8i",  "rgba32ui", "rgba32i", "bc1",      "bc3",    "bc7",        "etc2-rgba8"};
 static_assert(!kFormatNames.back().empty(), "a name for every TexelFormat");
 
 constexpr std::array<std::string_view, kCompareOpCount> kCompareOpNames = {
@@ -322,24 +322,25 @@ std::optional<TexelFormat> formatFromName(std::string_view name) {
 int formatMaxSize(TexelFormat f) {
   // The largest i + 1 (and j + 1) every channel holds exactly: SNORM8 127, RGB565 B's 5 bits,
   // RGBA4 4 bits, RGB5A1 5 bits, RGB9E5 9 mantissa bits at exponent 0, R11G11B10F B's 6
-  // significant bits (whole numbers to 64), RGBA8I 127.
+  // significant bits (whole numbers to 64), RGBA8I 127; the compressed cubes 8 blocks a row
+  // (encodeBlock).
   static constexpr int kMax[kTexelFormatCount] = {
       1 << 20, 2048, 1024, 256, kCompareMaxSize, kCompareMaxSize, 128, 32, 16, 32, 256,
-      512,     64,   256,  128, 1 << 20,         1 << 20};
+      512,     64,   256,  128, 1 << 20,         1 << 20,         32,  32, 32, 32};
   return kMax[int(f)];
 }
 bool isDepthFormat(TexelFormat f) {
   return f == TexelFormat::D32f || f == TexelFormat::D16;
 }
 bool isIntegerFormat(TexelFormat f) {
-  return f >= TexelFormat::Rgba8ui;
+  return f >= TexelFormat::Rgba8ui && f <= TexelFormat::Rgba32i;
 }
 bool isSignedInteger(TexelFormat f) {
   return f == TexelFormat::Rgba8i || f == TexelFormat::Rgba32i;
 }
 size_t formatBytes(TexelFormat f) {
-  static constexpr size_t kBytes[kTexelFormatCount] = {16, 8, 4, 4, 4, 2, 4,  2, 2,
-                                                       2,  4, 4, 4, 4, 4, 16, 16};
+  static constexpr size_t kBytes[kTexelFormatCount] = {16, 8, 4, 4, 4,  2,  4, 2, 2, 2, 4,
+                                                       4,  4, 4, 4, 16, 16, 0, 0, 0, 0};
   return kBytes[int(f)];
 }
 TexelFormat defaultFormat(ProbeKind k) {
@@ -387,11 +388,12 @@ bool hasTieredDecode(TexelFormat f) {
 
 double channelScale(TexelFormat f, int c) {
   static constexpr double kScale[kTexelFormatCount][4] = {
-      {0, 0, 0, 0},     {0, 0, 0, 0},    {1023, 1023, 1023, 3}, {255, 255, 255, 255},
-      {0, 0, 0, 0},     {0, 0, 0, 0},    {127, 127, 127, 127},  {31, 63, 31, 0},
-      {15, 15, 15, 15}, {31, 31, 31, 1}, {0, 0, 0, 255},        {0, 0, 0, 0},
-      {0, 0, 0, 0},     {0, 0, 0, 0},    {0, 0, 0, 0},          {0, 0, 0, 0},
-      {0, 0, 0, 0}};
+      {0, 0, 0, 0},        {0, 0, 0, 0},         {1023, 1023, 1023, 3}, {255, 255, 255, 255},
+      {0, 0, 0, 0},        {0, 0, 0, 0},         {127, 127, 127, 127},  {31, 63, 31, 0},
+      {15, 15, 15, 15},    {31, 31, 31, 1},      {0, 0, 0, 255},        {0, 0, 0, 0},
+      {0, 0, 0, 0},        {0, 0, 0, 0},         {0, 0, 0, 0},          {0, 0, 0, 0},
+      {0, 0, 0, 0},        {255, 255, 255, 255}, {255, 255, 255, 255},  {255, 255, 255, 255},
+      {255, 255, 255, 255}};
   return kScale[int(f)][c];
 }
 
@@ -403,7 +405,8 @@ glm::vec4 filteredIds(const glm::vec4& v, TexelFormat f) {
 }
 
 bool filtersAsIds(TexelFormat f) {
-  return f != TexelFormat::Srgb8A8 && !isIntegerFormat(f) && !isDepthFormat(f);
+  return f != TexelFormat::Srgb8A8 && !isIntegerFormat(f) && !isDepthFormat(f) &&
+         !isCompressedFormat(f);
 }
 
 glm::vec4 canonicalTexel(const glm::vec4& v, TexelFormat f, bool exact) {
@@ -534,12 +537,43 @@ std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f
         std::memcpy(&out[t * 2], &m, 2);
       }
       break;
+    case TexelFormat::Bc1:
+    case TexelFormat::Bc3:
+    case TexelFormat::Bc7:
+    case TexelFormat::Etc2Rgba8: {  // the faces' blocks; the size from the ids' count
+      const int n = int(std::lround(std::sqrt(double(texels / kFaceCount))));
+      for (int face = 0; face < kFaceCount; ++face)
+        for (int by = 0; by < n / 4; ++by)
+          for (int bx = 0; bx < n / 4; ++bx) {
+            const std::vector<uint8_t> block = encodeBlock(f, face, bx, by);
+            out.insert(out.end(), block.begin(), block.end());
+          }
+      break;
+    }
     default:
       out.resize(texels * formatBytes(f));
       for (size_t t = 0; t < texels; ++t) packId(&rgba32f[t * 4], f, &out[t * formatBytes(f)]);
       break;
   }
   return out;
+}
+
+std::optional<BlockFormat> blockFormat(TexelFormat f) {
+  switch (f) {
+    case TexelFormat::Bc1:
+      return BlockFormat::Bc1;
+    case TexelFormat::Bc3:
+      return BlockFormat::Bc3;
+    case TexelFormat::Bc7:
+      return BlockFormat::Bc7;
+    case TexelFormat::Etc2Rgba8:
+      return BlockFormat::Etc2Rgba8;
+    default:
+      return std::nullopt;
+  }
+}
+bool isCompressedFormat(TexelFormat f) {
+  return blockFormat(f).has_value();
 }
 
 std::span<const uint8_t> texelBytes(const std::vector<float>& rgba32f, TexelFormat f,

@@ -69,7 +69,11 @@ constexpr VkFormat kFormats[kTexelFormatCount] = {VK_FORMAT_R32G32B32A32_SFLOAT,
                                                   VK_FORMAT_R8G8B8A8_UINT,
                                                   VK_FORMAT_R8G8B8A8_SINT,
                                                   VK_FORMAT_R32G32B32A32_UINT,
-                                                  VK_FORMAT_R32G32B32A32_SINT};
+                                                  VK_FORMAT_R32G32B32A32_SINT,
+                                                  VK_FORMAT_BC1_RGB_UNORM_BLOCK,
+                                                  VK_FORMAT_BC3_UNORM_BLOCK,
+                                                  VK_FORMAT_BC7_UNORM_BLOCK,
+                                                  VK_FORMAT_ETC2_R8G8B8A8_UNORM_BLOCK};
 static_assert(kFormats[kTexelFormatCount - 1] != VK_FORMAT_UNDEFINED, "a format for each");
 // Their names, for a reason the device gives none.
 constexpr const char* kFormatNames[kTexelFormatCount] = {
@@ -78,7 +82,8 @@ constexpr const char* kFormatNames[kTexelFormatCount] = {
     "R8G8B8A8_SNORM",          "R5G6B5_UNORM_PACK16", "R4G4B4A4_UNORM_PACK16",
     "R5G5B5A1_UNORM_PACK16",   "R8G8B8A8_SRGB",       "E5B9G9R9_UFLOAT_PACK32",
     "B10G11R11_UFLOAT_PACK32", "R8G8B8A8_UINT",       "R8G8B8A8_SINT",
-    "R32G32B32A32_UINT",       "R32G32B32A32_SINT"};
+    "R32G32B32A32_UINT",       "R32G32B32A32_SINT",   "BC1_RGB_UNORM_BLOCK",
+    "BC3_UNORM_BLOCK",         "BC7_UNORM_BLOCK",     "ETC2_R8G8B8A8_UNORM_BLOCK"};
 
 class VulkanDriver final : public Driver {
  public:
@@ -267,6 +272,8 @@ class VulkanDriver final : public Driver {
     VkPhysicalDeviceFeatures features{};
     vkGetPhysicalDeviceFeatures(physical_, &features);
     cubeArray_ = features.imageCubeArray;
+    compressionBc_ = features.textureCompressionBC;
+    compressionEtc2_ = features.textureCompressionETC2;
     caps_.maxArrayLayers = int(std::min<uint32_t>(limits_.maxImageArrayLayers, INT32_MAX));
     caps_.maxArrayLayersName = "maxImageArrayLayers";
     if (!cubeArray_) caps_.noCubeArray = "the device has no imageCubeArray (cube map arrays)";
@@ -326,6 +333,8 @@ class VulkanDriver final : public Driver {
     info.pQueueCreateInfos = &queue;
     VkPhysicalDeviceFeatures enabled{};  // the one core feature asked for
     enabled.imageCubeArray = cubeArray_;
+    enabled.textureCompressionBC = compressionBc_;      // the compressed formats' features, where
+    enabled.textureCompressionETC2 = compressionEtc2_;  // the device has them
     info.pEnabledFeatures = &enabled;
     const void* chain = nullptr;
     if (float16_) {  // only the feature asked for: a Vulkan 1.2 core struct, no extension
@@ -701,8 +710,11 @@ class VulkanDriver final : public Driver {
       copy.imageExtent = {uint32_t(img.levelSize(l)), uint32_t(img.levelSize(l)), 1};
       copies.push_back(copy);
     }
-    upload(cube, bytes.data(), img.levelOffset(mip.levels) / 4 * texelBytes, copies,
-           uint32_t(mip.levels));
+    // A compressed cube's bytes are its blocks (texelBytes), one level.
+    const size_t levelBytes = isCompressedFormat(setup.format)
+                                  ? bytes.size()
+                                  : img.levelOffset(mip.levels) / 4 * texelBytes;
+    upload(cube, bytes.data(), levelBytes, copies, uint32_t(mip.levels));
     return cubes_[key] = cube;
   }
 
@@ -999,10 +1011,12 @@ class VulkanDriver final : public Driver {
   VkDescriptorSet set_ = VK_NULL_HANDLE;
   // (linear, non-seamless, the mip chain, the wrap mode, the compare op or -1) -> sampler
   std::map<std::tuple<bool, bool, MipChain, Wrap, int>, VkSampler> samplers_;
-  bool nonSeamless_ = false;       // VK_EXT_non_seamless_cube_map enabled
-  bool float16_ = false;           // shaderFloat16 enabled
-  VkBool32 cubeArray_ = VK_FALSE;  // imageCubeArray enabled
-  bool linearFloat_ = false;       // RGBA32F can be filtered
+  bool nonSeamless_ = false;             // VK_EXT_non_seamless_cube_map enabled
+  bool float16_ = false;                 // shaderFloat16 enabled
+  VkBool32 compressionBc_ = VK_FALSE;    // textureCompressionBC enabled
+  VkBool32 compressionEtc2_ = VK_FALSE;  // textureCompressionETC2 enabled
+  VkBool32 cubeArray_ = VK_FALSE;        // imageCubeArray enabled
+  bool linearFloat_ = false;             // RGBA32F can be filtered
   Buffer inputs_, params_, outputs_, readback_, staging_;
   Image targets_[2];
   VkRenderPass renderPasses_[2] = {};  // one and two colour attachments

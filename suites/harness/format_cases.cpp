@@ -27,7 +27,9 @@ std::vector<CaseSpec> formatCases() {
     for (int k = 0; k < kTexelFormatCount; ++k) {
       const TexelFormat f = TexelFormat(k);
       const bool linear = kind == ProbeKind::Linear;
-      if (f == TexelFormat::Rgba32f || isDepthFormat(f) || (linear && isIntegerFormat(f))) continue;
+      if (f == TexelFormat::Rgba32f || isDepthFormat(f) || (linear && isIntegerFormat(f)) ||
+          isCompressedFormat(f))
+        continue;
       const int size = std::min(64, formatMaxSize(f));
       const ProbeSetup setup{kind, Stage::Fragment, size, true, Method::Builtin, f};
       const uint64_t s = linear ? 320000 + 10000 * uint64_t(k) : seed += 10000;
@@ -52,6 +54,21 @@ std::vector<CaseSpec> formatCases() {
                     f == TexelFormat::Rgba32i ? "components 2, 3" : "components 0, 1"),
         [s = seed += 10000] { return randomAndEdges(s, 64); }));
   }
+  // The block-compressed formats (encodeBlock, block.hpp), NEAREST and LINEAR, on 32 x 32 faces
+  // (8 x 8 blocks), random and near the edges and corners (where blocks of two faces meet).
+  uint64_t blockSeed = 600000;
+  for (TexelFormat f :
+       {TexelFormat::Bc1, TexelFormat::Bc3, TexelFormat::Bc7, TexelFormat::Etc2Rgba8})
+    for (ProbeKind kind : {ProbeKind::Lookup, ProbeKind::Linear}) {
+      const bool linear = kind == ProbeKind::Linear;
+      const ProbeSetup setup{kind, Stage::Fragment, 32, true, Method::Builtin, f};
+      cases.push_back(explicitCase(
+          fmt::format("format/{}{}", formatName(f), linear ? "-linear" : ""), setup,
+          fmt::format("{} (seamless) of a 32 x 32 {} cube: random directions and near the edges "
+                      "and corners, judged against its blocks as the format decodes them",
+                      linear ? "LINEAR" : "NEAREST lookup", formatName(f)),
+          [s = blockSeed += 10000] { return randomAndEdges(s, 32); }));
+    }
   return cases;
 }
 

@@ -1,6 +1,7 @@
 #include "judge.hpp"
 
 #include "array_judge.hpp"
+#include "block_judge.hpp"
 #include "mip_judge.hpp"
 #include "probe_judges.hpp"
 
@@ -21,10 +22,15 @@ namespace {
 // A lookup of a cube in a texel format other than RGBA32F as the RGBA32F lookup of the ids it
 // returned (canonicalTexel): fn(setup, outputs) on the setup and outputs to judge.
 // Not RGBA32F, nor a depth cube (compare.hpp), nor sRGB filtered (judged against the decoded
-// texels themselves: cubeValues).
+// texels themselves: cubeValues), nor a compressed cube (block_judge.hpp).
 bool packedIds(const ProbeSetup& setup) {
   return setup.format != TexelFormat::Rgba32f && !isDepthFormat(setup.format) &&
+         !isCompressedFormat(setup.format) &&
          !(filtersLinear(setup) && !filtersAsIds(setup.format));
+}
+// A NEAREST lookup of a compressed cube: judged by the texels it decodes as (block_judge.hpp).
+bool blockTexel(const ProbeSetup& setup) {
+  return isCompressedFormat(setup.format) && !filtersLinear(setup);
 }
 
 // A LINEAR readback is the blend of ids it stands for (filteredIds), judged with the format's
@@ -318,6 +324,14 @@ JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
   if (filtersLinear(setup) && setup.format == TexelFormat::Srgb8A8) {
     o.linear.strict.valueError = srgbFilterError(setup.faceSize, 0.25);
     o.linear.spec.valueError = srgbFilterError(setup.faceSize, 0.5);
+  } else if (filtersLinear(setup) && isCompressedFormat(setup.format)) {
+    // The blend of decoded texels in [0, 1] (blockValues): each tap's decode as BlockPrecision
+    // allows (an S3TC interpolant's rounding), the spec tier one 8-bit code of the filter's
+    // own resolution more, as for RGBA8 (formatFilterError).
+    const bool s3tc = setup.format == TexelFormat::Bc1 || setup.format == TexelFormat::Bc3;
+    const BlockPrecision strict = BlockPrecision::strict(), spec = BlockPrecision::spec();
+    o.linear.strict.valueError = glm::dvec4(s3tc ? strict.interpolant / 255.0 : 0.0);
+    o.linear.spec.valueError = glm::dvec4(((s3tc ? spec.interpolant : 0.0) + 1.0) / 255.0);
   } else if (filtersLinear(setup) && setup.format != TexelFormat::Rgba32f &&
              !compares(setup.kind)) {
     o.linear.spec.valueError = formatFilterError(setup.format, setup.faceSize);
@@ -331,6 +345,7 @@ double viewerDegrees(const ProbeSetup& setup, const glm::vec4* in, const glm::ve
     return asPlainCube(setup, in, out,
                        [&](const ProbeSetup& p, const glm::vec4* i, const glm::vec4* o,
                            const LayerReading&) { return viewerDegrees(p, i, o, opt); });
+  if (isCompressedFormat(setup.format)) return viewerBlockTexel(setup, in, out, opt);
   if (packedIds(setup))
     return asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
       return viewerDegrees(p, in, o, opt);
@@ -361,6 +376,7 @@ JudgeOptions JudgeOptions::forDriver(const DriverIdentity& id) {
 SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                           const JudgeOptions& opt) {
   const TexelFormat f = setup.format;
+  if (blockTexel(setup)) return judgeBlockTexel(setup, in, out, opt);
   if (hasTieredDecode(f) && !filtersLinear(setup) &&
       canonicalTexel(out[0], f, true) != canonicalTexel(out[0], f)) {
     SampleVerdict v = asRgba32f(setup, out, [&](const ProbeSetup& p, const glm::vec4* o) {
@@ -389,6 +405,7 @@ SampleVerdict judgeSample(const ProbeSetup& setup, const glm::vec4* in, const gl
 
 std::string describeSample(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                            const JudgeOptions& opt) {
+  if (blockTexel(setup)) return describeBlockTexel(setup, in, out, opt);
   if (plainCubeOf(setup))
     return asPlainCube(
         setup, in, out,

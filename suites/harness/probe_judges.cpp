@@ -2,6 +2,7 @@
 // helpers they share with the case judging in judge.cpp.
 #include "probe_judges.hpp"
 
+#include "block_judge.hpp"
 #include "compare_judge.hpp"
 #include "gather_judge.hpp"
 #include "mip_judge.hpp"
@@ -152,6 +153,7 @@ glm::dvec4 srgbIdValue(const Texel& t, int) {
 
 TexelValue cubeValues(const ProbeSetup& setup) {
   if (setup.kind == ProbeKind::LinearCorners) return cornerIdValue;
+  if (isCompressedFormat(setup.format)) return blockValues(setup.format);
   return setup.format == TexelFormat::Srgb8A8 ? srgbIdValue : texelIdValue;
 }
 
@@ -178,10 +180,11 @@ SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const
     if (s.failure == Failure::BeyondBound && wrap != Wrap::ClampToEdge &&
         judgeLinear(dir, size, false, value, got, opt.linear).verdict != Verdict::Fail)
       s.failure = Failure::WrapIgnored;
-    // A texel id where a blend was due: the filter did not run (texel ids only; the corner
-    // cube's values are no texel ids).
+    // A texel id (or a compressed texel's value) where a blend was due: the filter did not run
+    // (the corner cube's values are no texel ids).
     else if (s.failure == Failure::BeyondBound && setup.kind == ProbeKind::Linear &&
-             decodeTexel(setup.kind, got, size))
+             (isCompressedFormat(setup.format) ? isBlockTexel(setup, got)
+                                               : decodeTexel(setup.kind, got, size).has_value()))
       s.failure = Failure::Unfiltered, s.measure = v.texelError;
     // Seamless filtering due (GL 4.6 §8.13.1, Vulkan's "Cube Map Edge Handling"), but the value
     // is what filtering within the face alone allows.
@@ -201,10 +204,13 @@ SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const
 std::string describeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
                              const JudgeOptions& opt) {
   const int size = cubeSize(setup.kind, setup.faceSize);
-  // Each channel named: texel ids (face, i, j) or, on the corner cube, the signs of x, y, z.
+  // Each channel named: texel ids (face, i, j), on the corner cube the signs of x, y, z, on a
+  // compressed cube the decoded colour.
   const bool corners = setup.kind == ProbeKind::LinearCorners;
-  auto v4 = [corners](const glm::dvec4& v) {
+  const bool block = isCompressedFormat(setup.format);
+  auto v4 = [corners, block](const glm::dvec4& v) {
     return corners ? fmt::format("(sx {:.7g}, sy {:.7g}, sz {:.7g}, w {:.7g})", v.x, v.y, v.z, v.w)
+           : block ? fmt::format("(r {:.7g}, g {:.7g}, b {:.7g}, a {:.7g})", v.x, v.y, v.z, v.w)
                    : fmt::format("(face {:.7g}, i {:.7g}, j {:.7g}, w {:.7g})", v.x, v.y, v.z, v.w);
   };
   const Wrap wrap = faceWrap(setup);
@@ -213,7 +219,9 @@ std::string describeFiltered(const ProbeSetup& setup, const glm::vec3& dir, cons
   const LinearAcceptance p =
       acceptLinear(dir, size, setup.seamless, cubeValues(setup), opt.linear.spec, wrap);
   return fmt::format("linear{}{}{} dir={} got={} exact={} strict=[{} .. {}] spec=[{} .. {}]",
-                     setup.format == TexelFormat::Srgb8A8 ? " sRGB-decoded" : "",
+                     setup.format == TexelFormat::Srgb8A8 ? " sRGB-decoded"
+                     : block ? fmt::format(" {}-decoded", formatName(setup.format))
+                             : "",
                      setup.seamless ? " seamless" : " non-seamless",
                      wrap == Wrap::ClampToEdge ? "" : fmt::format(" {}", wrapName(wrap)), str(dir),
                      v4(glm::dvec4(got)), v4(s.exact), v4(s.lo), v4(s.hi), v4(p.lo), v4(p.hi));

@@ -75,6 +75,7 @@ glm::vec4 decode(const std::vector<uint8_t>& b, TexelFormat f) {
 TEST(TexelFormats, EveryFormatsBytesDecodeToTheId) {
   for (int k = int(TexelFormat::D16) + 1; k < kTexelFormatCount; ++k) {
     const TexelFormat f = TexelFormat(k);
+    if (isCompressedFormat(f)) continue;  // no texel on its own: block_test.cpp
     const int n = std::min(64, formatMaxSize(f));
     for (int face = 0; face < kFaceCount; ++face)
       for (int j = 0; j < n; j += 3)

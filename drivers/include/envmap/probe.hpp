@@ -16,6 +16,7 @@
 
 #include <glm/vec4.hpp>
 
+#include "envmap/block.hpp"
 #include "envmap/compare.hpp"
 #include "envmap/cube.hpp"
 #include "envmap/parameterization.hpp"
@@ -168,6 +169,10 @@ int inputColumns(ProbeKind k);
 // 6, 6 and 5 mantissa bits) the numbers exactly; and the integer formats RGBA8UI, RGBA8I,
 // RGBA32UI, RGBA32I (usamplerCube, isamplerCube) the numbers themselves, the 32-bit ones for
 // the gather probe's packed ids too.
+// The block-compressed formats BC1 (RGB), BC3, BC7 and ETC2 RGBA8 (EAC alpha) cannot hold a
+// texel id per texel: their cubes are written block by block (encodeBlock) so that every texel's
+// decoded value (block.hpp) names its block by its constant channels and its place in the block
+// by the interpolated ones, and the judge finds the texel whose decoded value the readback is.
 enum class TexelFormat : uint8_t {
   Rgba32f,
   Rgba16f,
@@ -186,8 +191,12 @@ enum class TexelFormat : uint8_t {
   Rgba8i,
   Rgba32ui,
   Rgba32i,
+  Bc1,
+  Bc3,
+  Bc7,
+  Etc2Rgba8,
 };
-constexpr int kTexelFormatCount = 17;
+constexpr int kTexelFormatCount = 21;
 std::string_view formatName(TexelFormat f);  // "rgba32f", "rgba16f", "rgb10a2", "rgba8", ...
 std::optional<TexelFormat> formatFromName(std::string_view name);
 // The largest face size whose texel ids the format holds (depth formats: compareDepthCode's).
@@ -195,7 +204,26 @@ int formatMaxSize(TexelFormat f);
 bool isDepthFormat(TexelFormat f);    // d32f, d16
 bool isIntegerFormat(TexelFormat f);  // rgba8ui, rgba8i, rgba32ui, rgba32i (NEAREST only)
 bool isSignedInteger(TexelFormat f);  // rgba8i, rgba32i
-size_t formatBytes(TexelFormat f);    // bytes a texel
+size_t formatBytes(TexelFormat f);    // bytes a texel; 0 for the block-compressed formats
+// The block-compressed formats' own: BC1, BC3, BC7, ETC2 RGBA8 (block.hpp), else nothing.
+std::optional<BlockFormat> blockFormat(TexelFormat f);
+bool isCompressedFormat(TexelFormat f);
+// Block (bx, by) of face `face` of a compressed cube, its blockBytes written field by field
+// from the format's definition (independently of block.hpp's decoder). The texels of a block
+// name it and their place in it, every block of a face of up to 32 x 32 (formatMaxSize) apart:
+//   BC1:  color0 (31, 8 face + bx + 1, 4 by), color1 (0, 8 face + bx + 1, 4 by) in 5:6:5, four
+//         colours; texel (x, y) index (x mod 2) + 2 (y mod 2): red 255, 0, 170 or 85 (2 x 2
+//         apart).
+//   BC3:  that colour block with index x; alpha a0 255, a1 0 (eight values), index y.
+//   BC7:  mode 6, endpoints (0, 30 bx, 30 by, 40 face + 40) and (254, 30 bx, 30 by, 40 face +
+//         40), p-bits 0; texel (x, y) index 4 y + x: sixteen reds 0 .. 254 at the table's
+//         weights.
+//   ETC2: individual mode, both sub-blocks of base colour (3 + face, 3 + bx, 3 + by) (4 bits,
+//         times 17) and table 3 (+-13, +-42), texel (x, y) index x; EAC alpha base 128,
+//         multiplier 8, table 0, index y. Each channel 17 k + m names k and m (no two of 13,
+//         42, -13, -42 differ by a multiple of 17).
+// No texel of any is (0, 0, 0, 0), so that a tap read as zero is no texel.
+std::vector<uint8_t> encodeBlock(TexelFormat f, int face, int bx, int by);
 // The format a probe takes where none is asked for: d32f for the compare probes, else rgba32f.
 TexelFormat defaultFormat(ProbeKind k);
 // How the depth format compares (compare.hpp): D16 fixed point of 16 bits, D32F float.
@@ -220,11 +248,13 @@ double channelScale(TexelFormat f, int c);
 glm::vec4 filteredIds(const glm::vec4& v, TexelFormat f);
 // Whether LINEAR filtering of format f is judged as the blend of ids (filteredIds): every
 // colour format but sRGB (whose blend is of decoded codes: sRGB LINEAR is judged against the
-// decoded texels instead), integer and depth ones (the compare probes' own).
+// decoded texels instead), integer and depth ones (the compare probes' own) and the compressed
+// ones (judged against their decoded blocks).
 bool filtersAsIds(TexelFormat f);
 // The sRGB EOTF of code k, 0 .. 255 (GL 4.6 §8.24, Vulkan's "sRGB EOTF").
 double srgbDecode(int k);
-// The cube's RGBA32F ids packed as format f's bytes (RGBA8, RGB10A2 as
+// The cube's RGBA32F ids packed as format f's bytes (a compressed format's: its blocks,
+// encodeBlock's, face after face, row of blocks after row; RGBA8, RGB10A2 as
 // A2B10G10R10_UNORM_PACK32 / GL_UNSIGNED_INT_2_10_10_10_REV, RGBA16F as binary16 halves; the
 // depth formats the red channel alone, D32F as float, D16 as the 16-bit whole number m of
 // m / 65535).
