@@ -121,8 +121,9 @@ void addJudgeCommand(CLI::App& app) {
                   "a cube map array of this many cubes: lookup, linear and gather lines hold the "
                   "layer coordinate after x,y,z, as `probe --layers` writes them")
       ->check(wholeIn(0, 2048));
-  sub->add_option("--array-layer", opt->arrayLayer,
-                  "with --layers, the compare probes: the layer coordinate of every lookup");
+  sub->add_option(
+      "--array-layer", opt->arrayLayer,
+      "with --layers, the compare and mip probes: the layer coordinate of every lookup");
   sub->add_option("--format", opt->format,
                   "the cube's texel format (default rgba32f; the compare probes' d32f or d16)")
       ->check(CLI::IsMember(formatNames()));

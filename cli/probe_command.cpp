@@ -152,11 +152,12 @@ void addProbeCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--layers", opt->layers,
                   "a cube map array of this many cubes (samplerCubeArray): lookup, linear and "
-                  "gather take each line's layer coordinate after x y z; the compare probes "
-                  "--array-layer")
+                  "gather take each line's layer coordinate after x y z; the compare and mip "
+                  "probes --array-layer")
       ->check(wholeIn(0, 2048));
-  sub->add_option("--array-layer", opt->arrayLayer,
-                  "with --layers, the compare probes: the layer coordinate of every lookup");
+  sub->add_option(
+      "--array-layer", opt->arrayLayer,
+      "with --layers, the compare and mip probes: the layer coordinate of every lookup");
   sub->add_flag(
       "--level-linear", opt->levelLinear,
       "mip: LINEAR within each level (LINEAR_MIPMAP_NEAREST, or _LINEAR with --mip-linear)");

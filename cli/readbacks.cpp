@@ -25,7 +25,8 @@ std::vector<std::string> fields(const std::string& line) {
 
 namespace {
 
-// A cube map array whose inputs carry the layer coordinate (the compare probes' is the case's:
+// A cube map array whose inputs carry the layer coordinate (the compare and mip probes' is the
+// case's:
 // --array-layer).
 bool layerColumn(const ProbeSetup& setup) {
   const ProbeKind k = setup.kind;

@@ -362,8 +362,7 @@ class GlDriver final : public Driver, private GlFunctions {
   // GL 4.6 §8.14.3 (ES 3.2 §8.14.3): levels base .. max, lambda biased (§8.14.1) and clamped
   // to the min and max LOD, NEAREST or LINEAR within a level (the magnification filter the
   // same) and NEAREST or LINEAR between levels.
-  void mipSampling(const MipChain& m) {
-    const GLenum target = GL_TEXTURE_CUBE_MAP;
+  void mipSampling(const MipChain& m, GLenum target = GL_TEXTURE_CUBE_MAP) {
     const GLenum filters[2][2] = {{GL_NEAREST_MIPMAP_NEAREST, GL_NEAREST_MIPMAP_LINEAR},
                                   {GL_LINEAR_MIPMAP_NEAREST, GL_LINEAR_MIPMAP_LINEAR}};
     glTexParameteri(target, GL_TEXTURE_MIN_FILTER, filters[m.bilinear][m.linear]);
@@ -375,8 +374,8 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
   // A cube map array (GL 4.6 §8.5.3: layer-face 6 l + f) of RGBA32F or a depth format
-  // (compared, as the depth cube), one level, every layer-face in one sub-image; no view of
-  // its layers.
+  // (compared, as the depth cube), every layer-face of a level in one sub-image (the mip
+  // probe's chain level after level); no view of its layers.
   Cube cubeArray(const ProbeSetup& setup, const CubeImage& img) {
     const std::vector<float> texels = cubeArrayTexels(img, setup.kind, setup.cubeLayers);
     std::vector<uint8_t> packed;
@@ -387,10 +386,15 @@ class GlDriver final : public Driver, private GlFunctions {
     glBindTexture(c.target, c.cube);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     const GLsizei layerFaces = GLsizei(kFaceCount * setup.cubeLayers);
-    glTexStorage3D(c.target, 1, kInternal[int(setup.format)], img.size, img.size, layerFaces);
-    glTexSubImage3D(c.target, 0, 0, 0, 0, img.size, img.size, layerFaces,
-                    kLayout[int(setup.format)], kType[int(setup.format)], bytes.data());
-    sampling(c.target, filtersLinear(setup) ? GL_LINEAR : GL_NEAREST);
+    const int levels = mipmapped(setup.kind) ? setup.mip.levels : 1;
+    glTexStorage3D(c.target, levels, kInternal[int(setup.format)], img.size, img.size, layerFaces);
+    const size_t texelBytes = bytes.size() / (texels.size() / 4);
+    for (int l = 0; l < levels; ++l)
+      glTexSubImage3D(c.target, l, 0, 0, 0, img.levelSize(l), img.levelSize(l), layerFaces,
+                      kLayout[int(setup.format)], kType[int(setup.format)],
+                      bytes.data() + img.levelOffset(l) / 4 * setup.cubeLayers * texelBytes);
+    sampling(c.target, filtersLinear(setup) ? GL_LINEAR : GL_NEAREST, setup.wrap);
+    if (mipmapped(setup.kind)) mipSampling(setup.mip, c.target);
     if (isDepthFormat(setup.format)) compareSampling(c.target, setup.compare);
     check("cube map array upload");
     return c;

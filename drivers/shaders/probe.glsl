@@ -1,6 +1,7 @@
 // The probe body, shared by GL and Vulkan and by both stages. Defines set by the driver:
 // PROBE_<KIND>, METHOD_<METHOD>, STAGE_FRAGMENT or STAGE_COMPUTE, OUT_VEC4S; CUBE_ARRAY for a
-// cube map array, its layer coordinate the input's w; SAMPLER_UINT or SAMPLER_INT for a cube of
+// cube map array, its layer coordinate the input's w (the compare and mip probes': the case's,
+// params.layer); SAMPLER_UINT or SAMPLER_INT for a cube of
 // an integer format (its numbers returned as floats, exact below 2^24).
 // Layouts and methods: drivers/include/envmap/probe.hpp.
 
@@ -12,7 +13,7 @@ layout(std430, binding = 0) readonly buffer Inputs { vec4 inputs[]; };
 layout(std140, binding = 1) uniform Params {
   uint count;  // samples in this draw or dispatch
   uint width;  // fragment stage: render target width
-  uint layer;  // a shadow cube array's layer coordinate, as float bits (probe.hpp)
+  uint layer;  // a shadow or mipmapped cube array's layer coordinate, as float bits (probe.hpp)
 } params;
 #if defined(PROBE_COMPARE) && defined(CUBE_ARRAY)
 layout(binding = 2) uniform samplerCubeArrayShadow envmap;  // P = (direction, layer)
@@ -180,16 +181,21 @@ void probe(uint s, out vec4 o0, out vec4 o1) {
 #endif
 #elif defined(PROBE_MIP)
   vec4 p = inputs[3u * s];
+#if defined(CUBE_ARRAY)  // the case's layer coordinate (w is lambda or the bias)
+#define MIP_P vec4(p.xyz, uintBitsToFloat(params.layer))
+#else
+#define MIP_P p.xyz
+#endif
 #if defined(METHOD_LOD)
-  o0 = textureLod(envmap, p.xyz, p.w);
+  o0 = textureLod(envmap, MIP_P, p.w);
 #elif defined(METHOD_GRAD)
-  o0 = textureGrad(envmap, p.xyz, inputs[3u * s + 1u].xyz, inputs[3u * s + 2u].xyz);
+  o0 = textureGrad(envmap, MIP_P, inputs[3u * s + 1u].xyz, inputs[3u * s + 2u].xyz);
 #elif defined(METHOD_BIAS)
-  o0 = texture(envmap, p.xyz, p.w);  // the quad's derivatives, lambda + bias
+  o0 = texture(envmap, MIP_P, p.w);  // the quad's derivatives, lambda + bias
 #elif defined(METHOD_QUERY_LOD)
   o0 = vec4(textureQueryLod(envmap, p.xyz), 0.0, 0.0);  // (level accessed, lambda')
 #else
-  o0 = texture(envmap, p.xyz);  // the derivatives of the 2 x 2 quad's directions
+  o0 = texture(envmap, MIP_P);  // the derivatives of the 2 x 2 quad's directions
 #endif
 #else
   vec3 I = inputs[2u * s].xyz;

@@ -98,10 +98,11 @@ const std::vector<DriverVariant>& driverVariants() {
   static const std::vector<std::string> kMip = {"lod/*",  "grad/*",      "mip/*",
                                                 "bias/*", "query-lod/*", "methods/mip/*"};
   // softpipe's: the cube sampler without the mip chain (its level of detail, methods and scenes
-  // not yet triaged).
-  static const std::vector<std::string> kSampler = {"lookup/*", "linear/*",  "linear-corners/*",
-                                                    "gather/*", "compare/*", "wrap/*",
-                                                    "array/*",  "format/*"};
+  // not yet triaged; so the arrays' mip chains neither).
+  static const std::vector<std::string> kSampler = {
+      "lookup/*",       "linear/*",       "linear-corners/*", "gather/*",
+      "compare/*",      "wrap/*",         "array/layer-*",    "array/linear-*",
+      "array/lookup-*", "array/gather-*", "array/wrap-*",     "format/*"};
   static const std::vector<DriverVariant> table = {
       {"gl-egl/zink",
        "gl-egl/zink",

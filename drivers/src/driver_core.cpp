@@ -166,19 +166,20 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
   }
   if (setup.cubeLayers != 0) {
     const bool kind = setup.kind == ProbeKind::Lookup || setup.kind == ProbeKind::Linear ||
-                      setup.kind == ProbeKind::Gather || compares(setup.kind);
+                      setup.kind == ProbeKind::Gather || compares(setup.kind) ||
+                      mipmapped(setup.kind);
     if (!kind || (setup.format != TexelFormat::Rgba32f && !compares(setup.kind)) ||
-        (setup.method != Method::Builtin && setup.method != Method::Lod &&
+        (!mipmapped(setup.kind) && setup.method != Method::Builtin && setup.method != Method::Lod &&
          setup.method != Method::BlueAlpha && setup.method != Method::Gather))
       return std::string(
           "cube map arrays are sampled by lookup, linear, gather (builtin, lod, blue-alpha; "
-          "RGBA32F) and the compare probes (builtin, gather)");
-    if (compares(setup.kind)) {
+          "RGBA32F), the compare probes (builtin, gather) and mip (RGBA32F)");
+    if (compares(setup.kind) || mipmapped(setup.kind)) {  // the case's layer coordinate
       const LayerRange l = selectLayers(setup.arrayLayer, std::max(1, setup.cubeLayers));
       if (l.lo != l.hi)
-        return fmt::format("a shadow cube array's layer coordinate selects one layer, not {}",
-                           setup.arrayLayer);
-      if (setup.stage == Stage::Compute && setup.method != Method::Gather)
+        return fmt::format("a {} cube array's layer coordinate selects one layer, not {}",
+                           compares(setup.kind) ? "shadow" : "mipmapped", setup.arrayLayer);
+      if (compares(setup.kind) && setup.stage == Stage::Compute && setup.method != Method::Gather)
         return std::string(
             "GLSL has no textureLod or textureGrad of samplerCubeArrayShadow (EXT_texture_"
             "shadow_lod adds them) and compute shaders no implicit derivatives");
@@ -187,7 +188,9 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
       return fmt::format("a cube map array of {} x {} faces holds 1 .. {} cubes here, not {}",
                          setup.faceSize, setup.faceSize, maxCubeLayers(setup.kind, setup.faceSize),
                          setup.cubeLayers);
-    if (setup.wrap != Wrap::ClampToEdge) return std::string("wrap modes are judged on plain cubes");
+    // A border texel (0, 0, 0, 0) names no layer (cubeArrayTexels' alpha 1 + l).
+    if (setup.wrap == Wrap::ClampToBorder)
+      return std::string("CLAMP_TO_BORDER is judged on plain cubes: its border names no layer");
   }
   if (compares(setup.kind) && setup.faceSize > kCompareMaxSize)
     return fmt::format("the compare cube's depths differ texel to texel for faces up to {}, not {}",

@@ -609,6 +609,17 @@ SamplerType samplerType(const ProbeSetup& setup) {
 }
 
 std::vector<float> cubeArrayTexels(const CubeImage& cube, ProbeKind k, int layers) {
+  if (mipmapped(k)) {  // level after level, each level's layer-faces: (face + 6 l, i, j, level)
+    std::vector<float> out;
+    out.reserve(cube.rgba32f.size() * size_t(layers));
+    for (int m = 0; m < cube.levels; ++m) {
+      const size_t from = cube.levelOffset(m), to = cube.levelOffset(m + 1);
+      for (int l = 0; l < layers; ++l)
+        for (size_t c = from; c < to; ++c)
+          out.push_back(c % 4 == 0 ? cube.rgba32f[c] + float(kFaceCount * l) : cube.rgba32f[c]);
+    }
+    return out;
+  }
   const size_t perLayer = size_t(kFaceCount) * cube.size * cube.size * 4;
   const double ids = double(kFaceCount) * cube.size * cube.size;  // gather's ids per layer
   std::vector<float> out;

@@ -669,15 +669,30 @@ class VulkanDriver final : public Driver {
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
-    if (setup.cubeLayers > 0) {  // one level, layer-face 6 l + f
+    if (setup.cubeLayers > 0) {  // layer-face 6 l + f; the mip probe's chain level after level
       const std::vector<float> texels = cubeArrayTexels(img, setup.kind, setup.cubeLayers);
       std::vector<uint8_t> packed;
       const std::span<const uint8_t> bytes = texelBytes(texels, setup.format, packed);
       const uint32_t n = uint32_t(img.size), layers = uint32_t(kFaceCount * setup.cubeLayers);
+      const MipChain mip = mipmapped(setup.kind) ? setup.mip : MipChain{};
       Image array = createImage(kFormats[int(setup.format)], n, n, layers,
                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false,
-                                {}, true);
-      upload(array, bytes.data(), bytes.size(), n, n, layers);
+                                mip, true);
+      if (!mipmapped(setup.kind)) {
+        upload(array, bytes.data(), bytes.size(), n, n, layers);
+        return cubes_[key] = array;
+      }
+      const size_t texelBytes = bytes.size() / (texels.size() / 4);
+      std::vector<VkBufferImageCopy> copies;
+      for (int l = 0; l < mip.levels; ++l) {
+        VkBufferImageCopy copy{};
+        copy.bufferOffset = img.levelOffset(l) / 4 * setup.cubeLayers * texelBytes;
+        copy.imageSubresource = {array.aspect, uint32_t(l), 0, layers};
+        copy.imageExtent = {uint32_t(img.levelSize(l)), uint32_t(img.levelSize(l)), 1};
+        copies.push_back(copy);
+      }
+      upload(array, bytes.data(), img.levelOffset(mip.levels) / 4 * setup.cubeLayers * texelBytes,
+             copies, uint32_t(mip.levels));
       return cubes_[key] = array;
     }
     // The texel format's own bytes (texelBytes); the seed's 8-bit RGB as rgb8Format() takes it.

@@ -1,6 +1,6 @@
 // Cube map arrays' cases (probe.hpp's cubeLayers): the layer the fourth coordinate selects
 // (layer.hpp) at and around every rounding boundary, beyond both ends and at the special
-// values; and the lookup, LINEAR and gather checks on a layer other than 0.
+// values; and the lookup, LINEAR, gather and wrap-mode checks on a layer other than 0.
 #include <cmath>
 #include <limits>
 
@@ -50,9 +50,10 @@ CaseInputs hugeCoordinates(uint64_t seed) {
 
 CaseSpec arrayCase(std::string name, ProbeKind kind, std::string what,
                    std::function<CaseInputs()> inputs, Method method = Method::Builtin,
-                   bool seamless = true) {
+                   bool seamless = true, Wrap wrap = Wrap::ClampToEdge) {
   ProbeSetup setup{kind, Stage::Fragment, 64, seamless, method};
   setup.cubeLayers = kCubes;
+  setup.wrap = wrap;
   return explicitCase(std::move(name), setup, std::move(what), std::move(inputs));
 }
 
@@ -100,6 +101,20 @@ std::vector<CaseSpec> arrayCases() {
           "array/gather-blue-alpha-rounding", K::Gather,
           "textureGather, components 2 and 3, at the layer coordinates of layer-rounding",
           [] { return layerCoordinates(99900); }, Method::BlueAlpha),
+      // Wrap modes within the faces of a layer other than 0 (wrap.hpp; no CLAMP_TO_BORDER,
+      // whose border colour names no layer).
+      arrayCase(
+          "array/wrap-repeat-linear-non-seamless", K::Linear,
+          "LINEAR on layer 4 (coordinate 3.5), REPEAT within each face without seamless "
+          "filtering, near the edges (GL 4.6 Table 8.20)",
+          [] { return onLayer(nearEdges(99950, 64, 4096), 3.5f); }, Method::Builtin, false,
+          Wrap::Repeat),
+      arrayCase(
+          "array/wrap-mirrored-repeat-nearest-non-seamless", K::Lookup,
+          "NEAREST on layer 1 (coordinate 0.5000001), MIRRORED_REPEAT within each face without "
+          "seamless filtering, near the edges",
+          [] { return onLayer(nearEdges(99970, 64, 4096), 0.5000001f); }, Method::Builtin, false,
+          Wrap::MirroredRepeat),
   };
 }
 

@@ -19,6 +19,12 @@ void saw(LayerReading& r, int l) {
     r.other = l;
 }
 
+// The sample's layer coordinate: its input's w, or the case's where w is the mip probe's
+// lambda or bias.
+float layerCoordinate(const ProbeSetup& setup, const glm::vec4* in) {
+  return mipmapped(setup.kind) ? setup.arrayLayer : in[0].w;
+}
+
 }  // namespace
 
 LayerReading readLayer(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out) {
@@ -47,6 +53,18 @@ LayerReading readLayer(const ProbeSetup& setup, const glm::vec4* in, const glm::
     for (int k = 0; k < n; ++k) r.asAllowed[k] = r.plain[k];
     return r;
   }
+  if (mipmapped(setup.kind)) {  // the face channel f + 6 l (a blend of one layer's faces too)
+    const LayerRange allowed = selectLayers(setup.arrayLayer, setup.cubeLayers);
+    const double x = out[0].x;
+    r.plain[0].x = r.asAllowed[0].x = float(x - kFaceCount * allowed.lo);
+    if (setup.method == Method::QueryLod || !std::isfinite(x)) return r;  // no texel read
+    const int l = int(std::floor((x + 0.5) / kFaceCount));
+    if (l >= 0 && l < setup.cubeLayers) {
+      saw(r, l);
+      r.plain[0].x = float(x - kFaceCount * l);
+    }
+    return r;
+  }
   // Lookup and linear: alpha 1 + l for a texel of layer l, or a blend of one layer's texels.
   // Any other alpha (a blend with a tap read as zero, or of two layers' texels), and any alpha
   // whose readback is no good lookup of the layer it names, is judged as the allowed layer's
@@ -67,7 +85,7 @@ LayerReading readLayer(const ProbeSetup& setup, const glm::vec4* in, const glm::
 std::optional<SampleVerdict> layerVerdict(const ProbeSetup& setup, const glm::vec4* in,
                                           const LayerReading& r) {
   if (r.layer < 0) return std::nullopt;
-  const LayerRange allowed = selectLayers(in[0].w, setup.cubeLayers);
+  const LayerRange allowed = selectLayers(layerCoordinate(setup, in), setup.cubeLayers);
   int off = allowed.distance(r.layer);
   if (r.other >= 0) off = std::max({off, allowed.distance(r.other), 1});  // one layer read
   if (off == 0) return std::nullopt;
@@ -78,15 +96,15 @@ std::optional<SampleVerdict> layerVerdict(const ProbeSetup& setup, const glm::ve
 }
 
 std::string describeLayer(const ProbeSetup& setup, const glm::vec4* in, const LayerReading& r) {
-  const LayerRange allowed = selectLayers(in[0].w, setup.cubeLayers);
+  const LayerRange allowed = selectLayers(layerCoordinate(setup, in), setup.cubeLayers);
   const std::string range = allowed.lo == allowed.hi
                                 ? fmt::format("layer {}", allowed.lo)
                                 : fmt::format("layers {} .. {}", allowed.lo, allowed.hi);
   const std::string read = r.layer < 0    ? std::string("no layer's id")
                            : r.other >= 0 ? fmt::format("layers {} and {}", r.layer, r.other)
                                           : fmt::format("layer {}", r.layer);
-  return fmt::format("layer coordinate {} of {} cubes ({} allowed) read {}; ", in[0].w,
-                     setup.cubeLayers, range, read);
+  return fmt::format("layer coordinate {} of {} cubes ({} allowed) read {}; ",
+                     layerCoordinate(setup, in), setup.cubeLayers, range, read);
 }
 
 }  // namespace envmap

@@ -23,7 +23,9 @@ struct LayerReading {
 // The sample's outputs (outputVec4s of the kind) read as a layer and layer 0's ids: lookup and
 // linear, alpha 1 + l (a blend of one layer's texels keeps it within 2^-8 relative; any other
 // alpha is scaled as the allowed layer's nearest it, for the plain judge); gather, each tap's
-// packed id less l 6 n^2. `in`: the sample's input (w: the layer coordinate).
+// packed id less l 6 n^2; mip, the face channel f + 6 l less 6 l (textureQueryLod's readback
+// names no layer). `in`: the sample's input (w: the layer coordinate; the mip probe's is the
+// case's, ProbeSetup::arrayLayer).
 LayerReading readLayer(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out);
 
 // A failure (wrong-layer) where the layer read is not one the coordinate in[0].w selects, or

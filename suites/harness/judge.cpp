@@ -53,15 +53,17 @@ bool plainCubeOf(const ProbeSetup& setup) {
 }
 
 // A cube map array's sample as the plain cube's (array_judge.hpp): fn(setup, inputs, outputs,
-// reading) on the setup without the array, the input without its layer coordinate, and the
-// readback with its layer taken out.
+// reading) on the setup without the array, the input without its layer coordinate (the mip
+// probe's as it is: its layer coordinate is the case's), and the readback with its layer taken
+// out.
 template <typename Fn>
 auto asPlainCube(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out, Fn&& fn) {
   const LayerReading r = readLayer(setup, in, out);
   ProbeSetup plain = setup;
   plain.cubeLayers = 0;
+  plain.arrayLayer = 0.0f;
   const glm::vec4 direction(in[0].x, in[0].y, in[0].z, 0.0f);
-  return fn(plain, &direction, r.plain, r);
+  return fn(plain, mipmapped(setup.kind) ? in : &direction, r.plain, r);
 }
 
 std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec4* in,

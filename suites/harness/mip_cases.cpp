@@ -262,6 +262,14 @@ CaseSpec mipCase(std::string name, Method method, std::string what, MipChain mip
   return explicitCase(std::move(name), setup, std::move(what), std::move(inputs),
                       std::move(distanceUnit));
 }
+// The same on a cube map array of 6 cubes, its layer coordinate the case's (probe.hpp): every
+// layer holds the chain, its face channel naming the layer (cubeArrayTexels).
+CaseSpec arrayMipCase(std::string name, Method method, std::string what, MipChain mip, float layer,
+                      std::function<CaseInputs()> inputs) {
+  CaseSpec c = mipCase(std::move(name), method, std::move(what), mip, std::move(inputs));
+  c.setup.cubeLayers = 6, c.setup.arrayLayer = layer;
+  return c;
+}
 
 }  // namespace
 
@@ -394,6 +402,19 @@ std::vector<CaseSpec> mipCases() {
           "textureQueryLod, levels 1 .. 6, sampler bias 1, LOD clamps 0.5 .. 4: x clamped and "
           "relative to the base, y not clamped",
           queryWindow, [] { return implicitQuads(QuadPlace::OnFace); }, "", kQuadSize),
+      // Mip chains on a cube map array's layer other than 0: the level and the layer together.
+      arrayMipCase("array/mip-lod-trilinear-layer-4", L,
+                   "textureLod -2 .. 9 on layer 4 (coordinate 3.6) of 6 mipmapped cubes, "
+                   "LINEAR_MIPMAP_LINEAR",
+                   bilinear(linear), 3.6f, [] { return randomLods(610000, -2.0, 9.0); }),
+      arrayMipCase("array/mip-lod-face-edges-layer-1", L,
+                   "textureLod within 1.5 texels of a level's edges on layer 1 (coordinate 1), "
+                   "LINEAR_MIPMAP_LINEAR",
+                   bilinear(linear), 1.0f, [] { return edgeLods(620000); }),
+      arrayMipCase("array/mip-grad-layer-2", G,
+                   "textureGrad, random gradients, on layer 2 (coordinate 2.25), LINEAR between "
+                   "levels",
+                   linear, 2.25f, [] { return randomGrads(630000); }),
   };
 }
 

@@ -178,5 +178,28 @@ TEST_F(ArrayJudge, AShadowArrayComparesWithItsLayersDepths) {
   EXPECT_GT(failsOnAnother, 200);  // layer 2's depths differ texel by texel
 }
 
+// A mipmapped cube array's texel names its layer in the face channel (f + 6 l) and its level in
+// alpha: the level right on the case's layer passes, on another layer fails as wrong-layer, and
+// another level on the right layer fails as the plain chain's judge says.
+TEST_F(ArrayJudge, AMipmappedArraysLevelIsJudgedOnItsLayer) {
+  ProbeSetup s{ProbeKind::Mip, Stage::Fragment, kSize, true, Method::Lod};
+  s.mip = {fullChain(kSize)};                   // NEAREST between levels
+  s.cubeLayers = kLayers, s.arrayLayer = 3.6f;  // layer 4
+  const glm::vec3 dir(0.3f, -0.2f, 1.0f);
+  const glm::vec4 in[3] = {glm::vec4(dir, 2.0f), glm::vec4(0.0f), glm::vec4(0.0f)};  // level 2
+  auto out = [&](int layer, int level) {
+    const Texel t = nearestTexel(dir, kSize >> level);
+    return glm::vec4(float(int(t.face) + kFaceCount * layer), float(t.i), float(t.j), float(level));
+  };
+  glm::vec4 o = out(4, 2);
+  EXPECT_EQ(judgeSample(s, in, &o, opt).verdict, Verdict::Exact);
+  o = out(3, 2);
+  EXPECT_EQ(judgeSample(s, in, &o, opt).failure, Failure::WrongLayer);
+  o = out(4, 3);
+  const SampleVerdict level = judgeSample(s, in, &o, opt);
+  EXPECT_EQ(level.verdict, Verdict::Fail);
+  EXPECT_NE(level.failure, Failure::WrongLayer);
+}
+
 }  // namespace
 }  // namespace envmap

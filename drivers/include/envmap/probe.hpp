@@ -314,8 +314,9 @@ struct ProbeSetup {
   // > 0: a cube map array of this many cubes (samplerCubeArray; GL TEXTURE_CUBE_MAP_ARRAY,
   // Vulkan VK_IMAGE_VIEW_TYPE_CUBE_ARRAY), each sample's layer coordinate in its input's w;
   // lookup, linear and gather, RGBA32F, one level (cubeArrayTexels says what each layer holds).
-  // The compare probes (samplerCubeArrayShadow), whose w is the reference, take the case's
-  // layer coordinate `arrayLayer` instead (one layer, not a tie).
+  // The compare probes (samplerCubeArrayShadow), whose w is the reference, and the mip probe,
+  // whose w is lambda or the bias, take the case's layer coordinate `arrayLayer` instead (one
+  // layer, not a tie); the mip probe's array has the setup's chain.
   int cubeLayers = 0;
   float arrayLayer = 0.0f;
   bool operator==(const ProbeSetup&) const = default;
@@ -407,7 +408,9 @@ double compareDepth(const Texel& t, int size, TexelFormat f, int layer = 0);
 // "layer-faces", Vulkan's array layers of a cube array): layer l the probe's cube with its ids
 // moved to name l too. Lookup and linear: (face, i, j, 1 + l), the alpha naming the layer;
 // gather: each component's packed id plus l 6 n^2 (exact in float while (l + 1) 6 n^2 <= 2^24);
-// compare: each texel's own depth in layer l (compareDepthCode's).
+// compare: each texel's own depth in layer l (compareDepthCode's); mip: every level of the
+// chain, level after level, each level's layer-faces (face + 6 l, i, j, level), the face channel
+// naming the layer too.
 std::vector<float> cubeArrayTexels(const CubeImage& cube, ProbeKind k, int layers);
 // The most layers a cube map array of the probe's may have at face size n (gather's ids).
 int maxCubeLayers(ProbeKind k, int faceSize);
