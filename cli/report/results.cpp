@@ -91,7 +91,8 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
   if (c.setup.format != TexelFormat::Rgba32f) j["format"] = formatName(c.setup.format);
   if (compares(c.setup.kind)) j["compare"] = compareOpName(c.setup.compare);  // the probe's
   if (c.setup.cubeLayers > 0) j["cube_layers"] = c.setup.cubeLayers;          // a cube map array's
-  if (c.setup.cubeLayers > 0 && compares(c.setup.kind)) j["array_layer"] = c.setup.arrayLayer;
+  if (c.setup.cubeLayers > 0 && (compares(c.setup.kind) || mipmapped(c.setup.kind)))
+    j["array_layer"] = c.setup.arrayLayer;  // the case's layer coordinate
   j["heat"] = nlohmann::json::array();
   for (int cls = 0; cls < 3 && !r.heat.cells.empty(); ++cls)
     for (int f = 0; f < kFaceCount; ++f)

@@ -15,12 +15,16 @@ namespace envmap {
 namespace {
 
 // Every texel of the compressed cube, face after face, row j after row: its blocks as encoded
-// for the driver, decoded here; and the texels in the order of their red codes, to find the
-// ones a readback can be. Kept per (format, size); a case's cube is 6 n^2 texels.
+// for the driver, decoded here; and the texels in the order of the sum of their four codes, to
+// find the ones a readback can be (a texel within e of it in each channel is within 4 e in the
+// sum). Kept per (format, size); a case's cube is 6 n^2 texels.
 struct DecodedCube {
   std::vector<BlockTexel> texels;
-  std::vector<std::pair<double, uint32_t>> byRed;  // (red code, texel), ascending
+  std::vector<std::pair<double, uint32_t>> bySum;  // (r + g + b + a, texel), ascending
 };
+double codeSum(const glm::dvec4& v) {
+  return v.r + v.g + v.b + v.a;
+}
 const DecodedCube& decodedCube(TexelFormat f, int size) {
   static std::mutex mutex;
   static std::map<std::pair<TexelFormat, int>, std::unique_ptr<DecodedCube>> kept;
@@ -39,15 +43,21 @@ const DecodedCube& decodedCube(TexelFormat f, int size) {
           for (int x = 0; x < 4; ++x)
             (*cube)[(size_t(face) * size + 4 * by + y) * size + 4 * bx + x] = d[size_t(4 * y + x)];
       }
-  for (size_t k = 0; k < cube->size(); ++k) decoded->byRed.emplace_back((*cube)[k].value.r, k);
-  std::sort(decoded->byRed.begin(), decoded->byRed.end());
+  for (size_t k = 0; k < cube->size(); ++k)
+    decoded->bySum.emplace_back(codeSum((*cube)[k].value), k);
+  std::sort(decoded->bySum.begin(), decoded->bySum.end());
   slot = std::move(decoded);
   return *slot;
 }
 
 template <TexelFormat F>
 glm::dvec4 blockValue(const Texel& t, int size) {
-  return decodedCube(F, size).texels[(size_t(t.face) * size + t.j) * size + t.i].value / 255.0;
+  // The LINEAR oracle asks for every tap of every footprint it weighs: the cube this thread
+  // asked for last, without the lock.
+  thread_local int lastSize = -1;
+  thread_local const DecodedCube* last = nullptr;
+  if (size != lastSize) last = &decodedCube(F, size), lastSize = size;
+  return last->texels[(size_t(t.face) * size + t.j) * size + t.i].value / 255.0;
 }
 
 glm::dvec4 codes(const glm::vec4& v) {
@@ -60,12 +70,13 @@ std::vector<Texel> matches(TexelFormat f, int size, const glm::vec4& got, const 
   const BlockFormat b = *blockFormat(f);
   const glm::dvec4 c = codes(got);
   std::vector<Texel> out;
-  if (!std::isfinite(c.r)) return out;
-  // Only texels whose red lies within the widest tolerance can match.
-  const double reach = p.exact + std::max(p.endpoint, p.interpolant);
-  for (auto it = std::lower_bound(cube.byRed.begin(), cube.byRed.end(),
-                                  std::make_pair(c.r - reach, uint32_t(0)));
-       it != cube.byRed.end() && it->first <= c.r + reach; ++it) {
+  const double sum = codeSum(c);
+  if (!std::isfinite(sum)) return out;
+  // Only texels whose sum lies within four times the widest tolerance can match.
+  const double reach = 4.0 * (p.exact + std::max(p.endpoint, p.interpolant));
+  for (auto it = std::lower_bound(cube.bySum.begin(), cube.bySum.end(),
+                                  std::make_pair(sum - reach, uint32_t(0)));
+       it != cube.bySum.end() && it->first <= sum + reach; ++it) {
     const size_t k = it->second;
     if (matchesBlockTexel(c, cube.texels[k], b, p))
       out.push_back({Face(k / (size_t(size) * size)), int(k % size), int(k / size % size)});
