@@ -143,7 +143,14 @@ SampleVerdict judgeBlockTexel(const ProbeSetup& setup, const glm::vec4* in, cons
     return judgeSample(asIds(setup), in, &none, opt);
   }
   SampleVerdict v = best(setup, in, r, opt).second;
-  if (!r.strict && (v.verdict == Verdict::Exact || v.verdict == Verdict::Allowed))
+  bool strict = r.strict;
+  if (v.verdict == Verdict::Fail && r.strict) {  // a texel the lookup allows, decoded loosely?
+    const Reading loose{matches(setup.format, setup.faceSize, out[0], BlockPrecision::spec()),
+                        false};
+    const SampleVerdict l = best(setup, in, loose, opt).second;
+    if (l.verdict != Verdict::Fail) v = l, strict = false;
+  }
+  if (!strict && (v.verdict == Verdict::Exact || v.verdict == Verdict::Allowed))
     v.verdict = Verdict::QualityWarning;  // the spec tier's decode, not the strict one's
   return v;
 }
