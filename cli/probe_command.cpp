@@ -8,7 +8,6 @@
 
 #include <fmt/format.h>
 
-#include "block_judge.hpp"
 #include "envmap/driver.hpp"
 #include "input.hpp"
 #include "options.hpp"
@@ -48,11 +47,6 @@ std::string texelColumns(const ProbeSetup& setup, const glm::vec4& v, int size) 
     return t ? fmt::format("{},{},{}", t->layer, t->i, t->j) : "none,,";
   }
   const ProbeKind kind = setup.kind;
-  if (isCompressedFormat(setup.format) && !filtersLinear(setup)) {  // the texel it decodes as
-    const std::vector<Texel> t = blockTexelsOf(setup, v);
-    if (t.size() == 1) return fmt::format("{},{},{}", faceName(t[0].face), t[0].i, t[0].j);
-    return t.empty() ? "none,," : fmt::format("one of {},,", t.size());  // BC1: 4 of a block
-  }
   const std::optional<Texel> t = decodeTexel(kind, canonicalTexel(v, setup.format), size);
   if (!t) return "none,,";  // not a value the cube map holds
   return fmt::format("{},{},{}", faceName(t->face), t->i, t->j);

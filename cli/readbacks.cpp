@@ -57,7 +57,7 @@ void appendInputs(const ProbeSetup& setup, const float* v, std::vector<glm::vec4
 bool rawReadback(const ProbeSetup& setup) {
   const ProbeKind kind = setup.kind;
   return filtersLinear(kind) || mipmapped(kind) || kind == ProbeKind::Gather || compares(kind) ||
-         setup.cubeLayers > 0;
+         setup.cubeLayers > 0 || isCompressedFormat(setup.format);  // judged by its decode
 }
 
 std::string probeCsvHeader(const ProbeSetup& setup) {

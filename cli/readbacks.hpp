@@ -20,8 +20,8 @@ namespace envmap::cli {
 int textColumns(const ProbeSetup& setup);
 // One sample's inputs in the probe's layout (probe.hpp) from its textColumns() numbers.
 void appendInputs(const ProbeSetup& setup, const float* values, std::vector<glm::vec4>& in);
-// Whether the probe's readback is written raw (r,g,b,a: a filter's blend, an array's texel),
-// not as a texel.
+// Whether the probe's readback is written raw (r,g,b,a: a filter's blend, an array's texel, a
+// compressed cube's decoded texel), not as a texel.
 bool rawReadback(const ProbeSetup& setup);
 // The header line, without its newline.
 std::string probeCsvHeader(const ProbeSetup& setup);

@@ -96,7 +96,9 @@ TEST_P(ProbeCliTest, JudgeTakesWhatProbePrintedAndCatchesAlteredRows) {
       {"compare", references, ",0.3,1,", ",0.3,0,"},
       {"lookup", onLayers, ",1\n", ",2\n", "--layers 3"},  // layer 1 read
       {"linear", onLayers, ",1\n", ",2\n", "--layers 3"},
-      {"compare", references, ",0.3,1,", ",0.3,0,", "--layers 2 --array-layer 1"}};
+      {"compare", references, ",0.3,1,", ",0.3,0,", "--layers 2 --array-layer 1"},
+      // A compressed cube's readback, raw: -Y's alpha (40 * 3 + 40) / 255 made +Y's.
+      {"lookup", directions, ",0.627451003\n", ",0.470588237\n", "--format bc7"}};
   const std::string dir = testing::TempDir();
   for (const Probe& p : probes) {
     // Where the driver (or the stage) offers no cube map array, probe says so (exit 3).

@@ -167,9 +167,6 @@ std::string describeBlockTexel(const ProbeSetup& setup, const glm::vec4* in, con
   return got + " decode to it, judged as " + describeSample(asIds(setup), in, &id, opt);
 }
 
-std::vector<Texel> blockTexelsOf(const ProbeSetup& setup, const glm::vec4& got) {
-  return read(setup, got).texels;
-}
 bool isBlockTexel(const ProbeSetup& setup, const glm::vec4& got) {
   return !read(setup, got).texels.empty();
 }

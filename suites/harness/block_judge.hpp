@@ -8,7 +8,6 @@
 #pragma once
 
 #include <string>
-#include <vector>
 
 #include <glm/vec4.hpp>
 
@@ -25,9 +24,6 @@ SampleVerdict judgeBlockTexel(const ProbeSetup& setup, const glm::vec4* in, cons
                               const JudgeOptions& opt);
 std::string describeBlockTexel(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                                const JudgeOptions& opt);
-// The texels of the cube whose decoded value the readback is (within BlockPrecision's spec
-// tier): one for BC3, BC7 and ETC2, four of a block for BC1, none for no texel's value.
-std::vector<Texel> blockTexelsOf(const ProbeSetup& setup, const glm::vec4& got);
 // Whether the readback is the decoded value of some texel of the cube (an unfiltered lookup,
 // where LINEAR was due).
 bool isBlockTexel(const ProbeSetup& setup, const glm::vec4& got);
