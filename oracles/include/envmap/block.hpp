@@ -52,7 +52,8 @@ DecodedBlock decodeBlock(BlockFormat f, const uint8_t* block);
 //   strict: an interpolant rounded either way to 8 bits (within 1 code); endpoints and the
 //           exact formats as decoded, up to the readback's own float conversion.
 //   spec:   an interpolant within 2 codes (weights in 64ths, 21/64 and 43/64 for the thirds,
-//           rounded, land within 1.9 of the exact third over the full 0 .. 255 range);
+//           are up to 1.33 codes off the exact third over the full 0 .. 255 range, 1.83 once
+//           rounded);
 //           endpoints within half a code (a 5- or 6-bit channel converted as c / 31 or c / 63
 //           instead of by bit replication).
 struct BlockPrecision {
