@@ -678,21 +678,7 @@ class VulkanDriver final : public Driver {
       Image array = createImage(kFormats[int(setup.format)], n, n, layers,
                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false,
                                 mip, true);
-      if (!mipmapped(setup.kind)) {
-        upload(array, bytes.data(), bytes.size(), n, n, layers);
-        return cubes_[key] = array;
-      }
-      const size_t texelBytes = bytes.size() / (texels.size() / 4);
-      std::vector<VkBufferImageCopy> copies;
-      for (int l = 0; l < mip.levels; ++l) {
-        VkBufferImageCopy copy{};
-        copy.bufferOffset = img.levelOffset(l) / 4 * setup.cubeLayers * texelBytes;
-        copy.imageSubresource = {array.aspect, uint32_t(l), 0, layers};
-        copy.imageExtent = {uint32_t(img.levelSize(l)), uint32_t(img.levelSize(l)), 1};
-        copies.push_back(copy);
-      }
-      upload(array, bytes.data(), img.levelOffset(mip.levels) / 4 * setup.cubeLayers * texelBytes,
-             copies, uint32_t(mip.levels));
+      uploadLevels(array, bytes, img, mip.levels, uint32_t(setup.cubeLayers));
       return cubes_[key] = array;
     }
     // The texel format's own bytes (texelBytes); the seed's 8-bit RGB as rgb8Format() takes it.
@@ -715,22 +701,28 @@ class VulkanDriver final : public Driver {
     Image cube =
         createImage(format, size, size, 6,
                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false, mip);
-    // The levels' bytes follow each other in the host image (CubeImage::levelOffset).
-    const size_t texelBytes = bytes.size() / (img.levelOffset(img.levels) / 4);
+    uploadLevels(cube, bytes, img, mip.levels, 1);
+    return cubes_[key] = cube;
+  }
+
+  // The first `levels` levels of a cube or cube map array of `cubes` cubes from `bytes`, laid
+  // out level after level as the host image's (CubeImage::levelOffset), each level's layer-faces
+  // in order: one copy a level, left ready for sampling. Every level made: all the bytes (a
+  // compressed cube's blocks are its one level).
+  void uploadLevels(const Image& image, std::span<const uint8_t> bytes, const CubeImage& img,
+                    int levels, uint32_t cubes) {
+    const size_t texelBytes = bytes.size() / (img.levelOffset(img.levels) / 4 * cubes);
     std::vector<VkBufferImageCopy> copies;
-    for (int l = 0; l < mip.levels; ++l) {
+    for (int l = 0; l < levels; ++l) {
       VkBufferImageCopy copy{};  // layer 0 (+X) first
-      copy.bufferOffset = img.levelOffset(l) / 4 * texelBytes;
-      copy.imageSubresource = {cube.aspect, uint32_t(l), 0, 6};
+      copy.bufferOffset = img.levelOffset(l) / 4 * cubes * texelBytes;
+      copy.imageSubresource = {image.aspect, uint32_t(l), 0, uint32_t(kFaceCount) * cubes};
       copy.imageExtent = {uint32_t(img.levelSize(l)), uint32_t(img.levelSize(l)), 1};
       copies.push_back(copy);
     }
-    // A compressed cube's bytes are its blocks (texelBytes), one level.
-    const size_t levelBytes = isCompressedFormat(setup.format)
-                                  ? bytes.size()
-                                  : img.levelOffset(mip.levels) / 4 * texelBytes;
-    upload(cube, bytes.data(), levelBytes, copies, uint32_t(mip.levels));
-    return cubes_[key] = cube;
+    const size_t size =
+        levels == img.levels ? bytes.size() : img.levelOffset(levels) / 4 * cubes * texelBytes;
+    upload(image, bytes.data(), size, copies, uint32_t(levels));
   }
 
   // Tightly packed layers from host memory into the image, left ready for sampling.

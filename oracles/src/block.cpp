@@ -189,9 +189,13 @@ BlockPrecision BlockPrecision::spec() {
   return {0x1p-10, 0.5, 2.0};
 }
 
+bool hasOpenInterpolants(BlockFormat f) {
+  return f == BlockFormat::Bc1 || f == BlockFormat::Bc3;
+}
+
 bool matchesBlockTexel(const glm::dvec4& got, const BlockTexel& t, BlockFormat f,
                        const BlockPrecision& p) {
-  const bool s3tc = f == BlockFormat::Bc1 || f == BlockFormat::Bc3;
+  const bool s3tc = hasOpenInterpolants(f);
   for (int c = 0; c < 4; ++c) {
     const double e = p.exact + (!s3tc                     ? 0.0
                                 : t.interpolated >> c & 1 ? p.interpolant

@@ -330,7 +330,7 @@ JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
     // The blend of decoded texels in [0, 1] (blockValues): each tap's decode as BlockPrecision
     // allows (an S3TC interpolant's rounding), the spec tier one 8-bit code of the filter's
     // own resolution more, as for RGBA8 (formatFilterError).
-    const bool s3tc = setup.format == TexelFormat::Bc1 || setup.format == TexelFormat::Bc3;
+    const bool s3tc = hasOpenInterpolants(*blockFormat(setup.format));
     const BlockPrecision strict = BlockPrecision::strict(), spec = BlockPrecision::spec();
     o.linear.strict.valueError = glm::dvec4(s3tc ? strict.interpolant / 255.0 : 0.0);
     o.linear.spec.valueError = glm::dvec4(((s3tc ? spec.interpolant : 0.0) + 1.0) / 255.0);

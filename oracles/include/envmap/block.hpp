@@ -63,6 +63,9 @@ struct BlockPrecision {
   static BlockPrecision strict();
   static BlockPrecision spec();
 };
+// Whether the format interpolates with a rounding it leaves open (S3TC: BC1, BC3), so that
+// BlockPrecision's endpoint and interpolant terms apply; BC7 and ETC2 decode exactly.
+bool hasOpenInterpolants(BlockFormat f);
 // Whether `got` (8-bit codes) is a decoder's value of texel t under precision p.
 bool matchesBlockTexel(const glm::dvec4& got, const BlockTexel& t, BlockFormat f,
                        const BlockPrecision& p);
