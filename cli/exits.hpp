@@ -6,7 +6,14 @@
 //   3  a requested driver or probe is not supported here (NotSupported)
 #pragma once
 
+#include <exception>
+#include <functional>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "input.hpp"
 
@@ -30,5 +37,13 @@ struct RunFailed : std::runtime_error {
 struct RecordRefused : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// A program's main: `prog` with no command or one that is not among `commands` is one line and
+// exit 2; else app parses and runs, and each exception above becomes its line and status.
+// `more` answers the program's own exceptions (printing its line, returning the status), and
+// nothing for those it does not know, which are internal errors (exit 1).
+using MoreExits = std::function<std::optional<int>(const std::exception&)>;
+int runMain(CLI::App& app, int argc, char** argv, const std::string& prog,
+            const std::vector<std::string>& commands, const MoreExits& more = {});
 
 }  // namespace envmap::cli

@@ -7,6 +7,7 @@ add_library(envmap_oracles STATIC
   src/gather.cpp
   src/compare.cpp
   src/lod.cpp
+  src/picture_layout.cpp
   src/materials.cpp
   src/parameterization.cpp
   src/scene.cpp

@@ -17,6 +17,7 @@ add_executable(oracle_tests
   oracle/block_test.cpp
   oracle/wrap_test.cpp
   oracle/parameterization_test.cpp
+  oracle/picture_layout_test.cpp
   oracle/scene_test.cpp
   oracle/position_test.cpp
   oracle/outcome_test.cpp)
@@ -28,6 +29,14 @@ target_compile_definitions(oracle_tests PRIVATE
   ENVMAP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/oracle/data")
 add_dependencies(oracle_tests envmap-conform)
 gtest_discover_tests(oracle_tests PROPERTIES LABELS oracle)
+
+# Map files (OpenImageIO): a program of their own, so that only it loads OpenImageIO's plugins.
+add_executable(map_tests oracle/map_file_test.cpp)
+target_link_libraries(map_tests PRIVATE envmap_maps fmt::fmt PkgConfig::OIIO GTest::gtest_main)
+target_include_directories(map_tests PRIVATE .)
+target_compile_definitions(map_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>")
+add_dependencies(map_tests envmap-conform)
+gtest_discover_tests(map_tests PROPERTIES LABELS oracle)
 
 # The driver suites: the same TEST_P table, one executable (and ctest label) per driver:
 # gl (gl-osmesa), egl (gl-egl: the first EGL device), gles (gles-egl: OpenGL ES 3.2 on it),

@@ -6,3 +6,8 @@ target_include_directories(envmap_harness PUBLIC .)
 target_link_libraries(envmap_harness PUBLIC envmap_driver_core envmap_oracles Threads::Threads PRIVATE fmt::fmt)
 # Generation is written for the vectorizer, like the oracle's batch kernels.
 set_source_files_properties(generators.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+
+# Map files (OpenImageIO), a library of their own: only the programs that read or write maps
+# load OpenImageIO and what its plugins pull in (envmap-conform-maps, the tests).
+add_library(envmap_maps STATIC map_file.cpp map_check.cpp)
+target_link_libraries(envmap_maps PUBLIC envmap_harness PRIVATE fmt::fmt PkgConfig::OIIO)

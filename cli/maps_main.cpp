@@ -1,0 +1,109 @@
+// envmap-conform-maps: the map files' program, run by `envmap-conform map` (map_command.hpp),
+// the one program of the suite that loads OpenImageIO besides the report renderer.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "exits.hpp"
+#include "map_check.hpp"
+#include "map_file.hpp"
+#include "options.hpp"
+
+namespace envmap::cli {
+namespace {
+
+struct Options {
+  std::string layout = "cross-h", path;
+  int size = 64, faceSize = 0;
+  size_t lookups = 20000;
+};
+
+std::string layoutNames() {
+  std::vector<std::string_view> names;
+  for (int l = 0; l < kPictureLayoutCount; ++l) names.push_back(layoutName(PictureLayout(l)));
+  return fmt::format("{}", fmt::join(names, ", "));
+}
+
+CLI::Validator layoutCheck() {
+  return CLI::Validator(
+      [](std::string& name) -> std::string {
+        if (layoutFromName(name)) return "";
+        return fmt::format("unknown layout '{}' (known: {})", name.substr(0, 40), layoutNames());
+      },
+      "LAYOUT");
+}
+
+void make(const Options& o) {
+  try {
+    const PictureLayout layout = *layoutFromName(o.layout);
+    writeMap(o.path, layout, o.size, orientationColour);
+    fmt::print("wrote {}: the orientation map, {}, faces of {}\n", o.path, o.layout, o.size);
+  } catch (const MapFileError& e) {
+    throw InputError(e.what());
+  }
+}
+
+void check(const Options& o, bool layoutGiven) {
+  LoadedMap map;
+  try {
+    map = loadMap(o.path, layoutGiven ? layoutFromName(o.layout) : std::nullopt, o.faceSize);
+  } catch (const MapFileError& e) {
+    throw InputError(e.what());
+  }
+  fmt::print("{}: {} {}, {} x {}{}\n", o.path, mapFormatName(map.format), layoutName(map.layout),
+             map.pictureWidth, map.pictureHeight,
+             map.layout == PictureLayout::Faces ? " each" : "");
+  for (const std::string& c : map.conversions) fmt::print("converted: {}\n", c);
+  const MapCheck c = checkOrientation(map, o.lookups);
+  fmt::print("{}\n", c.summary());
+  if (!c.pass()) throw RunFailed(1);
+}
+
+}  // namespace
+
+void addMapCommands(CLI::App* map) {
+  map->require_subcommand(1);
+  auto o = std::make_shared<Options>();
+
+  CLI::App* mk = map->add_subcommand(
+      "make", "write the orientation map (each direction d painted (d/|d| + 1)/2) in a layout");
+  mk->add_option("--layout", o->layout, "the layout: " + layoutNames())
+      ->check(layoutCheck())
+      ->capture_default_str();
+  mk->add_option("--size", o->size, "the faces' size n (latlong: 2n x n)")
+      ->check(wholeIn(1, kMaxMapFace))
+      ->capture_default_str();
+  mk->add_option("--out", o->path,
+                 "the file: .exr, .hdr, .png, .jpg; the faces layout's six name {face}")
+      ->required();
+  mk->callback([o] { make(*o); });
+
+  CLI::App* ck = map->add_subcommand(
+      "check", "read an orientation map and check that every face lands right (exit 1 if not)");
+  ck->add_option("file", o->path, "the map (the faces layout: a path with {face})")->required();
+  CLI::Option* layout = ck->add_option(
+      "--layout", o->layout,
+      "the layout (default: the file's envmap attribute, {face} in the path, or its shape)");
+  layout->check(layoutCheck());
+  ck->add_option("--face-size", o->faceSize, "the cube's faces when read (0: the layout's own)")
+      ->check(wholeIn(0, kMaxMapFace))
+      ->capture_default_str();
+  ck->add_option("--lookups", o->lookups, "directions looked up through the face table")
+      ->check(wholeIn(1, 100000000))
+      ->capture_default_str();
+  ck->callback([o, layout] { check(*o, layout->count() > 0); });
+}
+
+}  // namespace envmap::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "envmap-conform map: environment-map files: the suite's orientation maps, and "
+      "the check of one read back"};
+  app.name("envmap-conform map");
+  envmap::cli::addMapCommands(&app);
+  return envmap::cli::runMain(app, argc, argv, "map ", {"make", "check"});
+}
