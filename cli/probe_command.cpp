@@ -29,6 +29,7 @@ struct Options {
   float lodBias = 0.0f;
   bool levelLinear = false;
   std::string wrap = "clamp-to-edge";
+  std::string upload = "storage";
   int layers = 0;
   float arrayLayer = 0.0f;
 };
@@ -63,6 +64,7 @@ void runProbe(const Options& opt) {
                    {opt.levels ? opt.levels : fullChain(opt.size), opt.base, opt.max, opt.minLod,
                     opt.maxLod, opt.mipLinear, opt.lodBias, opt.levelLinear}};
   setup.wrap = *wrapFromName(opt.wrap);
+  setup.upload = *uploadFromName(opt.upload);
   setup.compare = *compareOpFromName(opt.compare);
   setup.cubeLayers = opt.layers;
   setup.arrayLayer = opt.arrayLayer;
@@ -141,6 +143,12 @@ void addProbeCommand(CLI::App& app) {
   sub->add_option("--max-lod", opt->maxLod, "mip: lambda's upper clamp");
   sub->add_option("--lod-bias", opt->lodBias,
                   "mip: the sampler's LOD bias (GL TEXTURE_LOD_BIAS, Vulkan mipLodBias)");
+  sub->add_option("--upload", opt->upload,
+                  "how the plain cube's texels get in: storage (TexStorage + TexSubImage; Vulkan "
+                  "one copy a level), per-face (TexImage2D; Vulkan a copy a face), pixel-buffer "
+                  "(GL), all-faces (GL 4.5 TextureSubImage3D)")
+      ->check(CLI::IsMember(uploadNames()))
+      ->capture_default_str();
   sub->add_option("--wrap", opt->wrap, "the cube sampler's wrap mode (seamless cubes ignore it)")
       ->check(CLI::IsMember(wrapNames()))
       ->capture_default_str();

@@ -89,8 +89,9 @@ nlohmann::json caseJsonImpl(const CaseRecord& c) {
   if (mipmapped(c.setup.kind)) j["mip"] = mipToJson(c.setup.mip);
   if (c.setup.wrap != Wrap::ClampToEdge) j["wrap"] = wrapName(c.setup.wrap);  // where set
   if (c.setup.format != TexelFormat::Rgba32f) j["format"] = formatName(c.setup.format);
-  if (compares(c.setup.kind)) j["compare"] = compareOpName(c.setup.compare);  // the probe's
-  if (c.setup.cubeLayers > 0) j["cube_layers"] = c.setup.cubeLayers;          // a cube map array's
+  if (c.setup.upload != Upload::Storage) j["upload"] = uploadName(c.setup.upload);  // where set
+  if (compares(c.setup.kind)) j["compare"] = compareOpName(c.setup.compare);        // the probe's
+  if (c.setup.cubeLayers > 0) j["cube_layers"] = c.setup.cubeLayers;  // a cube map array's
   if (c.setup.cubeLayers > 0 && (compares(c.setup.kind) || mipmapped(c.setup.kind)))
     j["array_layer"] = c.setup.arrayLayer;  // the case's layer coordinate
   j["heat"] = nlohmann::json::array();
@@ -344,6 +345,8 @@ CaseRecord caseFromImpl(const json& j) {
   c.setup.seamless = flag(j, "seamless");
   if (j.contains("mip")) c.setup.mip = mipFrom(field(j, "mip"));  // the mip probe's
   if (j.contains("wrap")) c.setup.wrap = required(wrapFromName(text(j, "wrap")), "wrap mode");
+  if (j.contains("upload"))
+    c.setup.upload = required(uploadFromName(text(j, "upload")), "upload path");
   if (j.contains("format"))
     c.setup.format = required(formatFromName(text(j, "format")), "format " + text(j, "format"));
   if (j.contains("compare"))

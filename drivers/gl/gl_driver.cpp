@@ -111,6 +111,13 @@ class GlDriver final : public Driver, private GlFunctions {
               : "BC7 needs GL 4.2 or ARB_texture_compression_bptc";
     if (!etc2)
       caps_.noFormat[int(TexelFormat::Etc2Rgba8)] = "ETC2 needs GL 4.3 or ARB_ES3_compatibility";
+    // TextureSubImage3D is direct state access: GL 4.5 (or ARB_direct_state_access), not ES.
+    if (es_)
+      caps_.noUpload[int(Upload::AllFaces)] =
+          "OpenGL ES 3.2 has no TextureSubImage3D (direct state access is desktop GL 4.5's)";
+    else if (version < 45 && !hasExtension("GL_ARB_direct_state_access"))
+      caps_.noUpload[int(Upload::AllFaces)] =
+          "TextureSubImage3D needs GL 4.5 or ARB_direct_state_access";
   }
 
   bool hasExtension(const char* name) {
@@ -419,6 +426,46 @@ class GlDriver final : public Driver, private GlFunctions {
     return c;
   }
 
+  // The plain cube's first `levels` levels from `bytes` (laid out as the host image's levels,
+  // face after face) by the upload path (probe.hpp's Upload), the cube bound. Immutable storage
+  // but for per-face, the seed's TexImage2D.
+  void uploadCube(Upload path, GLuint cube, GLenum internal, GLenum layout, GLenum type,
+                  std::span<const uint8_t> bytes, const CubeImage& img, int levels) {
+    const size_t texelBytes = bytes.size() / (img.levelOffset(img.levels) / 4);
+    auto offset = [&](int l, int f) {
+      const size_t n = size_t(img.levelSize(l));
+      return img.levelOffset(l) / 4 * texelBytes + size_t(f) * n * n * texelBytes;
+    };
+    if (path != Upload::PerFace)
+      glTexStorage2D(GL_TEXTURE_CUBE_MAP, levels, internal, img.size, img.size);
+    GLuint unpack = 0;
+    const uint8_t* base = bytes.data();
+    if (path == Upload::PixelBuffer) {  // the data pointers become offsets into the buffer
+      glGenBuffers(1, &unpack);
+      glBindBuffer(GL_PIXEL_UNPACK_BUFFER, unpack);
+      glBufferData(GL_PIXEL_UNPACK_BUFFER, GLsizeiptr(bytes.size()), bytes.data(), GL_STATIC_DRAW);
+      base = nullptr;
+    }
+    for (int l = 0; l < levels; ++l) {
+      const int n = img.levelSize(l);
+      if (path == Upload::AllFaces) {
+        glTextureSubImage3D(cube, l, 0, 0, 0, n, n, kFaceCount, layout, type, base + offset(l, 0));
+        continue;
+      }
+      for (int f = 0; f < kFaceCount; ++f) {
+        const GLenum face = GL_TEXTURE_CUBE_MAP_POSITIVE_X + f;
+        if (path == Upload::PerFace)
+          glTexImage2D(face, l, GLint(internal), n, n, 0, layout, type, base + offset(l, f));
+        else
+          glTexSubImage2D(face, l, 0, 0, n, n, layout, type, base + offset(l, f));
+      }
+    }
+    if (unpack) {
+      glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+      glDeleteBuffers(1, &unpack);
+    }
+  }
+
   // GL 4.6 §8.23.1: compared with the reference.
   void compareSampling(GLenum target, CompareOp op) {
     static constexpr GLenum kFuncs[kCompareOpCount] = {
@@ -496,9 +543,9 @@ class GlDriver final : public Driver, private GlFunctions {
 
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
-    const auto key =
-        std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), map ? int(*map) : -1,
-                        setup.format, setup.mip, setup.wrap, setup.compare, setup.cubeLayers);
+    const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize),
+                                     map ? int(*map) : -1, setup.format, setup.mip, setup.wrap,
+                                     setup.compare, setup.cubeLayers, setup.upload);
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
@@ -517,17 +564,8 @@ class GlDriver final : public Driver, private GlFunctions {
     glGenTextures(1, &c.cube);
     glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    // Immutable, so that it can be viewed; the mip probe's chain level after level.
-    const int levels = mipmapped(setup.kind) ? setup.mip.levels : 1;
-    glTexStorage2D(GL_TEXTURE_CUBE_MAP, levels, internal, img.size, img.size);
-    const size_t texelBytes = bytes.size() / (img.levelOffset(img.levels) / 4);
-    for (int l = 0; l < levels; ++l) {
-      const int n = img.levelSize(l);
-      const uint8_t* level = bytes.data() + img.levelOffset(l) / 4 * texelBytes;
-      for (int f = 0; f < kFaceCount; ++f)
-        glTexSubImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, l, 0, 0, n, n, layout, type,
-                        level + size_t(f) * n * n * texelBytes);
-    }
+    uploadCube(setup.upload, c.cube, internal, layout, type, bytes, img,
+               mipmapped(setup.kind) ? setup.mip.levels : 1);
     const GLint filter = filtersLinear(setup) ? GL_LINEAR : GL_NEAREST;
     sampling(GL_TEXTURE_CUBE_MAP, filter, setup.wrap);
     if (mipmapped(setup.kind)) mipSampling(setup.mip);
@@ -544,10 +582,10 @@ class GlDriver final : public Driver, private GlFunctions {
                      m.layout.layers);
       glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, m.layout.width, m.layout.height,
                       m.layout.layers, GL_RGBA, GL_FLOAT, m.rgba32f.data());
-    } else if (!es_) {
+    } else if (!es_ && setup.upload != Upload::PerFace) {  // a view needs immutable storage
       glTextureView(c.layers, GL_TEXTURE_2D_ARRAY, c.cube, internal, 0, 1, 0, 6);
       glBindTexture(GL_TEXTURE_2D_ARRAY, c.layers);
-    } else {  // ES 3.2 has no texture views: the same six layers, uploaded once more
+    } else {  // ES 3.2 has no texture views (nor has a mutable cube): the six layers once more
       glBindTexture(GL_TEXTURE_2D_ARRAY, c.layers);
       glTexStorage3D(GL_TEXTURE_2D_ARRAY, 1, internal, img.size, img.size, 6);
       glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, 0, img.size, img.size, 6, layout, type,
@@ -568,8 +606,9 @@ class GlDriver final : public Driver, private GlFunctions {
   std::map<std::tuple<ProbeKind, Stage, Method, SamplerType>, GLuint> programs_;
   std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
   // kind, size, parameterization (-1: none), texel format, chain, wrap mode, compare function,
-  // cube layers (0: no array)
-  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp, int>, Cube>
+  // cube layers (0: no array), upload path
+  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp, int, Upload>,
+           Cube>
       cubes_;
   std::vector<glm::vec4> staging_;
 };

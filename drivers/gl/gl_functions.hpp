@@ -12,6 +12,7 @@ namespace envmap {
 #define ENVMAP_GL_FUNCTIONS(X)                                   \
   X(PFNGLACTIVETEXTUREPROC, glActiveTexture)                     \
   X(PFNGLATTACHSHADERPROC, glAttachShader)                       \
+  X(PFNGLBINDBUFFERPROC, glBindBuffer)                           \
   X(PFNGLBINDBUFFERBASEPROC, glBindBufferBase)                   \
   X(PFNGLBINDFRAMEBUFFERPROC, glBindFramebuffer)                 \
   X(PFNGLBINDTEXTUREPROC, glBindTexture)                         \
@@ -57,12 +58,14 @@ namespace envmap {
   X(PFNGLREADBUFFERPROC, glReadBuffer)                           \
   X(PFNGLREADPIXELSPROC, glReadPixels)                           \
   X(PFNGLSHADERSOURCEPROC, glShaderSource)                       \
+  X(PFNGLTEXIMAGE2DPROC, glTexImage2D)                           \
   X(PFNGLTEXPARAMETERFPROC, glTexParameterf)                     \
   X(PFNGLTEXPARAMETERIPROC, glTexParameteri)                     \
   X(PFNGLTEXSTORAGE2DPROC, glTexStorage2D)                       \
   X(PFNGLTEXSTORAGE3DPROC, glTexStorage3D)                       \
   X(PFNGLTEXSUBIMAGE2DPROC, glTexSubImage2D)                     \
   X(PFNGLTEXSUBIMAGE3DPROC, glTexSubImage3D)                     \
+  X(PFNGLTEXTURESUBIMAGE3DPROC, glTextureSubImage3D)             \
   X(PFNGLTEXTUREVIEWPROC, glTextureView)                         \
   X(PFNGLUNMAPBUFFERPROC, glUnmapBuffer)                         \
   X(PFNGLUSEPROGRAMPROC, glUseProgram)                           \

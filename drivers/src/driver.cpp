@@ -95,14 +95,14 @@ const std::vector<DriverVariant>& driverVariants() {
   // softpipe's driver choice and the version override it needs (GALLIUM_DRIVER,
   // MESA_GL_VERSION_OVERRIDE in Mesa's environment variables list), and gallivm's performance
   // switches (GALLIVM_PERF there).
-  static const std::vector<std::string> kMip = {"lod/*",  "grad/*",      "mip/*",
-                                                "bias/*", "query-lod/*", "methods/mip/*"};
+  static const std::vector<std::string> kMip = {
+      "lod/*", "grad/*", "mip/*", "bias/*", "query-lod/*", "methods/mip/*", "upload/*-mip-*"};
   // softpipe's: the cube sampler without the mip chain (its level of detail, methods and scenes
   // not yet triaged; so the arrays' mip chains neither).
   static const std::vector<std::string> kSampler = {
-      "lookup/*",       "linear/*",       "linear-corners/*", "gather/*",
-      "compare/*",      "wrap/*",         "array/layer-*",    "array/linear-*",
-      "array/lookup-*", "array/gather-*", "array/wrap-*",     "format/*"};
+      "lookup/*",     "linear/*",      "linear-corners/*",  "gather/*",         "compare/*",
+      "wrap/*",       "array/layer-*", "array/linear-*",    "array/lookup-*",   "array/gather-*",
+      "array/wrap-*", "format/*",      "upload/*-lookup-*", "upload/*-rgba8-*", "upload/*-faces"};
   static const std::vector<DriverVariant> table = {
       {"gl-egl/zink",
        "gl-egl/zink",

@@ -41,6 +41,7 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (auto why = unsupportedMethod(setup)) return why;
   if (const auto& why = caps_.noFormat[int(setup.format)]) return why;
   if (setup.method == Method::Float16 && caps_.noFloat16) return caps_.noFloat16;
+  if (const auto& why = caps_.noUpload[int(setup.upload)]) return why;
   if (setup.cubeLayers > 0 && caps_.noCubeArray) return caps_.noCubeArray;
   if (setup.cubeLayers > 0 && int64_t(kFaceCount) * setup.cubeLayers > caps_.maxArrayLayers)
     return fmt::format("{} cubes are {} layer-faces, beyond {} {}", setup.cubeLayers,
@@ -192,6 +193,13 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
     if (setup.wrap == Wrap::ClampToBorder)
       return std::string("CLAMP_TO_BORDER is judged on plain cubes: its border names no layer");
   }
+  if (setup.upload != Upload::Storage &&
+      (setup.cubeLayers != 0 || isCompressedFormat(setup.format) ||
+       parameterizationOf(setup.method)))
+    return fmt::format(
+        "the {} upload is a plain cube's: not a cube map array's, a compressed cube's or a 2D "
+        "map's",
+        uploadName(setup.upload));
   if (compares(setup.kind) && setup.faceSize > kCompareMaxSize)
     return fmt::format("the compare cube's depths differ texel to texel for faces up to {}, not {}",
                        kCompareMaxSize, setup.faceSize);

@@ -28,6 +28,9 @@ static_assert(!kMethodNames.back().empty(), "a name for every Method");
 constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
     "clamp-to-edge", "repeat", "mirrored-repeat", "clamp-to-border"};
 
+constexpr std::array<std::string_view, kUploadCount> kUploadNames = {"storage", "per-face",
+                                                                     "pixel-buffer", "all-faces"};
+
 constexpr std::array<std::string_view, kTexelFormatCount> kFormatNames = {
     "rgba32f", "rgba16f",  "rgb10a2", "rgba8",    "d32f",   "d16",        "rgba8-snorm",
     "rgb565",  "rgba4",    "rgb5a1",  "srgb8-a8", "rgb9e5", "r11g11b10f", "rgba8ui",
@@ -66,6 +69,16 @@ std::string_view wrapName(Wrap w) {
 }
 std::optional<Wrap> wrapFromName(std::string_view name) {
   return fromName<Wrap>(kWrapNames, name);
+}
+
+std::string_view uploadName(Upload u) {
+  return kUploadNames[int(u)];
+}
+std::optional<Upload> uploadFromName(std::string_view name) {
+  return fromName<Upload>(kUploadNames, name);
+}
+std::vector<std::string> uploadNames() {
+  return {kUploadNames.begin(), kUploadNames.end()};
 }
 
 std::string_view compareOpName(CompareOp op) {

@@ -277,6 +277,11 @@ class VulkanDriver final : public Driver {
     caps_.maxArrayLayers = int(std::min<uint32_t>(limits_.maxImageArrayLayers, INT32_MAX));
     caps_.maxArrayLayersName = "maxImageArrayLayers";
     if (!cubeArray_) caps_.noCubeArray = "the device has no imageCubeArray (cube map arrays)";
+    caps_.noUpload[int(Upload::PixelBuffer)] =
+        "Vulkan has no pixel buffer objects: every image is filled by a copy from a buffer (the "
+        "storage and per-face paths)";
+    caps_.noUpload[int(Upload::AllFaces)] =
+        "Vulkan's storage path is the all-faces upload: one copy region with the six faces";
     if (!float16_)
       caps_.noFloat16 = "the device has no shaderFloat16 (Vulkan 1.2 16-bit float arithmetic)";
     if (!linearFloat_)
@@ -665,7 +670,7 @@ class VulkanDriver final : public Driver {
 
   const Image& cubeFor(const ProbeSetup& setup) {
     const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), setup.format,
-                                     setup.mip, setup.cubeLayers);
+                                     setup.mip, setup.cubeLayers, setup.upload);
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
@@ -701,24 +706,28 @@ class VulkanDriver final : public Driver {
     Image cube =
         createImage(format, size, size, 6,
                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false, mip);
-    uploadLevels(cube, bytes, img, mip.levels, 1);
+    uploadLevels(cube, bytes, img, mip.levels, 1, setup.upload == Upload::PerFace);
     return cubes_[key] = cube;
   }
 
   // The first `levels` levels of a cube or cube map array of `cubes` cubes from `bytes`, laid
   // out level after level as the host image's (CubeImage::levelOffset), each level's layer-faces
-  // in order: one copy a level, left ready for sampling. Every level made: all the bytes (a
-  // compressed cube's blocks are its one level).
+  // in order: one copy a level (perFace: one a layer-face and level), left ready for sampling.
+  // Every level made: all the bytes (a compressed cube's blocks are its one level).
   void uploadLevels(const Image& image, std::span<const uint8_t> bytes, const CubeImage& img,
-                    int levels, uint32_t cubes) {
+                    int levels, uint32_t cubes, bool perFace = false) {
     const size_t texelBytes = bytes.size() / (img.levelOffset(img.levels) / 4 * cubes);
+    const uint32_t layerFaces = uint32_t(kFaceCount) * cubes;
     std::vector<VkBufferImageCopy> copies;
     for (int l = 0; l < levels; ++l) {
-      VkBufferImageCopy copy{};  // layer 0 (+X) first
-      copy.bufferOffset = img.levelOffset(l) / 4 * cubes * texelBytes;
-      copy.imageSubresource = {image.aspect, uint32_t(l), 0, uint32_t(kFaceCount) * cubes};
-      copy.imageExtent = {uint32_t(img.levelSize(l)), uint32_t(img.levelSize(l)), 1};
-      copies.push_back(copy);
+      const uint32_t n = uint32_t(img.levelSize(l));
+      for (uint32_t first = 0; first < layerFaces; first += perFace ? 1 : layerFaces) {
+        VkBufferImageCopy copy{};  // layer 0 (+X) first
+        copy.bufferOffset = (img.levelOffset(l) / 4 * cubes + size_t(first) * n * n) * texelBytes;
+        copy.imageSubresource = {image.aspect, uint32_t(l), first, perFace ? 1 : layerFaces};
+        copy.imageExtent = {n, n, 1};
+        copies.push_back(copy);
+      }
     }
     const size_t size =
         levels == img.levels ? bytes.size() : img.levelOffset(levels) / 4 * cubes * texelBytes;
@@ -1034,7 +1043,7 @@ class VulkanDriver final : public Driver {
   uint32_t rows_ = 0;             // render target rows the buffers now hold
   VkDeviceSize targetBytes_ = 0;  // one attachment of rows_ rows
   // kind, size, format, chain, cube layers (0: no array)
-  std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain, int>, Image> cubes_;
+  std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain, int, Upload>, Image> cubes_;
   std::map<std::pair<Parameterization, int>, Image> maps_;
 };
 

@@ -71,6 +71,8 @@ std::vector<CaseSpec> gatherCases();
 std::vector<CaseSpec> compareCases();
 // Wrap modes on the seamless cube (wrap_cases.cpp): wrap/.
 std::vector<CaseSpec> wrapCases();
+// The upload paths (probe.hpp's Upload), upload_cases.cpp.
+std::vector<CaseSpec> uploadCases();
 // Cube map arrays (array_cases.cpp): array/.
 std::vector<CaseSpec> arrayCases();
 // Texel formats (format_cases.cpp): format/.

@@ -289,7 +289,7 @@ std::vector<CaseSpec> mipCases() {
   MipChain biasClamps = clamps;
   biasClamps.bias = 2.0f;
   const Method L = Method::Lod, G = Method::Grad, B = Method::Bias, Q = Method::QueryLod;
-  return {
+  std::vector<CaseSpec> cases = {
       mipCase("lod/nearest-random", L, "random directions, textureLod -2 .. 9, NEAREST levels",
               nearest, [] { return randomLods(70000, -2.0, 9.0); }),
       mipCase("lod/linear-random", L, "random directions, textureLod -2 .. 9, LINEAR levels",
@@ -416,6 +416,18 @@ std::vector<CaseSpec> mipCases() {
                    "levels",
                    linear, 2.25f, [] { return randomGrads(630000); }),
   };
+  // The upload paths (upload_cases.cpp) with a whole chain: every level from its own offset.
+  uint64_t seed = 660000;
+  for (Upload path : {Upload::PerFace, Upload::PixelBuffer, Upload::AllFaces}) {
+    cases.push_back(
+        mipCase(fmt::format("upload/{}-mip-trilinear", uploadName(path)), L,
+                fmt::format("a chain of {} levels uploaded by the {} path, textureLod -2 .. 9, "
+                            "LINEAR_MIPMAP_LINEAR",
+                            kLevels, uploadName(path)),
+                bilinear(linear), [s = seed += 1000] { return randomLods(s, -2.0, 9.0); }));
+    cases.back().setup.upload = path;
+  }
+  return cases;
 }
 
 }  // namespace envmap

@@ -95,6 +95,8 @@ struct Capabilities {
   std::optional<std::string> noCubeArray;  // cube map arrays (Vulkan's imageCubeArray)
   int maxArrayLayers = 0;                  // a cube map array's layer-faces at most (6 per cube)
   std::string maxArrayLayersName;          // "GL_MAX_ARRAY_TEXTURE_LAYERS", "maxImageArrayLayers"
+  // Per upload path (probe.hpp's Upload): why the API cannot upload a cube that way.
+  std::array<std::optional<std::string>, kUploadCount> noUpload;
   float maxLodBias = 2.0f;  // GL_MAX_TEXTURE_LOD_BIAS, maxSamplerLodBias (both at least 2)
   std::string maxLodBiasName;
 };

@@ -294,6 +294,22 @@ int fullChain(int faceSize);
 std::string_view wrapName(Wrap w);  // "clamp-to-edge", "repeat", "mirrored-repeat", ...
 std::optional<Wrap> wrapFromName(std::string_view name);
 
+// How a plain cube's texels get in (#28: "an upload path alone can break a driver"); every case
+// but the upload/ cases takes the first:
+//   storage       GL: immutable storage (TexStorage2D), then TexSubImage2D a face and level;
+//                 Vulkan: one buffer-to-image copy region a level, its six faces in it
+//   per-face      GL: TexImage2D a face and level, the seed's mutable texture;
+//                 Vulkan: one copy region a face and level
+//   pixel-buffer  GL: immutable storage, then TexSubImage2D a face and level from a pixel
+//                 unpack buffer (GL 4.6 §8.4.4.1: the data pointer an offset into the buffer)
+//   all-faces     GL: TextureSubImage3D over the six faces of a level at once (GL 4.6 §8.6:
+//                 a cube map's faces are its layers in Table 8.19's order; direct state access)
+enum class Upload : uint8_t { Storage, PerFace, PixelBuffer, AllFaces };
+constexpr int kUploadCount = 4;
+std::string_view uploadName(Upload u);  // "storage", "per-face", "pixel-buffer", "all-faces"
+std::optional<Upload> uploadFromName(std::string_view name);
+std::vector<std::string> uploadNames();
+
 // The compare probes' compare function (GL TEXTURE_COMPARE_FUNC, Vulkan compareOp).
 std::string_view compareOpName(CompareOp op);  // "never", "less", ..., "always"
 std::optional<CompareOp> compareOpFromName(std::string_view name);
@@ -319,6 +335,7 @@ struct ProbeSetup {
   // layer, not a tie); the mip probe's array has the setup's chain.
   int cubeLayers = 0;
   float arrayLayer = 0.0f;
+  Upload upload = Upload::Storage;  // a plain cube's (not arrays, compressed or 2D maps)
   bool operator==(const ProbeSetup&) const = default;
 };
 // The probe shader's sampler type beyond its kind's: the float cube (or shadow cube), a cube map
