@@ -9,6 +9,7 @@
 
 #include "exits.hpp"
 #include "map_check.hpp"
+#include "map_content.hpp"
 #include "map_file.hpp"
 #include "options.hpp"
 
@@ -16,7 +17,7 @@ namespace envmap::cli {
 namespace {
 
 struct Options {
-  std::string layout = "cross-h", path;
+  std::string layout = "cross-h", path, content = "orientation";
   int size = 64, faceSize = 0;
   size_t lookups = 20000;
 };
@@ -39,8 +40,10 @@ CLI::Validator layoutCheck() {
 void make(const Options& o) {
   try {
     const PictureLayout layout = *layoutFromName(o.layout);
-    writeMap(o.path, layout, o.size, orientationColour);
-    fmt::print("wrote {}: the orientation map, {}, faces of {}\n", o.path, o.layout, o.size);
+    const std::vector<std::string> notes =
+        writeMap(o.path, layout, o.size, mapContent(*contentFromName(o.content)));
+    fmt::print("wrote {}: the {} map, {}, faces of {}\n", o.path, o.content, o.layout, o.size);
+    for (const std::string& n : notes) fmt::print("converted: {}\n", n);
   } catch (const MapFileError& e) {
     throw InputError(e.what());
   }
@@ -69,7 +72,12 @@ void addMapCommands(CLI::App* map) {
   auto o = std::make_shared<Options>();
 
   CLI::App* mk = map->add_subcommand(
-      "make", "write the orientation map (each direction d painted (d/|d| + 1)/2) in a layout");
+      "make", "write a map the suite paints (the orientation map, a sky, a studio) in a layout");
+  mk->add_option("--content", o->content,
+                 "what it shows: orientation (each direction d as (d/|d| + 1)/2, what check "
+                 "reads), sky (an analytic clear sky and sun), studio (sharp bright windows)")
+      ->check(CLI::IsMember(contentNames()))
+      ->capture_default_str();
   mk->add_option("--layout", o->layout, "the layout: " + layoutNames())
       ->check(layoutCheck())
       ->capture_default_str();

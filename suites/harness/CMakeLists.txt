@@ -9,5 +9,5 @@ set_source_files_properties(generators.cpp PROPERTIES COMPILE_OPTIONS -fno-trapp
 
 # Map files (OpenImageIO), a library of their own: only the programs that read or write maps
 # load OpenImageIO and what its plugins pull in (envmap-conform-maps, the tests).
-add_library(envmap_maps STATIC map_file.cpp map_check.cpp)
+add_library(envmap_maps STATIC map_file.cpp map_check.cpp map_content.cpp)
 target_link_libraries(envmap_maps PUBLIC envmap_harness PRIVATE fmt::fmt PkgConfig::OIIO)

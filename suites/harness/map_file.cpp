@@ -296,7 +296,8 @@ LoadedMap loadMap(const std::string& path, std::optional<PictureLayout> layout, 
   return m;
 }
 
-void writeMap(const std::string& path, PictureLayout layout, int n, const MapPaint& colour) {
+std::vector<std::string> writeMap(const std::string& path, PictureLayout layout, int n,
+                                  const MapPaint& colour) {
   const std::optional<MapFormat> format = mapFormatOf(path);
   if (!format) fail(path, "not a map file: the suite writes .exr, .hdr, .png, .jpg and .jpeg");
   if (n < 1 || n > kMaxMapFace)
@@ -311,6 +312,8 @@ void writeMap(const std::string& path, PictureLayout layout, int n, const MapPai
   const PictureSize size = layoutPictureSize(layout, n);
   const int pictures = layout == PictureLayout::Faces ? kFaceCount : 1;
   std::vector<std::pair<std::string, std::string>> written;  // (part file, path)
+  const bool codes = *format == MapFormat::Png || *format == MapFormat::Jpeg;
+  size_t above = 0, below = 0;  // channels the format cannot hold
   try {
     for (int k = 0; k < pictures; ++k) {
       const std::string to = layout == PictureLayout::Faces ? facePicturePath(path, Face(k)) : path;
@@ -324,6 +327,7 @@ void writeMap(const std::string& path, PictureLayout layout, int n, const MapPai
             const glm::vec3 c = colour(*d);
             float* v = &rgb[(size_t(y) * size.width + x) * 3];
             v[0] = c.r, v[1] = c.g, v[2] = c.b;
+            for (int k = 0; k < 3; ++k) above += codes && v[k] > 1.0f, below += v[k] < 0.0f;
           }
       static constexpr std::array<std::string_view, kMapFormatCount> kWriters = {"openexr", "hdr",
                                                                                  "png", "jpeg"};
@@ -357,6 +361,14 @@ void writeMap(const std::string& path, PictureLayout layout, int n, const MapPai
     fs::rename(part, to, ec);
     if (ec) fail(to, "cannot be put in place (" + ec.message() + ")");
   }
+  std::vector<std::string> notes;
+  if (above > 0)
+    notes.push_back(fmt::format("{} channel values above 1 clipped to 1 ({} holds codes of 0 .. 1)",
+                                above, mapFormatName(*format)));
+  if (below > 0)
+    notes.push_back(fmt::format("{} channel values below 0 clipped to 0 ({} holds none)", below,
+                                mapFormatName(*format)));
+  return notes;
 }
 
 }  // namespace envmap

@@ -69,7 +69,10 @@ LoadedMap loadMap(const std::string& path, std::optional<PictureLayout> layout =
 // half float (exr-cube and latlong marked with OpenEXR's envmap attribute), HDR as RGBE, PNG
 // and JPEG (quality 95, no chroma subsampling) as 8-bit codes, RGB. Each file is written
 // beside its path and renamed into place when whole. MapFileError when it cannot be written.
+// Returns what the format could not hold, one line each: channels clipped to 0 .. 1 (PNG,
+// JPEG) or below 0 (HDR's RGBE holds none).
 using MapPaint = std::function<glm::vec3(const glm::dvec3&)>;
-void writeMap(const std::string& path, PictureLayout layout, int n, const MapPaint& colour);
+std::vector<std::string> writeMap(const std::string& path, PictureLayout layout, int n,
+                                  const MapPaint& colour);
 
 }  // namespace envmap

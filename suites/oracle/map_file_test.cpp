@@ -11,9 +11,11 @@
 #include <gtest/gtest.h>
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
+#include <glm/gtc/packing.hpp>
 
 #include "cli_run.hpp"
 #include "map_check.hpp"
+#include "map_content.hpp"
 #include "map_file.hpp"
 
 namespace envmap {
@@ -177,6 +179,37 @@ TEST(MapFaults, JpegStaysWithinItsStatedChannelError) {
     }
   EXPECT_LE(worst, PicturePrecision::of(MapFormat::Jpeg).channel);
   EXPECT_GT(worst, PicturePrecision::of(MapFormat::Png).channel);  // JPEG is lossy, as stated
+  fs::remove_all(dir);
+}
+
+// The generated sky and studio keep their high dynamic range in EXR and HDR, and say what an
+// 8-bit format clipped.
+TEST(MapContent, SkyAndStudioKeepTheirRangeOrSayWhatWasClipped) {
+  const fs::path dir = test::freshDir("map_content");
+  fs::create_directories(dir);
+  const glm::dvec3 sun(std::cos(35.0 * M_PI / 180) * std::sin(-30.0 * M_PI / 180),
+                       std::sin(35.0 * M_PI / 180),
+                       std::cos(35.0 * M_PI / 180) * std::cos(-30.0 * M_PI / 180));
+  const std::string exr = (dir / "sky.exr").string();
+  EXPECT_TRUE(writeMap(exr, PictureLayout::CrossH, 256, mapContent(MapContent::Sky)).empty());
+  const LoadedMap sky = loadMap(exr);
+  EXPECT_EQ(sky.cube.at(nearestTexel(glm::vec3(sun), 256)),
+            glm::vec4(2000.0f, 2000.0f, 2000.0f, 1.0f));
+  // The ground, 0.12 rounded to half float.
+  EXPECT_EQ(sky.cube.at(nearestTexel(glm::vec3(0, -1, 0), 256)).r,
+            glm::unpackHalf1x16(glm::packHalf1x16(0.12f)));
+  const std::vector<std::string> png = writeMap(
+      (dir / "studio.png").string(), PictureLayout::CrossH, 32, mapContent(MapContent::Studio));
+  ASSERT_EQ(png.size(), 1u);
+  EXPECT_NE(png[0].find("channel values above 1 clipped to 1 (png holds codes of 0 .. 1)"),
+            std::string::npos)
+      << png[0];
+  const std::string hdr = (dir / "studio.hdr").string();
+  EXPECT_TRUE(writeMap(hdr, PictureLayout::LatLong, 64, mapContent(MapContent::Studio)).empty());
+  const LoadedMap studio = loadMap(hdr);  // the ceiling panel, 60, straight up
+  EXPECT_NEAR(studio.cube.at(nearestTexel(glm::vec3(0, 1, 0), studio.cube.size)).g, 60.0f, 0.5f);
+  for (int c = 0; c < kMapContentCount; ++c)
+    EXPECT_EQ(contentFromName(contentName(MapContent(c))), MapContent(c));
   fs::remove_all(dir);
 }
 
