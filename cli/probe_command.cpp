@@ -30,6 +30,7 @@ struct Options {
   bool levelLinear = false;
   std::string wrap = "clamp-to-edge";
   std::string upload = "storage";
+  std::string render = "per-face";
   int layers = 0;
   float arrayLayer = 0.0f;
 };
@@ -65,6 +66,7 @@ void runProbe(const Options& opt) {
                     opt.maxLod, opt.mipLinear, opt.lodBias, opt.levelLinear}};
   setup.wrap = *wrapFromName(opt.wrap);
   setup.upload = *uploadFromName(opt.upload);
+  setup.render = *renderPathFromName(opt.render);
   setup.compare = *compareOpFromName(opt.compare);
   setup.cubeLayers = opt.layers;
   setup.arrayLayer = opt.arrayLayer;
@@ -148,6 +150,11 @@ void addProbeCommand(CLI::App& app) {
                   "one copy a level), per-face (TexImage2D; Vulkan a copy a face), pixel-buffer "
                   "(GL), all-faces (GL 4.5 TextureSubImage3D)")
       ->check(CLI::IsMember(uploadNames()))
+      ->capture_default_str();
+  sub->add_option("--render", opt->render,
+                  "render: how the cube is drawn through the six cameras: per-face (a framebuffer "
+                  "a face), layered (GL gl_Layer), copy (a 2D image copied into each face)")
+      ->check(CLI::IsMember(renderPathNames()))
       ->capture_default_str();
   sub->add_option("--wrap", opt->wrap, "the cube sampler's wrap mode (seamless cubes ignore it)")
       ->check(CLI::IsMember(wrapNames()))

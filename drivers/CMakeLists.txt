@@ -3,7 +3,7 @@
 
 # drivers/shaders/*.glsl, embedded as C strings; editing one re-runs the configure step.
 set(ENVMAP_SHADERS probe.glsl fullscreen.vert.glsl probe.frag.glsl probe.comp.glsl
-  scene.vert.glsl scene.frag.glsl)
+  scene.vert.glsl scene.frag.glsl render.vert.glsl render.geom.glsl render.frag.glsl)
 set(embedded "namespace envmap {\n")
 foreach(shader ${ENVMAP_SHADERS})
   file(READ shaders/${shader} text)

@@ -82,6 +82,7 @@ class GlDriver final : public Driver, private GlFunctions {
     context_->makeCurrent();
     for (auto& [key, program] : programs_) glDeleteProgram(program);
     for (auto& [key, program] : scenePrograms_) glDeleteProgram(program);
+    for (auto& [key, program] : renderPrograms_) glDeleteProgram(program);
     releaseCaseState();
     glDeleteTextures(2, targets_);
     glDeleteFramebuffers(1, &fbo_);
@@ -204,8 +205,8 @@ class GlDriver final : public Driver, private GlFunctions {
       glEnable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
     else if (!es_)
       glDisable(GL_TEXTURE_CUBE_MAP_SEAMLESS);
+    const Cube& c = cube(setup);  // first: the render probe's draws use programs of their own
     glUseProgram(program(setup));
-    const Cube& c = cube(setup);
     glActiveTexture(GL_TEXTURE2);
     glBindTexture(c.target, c.cube);
     glActiveTexture(GL_TEXTURE4);
@@ -466,6 +467,80 @@ class GlDriver final : public Driver, private GlFunctions {
     }
   }
 
+  // The render probe's cube (probe.hpp's RenderPath), RGBA32F, drawn through the cameras: a
+  // framebuffer with each face attached in turn (GL 4.6 §9.2.8, FramebufferTexture2D with the
+  // face's target), the cube attached whole and each layer written by the geometry shader
+  // (§9.8, gl_Layer), or a 2D texture drawn and copied into each face (§8.6,
+  // CopyTexSubImage2D). The cameras in a uniform block, the face in uniform location 0.
+  Cube renderedCube(const ProbeSetup& setup) {
+    const int n = setup.faceSize;
+    const std::array<glm::mat4, kFaceCount> cameras =
+        setup.cameras ? *setup.cameras : cubeCameras();
+    Cube c;
+    glGenTextures(1, &c.cube);
+    glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
+    glTexStorage2D(GL_TEXTURE_CUBE_MAP, 1, GL_RGBA32F, n, n);
+    sampling(GL_TEXTURE_CUBE_MAP, GL_NEAREST, setup.wrap);
+    const bool layered = setup.render == RenderPath::Layered;
+    GLuint& program = renderPrograms_[layered];
+    if (!program) {
+      auto stage = [&](GLenum type, RenderStage s) {
+        return compile(type, renderShaderSource(s, layered, false, es_));
+      };
+      program = layered ? link({stage(GL_VERTEX_SHADER, RenderStage::Vertex),
+                                stage(GL_GEOMETRY_SHADER, RenderStage::Geometry),
+                                stage(GL_FRAGMENT_SHADER, RenderStage::Fragment)})
+                        : link({stage(GL_VERTEX_SHADER, RenderStage::Vertex),
+                                stage(GL_FRAGMENT_SHADER, RenderStage::Fragment)});
+    }
+    GLuint block = 0, fb = 0, flat = 0;  // the cameras' block; for copy, the 2D image
+    glGenBuffers(1, &block);
+    glBindBufferBase(GL_UNIFORM_BUFFER, 0, block);
+    glBufferData(GL_UNIFORM_BUFFER, sizeof cameras, cameras.data(), GL_STATIC_DRAW);
+    glGenFramebuffers(1, &fb);
+    glBindFramebuffer(GL_FRAMEBUFFER, fb);
+    glViewport(0, 0, n, n);
+    glBindVertexArray(vao_);
+    glUseProgram(program);
+    if (setup.render == RenderPath::Copy) {
+      glGenTextures(1, &flat);
+      glBindTexture(GL_TEXTURE_2D, flat);
+      glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, n, n);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, flat, 0);
+      glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
+    }
+    if (layered) {
+      glFramebufferTexture(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, c.cube, 0);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+    } else {
+      for (int f = 0; f < kFaceCount; ++f) {
+        const GLenum face = GL_TEXTURE_CUBE_MAP_POSITIVE_X + f;
+        if (setup.render == RenderPath::PerFace)
+          glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, face, c.cube, 0);
+        glUniform1i(0, f);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        if (setup.render == RenderPath::Copy) glCopyTexSubImage2D(face, 0, 0, 0, 0, 0, n, n);
+      }
+    }
+    const bool complete = glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glDeleteFramebuffers(1, &fb);
+    glDeleteBuffers(1, &block);
+    if (flat) glDeleteTextures(1, &flat);
+    if (!complete) throw DriverError("render: the cube's framebuffer is not complete");
+    check("render into the cube");
+    return c;
+  }
+
+  // The cameras as part of a cube's key: 0 for the suite's own, else their bits hashed.
+  static uint64_t camerasKey(const ProbeSetup& setup) {
+    if (!setup.cameras) return 0;
+    uint64_t h = 1469598103934665603ull;  // FNV-1a
+    const auto* bytes = reinterpret_cast<const uint8_t*>(setup.cameras->data());
+    for (size_t k = 0; k < sizeof(*setup.cameras); ++k) h = (h ^ bytes[k]) * 1099511628211ull;
+    return h | 1;
+  }
+
   // GL 4.6 §8.23.1: compared with the reference.
   void compareSampling(GLenum target, CompareOp op) {
     static constexpr GLenum kFuncs[kCompareOpCount] = {
@@ -543,10 +618,12 @@ class GlDriver final : public Driver, private GlFunctions {
 
   const Cube& cube(const ProbeSetup& setup) {
     const std::optional<Parameterization> map = parameterizationOf(setup.method);
-    const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize),
-                                     map ? int(*map) : -1, setup.format, setup.mip, setup.wrap,
-                                     setup.compare, setup.cubeLayers, setup.upload);
+    const auto key =
+        std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), map ? int(*map) : -1,
+                        setup.format, setup.mip, setup.wrap, setup.compare, setup.cubeLayers,
+                        setup.upload, setup.render, camerasKey(setup));
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
+    if (setup.kind == ProbeKind::Render) return cubes_[key] = renderedCube(setup);
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
     if (setup.cubeLayers > 0) return cubes_[key] = cubeArray(setup, img);
@@ -606,10 +683,12 @@ class GlDriver final : public Driver, private GlFunctions {
   std::map<std::tuple<ProbeKind, Stage, Method, SamplerType>, GLuint> programs_;
   std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
   // kind, size, parameterization (-1: none), texel format, chain, wrap mode, compare function,
-  // cube layers (0: no array), upload path
-  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp, int, Upload>,
+  // cube layers (0: no array), upload path, render path and cameras
+  std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp, int, Upload,
+                      RenderPath, uint64_t>,
            Cube>
       cubes_;
+  std::map<bool, GLuint> renderPrograms_;  // layered?
   std::vector<glm::vec4> staging_;
 };
 

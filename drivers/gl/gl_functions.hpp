@@ -23,6 +23,7 @@ namespace envmap {
   X(PFNGLCLEARBUFFERFVPROC, glClearBufferfv)                     \
   X(PFNGLCOMPILESHADERPROC, glCompileShader)                     \
   X(PFNGLCOMPRESSEDTEXSUBIMAGE2DPROC, glCompressedTexSubImage2D) \
+  X(PFNGLCOPYTEXSUBIMAGE2DPROC, glCopyTexSubImage2D)             \
   X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                     \
   X(PFNGLCREATESHADERPROC, glCreateShader)                       \
   X(PFNGLDELETEBUFFERSPROC, glDeleteBuffers)                     \
@@ -37,6 +38,7 @@ namespace envmap {
   X(PFNGLDRAWBUFFERSPROC, glDrawBuffers)                         \
   X(PFNGLENABLEPROC, glEnable)                                   \
   X(PFNGLFINISHPROC, glFinish)                                   \
+  X(PFNGLFRAMEBUFFERTEXTUREPROC, glFramebufferTexture)           \
   X(PFNGLFRAMEBUFFERTEXTURE2DPROC, glFramebufferTexture2D)       \
   X(PFNGLGENBUFFERSPROC, glGenBuffers)                           \
   X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)                 \
@@ -67,6 +69,7 @@ namespace envmap {
   X(PFNGLTEXSUBIMAGE3DPROC, glTexSubImage3D)                     \
   X(PFNGLTEXTURESUBIMAGE3DPROC, glTextureSubImage3D)             \
   X(PFNGLTEXTUREVIEWPROC, glTextureView)                         \
+  X(PFNGLUNIFORM1IPROC, glUniform1i)                             \
   X(PFNGLUNMAPBUFFERPROC, glUnmapBuffer)                         \
   X(PFNGLUSEPROGRAMPROC, glUseProgram)                           \
   X(PFNGLVIEWPORTPROC, glViewport)

@@ -16,6 +16,9 @@ extern const char* const probe_frag_glsl;
 extern const char* const probe_comp_glsl;
 extern const char* const scene_vert_glsl;
 extern const char* const scene_frag_glsl;
+extern const char* const render_vert_glsl;
+extern const char* const render_geom_glsl;
+extern const char* const render_frag_glsl;
 
 DriverTimings Driver::run(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
                           std::span<glm::vec4> outputs) {
@@ -42,6 +45,8 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (const auto& why = caps_.noFormat[int(setup.format)]) return why;
   if (setup.method == Method::Float16 && caps_.noFloat16) return caps_.noFloat16;
   if (const auto& why = caps_.noUpload[int(setup.upload)]) return why;
+  if (const auto& why = caps_.noRender[int(setup.render)]; why && setup.kind == ProbeKind::Render)
+    return why;
   if (setup.cubeLayers > 0 && caps_.noCubeArray) return caps_.noCubeArray;
   if (setup.cubeLayers > 0 && int64_t(kFaceCount) * setup.cubeLayers > caps_.maxArrayLayers)
     return fmt::format("{} cubes are {} layer-faces, beyond {} {}", setup.cubeLayers,
@@ -193,6 +198,10 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
     if (setup.wrap == Wrap::ClampToBorder)
       return std::string("CLAMP_TO_BORDER is judged on plain cubes: its border names no layer");
   }
+  if (setup.kind == ProbeKind::Render && setup.upload != Upload::Storage)
+    return std::string("the render probe draws its cube: it uploads none");
+  if (setup.kind != ProbeKind::Render && (setup.cameras || setup.render != RenderPath::PerFace))
+    return std::string("cameras and render paths are the render probe's");
   if (setup.upload != Upload::Storage &&
       (setup.cubeLayers != 0 || isCompressedFormat(setup.format) ||
        parameterizationOf(setup.method)))
@@ -240,7 +249,8 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "PROBE_LOOKUP",  // linear, linear-corners: the same sample; the sampler filters
       "PROBE_LOOKUP",         "PROBE_MIP",
       "PROBE_GATHER",         "PROBE_COMPARE",
-      "PROBE_COMPARE"};  // compare-linear: the same sample; the sampler filters
+      "PROBE_COMPARE",  // compare-linear: the same sample; the sampler filters
+      "PROBE_LOOKUP"};  // render: the same sample of a cube drawn, not uploaded
   static constexpr const char* kMethods[kMethodCount] = {
       "METHOD_BUILTIN",         "METHOD_EXPLICIT",   "METHOD_SEED",       "METHOD_EXPLICIT_PRECISE",
       "METHOD_SEED_PRECISE",    "METHOD_HECKBERT",   "METHOD_MEDIUMP",    "METHOD_LOD",
@@ -256,6 +266,13 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
                      fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind),
                      kSamplers[int(samplerType(setup))], probe_glsl,
                      fragment ? probe_frag_glsl : probe_comp_glsl);
+}
+
+std::string renderShaderSource(RenderStage stage, bool layered, bool multiview, bool es) {
+  if (stage == RenderStage::Geometry) return std::string(versionLines(es)) + render_geom_glsl;
+  if (stage == RenderStage::Fragment) return std::string(versionLines(es)) + render_frag_glsl;
+  return fmt::format("{}{}{}{}", versionLines(es), layered ? "#define LAYERED\n" : "",
+                     multiview ? "#define MULTIVIEW\n" : "", render_vert_glsl);
 }
 
 std::string sceneShaderSource(const SceneDraw& draw, bool vertex, bool es) {

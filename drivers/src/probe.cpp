@@ -10,12 +10,14 @@
 #include <mutex>
 #include <utility>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 namespace envmap {
 namespace {
 
 constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
-    "lookup", "faces",          "reflect", "refract", "envmap-reflect", "envmap-refract",
-    "linear", "linear-corners", "mip",     "gather",  "compare",        "compare-linear"};
+    "lookup",         "faces", "reflect", "refract", "envmap-reflect", "envmap-refract", "linear",
+    "linear-corners", "mip",   "gather",  "compare", "compare-linear", "render"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
 constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
     "builtin",         "explicit",   "seed",       "explicit-precise",
@@ -28,6 +30,8 @@ static_assert(!kMethodNames.back().empty(), "a name for every Method");
 constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
     "clamp-to-edge", "repeat", "mirrored-repeat", "clamp-to-border"};
 
+constexpr std::array<std::string_view, kRenderPathCount> kRenderPathNames = {"per-face", "layered",
+                                                                             "copy"};
 constexpr std::array<std::string_view, kUploadCount> kUploadNames = {"storage", "per-face",
                                                                      "pixel-buffer", "all-faces"};
 
@@ -79,6 +83,34 @@ std::optional<Upload> uploadFromName(std::string_view name) {
 }
 std::vector<std::string> uploadNames() {
   return {kUploadNames.begin(), kUploadNames.end()};
+}
+
+std::string_view renderPathName(RenderPath p) {
+  return kRenderPathNames[int(p)];
+}
+std::optional<RenderPath> renderPathFromName(std::string_view name) {
+  return fromName<RenderPath>(kRenderPathNames, name);
+}
+std::vector<std::string> renderPathNames() {
+  return {kRenderPathNames.begin(), kRenderPathNames.end()};
+}
+
+std::array<glm::mat4, kFaceCount> cubeCameras() {
+  // Each face's axis and up, in layer order +X -X +Y -Y +Z -Z.
+  static const std::array<std::pair<glm::vec3, glm::vec3>, kFaceCount> kViews = {{
+      {{1, 0, 0}, {0, -1, 0}},
+      {{-1, 0, 0}, {0, -1, 0}},
+      {{0, 1, 0}, {0, 0, 1}},
+      {{0, -1, 0}, {0, 0, -1}},
+      {{0, 0, 1}, {0, -1, 0}},
+      {{0, 0, -1}, {0, -1, 0}},
+  }};
+  const glm::mat4 projection = glm::perspective(glm::radians(90.0f), 1.0f, 0.5f, 2.0f);
+  std::array<glm::mat4, kFaceCount> cameras;
+  for (int f = 0; f < kFaceCount; ++f)
+    cameras[f] =
+        glm::inverse(projection * glm::lookAt(glm::vec3(0.0f), kViews[f].first, kViews[f].second));
+  return cameras;
 }
 
 std::string_view compareOpName(CompareOp op) {
@@ -193,7 +225,7 @@ std::vector<std::string> compareOpNames() {
 int inputVec4s(ProbeKind k) {
   if (k == ProbeKind::Mip) return 3;
   return k == ProbeKind::Lookup || k == ProbeKind::Faces || filtersLinear(k) ||
-                 k == ProbeKind::Gather || compares(k)
+                 k == ProbeKind::Gather || compares(k) || k == ProbeKind::Render
              ? 1
              : 2;
 }
@@ -738,7 +770,21 @@ glm::vec4 encodeTexel(ProbeKind k, const Texel& t, int /*size*/) {
   return {c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f, 1.0f};
 }
 
+std::optional<Texel> decodeRenderedTexel(const glm::vec4& v, int size) {
+  const glm::vec3 d(v);
+  if (v.w != 1.0f || !isDefinedDirection(d)) return std::nullopt;
+  const Face f = selectFace(d);
+  const FaceCoord st = faceCoord(d, f);
+  const double u = st.s * size - 0.5, w = st.t * size - 0.5;  // texel centres at whole numbers
+  const double i = std::round(u), j = std::round(w);
+  if (std::fabs(u - i) > kRenderTexelPrecision || std::fabs(w - j) > kRenderTexelPrecision ||
+      i < 0 || j < 0 || i >= size || j >= size)
+    return std::nullopt;
+  return Texel{f, int(i), int(j)};
+}
+
 std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size) {
+  if (k == ProbeKind::Render) return decodeRenderedTexel(v, size);
   if (k == ProbeKind::Mip) {
     const auto t = decodeMipTexel(v, size);
     return t ? std::optional<Texel>(t->texel) : std::nullopt;

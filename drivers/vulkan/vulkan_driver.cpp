@@ -277,6 +277,9 @@ class VulkanDriver final : public Driver {
     caps_.maxArrayLayers = int(std::min<uint32_t>(limits_.maxImageArrayLayers, INT32_MAX));
     caps_.maxArrayLayersName = "maxImageArrayLayers";
     if (!cubeArray_) caps_.noCubeArray = "the device has no imageCubeArray (cube map arrays)";
+    for (auto& why : caps_.noRender)
+      why = "the Vulkan backend draws no cube yet (render passes into a cube's layers, multiview "
+            "and image copies are to come)";
     caps_.noUpload[int(Upload::PixelBuffer)] =
         "Vulkan has no pixel buffer objects: every image is filled by a copy from a buffer (the "
         "storage and per-face paths)";

@@ -204,6 +204,7 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   for (CaseSpec& c : arrayCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : formatCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : uploadCases()) cases.push_back(std::move(c));
+  for (CaseSpec& c : renderCases()) cases.push_back(std::move(c));
   return cases;
 }
 

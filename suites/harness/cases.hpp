@@ -73,6 +73,8 @@ std::vector<CaseSpec> compareCases();
 std::vector<CaseSpec> wrapCases();
 // The upload paths (probe.hpp's Upload), upload_cases.cpp.
 std::vector<CaseSpec> uploadCases();
+// Cubes drawn through the six cameras (probe.hpp's RenderPath), render_cases.cpp.
+std::vector<CaseSpec> renderCases();
 // Cube map arrays (array_cases.cpp): array/.
 std::vector<CaseSpec> arrayCases();
 // Texel formats (format_cases.cpp): format/.

@@ -372,7 +372,7 @@ double viewerCubeTexel(const ProbeSetup& setup, const glm::vec4* in, const glm::
                        const JudgeOptions&) {
   const glm::vec3 dir = xyz(in[0]);
   if (!isDefinedDirection(dir)) return NAN;
-  const std::optional<Texel> t = decodeTexelId(out[0], setup.faceSize);
+  const std::optional<Texel> t = decodeTexel(setup.kind, out[0], setup.faceSize);
   if (!t) return 180.0;
   return degreesBetween(glm::dvec3(dir), texelCentreDirection(*t, setup.faceSize));
 }
@@ -494,6 +494,7 @@ constexpr ProbeJudge kByKind[kProbeKindCount] = {
     {judgeGather, describeGather, quickGather, notScored},                       // gather
     {judgeCompare, describeCompare, quickCompare, notScored},                    // compare
     {judgeCompare, describeCompare, quickCompare, notScored},                    // compare-linear
+    {judgeCubeTexel, describeCubeTexel, quickCubeTexel, viewerCubeTexel},        // render
 };
 static_assert(kByKind[kProbeKindCount - 1].judge != nullptr, "a row for every ProbeKind");
 // A lookup of another parameterization than the cube (parameterization.hpp).

@@ -97,6 +97,8 @@ struct Capabilities {
   std::string maxArrayLayersName;          // "GL_MAX_ARRAY_TEXTURE_LAYERS", "maxImageArrayLayers"
   // Per upload path (probe.hpp's Upload): why the API cannot upload a cube that way.
   std::array<std::optional<std::string>, kUploadCount> noUpload;
+  // Per render path (probe.hpp's RenderPath): why the backend cannot draw a cube that way.
+  std::array<std::optional<std::string>, kRenderPathCount> noRender;
   float maxLodBias = 2.0f;  // GL_MAX_TEXTURE_LOD_BIAS, maxSamplerLodBias (both at least 2)
   std::string maxLodBiasName;
 };
@@ -225,6 +227,11 @@ uint32_t targetRows(uint32_t samples);
 // shaders have no default float precision, samplers default to lowp), so that only the
 // mediump method runs at medium precision.
 std::string probeShaderSource(const ProbeSetup& setup, bool vertex = false, bool es = false);
+// The render probe's shaders for drawing its cube by `path` (probe.hpp's RenderPath): the
+// vertex stage (with `layered`: the geometry stage's vertices, or with `multiview` the cameras
+// chosen by gl_ViewIndex), the geometry stage of GL's layered draw, and the fragment stage.
+enum class RenderStage { Vertex, Geometry, Fragment };
+std::string renderShaderSource(RenderStage stage, bool layered, bool multiview, bool es = false);
 // The scene's vertex or fragment shader for `draw`, with the same #version lines.
 std::string sceneShaderSource(const SceneDraw& draw, bool vertex, bool es = false);
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <compare>
 #include <cstdint>
 #include <memory>
@@ -14,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
 #include <glm/vec4.hpp>
 
 #include "envmap/block.hpp"
@@ -40,8 +42,10 @@ enum class ProbeKind : uint8_t {
   Compare,        // samplerCubeShadow, NEAREST, of a depth cube whose every texel holds its own
                   // depth: the readback is the comparison with the sample's reference, 0 or 1
   CompareLinear,  // the same, LINEAR: the comparisons of the 2 x 2 footprint filtered
+  Render,         // NEAREST sample of a cube the driver drew through six 90-degree cameras
+                  // (renderCameras), each texel the direction through its pixel's centre
 };
-constexpr int kProbeKindCount = 12;
+constexpr int kProbeKindCount = 13;
 
 // The ways a shader author writes an operation (each a shader variant of its probe):
 //   reflect: builtin reflect(); explicit I - 2.0*dot(N,I)*N; seed 2(N.V)N - V with V = -I; and
@@ -310,6 +314,29 @@ std::string_view uploadName(Upload u);  // "storage", "per-face", "pixel-buffer"
 std::optional<Upload> uploadFromName(std::string_view name);
 std::vector<std::string> uploadNames();
 
+// How the render probe draws its cube through the six cameras (#28: "use 6 cameras directions
+// from scene center, each with a 90 degree angle of view"):
+//   per-face  one draw a face: GL a framebuffer with the face attached (FramebufferTexture2D);
+//             Vulkan a render pass a face, its framebuffer a view of that layer
+//   layered   one draw for the six: GL the cube attached whole (FramebufferTexture) and a
+//             geometry shader writing gl_Layer; Vulkan multiview, gl_ViewIndex the face
+//   copy      each face drawn into a 2D image, then copied in: GL CopyTexSubImage2D from the
+//             framebuffer, Vulkan vkCmdCopyImage
+enum class RenderPath : uint8_t { PerFace, Layered, Copy };
+constexpr int kRenderPathCount = 3;
+std::string_view renderPathName(RenderPath p);  // "per-face", "layered", "copy"
+std::optional<RenderPath> renderPathFromName(std::string_view name);
+std::vector<std::string> renderPathNames();
+
+// The six cameras at the cube's centre, in layer order: camera f maps a point (x, y) of the
+// face's normalized device coordinates to the world direction it sees, camera_f * (x, y, 1, 1)
+// over its w. Each is the inverse of a 90-degree perspective times a look-at down the face's
+// axis, up -Y for the side faces, +Z for +Y and -Z for -Y: the camera table GL and Vulkan
+// applications use, since on both APIs texel row 0 is normalized y = -1 (a GL framebuffer's
+// first row is window y = 0, a Vulkan one's is the viewport's top, at y = -1). Written from
+// look-at and perspective, apart from the face table the oracle reads back with.
+std::array<glm::mat4, kFaceCount> cubeCameras();
+
 // The compare probes' compare function (GL TEXTURE_COMPARE_FUNC, Vulkan compareOp).
 std::string_view compareOpName(CompareOp op);  // "never", "less", ..., "always"
 std::optional<CompareOp> compareOpFromName(std::string_view name);
@@ -335,7 +362,10 @@ struct ProbeSetup {
   // layer, not a tie); the mip probe's array has the setup's chain.
   int cubeLayers = 0;
   float arrayLayer = 0.0f;
-  Upload upload = Upload::Storage;  // a plain cube's (not arrays, compressed or 2D maps)
+  Upload upload = Upload::Storage;          // a plain cube's (not arrays, compressed or 2D maps)
+  RenderPath render = RenderPath::PerFace;  // render only
+  // render only: the cameras drawn through; nothing for the suite's own (cubeCameras).
+  std::optional<std::array<glm::mat4, kFaceCount>> cameras;
   bool operator==(const ProbeSetup&) const = default;
 };
 // The probe shader's sampler type beyond its kind's: the float cube (or shadow cube), a cube map
@@ -392,6 +422,14 @@ std::optional<MapTexel> decodeMapTexel(const glm::vec4& v, const MapLayout& m);
 // = 0); nothing when the value is not one the cube map holds.
 std::optional<Texel> decodeTexelId(const glm::vec4& v, int size);
 std::optional<Texel> decodeFaceColour(const glm::vec4& v);
+// The render probe's texel: the one whose centre's direction (Table 8.19 backwards) the readback
+// (x, y, z, 1) is, within kRenderTexelPrecision of a texel on each axis of its face.
+std::optional<Texel> decodeRenderedTexel(const glm::vec4& v, int size);
+// How far a drawn texel's direction may lie from its centre's, in texels of its face: the
+// rasterizer's interpolation of the direction to the pixel's centre, which neither GL nor Vulkan
+// bounds; 2^-4, Vulkan's least subTexelPrecisionBits, well inside the half texel a pixel-centre
+// mistake moves every texel and the whole texels a mirrored, turned or swapped face moves them.
+constexpr double kRenderTexelPrecision = 1.0 / 16;
 std::optional<Texel> decodeTexel(ProbeKind k, const glm::vec4& v, int size);
 // The mip probe's texel (face, i, j, level) of a chain whose level 0 is size x size: its level
 // and the texel in it, or nothing for a value the chain does not hold (a blend of two levels).
