@@ -532,15 +532,6 @@ class GlDriver final : public Driver, private GlFunctions {
     return c;
   }
 
-  // The cameras as part of a cube's key: 0 for the suite's own, else their bits hashed.
-  static uint64_t camerasKey(const ProbeSetup& setup) {
-    if (!setup.cameras) return 0;
-    uint64_t h = 1469598103934665603ull;  // FNV-1a
-    const auto* bytes = reinterpret_cast<const uint8_t*>(setup.cameras->data());
-    for (size_t k = 0; k < sizeof(*setup.cameras); ++k) h = (h ^ bytes[k]) * 1099511628211ull;
-    return h | 1;
-  }
-
   // GL 4.6 §8.23.1: compared with the reference.
   void compareSampling(GLenum target, CompareOp op) {
     static constexpr GLenum kFuncs[kCompareOpCount] = {

@@ -6,11 +6,13 @@
 #extension GL_EXT_multiview : require
 #endif
 #ifdef VULKAN
+// The cameras in the probe's input buffer; the face is the draw's instance (firstInstance).
 #define VERTEX_ID gl_VertexIndex
+#define FACE gl_InstanceIndex
 layout(std430, binding = 0) readonly buffer Cameras { mat4 camera[6]; };
-layout(push_constant) uniform Face { int face; };
 #else
 #define VERTEX_ID gl_VertexID
+#define FACE face
 layout(std140, binding = 0) uniform Cameras { mat4 camera[6]; };
 layout(location = 0) uniform int face;
 #endif
@@ -25,7 +27,7 @@ void main() {
 #ifdef MULTIVIEW
   vec4 w = camera[gl_ViewIndex] * vec4(p, 1.0, 1.0);
 #else
-  vec4 w = camera[face] * vec4(p, 1.0, 1.0);
+  vec4 w = camera[FACE] * vec4(p, 1.0, 1.0);
 #endif
   direction = w.xyz / w.w;
 #endif

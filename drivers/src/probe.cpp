@@ -113,6 +113,14 @@ std::array<glm::mat4, kFaceCount> cubeCameras() {
   return cameras;
 }
 
+uint64_t camerasKey(const ProbeSetup& setup) {
+  if (!setup.cameras) return 0;
+  uint64_t h = 1469598103934665603ull;
+  const auto* bytes = reinterpret_cast<const uint8_t*>(setup.cameras->data());
+  for (size_t k = 0; k < sizeof(*setup.cameras); ++k) h = (h ^ bytes[k]) * 1099511628211ull;
+  return h | 1;
+}
+
 std::string_view compareOpName(CompareOp op) {
   return kCompareOpNames[int(op)];
 }

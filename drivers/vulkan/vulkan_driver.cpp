@@ -119,6 +119,8 @@ class VulkanDriver final : public Driver {
     vkDeviceWaitIdle(device_);
     for (auto& [key, p] : pipelines_) vkDestroyPipeline(device_, p, nullptr);
     for (auto& [key, p] : scenePipelines_) vkDestroyPipeline(device_, p, nullptr);
+    for (auto& [key, p] : renderPipelines_) vkDestroyPipeline(device_, p, nullptr);
+    vkDestroyRenderPass(device_, multiviewPass_, nullptr);
     for (auto& [key, c] : cubes_) destroy(c);
     for (auto& [key, m] : maps_) destroy(m);
     for (int a = 0; a < 2; ++a) {
@@ -131,6 +133,8 @@ class VulkanDriver final : public Driver {
     vkDestroyDescriptorPool(device_, descriptorPool_, nullptr);
     vkDestroyPipelineLayout(device_, pipelineLayout_, nullptr);
     vkDestroyDescriptorSetLayout(device_, setLayout_, nullptr);
+    vkDestroyPipelineLayout(device_, renderLayout_, nullptr);
+    vkDestroyDescriptorSetLayout(device_, renderSetLayout_, nullptr);
     vkDestroyFence(device_, fence_, nullptr);
     vkDestroyCommandPool(device_, commandPool_, nullptr);
     vkDestroyDevice(device_, nullptr);
@@ -236,7 +240,8 @@ class VulkanDriver final : public Driver {
 
   // VK_EXT_non_seamless_cube_map where the device exposes it and its feature, for the
   // non-seamless LINEAR cases; shaderFloat16 (Vulkan 1.2) where the device has it, for the
-  // float16 method; nothing else beyond Vulkan 1.0.
+  // float16 method; multiview (Vulkan 1.1) where the device has it, for the render probe's
+  // layered draw; nothing else beyond Vulkan 1.0.
   void createDevice() {
     uint32_t count = 0;
     vkEnumerateDeviceExtensionProperties(physical_, nullptr, &count, nullptr);
@@ -252,6 +257,15 @@ class VulkanDriver final : public Driver {
         vkGetPhysicalDeviceFeatures2(physical_, &f2);
         nonSeamless_ = nonSeamless.nonSeamlessCubeMap;
       }
+    VkPhysicalDeviceMultiviewFeatures multiview{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MULTIVIEW_FEATURES};
+    if (VK_API_VERSION_MINOR(properties_.apiVersion) >= 1 &&
+        instanceVersion_ >= VK_API_VERSION_1_1) {
+      VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+      f2.pNext = &multiview;
+      vkGetPhysicalDeviceFeatures2(physical_, &f2);
+      multiview_ = multiview.multiview;
+    }
     VkPhysicalDeviceShaderFloat16Int8Features float16{
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_SHADER_FLOAT16_INT8_FEATURES};
     if (VK_API_VERSION_MINOR(properties_.apiVersion) >= 2 &&
@@ -277,9 +291,9 @@ class VulkanDriver final : public Driver {
     caps_.maxArrayLayers = int(std::min<uint32_t>(limits_.maxImageArrayLayers, INT32_MAX));
     caps_.maxArrayLayersName = "maxImageArrayLayers";
     if (!cubeArray_) caps_.noCubeArray = "the device has no imageCubeArray (cube map arrays)";
-    for (auto& why : caps_.noRender)
-      why = "the Vulkan backend draws no cube yet (render passes into a cube's layers, multiview "
-            "and image copies are to come)";
+    if (!multiview_)
+      caps_.noRender[int(RenderPath::Layered)] =
+          "the device has no multiview (Vulkan 1.1), the layered draw's way";
     caps_.noUpload[int(Upload::PixelBuffer)] =
         "Vulkan has no pixel buffer objects: every image is filled by a copy from a buffer (the "
         "storage and per-face paths)";
@@ -350,6 +364,12 @@ class VulkanDriver final : public Driver {
       float16.shaderFloat16 = VK_TRUE;
       chain = &float16;
     }
+    if (multiview_) {  // a Vulkan 1.1 core struct, the one feature
+      multiview = {VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MULTIVIEW_FEATURES};
+      multiview.multiview = VK_TRUE;
+      multiview.pNext = const_cast<void*>(chain);
+      chain = &multiview;
+    }
     if (nonSeamless_) {
       nonSeamless.pNext = const_cast<void*>(chain);
       chain = &nonSeamless;
@@ -390,11 +410,12 @@ class VulkanDriver final : public Driver {
     pl.setLayoutCount = 1;
     pl.pSetLayouts = &setLayout_;
     vk(vkCreatePipelineLayout(device_, &pl, nullptr, &pipelineLayout_), "pipeline layout");
-    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2},
+    // The probe's set, and the render probe's draw's own (its cameras alone).
+    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3},
                                           {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
                                           {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}};
     VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    dp.maxSets = 1;
+    dp.maxSets = 2;
     dp.poolSizeCount = 3;
     dp.pPoolSizes = sizes;
     vk(vkCreateDescriptorPool(device_, &dp, nullptr, &descriptorPool_), "descriptor pool");
@@ -403,6 +424,16 @@ class VulkanDriver final : public Driver {
     ds.descriptorSetCount = 1;
     ds.pSetLayouts = &setLayout_;
     vk(vkAllocateDescriptorSets(device_, &ds, &set_), "descriptor set");
+    const VkDescriptorSetLayoutBinding cameras = {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                                                  VK_SHADER_STAGE_VERTEX_BIT, nullptr};
+    layout.bindingCount = 1;
+    layout.pBindings = &cameras;
+    vk(vkCreateDescriptorSetLayout(device_, &layout, nullptr, &renderSetLayout_),
+       "descriptor layout");
+    pl.pSetLayouts = &renderSetLayout_;
+    vk(vkCreatePipelineLayout(device_, &pl, nullptr, &renderLayout_), "pipeline layout");
+    ds.pSetLayouts = &renderSetLayout_;
+    vk(vkAllocateDescriptorSets(device_, &ds, &renderSet_), "descriptor set");
 
     params_ =
         createBuffer(16, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
@@ -536,17 +567,21 @@ class VulkanDriver final : public Driver {
     vkFreeMemory(device_, i.memory, nullptr);
   }
 
-  VkRenderPass createRenderPass(uint32_t attachments) {
+  // `viewMask`: multiview over those layers of the attachments (the render probe's layered draw),
+  // which then load what a clear left them (moved to COLOR_ATTACHMENT_OPTIMAL by the caller), so
+  // that a layer no view writes reads as zero.
+  VkRenderPass createRenderPass(uint32_t attachments, uint32_t viewMask = 0) {
     VkAttachmentDescription desc[2] = {};
     VkAttachmentReference refs[2] = {};
     for (uint32_t a = 0; a < attachments; ++a) {
       desc[a].format = kTargetFormat;
       desc[a].samples = VK_SAMPLE_COUNT_1_BIT;
-      desc[a].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+      desc[a].loadOp = viewMask ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
       desc[a].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
       desc[a].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
       desc[a].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-      desc[a].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+      desc[a].initialLayout =
+          viewMask ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_UNDEFINED;
       desc[a].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
       refs[a] = {a, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
     }
@@ -568,6 +603,10 @@ class VulkanDriver final : public Driver {
     info.pSubpasses = &subpass;
     info.dependencyCount = 1;
     info.pDependencies = &after;
+    VkRenderPassMultiviewCreateInfo multiview{VK_STRUCTURE_TYPE_RENDER_PASS_MULTIVIEW_CREATE_INFO};
+    multiview.subpassCount = 1;
+    multiview.pViewMasks = &viewMask;
+    if (viewMask) info.pNext = &multiview;
     VkRenderPass pass;
     vk(vkCreateRenderPass(device_, &info, nullptr, &pass), "vkCreateRenderPass");
     return pass;
@@ -607,7 +646,8 @@ class VulkanDriver final : public Driver {
   }
 
   VkPipeline graphicsPipeline(const std::string& vertexSource, const std::string& fragmentSource,
-                              uint32_t attachments) {
+                              uint32_t attachments, VkPipelineLayout layout = VK_NULL_HANDLE,
+                              VkRenderPass pass = VK_NULL_HANDLE) {
     VkPipelineShaderStageCreateInfo stages[2] = {
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
         {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
@@ -653,8 +693,8 @@ class VulkanDriver final : public Driver {
     info.pMultisampleState = &multisample;
     info.pColorBlendState = &colour;
     info.pDynamicState = &dyn;
-    info.layout = pipelineLayout_;
-    info.renderPass = renderPasses_[attachments - 1];
+    info.layout = layout ? layout : pipelineLayout_;
+    info.renderPass = pass ? pass : renderPasses_[attachments - 1];
     VkPipeline p;
     const VkResult r = vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &p);
     for (auto& s : stages) vkDestroyShaderModule(device_, s.module, nullptr);
@@ -672,9 +712,11 @@ class VulkanDriver final : public Driver {
   }
 
   const Image& cubeFor(const ProbeSetup& setup) {
-    const auto key = std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), setup.format,
-                                     setup.mip, setup.cubeLayers, setup.upload);
+    const auto key =
+        std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), setup.format, setup.mip,
+                        setup.cubeLayers, setup.upload, setup.render, camerasKey(setup));
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
+    if (setup.kind == ProbeKind::Render) return cubes_[key] = renderedCube(setup);
     const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
     const CubeImage& img = *host;
     if (setup.cubeLayers > 0) {  // layer-face 6 l + f; the mip probe's chain level after level
@@ -711,6 +753,119 @@ class VulkanDriver final : public Driver {
                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, false, mip);
     uploadLevels(cube, bytes, img, mip.levels, 1, setup.upload == Upload::PerFace);
     return cubes_[key] = cube;
+  }
+
+  // The render probe's cube (probe.hpp's RenderPath), RGBA32F, drawn through the cameras (in the
+  // input buffer, binding 0), the face each draw's instance: a render pass a face, its
+  // framebuffer a 2D view of that layer; or a 2D image drawn and copied into each layer
+  // (vkCmdCopyImage). Viewport (0, 0, n, n): row 0 is normalized y = -1, as GL's.
+  Image renderedCube(const ProbeSetup& setup) {
+    const uint32_t n = uint32_t(setup.faceSize);
+    const std::array<glm::mat4, kFaceCount> cameras =
+        setup.cameras ? *setup.cameras : cubeCameras();
+    std::memcpy(inputs_.mapped, cameras.data(), sizeof cameras);
+    const VkDescriptorBufferInfo in{inputs_.buffer, 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    w.dstSet = renderSet_;
+    w.dstBinding = 0;
+    w.descriptorCount = 1;
+    w.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w.pBufferInfo = &in;
+    vkUpdateDescriptorSets(device_, 1, &w, 0, nullptr);
+    const bool copy = setup.render == RenderPath::Copy;
+    const bool layered = setup.render == RenderPath::Layered;  // multiview, views = layers
+    if (layered && !multiviewPass_) multiviewPass_ = createRenderPass(1, (1u << kFaceCount) - 1);
+    const VkRenderPass pass = layered ? multiviewPass_ : renderPasses_[0];
+    VkPipeline& pipeline = renderPipelines_[layered];
+    if (!pipeline)
+      pipeline = graphicsPipeline(renderShaderSource(RenderStage::Vertex, false, layered),
+                                  renderShaderSource(RenderStage::Fragment, false, false), 1,
+                                  renderLayout_, pass);
+    Image cube = createImage(kTargetFormat, n, n, 6,
+                             VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+                                 VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                                 VK_IMAGE_USAGE_TRANSFER_SRC_BIT);  // the pass's final layout
+    Image flat;
+    if (copy)
+      flat = createImage(kTargetFormat, n, n, 1,
+                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    std::vector<VkImageView> views;
+    std::vector<VkFramebuffer> framebuffers;
+    for (int f = 0; f < (copy || layered ? 1 : kFaceCount); ++f) {
+      VkImageView view = copy ? flat.view : cube.layers;
+      if (!copy && !layered) {
+        VkImageViewCreateInfo v{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+        v.image = cube.image;
+        v.viewType = VK_IMAGE_VIEW_TYPE_2D;
+        v.format = kTargetFormat;
+        v.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, uint32_t(f), 1};
+        vk(vkCreateImageView(device_, &v, nullptr, &view), "vkCreateImageView");
+        views.push_back(view);
+      }
+      VkFramebufferCreateInfo fb{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+      fb.renderPass = pass;
+      fb.attachmentCount = 1;
+      fb.pAttachments = &view;
+      fb.width = fb.height = n;
+      fb.layers = 1;
+      VkFramebuffer framebuffer;
+      vk(vkCreateFramebuffer(device_, &fb, nullptr, &framebuffer), "vkCreateFramebuffer");
+      framebuffers.push_back(framebuffer);
+    }
+    const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 6};
+    begin();
+    if (copy || layered)
+      barrier(cube.image, all, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+              VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT,
+              VK_PIPELINE_STAGE_TRANSFER_BIT);
+    if (layered) {  // zero where no view writes, before the pass loads the layers
+      const VkClearColorValue zero{};
+      vkCmdClearColorImage(cmd_, cube.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &zero, 1, &all);
+      barrier(cube.image, all, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+              VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_ACCESS_TRANSFER_WRITE_BIT,
+              VK_ACCESS_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+              VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT);
+    }
+    for (uint32_t f = 0; f < uint32_t(layered ? 1 : kFaceCount); ++f) {
+      VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+      rp.renderPass = pass;
+      rp.framebuffer = framebuffers[copy || layered ? 0 : f];
+      rp.renderArea = {{0, 0}, {n, n}};
+      vkCmdBeginRenderPass(cmd_, &rp, VK_SUBPASS_CONTENTS_INLINE);
+      vkCmdBindPipeline(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+      vkCmdBindDescriptorSets(cmd_, VK_PIPELINE_BIND_POINT_GRAPHICS, renderLayout_, 0, 1,
+                              &renderSet_, 0, nullptr);
+      const VkViewport vp{0.0f, 0.0f, float(n), float(n), 0.0f, 1.0f};
+      vkCmdSetViewport(cmd_, 0, 1, &vp);
+      vkCmdSetScissor(cmd_, 0, 1, &rp.renderArea);
+      vkCmdDraw(cmd_, 3, 1, 0, f);  // instance f: camera f (layered: view f, one draw)
+      vkCmdEndRenderPass(cmd_);     // the attachment left in TRANSFER_SRC_OPTIMAL
+      if (!copy) continue;
+      VkImageCopy region{};
+      region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, f, 1};
+      region.extent = {n, n, 1};
+      vkCmdCopyImage(cmd_, flat.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, cube.image,
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+      // The copy reads the image before the next face's draw writes it.
+      barrier(flat.image, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1},
+              VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+              VK_ACCESS_TRANSFER_READ_BIT, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+              VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT);
+    }
+    barrier(cube.image, all,
+            copy ? VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+            copy ? VK_ACCESS_TRANSFER_WRITE_BIT : VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
+            VK_ACCESS_SHADER_READ_BIT,
+            VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT,
+            VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT);
+    submitAndWait();
+    for (VkFramebuffer fb : framebuffers) vkDestroyFramebuffer(device_, fb, nullptr);
+    for (VkImageView v : views) vkDestroyImageView(device_, v, nullptr);
+    if (copy) destroy(flat);
+    checkValidation("drawing the render probe's cube");
+    return cube;
   }
 
   // The first `levels` levels of a cube or cube map array of `cubes` cubes from `bytes`, laid
@@ -1025,13 +1180,17 @@ class VulkanDriver final : public Driver {
   VkCommandBuffer cmd_ = VK_NULL_HANDLE;
   VkFence fence_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
+  // The render probe's draw: its cameras, a storage buffer at binding 0, alone.
+  VkDescriptorSetLayout renderSetLayout_ = VK_NULL_HANDLE;
+  VkPipelineLayout renderLayout_ = VK_NULL_HANDLE;
   VkPipelineLayout pipelineLayout_ = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
-  VkDescriptorSet set_ = VK_NULL_HANDLE;
+  VkDescriptorSet set_ = VK_NULL_HANDLE, renderSet_ = VK_NULL_HANDLE;
   // (linear, non-seamless, the mip chain, the wrap mode, the compare op or -1) -> sampler
   std::map<std::tuple<bool, bool, MipChain, Wrap, int>, VkSampler> samplers_;
   bool nonSeamless_ = false;             // VK_EXT_non_seamless_cube_map enabled
   bool float16_ = false;                 // shaderFloat16 enabled
+  bool multiview_ = false;               // multiview enabled (the render probe's layered draw)
   VkBool32 compressionBc_ = VK_FALSE;    // textureCompressionBC enabled
   VkBool32 compressionEtc2_ = VK_FALSE;  // textureCompressionETC2 enabled
   VkBool32 cubeArray_ = VK_FALSE;        // imageCubeArray enabled
@@ -1046,7 +1205,11 @@ class VulkanDriver final : public Driver {
   uint32_t rows_ = 0;             // render target rows the buffers now hold
   VkDeviceSize targetBytes_ = 0;  // one attachment of rows_ rows
   // kind, size, format, chain, cube layers (0: no array)
-  std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain, int, Upload>, Image> cubes_;
+  std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain, int, Upload, RenderPath, uint64_t>,
+           Image>
+      cubes_;
+  std::map<bool, VkPipeline> renderPipelines_;   // the render probe's draw, layered?
+  VkRenderPass multiviewPass_ = VK_NULL_HANDLE;  // its layered draw's
   std::map<std::pair<Parameterization, int>, Image> maps_;
 };
 

@@ -368,6 +368,10 @@ struct ProbeSetup {
   std::optional<std::array<glm::mat4, kFaceCount>> cameras;
   bool operator==(const ProbeSetup&) const = default;
 };
+// A setup's cameras as part of a backend's cube key: 0 for the suite's own, else their bits
+// hashed (FNV-1a), never 0.
+uint64_t camerasKey(const ProbeSetup& setup);
+
 // The probe shader's sampler type beyond its kind's: the float cube (or shadow cube), a cube map
 // array (CUBE_ARRAY), or a cube of an unsigned or signed integer format (SAMPLER_UINT,
 // SAMPLER_INT). Shaders differ by it, so their caches key on it.
