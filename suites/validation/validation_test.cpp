@@ -29,11 +29,12 @@ TEST_P(Validation, EveryProbeAndStageRunsWithoutAnError) {
   }
   const fs::path out = fs::path(testing::TempDir()) / fmt::format("envmap_validation_{}", getpid());
   // The random case of every probe, LINEAR seamless and not, the corner cube, every method,
-  // the seed's scene.
+  // the seed's scene, the upload paths and the cubes drawn through the six cameras.
   const test::CliRun run = test::runCli(
       fmt::format("run --driver {} --samples 4096 --method-samples 4096 --method-repeats 1 "
                   "--filter 'random/*' --filter 'linear/*-random' --filter 'linear-corners/*' "
-                  "--filter 'methods/*' --filter 'scene/*' --goldens '{}' --out '{}'",
+                  "--filter 'methods/*' --filter 'scene/*' --filter 'upload/*' --filter 'render/*' "
+                  "--goldens '{}' --out '{}'",
                   driver, ENVMAP_GOLDENS, out.string()),
       "", "ENVMAP_VULKAN_VALIDATION=1");
   EXPECT_EQ(run.status, 0) << run.out << run.err;
