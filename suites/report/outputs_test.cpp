@@ -180,8 +180,10 @@ TEST(Outputs, AVariantRunsUnderItsOwnSettingsInItsOwnProcess) {
   std::vector<std::string> expected;
   for (const std::string& n : linesOf(lavapipe.out)) {
     const std::string item = n.substr(strlen("vulkan.lavapipe."));
-    if (std::any_of(prefixes.begin(), prefixes.end(),
-                    [&](const std::string& p) { return item.rfind(p, 0) == 0; }))
+    const bool chainUpload =  // upload/*-mip-*: the upload paths' chains
+        item.rfind("upload.", 0) == 0 && item.find("-mip-") != std::string::npos;
+    if (chainUpload || std::any_of(prefixes.begin(), prefixes.end(),
+                                   [&](const std::string& p) { return item.rfind(p, 0) == 0; }))
       expected.push_back("vulkan.lavapipe+brilinear." + item);
   }
   EXPECT_EQ(names, expected);
