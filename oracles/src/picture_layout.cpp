@@ -1,5 +1,7 @@
 #include "envmap/picture_layout.hpp"
 
+#include "envmap/names.hpp"
+
 #include <cmath>
 
 #include <array>
@@ -51,9 +53,7 @@ std::string_view layoutName(PictureLayout l) {
 }
 
 std::optional<PictureLayout> layoutFromName(std::string_view name) {
-  for (int l = 0; l < kPictureLayoutCount; ++l)
-    if (kNames[l] == name) return PictureLayout(l);
-  return std::nullopt;
+  return fromName<PictureLayout>(kNames, name);
 }
 
 PictureSize layoutPictureSize(PictureLayout layout, int n) {

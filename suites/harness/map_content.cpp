@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "envmap/names.hpp"
 #include "map_check.hpp"
 
 namespace envmap {
@@ -65,9 +66,7 @@ std::string_view contentName(MapContent c) {
 }
 
 std::optional<MapContent> contentFromName(std::string_view name) {
-  for (int c = 0; c < kMapContentCount; ++c)
-    if (kNames[c] == name) return MapContent(c);
-  return std::nullopt;
+  return fromName<MapContent>(kNames, name);
 }
 
 std::vector<std::string> contentNames() {
