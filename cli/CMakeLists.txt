@@ -10,7 +10,7 @@ target_link_libraries(envmap_cli_inputs PUBLIC envmap_drivers envmap_harness Pkg
 # The envmap-conform command line, built as build/envmap-conform.
 add_executable(envmap-conform main.cpp oracle_command.cpp probe_command.cpp bench_command.cpp
   run_command.cpp baseline_command.cpp judge_command.cpp scene_command.cpp scene_study.cpp
-  map_command.cpp
+  map_command.cpp map_reader.cpp
   run/plan.cpp run/worker.cpp run/child.cpp run/supervisor.cpp)
 target_include_directories(envmap-conform PRIVATE . run)
 target_link_libraries(envmap-conform PRIVATE envmap_cli_inputs envmap_drivers envmap_results

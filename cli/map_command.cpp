@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "exits.hpp"
+#include "map_reader.hpp"
 
 namespace envmap::cli {
 
@@ -23,9 +24,7 @@ void addMapCommand(CLI::App& app) {
   map->prefix_command();
   map->set_help_flag();  // envmap-conform-maps answers --help
   map->callback([map] {
-    std::error_code ec;
-    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    const std::string program = (self.parent_path() / "envmap-conform-maps").string();
+    const std::string program = mapsProgram().string();
     std::vector<std::string> args = map->remaining();
     std::vector<char*> argv = {const_cast<char*>(program.c_str())};
     for (std::string& a : args) argv.push_back(a.data());

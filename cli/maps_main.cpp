@@ -1,5 +1,7 @@
 // envmap-conform-maps: the map files' program, run by `envmap-conform map` (map_command.hpp),
 // the one program of the suite that loads OpenImageIO besides the report renderer.
+#include <unistd.h>
+
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -21,21 +23,6 @@ struct Options {
   int size = 64, faceSize = 0;
   size_t lookups = 20000;
 };
-
-std::string layoutNames() {
-  std::vector<std::string_view> names;
-  for (int l = 0; l < kPictureLayoutCount; ++l) names.push_back(layoutName(PictureLayout(l)));
-  return fmt::format("{}", fmt::join(names, ", "));
-}
-
-CLI::Validator layoutCheck() {
-  return CLI::Validator(
-      [](std::string& name) -> std::string {
-        if (layoutFromName(name)) return "";
-        return fmt::format("unknown layout '{}' (known: {})", name.substr(0, 40), layoutNames());
-      },
-      "LAYOUT");
-}
 
 void make(const Options& o) {
   try {
@@ -63,6 +50,22 @@ void check(const Options& o, bool layoutGiven) {
   const MapCheck c = checkOrientation(map, o.lookups);
   fmt::print("{}\n", c.summary());
   if (!c.pass()) throw RunFailed(1);
+}
+
+// The map as envmap-conform's scene reads it (cube_picture.hpp's stream), to stdout; what was
+// converted to stderr, a line each.
+void dump(const Options& o, bool layoutGiven) {
+  if (isatty(fileno(stdout))) throw InputError("dump writes binary texels: pipe its output");
+  LoadedMap map;
+  try {
+    map = loadMap(o.path, layoutGiven ? layoutFromName(o.layout) : std::nullopt, o.faceSize);
+  } catch (const MapFileError& e) {
+    throw InputError(e.what());
+  }
+  for (const std::string& c : map.conversions) fmt::print(stderr, "converted: {}\n", c);
+  writeCubeStream(stdout, map.cube, std::string(mapFormatName(map.format)),
+                  std::string(layoutName(map.layout)));
+  if (std::fflush(stdout) != 0) throw InputError("dump: cannot write its output");
 }
 
 }  // namespace
@@ -103,6 +106,17 @@ void addMapCommands(CLI::App* map) {
       ->check(wholeIn(1, 100000000))
       ->capture_default_str();
   ck->callback([o, layout] { check(*o, layout->count() > 0); });
+
+  // What `envmap-conform scene --map` runs to read a map without loading OpenImageIO itself.
+  CLI::App* du = map->add_subcommand(
+      "dump", "write a map's cube as the scene reads it (binary, to a pipe): envmap-conform's own");
+  du->group("");  // not for users: no help entry
+  du->add_option("file", o->path, "the map")->required();
+  CLI::Option* duLayout = du->add_option("--layout", o->layout, "the layout");
+  duLayout->check(layoutCheck());
+  du->add_option("--face-size", o->faceSize, "the cube's faces (0: the layout's own)")
+      ->check(wholeIn(0, kMaxMapFace));
+  du->callback([o, duLayout] { dump(*o, duLayout->count() > 0); });
 }
 
 }  // namespace envmap::cli
@@ -113,5 +127,5 @@ int main(int argc, char** argv) {
       "the check of one read back"};
   app.name("envmap-conform map");
   envmap::cli::addMapCommands(&app);
-  return envmap::cli::runMain(app, argc, argv, "map ", {"make", "check"});
+  return envmap::cli::runMain(app, argc, argv, "map ", {"make", "check", "dump"});
 }

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "envmap/driver.hpp"
+#include "envmap/picture_layout.hpp"
 
 namespace envmap::cli {
 
@@ -74,6 +75,22 @@ inline CLI::Validator nonEmptyPath(const char* what) {
         return text.empty() ? fmt::format("an empty path is not a {}", what) : "";
       },
       "PATH");
+}
+
+// A map file's layout (picture_layout.hpp).
+inline std::string layoutNames() {
+  std::string names;
+  for (int l = 0; l < kPictureLayoutCount; ++l)
+    names += fmt::format("{}{}", l ? ", " : "", layoutName(PictureLayout(l)));
+  return names;
+}
+inline CLI::Validator layoutCheck() {
+  return CLI::Validator(
+      [](std::string& name) -> std::string {
+        if (layoutFromName(name)) return "";
+        return fmt::format("unknown layout '{}' (known: {})", name.substr(0, 40), layoutNames());
+      },
+      "LAYOUT");
 }
 
 }  // namespace envmap::cli

@@ -43,8 +43,16 @@ void addRunCommand(CLI::App& app) {
   sub->add_flag("!--no-methods", opt->methods, "skip the method measurements");
   sub->add_flag("!--no-scenes", opt->scenes, "skip the seed's scene (scene/seed)");
   sub->add_option("--scene-budget", opt->sceneBudget,
-                  "the scene's error budget: p50|p99|p99.9|max<=LIMIT deg|texel")
+                  "the scene's error budget: p50|p99|p99.9|max<=LIMIT deg|texel|de (de: "
+                  "CIEDE2000, with --scene-map)")
       ->capture_default_str();
+  sub->add_option("--scene-map", opt->sceneMap,
+                  "a map file (EXR, HDR, PNG, JPEG): the scene's frames are also drawn with its "
+                  "colours and judged by the colour error (as scene --map)")
+      ->check(nonEmptyPath("file"));
+  sub->add_option("--scene-map-layout", opt->sceneMapLayout,
+                  "its layout: " + layoutNames() + " (default: the file's)")
+      ->check(layoutCheck());
   sub->add_option("--method-samples", opt->methodSamples, "samples per method measurement")
       ->check(wholeIn(1024, uint64_t(1) << 28))
       ->capture_default_str();

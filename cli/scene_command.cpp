@@ -10,6 +10,7 @@
 #include "envmap/materials.hpp"
 #include "exits.hpp"
 #include "input.hpp"
+#include "map_reader.hpp"
 #include "options.hpp"
 #include "render.hpp"
 #include "scene_study.hpp"
@@ -21,6 +22,8 @@ struct SceneOptions {
   std::vector<std::string> drivers, materials{"mirror"}, shading{"per-vertex", "per-fragment"},
       formats{"rgba8", "rgb10a2"}, filters{"nearest", "linear"};
   std::string device, object = "sphere", budget = kDefaultBudget, out = "out-scene";
+  std::string map, mapLayout;  // a user's map (its file), its layout (empty: the file's own)
+  int mapFaceSize = 0;
   std::vector<int> levels{0, 1, 2, 3, 4, 5}, sizes{32, 64, 128, 256, 512};
   int width = 128, height = 128, repeats = 3;
   double fov = 45.0;
@@ -41,6 +44,8 @@ void runCommand(const SceneOptions& o) {
   std::string why;
   const std::optional<SceneBudget> budget = parseBudget(o.budget, why);
   if (!budget) throw InputError(fmt::format("--budget {}: {}", shown(o.budget), why));
+  if (budget->unit == SceneBudget::Unit::DeltaE && o.map.empty())
+    throw InputError(fmt::format("--budget {}: a colour budget needs --map", shown(o.budget)));
   SceneSetup base;
   base.object = *objectFromName(o.object);
   base.view.width = o.width, base.view.height = o.height, base.view.fovYDegrees = o.fov;
@@ -59,6 +64,7 @@ void runCommand(const SceneOptions& o) {
     if (s == "linear") return true;
     return std::nullopt;
   });
+  grid.linearEveryFormat = !o.map.empty();
   SceneStudy study;
   for (const std::string& m : o.materials) {
     base.material = m;
@@ -82,14 +88,35 @@ void runCommand(const SceneOptions& o) {
     for (const DriverOffer& d : offers)
       if (d.reason.empty()) names.push_back(d.name);
 
+  // The map is read by the other program while the first driver starts (map_reader.hpp).
+  std::optional<PendingMap> pending;
+  if (!o.map.empty()) pending = startUserMap(o.map, o.mapLayout, o.mapFaceSize);
+  std::optional<UserMap> user;
   const std::filesystem::path out = o.out;
+  const bool outExisted = std::filesystem::exists(out);
+  auto collectMap = [&] {
+    if (!pending || user) return;
+    try {
+      user = finishUserMap(*pending);
+    } catch (...) {  // nothing half-written: the folder made for this run goes again
+      std::error_code ec;
+      if (!outExisted) std::filesystem::remove(out, ec);
+      throw;
+    }
+    fmt::print("map {}: {} {}, faces of {}, {} dynamic range, read in {:.2f} s\n", o.map,
+               user->format, user->layout, user->map.source->size,
+               user->map.highDynamicRange ? "high" : "low", user->loadSeconds);
+    for (const std::string& c : user->conversions) fmt::print("  converted: {}\n", c);
+  };
   createOutDir(out, "--out");
   report::RunResults run;
   run.started = report::nowIso8601();
   run.options = {{"command", "scene"}, {"scene_budget", budget->text()}};
+  if (pending) run.options["scene_map"] = o.map;
   bool failed = false, missing = false;
   for (const std::string& name : names) {
     DriverStart start = createDriver(name, {o.device});
+    collectMap();
     if (!start.driver) {
       // As in run: a requested driver that cannot start is not a pass (exit 3).
       missing = missing || !o.drivers.empty();
@@ -99,8 +126,8 @@ void runCommand(const SceneOptions& o) {
     }
     run.drivers.push_back(start.driver->identity());
     const JudgeOptions judge = JudgeOptions::forDriver(start.driver->identity());
-    std::vector<report::SceneRecord> recs =
-        runSceneStudy(*start.driver, study, *budget, out, judge, o.repeats);
+    std::vector<report::SceneRecord> recs = runSceneStudy(*start.driver, study, *budget, out, judge,
+                                                          o.repeats, user ? &user->map : nullptr);
     fmt::print("{}:\n", name);
     std::vector<SceneResult> results;
     for (const report::SceneRecord& r : recs) {
@@ -119,12 +146,13 @@ void runCommand(const SceneOptions& o) {
         fmt::print(
             "  cheapest {} setup meeting {}: {} ({} triangles, {:.3g} {}, frame {:.3f} ms)\n", m,
             budget->text(), mine[*best].label, mine[*best].triangles, budget->measure(mine[*best]),
-            budget->texels ? "texels" : "deg", 1e3 * mine[*best].frameSeconds);
+            budget->unitName(), 1e3 * mine[*best].frameSeconds);
       else
         fmt::print("  no {} setup meets {}\n", m, budget->text());
     }
     for (report::SceneRecord& r : recs) run.scenes.push_back(std::move(r));
   }
+  collectMap();  // a bad file is exit 2 even where no driver started
   run.state = "complete";
   run.finished = report::nowIso8601();
   report::writeRunOutputs(out, run);
@@ -165,12 +193,29 @@ void addSceneCommand(CLI::App& app) {
   sub->add_option("--fov", opt->fov, "vertical field of view, degrees")
       ->check(numberIn(1.0, 150.0));
   sub->add_option("--budget", opt->budget,
-                  "error budget: p50|p99|p99.9|max<=LIMIT deg|texel (default p99<=1deg)");
+                  "error budget: p50|p99|p99.9|max<=LIMIT deg|texel|de (de: CIEDE2000 on --map; "
+                  "default p99<=1deg, with --map p99<=1de)");
+  sub->add_option("--map", opt->map,
+                  "a map file (EXR, HDR, PNG, JPEG; a faces pattern with {face}): the scene is "
+                  "also drawn with its colours and judged by the colour error a viewer sees")
+      ->check(nonEmptyPath("file"));
+  sub->add_option("--map-layout", opt->mapLayout,
+                  "its layout: " + layoutNames() + " (default: the file's)")
+      ->check(layoutCheck());
+  sub->add_option("--map-face-size", opt->mapFaceSize,
+                  "the reference cube's faces read from it (0: the layout's own)")
+      ->check(wholeIn(0, 4096));
   sub->add_option("--repeats", opt->repeats, "timed frames per setup (the median)")
       ->check(wholeIn(1, 100));
   sub->add_option("--out", opt->out, "output folder (default out-scene)")
       ->check(nonEmptyPath("folder"));
-  sub->callback([opt] { runCommand(*opt); });
+  sub->callback([opt, sub] {
+    if (!opt->map.empty()) {  // what a map's colours call for, unless asked otherwise
+      if (sub->count("--budget") == 0) opt->budget = "p99<=1de";
+      if (sub->count("--formats") == 0) opt->formats = {"rgba8", "rgb10a2", "rgba16f"};
+    }
+    runCommand(*opt);
+  });
 }
 
 }  // namespace envmap::cli

@@ -25,6 +25,10 @@ std::string keepImages(const SceneImages& im, const std::filesystem::path& out,
   writePpm(out / (rel + "-frame.ppm"), im.width, im.height, im.frame);
   writePpm(out / (rel + "-oracle.ppm"), im.width, im.height, im.oracle);
   writePpm(out / (rel + "-heat.ppm"), im.width, im.height, im.heat);
+  if (!im.colour.empty()) {
+    writePpm(out / (rel + "-colour.ppm"), im.width, im.height, im.colour);
+    writePpm(out / (rel + "-reference.ppm"), im.width, im.height, im.reference);
+  }
   return rel;
 }
 
@@ -72,13 +76,15 @@ SceneStudy defaultSceneStudy() {
 std::vector<report::SceneRecord> runSceneStudy(Driver& driver, const SceneStudy& study,
                                                const SceneBudget& budget,
                                                const std::filesystem::path& out,
-                                               const JudgeOptions& opt, int repeats) {
+                                               const JudgeOptions& opt, int repeats,
+                                               const SceneMap* map) {
   const std::string stem = driverFileStem(driver.identity().name);
   std::vector<report::SceneRecord> recs;
   std::vector<SceneImages> images;
   auto run = [&](const SceneSetup& s, bool keep) {
     SceneImages im;
-    report::SceneRecord r{driver.identity().name, runScene(driver, s, opt, repeats, &im), "", ""};
+    report::SceneRecord r{driver.identity().name, runScene(driver, s, opt, repeats, &im, map), "",
+                          ""};
     if (keep && r.result.status != Status::Skipped)
       r.images = keepImages(im, out, stem, r.result.label);
     recs.push_back(std::move(r));

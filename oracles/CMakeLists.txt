@@ -5,6 +5,7 @@ add_library(envmap_oracles STATIC
   src/cube.cpp
   src/linear.cpp
   src/gather.cpp
+  src/colour.cpp
   src/compare.cpp
   src/lod.cpp
   src/picture_layout.cpp

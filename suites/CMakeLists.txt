@@ -18,6 +18,7 @@ add_executable(oracle_tests
   oracle/wrap_test.cpp
   oracle/parameterization_test.cpp
   oracle/picture_layout_test.cpp
+  oracle/colour_test.cpp
   oracle/scene_test.cpp
   oracle/position_test.cpp
   oracle/outcome_test.cpp)

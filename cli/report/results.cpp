@@ -585,6 +585,12 @@ nlohmann::json sceneToJson(const SceneRecord& rec) {
   for (const auto& [series, stats] : kSceneStats)
     for (const Quantile& q : kQuantiles)
       j[fmt::format("{}_{}", q.name, series)] = number(r.*stats.*q.value);
+  if (r.colourScored > 0) {  // on a user's map only
+    j["colour_scored"] = r.colourScored;
+    j["colour_frame_s"] = r.colourFrameSeconds;
+    for (const Quantile& q : kQuantiles)
+      j[fmt::format("{}_colour_de", q.name)] = number(r.colourDeltaE.*q.value);
+  }
   return j;
 }
 
@@ -639,6 +645,12 @@ SceneRecord sceneFromJson(const nlohmann::json& j) {
   for (const auto& [series, stats] : kSceneStats)
     for (const Quantile& q : kQuantiles)
       (r.*stats).*q.value = numberFrom(j, fmt::format("{}_{}", q.name, series).c_str());
+  if (j.contains("colour_scored")) {
+    r.colourScored = whole(j, "colour_scored");
+    r.colourFrameSeconds = seconds(j, "colour_frame_s");
+    for (const Quantile& q : kQuantiles)
+      r.colourDeltaE.*q.value = numberFrom(j, fmt::format("{}_colour_de", q.name).c_str());
+  }
   return rec;
 }
 

@@ -42,7 +42,9 @@
 //                 "p50_deg" .. "max_deg" (the viewer's error), "p50_shading_deg" ..
 //                 "max_shading_deg", "wrong_face_rate", "tir_pixels", "nondeterministic",
 //                 "frame_s", "setup_s", "judge_s", "worst", "status", "reason", "headline",
-//                 "images": the frames' path stem under the output folder, "series"}]
+//                 "images": the frames' path stem under the output folder, "series";
+//                 on a user's map (scene --map) also "colour_scored", "colour_frame_s",
+//                 "p50_colour_de" .. "max_colour_de": CIEDE2000, colour.hpp}]
 //                 (scenes.hpp; absent in files written before the scene)
 //     "comparisons": [{"baseline", "driver", "baseline_version", "run_version", "counts",
 //                      "cases": [{"id", "kind", "detail"}]}] }   (compare.hpp)

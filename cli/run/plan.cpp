@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include "exits.hpp"
+#include "map_reader.hpp"
 #include "methods.hpp"
 #include "outcome.hpp"
 
@@ -81,6 +82,9 @@ std::optional<Plan> makePlan(const Options& opt, const std::vector<DriverOffer>&
   const std::optional<SceneBudget> budget = parseBudget(opt.sceneBudget, why);
   if (!budget) throw InputError(fmt::format("--scene-budget {}: {}", shown(opt.sceneBudget), why));
   plan.budget = *budget;
+  if (budget->unit == SceneBudget::Unit::DeltaE && opt.sceneMap.empty())
+    throw InputError(fmt::format("--scene-budget {}: a colour budget needs --scene-map",
+                                 shown(opt.sceneBudget)));
   // The drivers by full name: every one offered here, or each one requested, which must be
   // offered (else exit 3 before anything is written: a missing driver is not a pass).
   for (const std::string& requested : opt.drivers) {
@@ -97,6 +101,14 @@ std::optional<Plan> makePlan(const Options& opt, const std::vector<DriverOffer>&
         plan.unavailable.emplace_back(o.name, o.reason);
     }
   plan.study = defaultSceneStudy();
+  if (!opt.sceneMap.empty() && opt.scenes) {
+    PendingMap pending = startUserMap(opt.sceneMap, opt.sceneMapLayout, 0);
+    UserMap user = finishUserMap(pending);
+    fmt::print("scene map {}: {} {}, faces of {}, read in {:.2f} s\n", opt.sceneMap, user.format,
+               user.layout, user.map.source->size, user.loadSeconds);
+    for (const std::string& c : user.conversions) fmt::print("  converted: {}\n", c);
+    plan.map = std::move(user.map);
+  }
   if (opt.scenes)
     for (const auto* list : {&plan.study.candidates, &plan.study.gallery})
       for (const SceneSetup& s : *list) plan.sceneLabels.push_back(sceneLabel(s));

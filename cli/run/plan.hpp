@@ -28,6 +28,7 @@ struct Plan {
   std::vector<CaseSpec> cases;  // the specs the items point into
   SceneStudy study;             // the scene item's frames
   SceneBudget budget;           // --scene-budget, parsed once
+  std::optional<SceneMap> map;  // --scene-map, read once before the workers start
   std::vector<std::string> sceneLabels;
   std::vector<std::string> drivers;                              // by full name
   std::vector<std::pair<std::string, std::string>> unavailable;  // offered, cannot start

@@ -20,6 +20,7 @@ struct Options {
   bool methods = true, scenes = true, reverse = false, list = false;
   std::string rerunFailures;  // a results.json whose failures are the filters
   std::string sceneBudget = kDefaultBudget;
+  std::string sceneMap, sceneMapLayout;  // a user's map for the scene (scene --map's)
   int methodRepeats = 3, timeout = 300;
   size_t fraction = 0, fractionStart = 1;  // deqp-runner's --fraction, --fraction-start
   uint64_t seed = 1;

@@ -93,6 +93,7 @@ class Supervisor {
                     {"reverse", opt.reverse},
                     {"shard", opt.shard},
                     {"timeout_s", opt.timeout}};
+    if (!opt.sceneMap.empty()) run_.options["scene_map"] = opt.sceneMap;
     run_.unavailable = plan.unavailable;
     listEveryItem();
     save();

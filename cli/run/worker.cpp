@@ -85,8 +85,8 @@ class Worker {
     const SceneBudget& budget = plan_.budget;
     json records = json::array();
     try {
-      for (report::SceneRecord& r :
-           runSceneStudy(driver, plan_.study, budget, opt_.out, judge, 3)) {
+      for (report::SceneRecord& r : runSceneStudy(driver, plan_.study, budget, opt_.out, judge, 3,
+                                                  plan_.map ? &*plan_.map : nullptr)) {
         r.result.status = expect_.apply(r.id(), r.result.status, r.note);
         records.push_back(report::sceneToJson(r));
       }

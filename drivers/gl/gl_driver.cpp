@@ -612,10 +612,10 @@ class GlDriver final : public Driver, private GlFunctions {
     const auto key =
         std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), map ? int(*map) : -1,
                         setup.format, setup.mip, setup.wrap, setup.compare, setup.cubeLayers,
-                        setup.upload, setup.render, camerasKey(setup));
+                        setup.upload, setup.render, sourceKey(setup));
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     if (setup.kind == ProbeKind::Render) return cubes_[key] = renderedCube(setup);
-    const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
+    const std::shared_ptr<const CubeImage> host = cubeTexels(setup);
     const CubeImage& img = *host;
     if (setup.cubeLayers > 0) return cubes_[key] = cubeArray(setup, img);
     if (isCompressedFormat(setup.format)) return cubes_[key] = compressedCube(setup, img);
@@ -627,7 +627,7 @@ class GlDriver final : public Driver, private GlFunctions {
     const GLenum type = rgb8 ? GL_UNSIGNED_BYTE : kType[int(setup.format)];
     std::vector<uint8_t> packed;
     const std::span<const uint8_t> bytes =
-        rgb8 ? std::span<const uint8_t>(img.rgb8) : texelBytes(img.rgba32f, setup.format, packed);
+        rgb8 ? std::span<const uint8_t>(img.rgb8) : cubeBytes(img, setup.format, packed);
     Cube c;
     glGenTextures(1, &c.cube);
     glBindTexture(GL_TEXTURE_CUBE_MAP, c.cube);
@@ -674,7 +674,7 @@ class GlDriver final : public Driver, private GlFunctions {
   std::map<std::tuple<ProbeKind, Stage, Method, SamplerType>, GLuint> programs_;
   std::map<std::pair<bool, bool>, GLuint> scenePrograms_;  // per vertex?, refract?
   // kind, size, parameterization (-1: none), texel format, chain, wrap mode, compare function,
-  // cube layers (0: no array), upload path, render path and cameras
+  // cube layers (0: no array), upload path, render path and where the texels come from (sourceKey)
   std::map<std::tuple<ProbeKind, int, int, TexelFormat, MipChain, Wrap, CompareOp, int, Upload,
                       RenderPath, uint64_t>,
            Cube>

@@ -47,6 +47,15 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (const auto& why = caps_.noUpload[int(setup.upload)]) return why;
   if (const auto& why = caps_.noRender[int(setup.render)]; why && setup.kind == ProbeKind::Render)
     return why;
+  if (setup.content &&
+      ((setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear) ||
+       setup.cubeLayers > 0 || setup.content->size != setup.faceSize ||
+       (setup.format != TexelFormat::Rgba32f && setup.format != TexelFormat::Rgba16f &&
+        setup.format != TexelFormat::Rgba8 && setup.format != TexelFormat::Rgb10a2)))
+    return fmt::format(
+        "a picture's colours are uploaded only to a lookup or linear cube of "
+        "their size in rgba32f, rgba16f, rgba8 or rgb10a2, not {} {} {}",
+        probeName(setup.kind), setup.faceSize, formatName(setup.format));
   if (setup.cubeLayers > 0 && caps_.noCubeArray) return caps_.noCubeArray;
   if (setup.cubeLayers > 0 && int64_t(kFaceCount) * setup.cubeLayers > caps_.maxArrayLayers)
     return fmt::format("{} cubes are {} layer-faces, beyond {} {}", setup.cubeLayers,

@@ -1,5 +1,6 @@
 #include "envmap/probe.hpp"
 
+#include "envmap/colour.hpp"
 #include "envmap/names.hpp"
 
 #include <algorithm>
@@ -113,7 +114,8 @@ std::array<glm::mat4, kFaceCount> cubeCameras() {
   return cameras;
 }
 
-uint64_t camerasKey(const ProbeSetup& setup) {
+uint64_t sourceKey(const ProbeSetup& setup) {
+  if (setup.content) return uint64_t(reinterpret_cast<uintptr_t>(setup.content.get())) | 1;
   if (!setup.cameras) return 0;
   uint64_t h = 1469598103934665603ull;
   const auto* bytes = reinterpret_cast<const uint8_t*>(setup.cameras->data());
@@ -404,8 +406,7 @@ DepthFormat depthFormat(TexelFormat f) {
 }
 
 double srgbDecode(int k) {
-  const double c = k / 255.0;
-  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+  return srgbDecode(k / 255.0);
 }
 
 namespace {
@@ -653,6 +654,77 @@ std::shared_ptr<const CubeImage> hostCubeImage(ProbeKind k, int faceSize) {
   kept.emplace_front(key, std::make_shared<const CubeImage>(cubeImageFor(k, faceSize)));
   if (kept.size() > 2) kept.pop_back();
   return kept.front().second;
+}
+
+std::shared_ptr<const CubeImage> cubeTexels(const ProbeSetup& setup) {
+  return setup.content ? setup.content : hostCubeImage(setup.kind, setup.faceSize);
+}
+
+namespace {
+
+// The binary16 nearest to f, ties to even (IEEE 754 roundTiesToEven, what the APIs' float to
+// half conversion does).
+uint16_t nearestHalf(float f) {
+  uint32_t x;
+  std::memcpy(&x, &f, 4);
+  const auto sign = uint16_t((x >> 16) & 0x8000);
+  x &= 0x7fffffff;
+  if (x >= 0x7f800000) return sign | (x > 0x7f800000 ? 0x7e00 : 0x7c00);  // NaN, infinity
+  if (x >= 0x477ff000) return sign | 0x7c00;  // 65520 and above round to infinity
+  if (x < 0x38800000) {                       // below 2^-14: a subnormal, m 2^-24
+    float v;
+    std::memcpy(&v, &x, 4);
+    return sign | uint16_t(std::nearbyint(v * 16777216.0f));  // exact scaling, ties to even
+  }
+  // Rebias the exponent (127 to 15) and round 23 bits of mantissa to 10, ties to even.
+  return sign | uint16_t((x + 0xc8000fffu + ((x >> 13) & 1)) >> 13);
+}
+
+}  // namespace
+
+std::vector<uint8_t> packColours(const std::vector<float>& rgba32f, TexelFormat f) {
+  auto unorm = [](float c, double max) {
+    return uint32_t(std::lround(std::clamp(double(c), 0.0, 1.0) * max));  // NaN: clamp gives 0
+  };
+  std::vector<uint8_t> out;
+  const size_t texels = rgba32f.size() / 4;
+  switch (f) {
+    case TexelFormat::Rgba32f:
+      out.resize(rgba32f.size() * 4);
+      std::memcpy(out.data(), rgba32f.data(), out.size());
+      break;
+    case TexelFormat::Rgba16f:
+      out.resize(texels * 8);
+      for (size_t k = 0; k < rgba32f.size(); ++k) {
+        const uint16_t h = nearestHalf(rgba32f[k]);
+        std::memcpy(&out[k * 2], &h, 2);
+      }
+      break;
+    case TexelFormat::Rgb10a2:
+      out.resize(texels * 4);
+      for (size_t t = 0; t < texels; ++t) {
+        const float* c = &rgba32f[t * 4];
+        const uint32_t p = unorm(c[0], 1023) | unorm(c[1], 1023) << 10 | unorm(c[2], 1023) << 20 |
+                           unorm(c[3], 3) << 30;
+        std::memcpy(&out[t * 4], &p, 4);
+      }
+      break;
+    case TexelFormat::Rgba8:
+      out.resize(texels * 4);
+      for (size_t k = 0; k < rgba32f.size(); ++k) out[k] = uint8_t(unorm(rgba32f[k], 255));
+      break;
+    default:
+      throw std::invalid_argument("a picture's colours are not uploaded as " +
+                                  std::string(formatName(f)));
+  }
+  return out;
+}
+
+std::span<const uint8_t> cubeBytes(const CubeImage& img, TexelFormat f,
+                                   std::vector<uint8_t>& packed) {
+  if (!img.colours) return texelBytes(img.rgba32f, f, packed);
+  packed = packColours(img.rgba32f, f);
+  return packed;
 }
 
 SamplerType samplerType(const ProbeSetup& setup) {

@@ -714,10 +714,10 @@ class VulkanDriver final : public Driver {
   const Image& cubeFor(const ProbeSetup& setup) {
     const auto key =
         std::make_tuple(setup.kind, cubeSize(setup.kind, setup.faceSize), setup.format, setup.mip,
-                        setup.cubeLayers, setup.upload, setup.render, camerasKey(setup));
+                        setup.cubeLayers, setup.upload, setup.render, sourceKey(setup));
     if (auto it = cubes_.find(key); it != cubes_.end()) return it->second;
     if (setup.kind == ProbeKind::Render) return cubes_[key] = renderedCube(setup);
-    const std::shared_ptr<const CubeImage> host = hostCubeImage(setup.kind, setup.faceSize);
+    const std::shared_ptr<const CubeImage> host = cubeTexels(setup);
     const CubeImage& img = *host;
     if (setup.cubeLayers > 0) {  // layer-face 6 l + f; the mip probe's chain level after level
       const std::vector<float> texels = cubeArrayTexels(img, setup.kind, setup.cubeLayers);
@@ -744,7 +744,7 @@ class VulkanDriver final : public Driver {
         bytes = packed;
       }
     } else {
-      bytes = texelBytes(img.rgba32f, setup.format, packed);
+      bytes = cubeBytes(img, setup.format, packed);
     }
     const uint32_t size = uint32_t(img.size);
     const MipChain mip = mipmapped(setup.kind) ? setup.mip : MipChain{};
@@ -1204,7 +1204,7 @@ class VulkanDriver final : public Driver {
   VkPipeline pipeline_ = VK_NULL_HANDLE;                        // the prepared probe's
   uint32_t rows_ = 0;             // render target rows the buffers now hold
   VkDeviceSize targetBytes_ = 0;  // one attachment of rows_ rows
-  // kind, size, format, chain, cube layers (0: no array)
+  // kind, size, format, chain, cube layers (0: no array), upload path, render path, sourceKey
   std::map<std::tuple<ProbeKind, int, TexelFormat, MipChain, int, Upload, RenderPath, uint64_t>,
            Image>
       cubes_;

@@ -63,10 +63,22 @@ class QuietStderr {
 // One picture as RGBA float rows from the top, with what reading it converted.
 struct Picture {
   int width = 0, height = 0;
-  std::vector<glm::vec4> pixels;
+  int channels = 4;           // read: 1 grey, 2 grey and alpha, 3 RGB, 4 RGBA
+  std::vector<float> raw;     // as read, `channels` floats a pixel
   std::string textureFormat;  // OpenEXR's envmap, as OpenImageIO names it
   std::vector<std::string> conversions;
-  const glm::vec4& at(int x, int y) const { return pixels[size_t(y) * width + x]; }
+  glm::vec4 at(int x, int y) const {
+    const float* v = &raw[(size_t(y) * width + x) * size_t(channels)];
+    switch (channels) {
+      case 1:
+        return {v[0], v[0], v[0], 1.0f};
+      case 2:
+        return {v[0], v[0], v[0], v[1]};
+      case 3:
+        return {v[0], v[1], v[2], 1.0f};
+    }
+    return {v[0], v[1], v[2], v[3]};
+  }
 };
 
 std::string channelConversion(int channels) {
@@ -112,29 +124,12 @@ Picture readPicture(const std::string& path) {
                     "linearized)",
                     type.size() * 8, type.is_signed() ? "signed" : "unsigned",
                     (uint64_t(1) << (type.size() * 8 - type.is_signed())) - 1));
-  const int read = std::min(channels, 4);
-  std::vector<float> raw(size_t(p.width) * p.height * read);
+  p.channels = std::min(channels, 4);
+  p.raw.resize(size_t(p.width) * p.height * p.channels);
   // A reader that fills in what a cut file lacks still says so (JPEG: "Premature end").
-  const bool whole = in->read_image(0, 0, 0, read, OIIO::TypeDesc::FLOAT, raw.data());
+  const bool whole = in->read_image(0, 0, 0, p.channels, OIIO::TypeDesc::FLOAT, p.raw.data());
   const std::string error = in->geterror();
   if (!whole || !error.empty()) fail(path, "cannot be read whole (" + firstLine(error) + ")");
-  p.pixels.resize(size_t(p.width) * p.height);
-  for (size_t k = 0; k < p.pixels.size(); ++k) {
-    const float* v = &raw[k * read];
-    switch (read) {
-      case 1:
-        p.pixels[k] = {v[0], v[0], v[0], 1.0f};
-        break;
-      case 2:
-        p.pixels[k] = {v[0], v[0], v[0], v[1]};
-        break;
-      case 3:
-        p.pixels[k] = {v[0], v[1], v[2], 1.0f};
-        break;
-      default:
-        p.pixels[k] = {v[0], v[1], v[2], v[3]};
-    }
-  }
   return p;
 }
 
@@ -195,16 +190,13 @@ LoadedMap loadFaces(const std::string& pattern) {
            fmt::format("is {} x {}, and {} is {} x {}: the six faces differ in size", p.width,
                        p.height, facePicturePath(pattern, Face::PosX), m.cube.size, m.cube.size));
     }
-    m.cube.faces[f] = p.pixels;
+    for (int y = 0; y < p.height; ++y)
+      for (int x = 0; x < p.width; ++x) m.cube.faces[f][size_t(y) * p.width + x] = p.at(x, y);
   }
   return m;
 }
 
 }  // namespace
-
-CubePicture::CubePicture(int n) : size(n) {
-  for (auto& f : faces) f.assign(size_t(n) * n, glm::vec4(0.0f));
-}
 
 std::string_view mapFormatName(MapFormat f) {
   return kFormatNames[int(f)];

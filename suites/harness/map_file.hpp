@@ -14,20 +14,11 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "cube_picture.hpp"
 #include "envmap/cube.hpp"
 #include "envmap/picture_layout.hpp"
 
 namespace envmap {
-
-// A cube map in host memory: six faces n x n of RGBA float in layer order, each row after row
-// from texel row j = 0 (as uploaded).
-struct CubePicture {
-  int size = 0;
-  std::array<std::vector<glm::vec4>, kFaceCount> faces;
-  explicit CubePicture(int n = 0);
-  glm::vec4& at(const Texel& t) { return faces[int(t.face)][size_t(t.j) * size + t.i]; }
-  const glm::vec4& at(const Texel& t) const { return faces[int(t.face)][size_t(t.j) * size + t.i]; }
-};
 
 enum class MapFormat : uint8_t { Exr, Hdr, Png, Jpeg };
 constexpr int kMapFormatCount = 4;

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "envmap/colour.hpp"
 #include "envmap/materials.hpp"
 
 namespace envmap {
@@ -428,6 +429,49 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
   return r;
 }
 
+std::shared_ptr<const CubeImage> SceneMap::at(int n) const {
+  for (const auto& m : made_)
+    if (m->size == n) return m;
+  made_.push_back(resampleCube(source, n));
+  return made_.back();
+}
+
+void judgeColour(const SceneSetup& s, const SceneGeometry& g, std::span<const glm::vec4> px,
+                 const SceneMap& map, SceneResult& r, SceneImages* images) {
+  const auto start = Clock::now();
+  const SceneShading sh = shadingOrThrow(s);
+  const int W = s.view.width, H = s.view.height;
+  if (images)
+    for (auto* img : {&images->colour, &images->reference}) img->assign(size_t(W) * H * 3, 0);
+  auto shown = [&](const glm::vec4& v) {
+    const glm::dvec3 c = displayColour(glm::dvec3(v), map.highDynamicRange);
+    auto code = [](double x) {  // IEC 61966-2-1's encoding, the inverse of srgbDecode
+      const double e = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+      return uint8_t(std::lround(std::clamp(e, 0.0, 1.0) * 255.0));
+    };
+    return std::array<uint8_t, 3>{code(c.r), code(c.g), code(c.b)};
+  };
+  std::vector<double> de;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const size_t p = size_t(y) * W + x;
+      const bool drawn = px[2 * p].w != 0.0f;
+      const std::optional<SurfaceHit> hit = exactSurface(g, x + 0.5, y + 0.5, sh);
+      const bool seen = hit && hit->direction != glm::dvec3(0.0);
+      const glm::vec4 ref = seen ? sampleCube(*map.source, hit->direction) : glm::vec4(0.0f);
+      if (images) {
+        if (drawn) put(images->colour, *images, x, y, shown(px[2 * p + 1]));
+        if (seen) put(images->reference, *images, x, y, shown(ref));
+      }
+      if (drawn && seen)
+        de.push_back(
+            viewerDeltaE(glm::dvec3(px[2 * p + 1]), glm::dvec3(ref), map.highDynamicRange));
+    }
+  r.colourScored = de.size();
+  r.colourDeltaE = orderStats(de);
+  r.judgeSeconds += since(start);
+}
+
 SceneDraw sceneDraw(const SceneSetup& s, const SceneGeometry& g, std::vector<glm::vec4>& vertices) {
   const SceneShading sh = shadingOrThrow(s);
   vertices.clear();
@@ -448,7 +492,7 @@ SceneDraw sceneDraw(const SceneSetup& s, const SceneGeometry& g, std::vector<glm
 }
 
 SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& opt, int repeats,
-                     SceneImages* images) {
+                     SceneImages* images, const SceneMap* map) {
   const SceneGeometry g = geometryOf(s);
   std::vector<glm::vec4> vertices;
   const SceneDraw draw = sceneDraw(s, g, vertices);
@@ -478,6 +522,24 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
   r.setupSeconds = setup;
   r.nondeterministic = changed;
   if (changed && r.status != Status::Fail) r.status = Status::QualityWarning;
+  if (map && !s.seedMap && s.sweep == SceneSweep::None) {
+    // The same draw with the map's colours in place of the texel ids: what a viewer sees.
+    SceneDraw coloured = draw;
+    coloured.lookup.format = s.format;
+    coloured.lookup.content = map->at(s.mapSize);
+    if (auto why = driver.unsupportedScene(coloured)) {
+      r.status = Status::Skipped, r.reason = "colour frame: " + *why;
+      return r;
+    }
+    try {
+      const DriverTimings t = driver.renderScene(coloured, first);
+      r.colourFrameSeconds = t.execute;
+    } catch (const DriverError& e) {
+      return unjudged(s, Status::Fail,
+                      fmt::format("driver error in the colour frame: {}", e.what()));
+    }
+    judgeColour(s, g, first, *map, r, images);
+  }
   return r;
 }
 
@@ -488,6 +550,9 @@ std::string SceneResult::headline() const {
       setup.seedMap ? fmt::format("{:.2f} % of pixels show another face", 100.0 * wrongFaceRate)
                     : fmt::format("viewer's error p99.9 {:.3g} deg ({:.3g} texels), max {:.3g} deg",
                                   degrees.p999, degrees.p999 / texelDegrees, degrees.max);
+  if (colourScored)
+    error +=
+        fmt::format("; colour dE00 p99 {:.3g}, max {:.3g}", colourDeltaE.p99, colourDeltaE.max);
   if (!fails()) return fmt::format("{} pixels conform; {}", pixels, error);
   std::vector<std::string> parts;
   if (coverageFails) parts.push_back(fmt::format("{} coverage", coverageFails));
@@ -500,20 +565,26 @@ std::string SceneResult::headline() const {
 }
 
 std::string SceneBudget::text() const {
-  return fmt::format("{}<={:g}{}", quantile, limit, texels ? "texel" : "deg");
+  return fmt::format("{}<={:g}{}", quantile, limit, unit == Unit::Texels ? "texel" : unitName());
+}
+
+std::string_view SceneBudget::unitName() const {
+  return unit == Unit::Degrees ? "deg" : unit == Unit::Texels ? "texels" : "de";
 }
 
 double SceneBudget::measure(const SceneResult& r) const {
-  const double d = quantile == "p50"   ? r.degrees.p50
-                   : quantile == "p99" ? r.degrees.p99
-                   : quantile == "max" ? r.degrees.max
-                                       : r.degrees.p999;
-  return texels ? d / r.texelDegrees : d;
+  const OrderStats& o = unit == Unit::DeltaE ? r.colourDeltaE : r.degrees;
+  const double d = quantile == "p50"   ? o.p50
+                   : quantile == "p99" ? o.p99
+                   : quantile == "max" ? o.max
+                                       : o.p999;
+  return unit == Unit::Texels ? d / r.texelDegrees : d;
 }
 
 bool SceneBudget::meets(const SceneResult& r) const {
   return wasRun(r.status) && !failsRun(r.status) && !r.setup.seedMap &&
-         r.setup.sweep == SceneSweep::None && r.scored > 0 && measure(r) <= limit;
+         r.setup.sweep == SceneSweep::None && r.scored > 0 &&
+         (unit != Unit::DeltaE || r.colourScored > 0) && measure(r) <= limit;
 }
 
 std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why) {
@@ -529,10 +600,14 @@ std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why) 
     return std::nullopt;
   }
   std::string rest(text.substr(le + 2));
-  for (const auto& [unit, texels] : {std::pair{"texels", true}, {"texel", true}, {"deg", false}})
+  using Unit = SceneBudget::Unit;
+  for (const auto& [unit, u] : {std::pair{"texels", Unit::Texels},
+                                {"texel", Unit::Texels},
+                                {"deg", Unit::Degrees},
+                                {"de", Unit::DeltaE}})
     if (rest.size() > std::strlen(unit) &&
         rest.compare(rest.size() - std::strlen(unit), std::string::npos, unit) == 0) {
-      b.texels = texels;
+      b.unit = u;
       rest.resize(rest.size() - std::strlen(unit));
       char* end = nullptr;
       b.limit = std::strtod(rest.c_str(), &end);
@@ -543,7 +618,7 @@ std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why) 
       }
       return b;
     }
-  why = "the unit is deg or texel";
+  why = "the unit is deg, texel or de (CIEDE2000, on a user's map)";
   return std::nullopt;
 }
 
@@ -554,12 +629,15 @@ std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid&
   for (int size : grid.mapSizes)
     for (TexelFormat f : grid.formats)
       for (bool linear : grid.linear) {
-        if (size > formatMaxSize(f) || (linear && f != grid.formats.front())) continue;
+        if (size > formatMaxSize(f) ||
+            (linear && !grid.linearEveryFormat && f != grid.formats.front()))
+          continue;
         for (int level : base.object == SceneObject::Cube ? cubeLevel : grid.levels)
           for (bool perVertex : grid.perVertex) {
             SceneSetup s = base;
             s.level = level, s.perVertex = perVertex, s.seedMap = false, s.mapSize = size;
-            s.format = linear ? TexelFormat::Rgba32f : f, s.linear = linear;
+            s.format = linear && !grid.linearEveryFormat ? TexelFormat::Rgba32f : f;
+            s.linear = linear;
             out.push_back(s);
           }
       }

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cube_picture.hpp"
 #include "envmap/driver.hpp"
 #include "envmap/scene.hpp"
 #include "judge.hpp"
@@ -60,11 +61,24 @@ size_t mapBytes(const SceneSetup& s);
 // The probe whose cube map and filter the scene samples (SceneDraw::lookup).
 ProbeSetup lookupOf(const SceneSetup& s);
 
+// A user's map (scene --map): the picture read from its file, whether it is high dynamic range
+// (colour.hpp's display colour), and the map at each candidate's size, made on first use.
+struct SceneMap {
+  std::shared_ptr<const CubeImage> source;  // RGBA32F colours, face after face
+  bool highDynamicRange = false;
+  std::string name;  // the file, for the report
+  std::shared_ptr<const CubeImage> at(int n) const;
+
+ private:
+  mutable std::vector<std::shared_ptr<const CubeImage>> made_;
+};
+
 // Pictures of one frame, RGB8, top row first: what the driver drew (the environment's colour
-// at the texel it returned), what the exact surface shows, and where they differ.
+// at the texel it returned), what the exact surface shows, and where they differ; on a user's
+// map also the colour frame the driver drew with it and the reference (display colours).
 struct SceneImages {
   int width = 0, height = 0;
-  std::vector<uint8_t> frame, oracle, heat;
+  std::vector<uint8_t> frame, oracle, heat, colour, reference;
 };
 // The environment's picture: each face the seed's colour, in a checkerboard of 8 x 8 cells, so
 // the images read as a room; at face coordinates (s, t) in [0, 1].
@@ -99,16 +113,26 @@ struct SceneResult {
   double judgeSeconds = 0.0;
   std::vector<std::string> worst;  // a few failing pixels, described
   std::vector<StepResult> series;  // a sweep's steps, farthest first (SceneSweep)
-  Status status = Status::Pass;    // pass, quality-warning, fail, skipped
-  std::string reason;              // why skipped
+  // On a user's map: CIEDE2000 (colour.hpp) between the colour frame the driver drew with the
+  // map at this setup's size, format and filter and the map itself at the exact surface's
+  // direction (sampleCube), over the pixels both show where the surface reflects or refracts.
+  OrderStats colourDeltaE;
+  uint64_t colourScored = 0;
+  double colourFrameSeconds = 0.0;
+  Status status = Status::Pass;  // pass, quality-warning, fail, skipped
+  std::string reason;            // why skipped
   std::string headline() const;
   uint64_t fails() const { return counts[int(Verdict::Fail)]; }
 };
 
 // Draws the frame `repeats` times (timed; the first is judged, the others compared bit for
 // bit), judges every pixel, and fills `images` if given.
+// With a map, also draws the colour frame (once) and fills the colour error.
 SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& opt, int repeats,
-                     SceneImages* images = nullptr);
+                     SceneImages* images = nullptr, const SceneMap* map = nullptr);
+// The colour error of a colour frame drawn for s (pixels as renderScene returns them) into r.
+void judgeColour(const SceneSetup& s, const SceneGeometry& g, std::span<const glm::vec4> px,
+                 const SceneMap& map, SceneResult& r, SceneImages* images = nullptr);
 // The judging alone, of a frame drawn for s (as renderScene returns it): for the tests.
 SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<const glm::vec4> px,
                        const JudgeOptions& opt, SceneImages* images = nullptr);
@@ -116,13 +140,16 @@ SceneGeometry geometryOf(const SceneSetup& s);
 // The draw of s's front triangles, its vertices kept in `vertices`.
 SceneDraw sceneDraw(const SceneSetup& s, const SceneGeometry& g, std::vector<glm::vec4>& vertices);
 
-// An error budget: "p99.9<=0.5deg", "p99<=1texel", "max<=2deg" (p50, p99, p99.9 or max; deg
-// or texel, a texel of each candidate's own map).
+// An error budget: "p99.9<=0.5deg", "p99<=1texel", "max<=2deg", "p99<=1de" (p50, p99, p99.9 or
+// max; deg or texel, a texel of each candidate's own map, of the viewer's angular error; de,
+// CIEDE2000, of the colour error on a user's map).
 struct SceneBudget {
+  enum class Unit : uint8_t { Degrees, Texels, DeltaE };
   std::string quantile = "p99.9";
   double limit = 0.5;
-  bool texels = false;
+  Unit unit = Unit::Degrees;
   std::string text() const;
+  std::string_view unitName() const;           // "deg", "texels", "de"
   double measure(const SceneResult& r) const;  // the result's error in the budget's terms
   // A candidate (not the seed's map, not a sweep) that passes, and measure <= limit.
   bool meets(const SceneResult& r) const;
@@ -136,6 +163,9 @@ struct SceneGrid {
   std::vector<int> mapSizes{32, 64, 128, 256, 512};
   std::vector<TexelFormat> formats{TexelFormat::Rgba8, TexelFormat::Rgb10a2};
   std::vector<bool> linear{false, true};
+  // LINEAR in every format (the colour frame filters the format itself), else in the first
+  // only, as RGBA32F (the texel ids' blend is what the angular error reads).
+  bool linearEveryFormat = false;
 };
 std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid& grid);
 // The cheapest of `results` that meets the budget: fewest triangles, then per vertex before

@@ -168,5 +168,41 @@ TEST(TexelFormats, SrgbFiltersTheDecodedTexelsNotTheCodes) {
   EXPECT_EQ(judgeSample(setup, &in, &codesFirst, opt).verdict, Verdict::Fail);
 }
 
+// A picture's colours (packColours) as the APIs convert floats: binary16 against the
+// compiler's own _Float16 conversion (ties to even) over every exponent, subnormals, the
+// overflow edge, infinities and NaN; UNORM rounded and clamped.
+TEST(PictureColours, HalvesAreTheNearestAndUnormCodesRoundAndClamp) {
+  std::vector<float> in = {
+      0.0f,     -0.0f,   1.0f,     65504.0f,           65519.99f,         65520.0f,
+      1e9f,     -1e9f,   INFINITY, -INFINITY,          5.96e-8f,          2.98e-8f,
+      2.99e-8f, 6.1e-5f, 1e-10f,   1.0f + 1.0f / 2048, 1.0f + 3.0f / 2048};
+  uint32_t x = 12345;
+  for (int k = 0; k < 200000; ++k) {  // bit patterns over the whole range, NaNs excluded
+    x = x * 1664525u + 1013904223u;
+    float f;
+    std::memcpy(&f, &x, 4);
+    if (!std::isnan(f)) in.push_back(f);
+  }
+  while (in.size() % 4) in.push_back(0.5f);
+  const std::vector<uint8_t> h = packColours(in, TexelFormat::Rgba16f);
+  ASSERT_EQ(h.size(), in.size() * 2);
+  for (size_t k = 0; k < in.size(); ++k) {
+    const _Float16 want = _Float16(in[k]);
+    uint16_t w, got;
+    std::memcpy(&w, &want, 2);
+    std::memcpy(&got, &h[k * 2], 2);
+    ASSERT_EQ(got, w) << "float " << in[k];
+  }
+  const std::vector<uint8_t> nan = packColours({NAN, 0, 0, 0}, TexelFormat::Rgba16f);
+  EXPECT_EQ((nan[1] & 0x7c), 0x7c);
+  EXPECT_NE(nan[0] | (nan[1] & 0x03), 0);
+  const std::vector<uint8_t> u8 = packColours(
+      {0.5f / 255, 1.5f / 255, -1.0f, 2.0f, NAN, 0.998f, 0.0f, 1.0f}, TexelFormat::Rgba8);
+  EXPECT_EQ(u8, (std::vector<uint8_t>{1, 2, 0, 255, 0, 254, 0, 255}));
+  const std::vector<uint8_t> p = packColours({1.0f, 0.5f, 0.0f, 1.0f}, TexelFormat::Rgb10a2);
+  EXPECT_EQ(word(p, 4), 1023u | 512u << 10 | 0u << 20 | 3u << 30);
+  EXPECT_THROW(packColours({0, 0, 0, 0}, TexelFormat::D16), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace envmap

@@ -352,5 +352,55 @@ TEST(MapCli, MakeThenCheckAndBadInput) {
   fs::remove_all(dir);
 }
 
+// scene --map: the map read by the maps program, drawn with its colours by a real driver and
+// judged in colour beside the angle; bad input refused before anything is written.
+TEST(MapCli, SceneOnAUserMapReportsColourErrorAndTheCheapestForAColourBudget) {
+  const fs::path dir = test::freshDir("map_scene");
+  fs::create_directories(dir);
+  const std::string sky = (dir / "sky.exr").string();
+  ASSERT_EQ(writeMap(sky, PictureLayout::LatLong, 32, mapContent(MapContent::Sky)).size(), 0u);
+  const fs::path out = dir / "out";
+  CliRun r = runCli("scene --map '" + sky + "' --driver gl-egl --levels 1 --sizes 8,16 " +
+                    "--shading per-fragment --filters nearest,linear --repeats 1 --width 48 " +
+                    "--height 48 --budget 'p99<=30de' --out '" + out.string() + "'");
+  if (r.status == 3) GTEST_SKIP() << "gl-egl is not offered here: " << r.err;
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("map " + sky + ": exr latlong, faces of 16, high dynamic range"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("colour dE00 p99"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cheapest mirror setup meeting p99<=30de: "), std::string::npos) << r.out;
+  const nlohmann::json j = test::readJson(out / "results.json");
+  EXPECT_EQ(j["options"]["scene_map"], sky);
+  size_t coloured = 0;
+  for (const auto& s : j["scenes"]) {
+    ASSERT_TRUE(s.contains("p99_colour_de")) << s["label"];
+    EXPECT_GT(s["colour_scored"].get<uint64_t>(), 100u) << s["label"];
+    EXPECT_GE(s["max_colour_de"].get<double>(), s["p99_colour_de"].get<double>());
+    coloured += s["images"].get<std::string>().empty() ? 0 : 1;
+  }
+  EXPECT_EQ(j["scenes"].size(), 2u * 3 * 2);  // sizes x formats (rgba8, rgb10a2, rgba16f) x filters
+  EXPECT_GT(coloured, 0u);
+  for (const auto& s : j["scenes"])
+    if (!s["images"].get<std::string>().empty())
+      EXPECT_TRUE(fs::exists(out / (s["images"].get<std::string>() + "-colour.ppm")));
+
+  // Bad input: one line naming the problem, exit 2, no output folder.
+  const fs::path none = dir / "none";
+  for (const std::string& bad :
+       {"--map '" + (dir / "missing.exr").string() + "'", std::string("--budget 'p99<=1de'"),
+        "--map '" + sky + "' --map-layout cross", "--map '" + sky + "' --map-layout cross-h"}) {
+    r = runCli("scene " + bad + " --driver gl-egl --out '" + none.string() + "'");
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": " << r.err;
+    EXPECT_FALSE(fs::exists(none)) << bad;
+  }
+  EXPECT_NE(
+      runCli("scene --map '" + (dir / "missing.exr").string() + "' --out '" + none.string() + "'")
+          .err.find("--map: " + (dir / "missing.exr").string() + ": no such file"),
+      std::string::npos);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace envmap

@@ -232,10 +232,23 @@ TEST(SceneBudget, ParsesAndRefuses) {
   ASSERT_TRUE(b);
   EXPECT_EQ(b->quantile, "p99.9");
   EXPECT_EQ(b->limit, 0.5);
-  EXPECT_TRUE(b->texels);
-  EXPECT_TRUE(parseBudget("max<=2deg", why));
+  EXPECT_EQ(b->unit, SceneBudget::Unit::Texels);
+  EXPECT_EQ(parseBudget("max<=2deg", why)->unit, SceneBudget::Unit::Degrees);
+  const auto de = parseBudget("p99<=2.5de", why);
+  ASSERT_TRUE(de);
+  EXPECT_EQ(de->unit, SceneBudget::Unit::DeltaE);
+  EXPECT_EQ(de->text(), "p99<=2.5de");
+  // A colour budget reads the colour error, and a setup never drawn in colour cannot meet it.
+  SceneResult r;
+  r.scored = 100, r.degrees.p99 = 9.0, r.colourDeltaE.p99 = 2.0;
+  EXPECT_FALSE(de->meets(r));
+  r.colourScored = 100;
+  EXPECT_TRUE(de->meets(r));
+  EXPECT_EQ(de->measure(r), 2.0);
+  r.colourDeltaE.p99 = 2.6;
+  EXPECT_FALSE(de->meets(r));
   for (const char* bad : {"", "p98<=1deg", "p99<1deg", "p99<=deg", "p99<=-1deg", "p99<=1rad",
-                          "p99<=1e999deg", "p99<=nandeg"})
+                          "p99<=1e999deg", "p99<=nandeg", "p99<=1dE", "p99<=de"})
     EXPECT_FALSE(parseBudget(bad, why)) << bad;
 }
 
@@ -261,9 +274,6 @@ TEST(SceneBudget, CheapestIsFewestTrianglesThenPerVertexThenSmallestMapThenNeare
   EXPECT_EQ(cheapestSetup(failing, budget), std::optional<size_t>(2));
 }
 
-}  // namespace
-}  // namespace envmap
-
 namespace envmap {
 namespace {
 
@@ -275,6 +285,103 @@ TEST(SceneLabel, SweepsAndCandidatesDiffer) {
   sweep.sweep = SceneSweep::Silhouette;
   EXPECT_EQ(sceneLabel(candidate), "sphere-512.per-vertex.mirror.256-rgba8-nearest");
   EXPECT_EQ(sceneLabel(sweep), "silhouette-sweep.sphere-512.per-vertex.mirror.256-rgba8-nearest");
+}
+
+}  // namespace
+}  // namespace envmap
+
+// A map painted by direction (each texel the colour of its centre's direction), as a user's
+// map arrives: RGBA32F colours, face after face.
+std::shared_ptr<const CubeImage> paintedMap(int n) {
+  auto img = std::make_shared<CubeImage>(CubeImage{CubeImage::Format::Rgba32f, n, {}, {}});
+  img->colours = true;
+  for (int f = 0; f < kFaceCount; ++f)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const glm::dvec3 d = glm::normalize(texelCentreDirection({Face(f), i, j}, n));
+        img->rgba32f.insert(img->rgba32f.end(), {float(0.5 + 0.5 * d.x), float(0.5 + 0.5 * d.y),
+                                                 float(0.5 + 0.5 * d.z), 1.0f});
+      }
+  return img;
+}
+
+TEST(SceneColour, SamplingAndResamplingKeepWhatTheMapHolds) {
+  const auto map = paintedMap(8);
+  // At a texel's centre the lookup is that texel; the map at its own size is itself.
+  const glm::vec4 t = sampleCube(*map, texelCentreDirection({Face::NegY, 3, 5}, 8));
+  const float* want = &map->rgba32f[((size_t(Face::NegY) * 8 + 5) * 8 + 3) * 4];
+  for (int c = 0; c < 4; ++c) EXPECT_FLOAT_EQ(t[c], want[c]);
+  EXPECT_EQ(resampleCube(map, 8), map);
+  // Halved: each texel the mean of the four under it; a third (8 / 3 not whole): the mean of
+  // samples across it, which for a constant map is the constant.
+  const auto half = resampleCube(map, 4);
+  ASSERT_EQ(half->size, 4);
+  EXPECT_TRUE(half->colours);
+  for (int c = 0; c < 3; ++c) {
+    double sum = 0.0;
+    for (int y = 2; y < 4; ++y)
+      for (int x = 0; x < 2; ++x)
+        sum += map->rgba32f[((size_t(Face::PosZ) * 8 + y) * 8 + x) * 4 + c];
+    EXPECT_NEAR(half->rgba32f[((size_t(Face::PosZ) * 4 + 1) * 4 + 0) * 4 + c], sum / 4, 1e-6);
+  }
+  auto flat = std::make_shared<CubeImage>(*map);
+  std::fill(flat->rgba32f.begin(), flat->rgba32f.end(), 0.25f);
+  const auto third = resampleCube(flat, 3);
+  ASSERT_EQ(third->rgba32f.size(), 6u * 3 * 3 * 4);
+  for (float v : third->rgba32f) EXPECT_FLOAT_EQ(v, 0.25f);
+}
+
+TEST(SceneColour, TheReferenceScoresZeroAndAWrongFaceScoresWhatAViewerSees) {
+  SceneSetup s;
+  s.level = 2, s.view = smallView(40, 40), s.mapSize = 16, s.perVertex = false;
+  const SceneGeometry g = geometryOf(s);
+  SceneMap map;
+  map.source = paintedMap(32);
+  std::vector<glm::vec4> px(size_t(40) * 40 * 2, glm::vec4(0.0f));
+  const SceneShading sh = *shadingOf(s);
+  size_t shown = 0;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) {
+      const auto hit = exactSurface(g, x + 0.5, y + 0.5, sh);
+      if (!hit) continue;
+      const size_t p = size_t(y) * 40 + x;
+      px[2 * p] = glm::vec4(glm::vec3(hit->direction), 1.0f);
+      px[2 * p + 1] = sampleCube(*map.source, hit->direction);
+      ++shown;
+    }
+  ASSERT_GT(shown, 600u);
+  SceneResult r;
+  SceneImages im;
+  judgeColour(s, g, px, map, r, &im);
+  EXPECT_EQ(r.colourScored, shown);
+  EXPECT_EQ(r.colourDeltaE.max, 0.0);
+  EXPECT_EQ(im.colour, im.reference);
+  // Every pixel showing +Y painted as -Y would be (green flipped): seen, and only there.
+  size_t flipped = 0;
+  for (size_t p = 0; p < px.size() / 2; ++p)
+    if (px[2 * p].w != 0.0f && selectFace(glm::vec3(px[2 * p])) == Face::PosY)
+      px[2 * p + 1].y = 1.0f - px[2 * p + 1].y, ++flipped;
+  ASSERT_GT(flipped, 20u);
+  ASSERT_LT(flipped, shown / 2);
+  judgeColour(s, g, px, map, r);
+  EXPECT_GT(r.colourDeltaE.max, 20.0);
+  EXPECT_EQ(r.colourDeltaE.p50, 0.0);
+  // An empty frame scores nothing: no pixel both shows.
+  judgeColour(s, g, std::vector<glm::vec4>(px.size(), glm::vec4(0.0f)), map, r);
+  EXPECT_EQ(r.colourScored, 0u);
+}
+
+TEST(SceneColour, TheStreamHeaderIsReadOrRefused) {
+  std::string why;
+  const auto s = cubeStreamHeader("envmap-cube 1 4 exr cross-h", why);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->cube->size, 4);
+  EXPECT_EQ(s->cube->rgba32f.size(), 6u * 4 * 4 * 4);
+  EXPECT_EQ(s->format, "exr");
+  EXPECT_EQ(s->layout, "cross-h");
+  for (const char* bad : {"", "envmap-cube 2 4 exr cross-h", "envmap-cube 1 0 exr cross-h",
+                          "envmap-cube 1 4 exr", "PF 1 4 exr cross-h"})
+    EXPECT_FALSE(cubeStreamHeader(bad, why)) << bad;
 }
 
 }  // namespace

@@ -267,6 +267,11 @@ std::vector<uint8_t> packTexels(const std::vector<float>& rgba32f, TexelFormat f
 // packTexels' into `packed`.
 std::span<const uint8_t> texelBytes(const std::vector<float>& rgba32f, TexelFormat f,
                                     std::vector<uint8_t>& packed);
+// A picture's colours (CubeImage::colours) as format f's bytes, converted as the APIs convert
+// floats for upload: UNORM by round(clamp(c, 0, 1) (2^b - 1)) (GL 4.6 §2.3.5.1, Vulkan
+// "Conversion from Floating-Point to Normalized Fixed-Point"), RGBA16F to the nearest binary16;
+// RGBA32F, RGBA16F, RGBA8 and RGB10A2 only (Driver::unsupported refuses the others).
+std::vector<uint8_t> packColours(const std::vector<float>& rgba32f, TexelFormat f);
 
 // The mip chain of the mip probe's cube and how its sampler picks levels: GL 4.6 §8.14.3 and
 // Vulkan's "Image Level(s) Selection". Levels are made 0 .. levels - 1 (each half the one
@@ -366,11 +371,15 @@ struct ProbeSetup {
   RenderPath render = RenderPath::PerFace;  // render only
   // render only: the cameras drawn through; nothing for the suite's own (cubeCameras).
   std::optional<std::array<glm::mat4, kFaceCount>> cameras;
+  // lookup and linear only: a picture's texels (a user's map, RGBA32F, faceSize^2 a face, one
+  // level) uploaded in place of the texel ids; what the lookup returns is then its colour, for
+  // the scene's colour frame (scenes.hpp), never judged as a texel id.
+  std::shared_ptr<const struct CubeImage> content;
   bool operator==(const ProbeSetup&) const = default;
 };
-// A setup's cameras as part of a backend's cube key: 0 for the suite's own, else their bits
-// hashed (FNV-1a), never 0.
-uint64_t camerasKey(const ProbeSetup& setup);
+// Where a setup's texels come from, as part of a backend's cube key: 0 for the suite's own;
+// else the cameras' bits hashed (FNV-1a), or the content's address; never 0.
+uint64_t sourceKey(const ProbeSetup& setup);
 
 // The probe shader's sampler type beyond its kind's: the float cube (or shadow cube), a cube map
 // array (CUBE_ARRAY), or a cube of an unsigned or signed integer format (SAMPLER_UINT,
@@ -399,6 +408,7 @@ struct CubeImage {
   std::vector<float> rgba32f;  // 6 * size * size * 4, for Rgba32f; then the other levels'
   std::vector<uint8_t> rgb8;   // 6 * size * size * 3, for Rgb8
   int levels = 1;              // the mip probe's: the full chain, level after level
+  bool colours = false;        // a picture's colours (ProbeSetup::content), not texel ids
   int levelSize(int l) const { return std::max(1, size >> l); }
   size_t levelOffset(int l) const;  // floats before level l in rgba32f
 };
@@ -412,6 +422,11 @@ CubeImage cubeImageFor(ProbeKind k, int faceSize);
 // case's upload need not build them again (a 1024 x 1024 cube is 96 MiB). The device images
 // made from them are each driver's own, fresh per case.
 std::shared_ptr<const CubeImage> hostCubeImage(ProbeKind k, int faceSize);
+// The texels a setup's cube is made of: its content, else hostCubeImage's; and their bytes in
+// the setup's format (packColours' for colours, else texelBytes').
+std::shared_ptr<const CubeImage> cubeTexels(const ProbeSetup& setup);
+std::span<const uint8_t> cubeBytes(const CubeImage& img, TexelFormat f,
+                                   std::vector<uint8_t>& packed);
 
 // A parameterization's image at matched memory with face size n: RGBA32F texel ids
 // (layer, i, j, 1), layer after layer, row j = 0 first.
