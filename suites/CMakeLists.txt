@@ -52,7 +52,8 @@ foreach(driver gl egl gles vulkan)
     set(name gles-egl)
   endif()
   add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp
-    drivers/hard_case_test.cpp drivers/scene_test.cpp drivers/render_test.cpp)
+    drivers/hard_case_test.cpp drivers/scene_test.cpp drivers/render_test.cpp
+    drivers/texgen_test.cpp)
   if(driver STREQUAL vulkan)
     target_sources(${driver}_tests PRIVATE drivers/vulkan_loader_test.cpp)
   endif()

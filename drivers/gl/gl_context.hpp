@@ -17,6 +17,11 @@ class GlContext {
   virtual void* proc(const char* name) const = 0;  // a GL function of this context
   virtual std::string platform() const = 0;        // "OSMesa", "EGL device", ...
   virtual bool es() const { return false; }        // an OpenGL ES 3.2 context
+  // A compatibility-profile context on the same device, for the fixed-function methods
+  // (texgen-*); DriverError with the reason where there is none.
+  virtual std::unique_ptr<GlContext> compatibility() {
+    throw DriverError(platform() + " makes no compatibility-profile context");
+  }
 };
 
 // The GL backend on `context` (OpenGL 4.5 core, or OpenGL ES 3.2 where context->es()), named

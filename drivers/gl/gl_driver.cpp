@@ -12,6 +12,7 @@
 
 #include "gl_context.hpp"
 #include "gl_functions.hpp"
+#include "gl_texgen.hpp"
 
 namespace envmap {
 namespace {
@@ -76,9 +77,21 @@ class GlDriver final : public Driver, private GlFunctions {
     glGenBuffers(1, &outputs_);
     glGenFramebuffers(1, &fbo_);
     check("driver setup");
+    if (es_) {
+      caps_.noTexgen =
+          "OpenGL ES has no texture coordinate generation: it is the compatibility profile's";
+    } else {
+      try {  // the fixed-function methods' context, on the same device
+        texgen_ = std::make_unique<GlTexgen>(context_->compatibility());
+      } catch (const DriverError& e) {
+        caps_.noTexgen = e.what();
+      }
+      context_->makeCurrent();
+    }
   }
 
   ~GlDriver() override {
+    texgen_.reset();
     context_->makeCurrent();
     for (auto& [key, program] : programs_) glDeleteProgram(program);
     for (auto& [key, program] : scenePrograms_) glDeleteProgram(program);
@@ -187,6 +200,7 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
   void releaseCaseState() override {
+    if (texgen_) texgen_->release();
     context_->makeCurrent();
     for (auto& [key, c] : cubes_) {
       glDeleteTextures(1, &c.layers);
@@ -196,6 +210,7 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
   void prepare(const ProbeSetup& setup, uint32_t chunkSamples) override {
+    if (fixedFunction(setup.method)) return texgen_->prepare(setup, chunkSamples);
     context_->makeCurrent();  // another driver of this process may have made its own current
     if (setup.stage == Stage::Fragment) ensureTargets(chunkSamples);
     // Context state in GL: on for seamless cases where it matters (LINEAR, gather, wrap modes),
@@ -215,6 +230,7 @@ class GlDriver final : public Driver, private GlFunctions {
 
   void runChunk(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec4> in,
                 std::span<glm::vec4> out, DriverTimings& t) override {
+    if (fixedFunction(setup.method)) return texgen_->run(setup, n, in, out, t);
     const size_t outVec4s = outputVec4s(setup.kind);
     auto start = Clock::now();
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, inputs_);
@@ -665,8 +681,9 @@ class GlDriver final : public Driver, private GlFunctions {
   }
 
   std::unique_ptr<GlContext> context_;
-  bool es_;                  // an OpenGL ES 3.2 context
-  bool linearFloat_ = true;  // RGBA32F can be filtered
+  std::unique_ptr<GlTexgen> texgen_;  // the compatibility context's fixed-function methods
+  bool es_;                           // an OpenGL ES 3.2 context
+  bool linearFloat_ = true;           // RGBA32F can be filtered
   GLint vertexBlocks_ = 0;
   GLuint vao_ = 0, inputs_ = 0, params_ = 0, outputs_ = 0, fbo_ = 0, targets_[2] = {};
   uint32_t rows_ = 0;                          // rows of the render targets now

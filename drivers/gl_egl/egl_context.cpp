@@ -66,7 +66,20 @@ std::vector<EglDisplay> eglDisplays(std::string& why) {
 
 class EglContext final : public GlContext {
  public:
-  EglContext(const EglDisplay& d, bool es) : display_(d.display), platform_(d.platform), es_(es) {
+  // compat: a compatibility-profile context on a display another context initialized (and
+  // terminates).
+  EglContext(const EglDisplay& d, bool es, bool compat = false)
+      : display_(d.display), platform_(d.platform), es_(es) {
+    if (compat) {
+      if (!eglBindAPI(EGL_OPENGL_API)) throw DriverError(eglError("eglBindAPI"));
+      const EGLint attribs[] = {EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT, EGL_NONE};
+      context_ = eglCreateContext(display_, EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT, attribs);
+      if (context_ == EGL_NO_CONTEXT)
+        throw DriverError(fmt::format("{}: no OpenGL compatibility-profile context ({})", platform_,
+                                      eglError("eglCreateContext")));
+      return;
+    }
     EGLint major = 0, minor = 0;
     if (!eglInitialize(display_, &major, &minor)) throw DriverError(eglError("eglInitialize"));
     initialized_ = true;
@@ -108,6 +121,10 @@ class EglContext final : public GlContext {
   }
   std::string platform() const override { return platform_; }
   bool es() const override { return es_; }
+  std::unique_ptr<GlContext> compatibility() override {
+    if (es_) throw DriverError("OpenGL ES has no compatibility profile");
+    return std::make_unique<EglContext>(EglDisplay{display_, platform_}, false, true);
+  }
   EGLenum api() const { return es_ ? EGL_OPENGL_ES_API : EGL_OPENGL_API; }
 
   // The renderer's name, as the suite's name for the device: "llvmpipe", "nvidia", ...

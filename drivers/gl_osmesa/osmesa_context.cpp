@@ -10,13 +10,13 @@
 namespace envmap {
 namespace {
 
-OSMesaContext coreContext(int major, int minor) {
+OSMesaContext coreContext(int major, int minor, int profile = OSMESA_CORE_PROFILE) {
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,
                          0,
                          OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,
+                         profile,
                          OSMESA_CONTEXT_MAJOR_VERSION,
                          major,
                          OSMESA_CONTEXT_MINOR_VERSION,
@@ -47,6 +47,7 @@ class OsmesaContext final : public GlContext {
   OsmesaContext() : ctx_(coreContext(4, 5)) {
     if (!ctx_) throw DriverError(offered());
   }
+  explicit OsmesaContext(OSMesaContext ctx) : ctx_(ctx) {}
   ~OsmesaContext() override {
     if (OSMesaGetCurrentContext() == ctx_)
       OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
@@ -61,6 +62,11 @@ class OsmesaContext final : public GlContext {
     return reinterpret_cast<void*>(OSMesaGetProcAddress(name));
   }
   std::string platform() const override { return "OSMesa"; }
+  std::unique_ptr<GlContext> compatibility() override {  // 3.0: framebuffer objects, RGBA32F
+    OSMesaContext ctx = coreContext(3, 0, OSMESA_COMPAT_PROFILE);
+    if (!ctx) throw DriverError("OSMesa could not create an OpenGL 3.0 compatibility context");
+    return std::make_unique<OsmesaContext>(ctx);
+  }
 
  private:
   OSMesaContext ctx_;

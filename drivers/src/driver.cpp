@@ -100,10 +100,10 @@ const std::vector<DriverVariant>& driverVariants() {
   // softpipe's: the cube sampler without the mip chain (its level of detail, methods and scenes
   // not yet triaged; so the arrays' mip chains neither).
   static const std::vector<std::string> kSampler = {
-      "lookup/*",          "linear/*",         "linear-corners/*", "gather/*",
-      "compare/*",         "wrap/*",           "array/layer-*",    "array/linear-*",
-      "array/lookup-*",    "array/gather-*",   "array/wrap-*",     "format/*",
-      "upload/*-lookup-*", "upload/*-rgba8-*", "upload/*-faces",   "render/*"};
+      "lookup/*",     "linear/*",      "linear-corners/*",  "gather/*",         "compare/*",
+      "wrap/*",       "array/layer-*", "array/linear-*",    "array/lookup-*",   "array/gather-*",
+      "array/wrap-*", "format/*",      "upload/*-lookup-*", "upload/*-rgba8-*", "upload/*-faces",
+      "render/*",     "texgen/*"};
   static const std::vector<DriverVariant> table = {
       {"gl-egl/zink",
        "gl-egl/zink",

@@ -42,6 +42,7 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (setup.faceSize < 1 || setup.faceSize > caps_.maxCubeSize)
     return fmt::format("face size {} outside 1..{}", setup.faceSize, caps_.maxCubeSize);
   if (auto why = unsupportedMethod(setup)) return why;
+  if (fixedFunction(setup.method) && caps_.noTexgen) return caps_.noTexgen;
   if (const auto& why = caps_.noFormat[int(setup.format)]) return why;
   if (setup.method == Method::Float16 && caps_.noFloat16) return caps_.noFloat16;
   if (const auto& why = caps_.noUpload[int(setup.upload)]) return why;
@@ -164,6 +165,14 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
       return fmt::format("{} holds texel ids of faces up to {}, not {}", formatName(setup.format),
                          formatMaxSize(setup.format), setup.faceSize);
   }
+  if (fixedFunction(setup.method)) {
+    if (setup.stage == Stage::Compute)
+      return std::string(
+          "texture coordinate generation is fixed-function vertex processing: no compute stage");
+    if (setup.format != TexelFormat::Rgba32f || setup.cubeLayers ||
+        setup.wrap != Wrap::ClampToEdge || setup.upload != Upload::Storage || setup.content)
+      return std::string("texgen samples the RGBA32F texel-id cube as it is, nothing else");
+  }
   if (setup.method == Method::Lod && setup.stage == Stage::Compute && !mipmapped(setup.kind))
     return std::string(
         "compute shaders have no implicit derivatives: textureLod is their only form");
@@ -261,11 +270,13 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "PROBE_COMPARE",  // compare-linear: the same sample; the sampler filters
       "PROBE_LOOKUP"};  // render: the same sample of a cube drawn, not uploaded
   static constexpr const char* kMethods[kMethodCount] = {
-      "METHOD_BUILTIN",         "METHOD_EXPLICIT",   "METHOD_SEED",       "METHOD_EXPLICIT_PRECISE",
-      "METHOD_SEED_PRECISE",    "METHOD_HECKBERT",   "METHOD_MEDIUMP",    "METHOD_LOD",
-      "METHOD_MANUAL_FACE",     "METHOD_FLOAT16",    "METHOD_SPHERE_MAP", "METHOD_EQUIRECT",
-      "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD",       "METHOD_BIAS",
-      "METHOD_QUERY_LOD",       "METHOD_BLUE_ALPHA", "METHOD_GATHER"};
+      "METHOD_BUILTIN", "METHOD_EXPLICIT", "METHOD_SEED", "METHOD_EXPLICIT_PRECISE",
+      "METHOD_SEED_PRECISE", "METHOD_HECKBERT", "METHOD_MEDIUMP", "METHOD_LOD",
+      "METHOD_MANUAL_FACE", "METHOD_FLOAT16", "METHOD_SPHERE_MAP", "METHOD_EQUIRECT",
+      "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD", "METHOD_BIAS",
+      "METHOD_QUERY_LOD", "METHOD_BLUE_ALPHA", "METHOD_GATHER",
+      // texgen-*: drawn without a shader (gl_texgen.hpp); their probe shader is the lookup's
+      "METHOD_TEXGEN_NORMAL_MAP", "METHOD_TEXGEN_REFLECTION_MAP"};
   static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
   static constexpr const char* kSamplers[] = {"", "#define CUBE_ARRAY\n", "#define SAMPLER_UINT\n",
                                               "#define SAMPLER_INT\n"};

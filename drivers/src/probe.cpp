@@ -20,12 +20,27 @@ constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
     "lookup",         "faces", "reflect", "refract", "envmap-reflect", "envmap-refract", "linear",
     "linear-corners", "mip",   "gather",  "compare", "compare-linear", "render"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
-constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
-    "builtin",         "explicit",   "seed",       "explicit-precise",
-    "seed-precise",    "heckbert",   "mediump",    "lod",
-    "manual-face",     "float16",    "sphere-map", "equirect",
-    "dual-paraboloid", "octahedral", "grad",       "bias",
-    "query-lod",       "blue-alpha", "gather"};
+constexpr std::array<std::string_view, kMethodCount> kMethodNames = {"builtin",
+                                                                     "explicit",
+                                                                     "seed",
+                                                                     "explicit-precise",
+                                                                     "seed-precise",
+                                                                     "heckbert",
+                                                                     "mediump",
+                                                                     "lod",
+                                                                     "manual-face",
+                                                                     "float16",
+                                                                     "sphere-map",
+                                                                     "equirect",
+                                                                     "dual-paraboloid",
+                                                                     "octahedral",
+                                                                     "grad",
+                                                                     "bias",
+                                                                     "query-lod",
+                                                                     "blue-alpha",
+                                                                     "gather",
+                                                                     "texgen-normal-map",
+                                                                     "texgen-reflection-map"};
 static_assert(!kMethodNames.back().empty(), "a name for every Method");
 
 constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
@@ -164,6 +179,8 @@ bool methodApplies(ProbeKind k, Method m) {
     case Method::Gather:
       return k == ProbeKind::Compare;
     case Method::ManualFace:
+    case Method::TexgenNormalMap:
+    case Method::TexgenReflectionMap:
     case Method::SphereMap:
     case Method::Equirect:
     case Method::DualParaboloid:
@@ -171,6 +188,10 @@ bool methodApplies(ProbeKind k, Method m) {
       return k == ProbeKind::Lookup;
   }
   return false;
+}
+
+bool fixedFunction(Method m) {
+  return m == Method::TexgenNormalMap || m == Method::TexgenReflectionMap;
 }
 
 bool implicitDerivatives(ProbeKind k, Method m) {

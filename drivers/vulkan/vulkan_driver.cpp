@@ -291,6 +291,9 @@ class VulkanDriver final : public Driver {
     caps_.maxArrayLayers = int(std::min<uint32_t>(limits_.maxImageArrayLayers, INT32_MAX));
     caps_.maxArrayLayersName = "maxImageArrayLayers";
     if (!cubeArray_) caps_.noCubeArray = "the device has no imageCubeArray (cube map arrays)";
+    caps_.noTexgen =
+        "Vulkan has no fixed-function vertex processing: texture coordinate generation is "
+        "OpenGL's compatibility profile's";
     if (!multiview_)
       caps_.noRender[int(RenderPath::Layered)] =
           "the device has no multiview (Vulkan 1.1), the layered draw's way";

@@ -205,6 +205,7 @@ std::vector<CaseSpec> defaultCases(size_t randomSamples) {
   for (CaseSpec& c : formatCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : uploadCases()) cases.push_back(std::move(c));
   for (CaseSpec& c : renderCases()) cases.push_back(std::move(c));
+  for (CaseSpec& c : texgenCases()) cases.push_back(std::move(c));
   return cases;
 }
 

@@ -75,6 +75,7 @@ std::vector<CaseSpec> wrapCases();
 std::vector<CaseSpec> uploadCases();
 // Cubes drawn through the six cameras (probe.hpp's RenderPath), render_cases.cpp.
 std::vector<CaseSpec> renderCases();
+std::vector<CaseSpec> texgenCases();  // texgen_cases.cpp
 // Cube map arrays (array_cases.cpp): array/.
 std::vector<CaseSpec> arrayCases();
 // Texel formats (format_cases.cpp): format/.

@@ -323,6 +323,12 @@ JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
   JudgeOptions o = *this;
   if (setup.method == Method::Mediump || setup.method == Method::Float16)
     o.arithmetic = {ArithmeticPrecision::relaxed(), ArithmeticPrecision::relaxed()};
+  if (fixedFunction(setup.method))
+    for (auto [tier, delta] : {std::pair{&o.lookup.strict, TexgenPrecision::strict},
+                               {&o.lookup.spec, TexgenPrecision::spec}}) {
+      tier->coordError += delta;
+      tier->faceTie += 2.0 * delta;
+    }
   if (filtersLinear(setup) && setup.format == TexelFormat::Srgb8A8) {
     o.linear.strict.valueError = srgbFilterError(setup.faceSize, 0.25);
     o.linear.spec.valueError = srgbFilterError(setup.faceSize, 0.5);

@@ -20,6 +20,18 @@
 
 namespace envmap {
 
+// texgen-* (probe.hpp): the direction the fixed-function stage generated is not read back, only
+// the texel it fetched, so the generation's own error widens the lookup's tiers. A relative
+// error delta in each component moves s = sc / (2 |ma|) + 1/2 (|sc| <= |ma|) by at most delta and
+// the axes' tie by 2 delta. strict: float32, REFLECTION_MAP's normalization of the eye position
+// (an inverse square root and a multiply) within 2^-21; spec: the compatibility profile states
+// no more than GL 4.6 §2.3.4.1's "individual results of floating-point operations are accurate
+// to about 1 part in 10^5", here for five operations in a row (NORMAL_MAP's normal through the
+// inverse modelview, REFLECTION_MAP's dot product, inverse square root and products).
+struct TexgenPrecision {
+  static constexpr double strict = 0x1p-21, spec = 5e-5;
+};
+
 struct JudgeOptions {
   Tiers<LookupPrecision> lookup;
   Tiers<ArithmeticPrecision> arithmetic;
@@ -34,7 +46,8 @@ struct JudgeOptions {
   // Sub-texel snapping from what the driver reports (Vulkan): NEAREST's spec tier, LINEAR's
   // weights in both tiers. Else the defaults (linear.hpp, cube.hpp).
   static JudgeOptions forDriver(const DriverIdentity& id);
-  // These options for one setup: the relaxed arithmetic tier for the mediump method.
+  // These options for one setup: the relaxed arithmetic tier for the mediump method, the
+  // generation's error for texgen (TexgenPrecision).
   JudgeOptions forSetup(const ProbeSetup& setup) const;
 };
 

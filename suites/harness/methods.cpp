@@ -12,7 +12,9 @@ std::vector<ProbeSetup> methodSetups() {
   std::vector<ProbeSetup> out;
   for (ProbeKind kind : {ProbeKind::Reflect, ProbeKind::Refract, ProbeKind::Lookup})
     for (int m = 0; m < kMethodCount; ++m)
-      if (methodApplies(kind, Method(m)))
+      // The fixed-function methods draw a point a sample (texgen cases, texgen_cases.cpp): their
+      // speed would be the probe's, not the method's.
+      if (methodApplies(kind, Method(m)) && !fixedFunction(Method(m)))
         out.push_back({kind, Stage::Fragment, kMethodFaceSize, true, Method(m)});
   for (int size : {8, 512})
     out.push_back({ProbeKind::Lookup, Stage::Fragment, size, true, Method::Builtin});

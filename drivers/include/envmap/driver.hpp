@@ -89,6 +89,7 @@ struct Capabilities {
   std::optional<std::string> noNonSeamless;  // non-seamless cube-map filtering
   std::optional<std::string> noSamplerLodBias;  // a sampler's (texture's) own LOD bias
   std::optional<std::string> noQueryLod;        // textureQueryLod
+  std::optional<std::string> noTexgen;  // fixed-function texture coordinate generation (texgen-*)
   // Per texel format: why the device cannot sample a cube of it, or filter one LINEAR (the
   // depth formats, which a device reports one by one).
   std::array<std::optional<std::string>, kTexelFormatCount> noFormat, noLinearFormat;

@@ -59,7 +59,12 @@ constexpr int kProbeKindCount = 13;
 //            manual-face, face selection in the shader and a 2D array sample (as engines that
 //            emulate cube maps do); sphere-map, equirect, dual-paraboloid, octahedral: another
 //            parameterization of the environment at matched memory (parameterization.hpp),
-//            its formula in the shader and a 2D array sample of its own image.
+//            its formula in the shader and a 2D array sample of its own image;
+//            texgen-normal-map, texgen-reflection-map: no shader at all, the compatibility
+//            profile's texture coordinate generation (GL 4.6 compatibility §12.1.3, Generating
+//            Texture Coordinates) on points, NORMAL_MAP (s, t, r) = n_e, the eye-space normal,
+//            and REFLECTION_MAP r = u - 2 n_e (n_e . u), u the unit vector from the origin to
+//            the vertex in eye coordinates, then the fixed-function cube map sample.
 //   gather:  builtin, textureGather(cube, P) and textureGather(cube, P, 1) (components 0 and 1);
 //            blue-alpha, components 2 and 3.
 //   compare: builtin, texture(cubeShadow, vec4(P, D_ref)); gather, textureGather(cubeShadow, P,
@@ -92,8 +97,12 @@ enum class Method : uint8_t {
   QueryLod,
   BlueAlpha,
   Gather,
+  TexgenNormalMap,
+  TexgenReflectionMap,
 };
-constexpr int kMethodCount = 19;
+constexpr int kMethodCount = 21;
+// The fixed-function methods (texgen-*): drawn on a compatibility context, no shader.
+bool fixedFunction(Method m);
 std::string_view methodName(Method m);
 std::optional<Method> methodFromName(std::string_view name);
 // Whether `m` is a way of writing probe `k` (builtin is every probe's).
