@@ -11,7 +11,7 @@ namespace {
 constexpr GLenum kPoints = 0x0000, kModelview = 0x1700, kProjection = 0x1701;
 constexpr GLenum kS = 0x2000, kT = 0x2001, kR = 0x2002, kTextureGenMode = 0x2500;
 constexpr GLenum kTextureGenS = 0x0C60, kTextureGenT = 0x0C61, kTextureGenR = 0x0C62;
-constexpr GLenum kNormalMap = 0x8511, kReflectionMap = 0x8512;
+constexpr GLenum kNormalMap = 0x8511, kReflectionMap = 0x8512, kSphereMap = 0x2402;
 constexpr GLenum kTextureEnv = 0x2300, kTextureEnvMode = 0x2200, kReplace = 0x1E01;
 
 using Clock = std::chrono::steady_clock;
@@ -81,31 +81,44 @@ void GlTexgen::prepare(const ProbeSetup& setup, uint32_t chunkSamples) {
       throw DriverError("the compatibility context's RGBA32F framebuffer is not complete");
     rows_ = rows;
   }
-  if (!cube_) {  // the seed's glTexImage2D per face, the texel ids as RGBA32F
-    const std::shared_ptr<const CubeImage> img = cubeTexels(setup);
-    const int n = img->size;
+  const bool sphere = setup.method == Method::TexgenSphereMap;
+  const GLenum target = sphere ? GL_TEXTURE_2D : GL_TEXTURE_CUBE_MAP;
+  if (!cube_) {
     glGenTextures(1, &cube_);
-    glBindTexture(GL_TEXTURE_CUBE_MAP, cube_);
+    glBindTexture(target, cube_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    for (int f = 0; f < kFaceCount; ++f)
-      glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGBA32F, n, n, 0, GL_RGBA,
-                   GL_FLOAT, img->rgba32f.data() + size_t(f) * n * n * 4);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_CUBE_MAP, GL_TEXTURE_MAX_LEVEL, 0);
+    if (sphere) {  // the sphere-map method's own image (its one layer), RGBA32F texel ids
+      const MapImage m = mapImageFor(Parameterization::Sphere, setup.faceSize);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, m.layout.width, m.layout.height, 0, GL_RGBA,
+                   GL_FLOAT, m.rgba32f.data());
+    } else {  // the seed's glTexImage2D per face, the texel ids as RGBA32F
+      const std::shared_ptr<const CubeImage> img = cubeTexels(setup);
+      const int n = img->size;
+      for (int f = 0; f < kFaceCount; ++f)
+        glTexImage2D(GLenum(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f), 0, GL_RGBA32F, n, n, 0, GL_RGBA,
+                     GL_FLOAT, img->rgba32f.data() + size_t(f) * n * n * 4);
+    }
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
     for (GLenum w : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
-      glTexParameteri(GL_TEXTURE_CUBE_MAP, w, GL_CLAMP_TO_EDGE);
+      glTexParameteri(target, w, GL_CLAMP_TO_EDGE);
   }
   // No program: the fixed-function stages. Eye space is object space (the identity modelview),
   // the texture environment REPLACE (the fragment is the texel), coordinates from texgen.
   glUseProgram(0);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
-  glBindTexture(GL_TEXTURE_CUBE_MAP, cube_);
-  glEnable(GL_TEXTURE_CUBE_MAP);
+  glBindTexture(target, cube_);
+  glDisable(sphere ? GL_TEXTURE_CUBE_MAP : GL_TEXTURE_2D);  // the cube map would take precedence
+  glEnable(target);
   glTexEnvi_(kTextureEnv, kTextureEnvMode, kReplace);
-  const GLint mode = setup.method == Method::TexgenNormalMap ? kNormalMap : kReflectionMap;
-  for (GLenum c : {kS, kT, kR}) glTexGeni_(c, kTextureGenMode, mode);
+  const GLint mode = sphere                                    ? kSphereMap
+                     : setup.method == Method::TexgenNormalMap ? kNormalMap
+                                                               : kReflectionMap;
+  for (GLenum c : {kS, kT, kR})
+    glTexGeni_(c, kTextureGenMode, sphere && c == kR ? kNormalMap : mode);
   for (GLenum g : {kTextureGenS, kTextureGenT, kTextureGenR}) glEnable(g);
+  if (sphere) glDisable(kTextureGenR);  // SPHERE_MAP generates s and t only
   glMatrixMode_(kModelview);
   glLoadIdentity_();
   if (glGetError() != GL_NO_ERROR)
@@ -137,10 +150,10 @@ void GlTexgen::run(const ProbeSetup& setup, uint32_t n, std::span<const glm::vec
     }
     glEnd_();
   } else {
-    // r = u - 2 n (n . u), u the vertex's direction from the eye: with n an axis e_a the
-    // reflection only negates u's component a, so the vertex is the sample's direction d with
-    // component a negated (the reflection brings d back), and a projection of its own puts
-    // the point on the sample's pixel whatever the vertex: clip = (x, y, 0, 1) (column 3).
+    // r = u - 2 n (n . u) (SPHERE_MAP's r too), u the vertex's direction from the eye: with n
+    // an axis e_a the reflection only negates u's component a, so the vertex is the sample's
+    // direction d with component a negated (the reflection brings d back), and a projection of its
+    // own puts the point on the sample's pixel whatever the vertex: clip = (x, y, 0, 1) (column 3).
     for (uint32_t k = 0; k < n; ++k) {
       const auto [x, y] = ndc(k);
       const float m[16] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, x, y, 0, 1};

@@ -276,7 +276,7 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD", "METHOD_BIAS",
       "METHOD_QUERY_LOD", "METHOD_BLUE_ALPHA", "METHOD_GATHER",
       // texgen-*: drawn without a shader (gl_texgen.hpp); their probe shader is the lookup's
-      "METHOD_TEXGEN_NORMAL_MAP", "METHOD_TEXGEN_REFLECTION_MAP"};
+      "METHOD_TEXGEN_NORMAL_MAP", "METHOD_TEXGEN_REFLECTION_MAP", "METHOD_TEXGEN_SPHERE_MAP"};
   static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
   static constexpr const char* kSamplers[] = {"", "#define CUBE_ARRAY\n", "#define SAMPLER_UINT\n",
                                               "#define SAMPLER_INT\n"};

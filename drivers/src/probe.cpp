@@ -20,27 +20,15 @@ constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
     "lookup",         "faces", "reflect", "refract", "envmap-reflect", "envmap-refract", "linear",
     "linear-corners", "mip",   "gather",  "compare", "compare-linear", "render"};
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
-constexpr std::array<std::string_view, kMethodCount> kMethodNames = {"builtin",
-                                                                     "explicit",
-                                                                     "seed",
-                                                                     "explicit-precise",
-                                                                     "seed-precise",
-                                                                     "heckbert",
-                                                                     "mediump",
-                                                                     "lod",
-                                                                     "manual-face",
-                                                                     "float16",
-                                                                     "sphere-map",
-                                                                     "equirect",
-                                                                     "dual-paraboloid",
-                                                                     "octahedral",
-                                                                     "grad",
-                                                                     "bias",
-                                                                     "query-lod",
-                                                                     "blue-alpha",
-                                                                     "gather",
-                                                                     "texgen-normal-map",
-                                                                     "texgen-reflection-map"};
+// clang-format off
+constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
+    "builtin",           "explicit",              "seed",              "explicit-precise",
+    "seed-precise",      "heckbert",              "mediump",           "lod",
+    "manual-face",       "float16",               "sphere-map",        "equirect",
+    "dual-paraboloid",   "octahedral",            "grad",              "bias",
+    "query-lod",         "blue-alpha",            "gather",            "texgen-normal-map",
+    "texgen-reflection-map", "texgen-sphere-map"};
+// clang-format on
 static_assert(!kMethodNames.back().empty(), "a name for every Method");
 
 constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
@@ -181,6 +169,7 @@ bool methodApplies(ProbeKind k, Method m) {
     case Method::ManualFace:
     case Method::TexgenNormalMap:
     case Method::TexgenReflectionMap:
+    case Method::TexgenSphereMap:
     case Method::SphereMap:
     case Method::Equirect:
     case Method::DualParaboloid:
@@ -191,7 +180,8 @@ bool methodApplies(ProbeKind k, Method m) {
 }
 
 bool fixedFunction(Method m) {
-  return m == Method::TexgenNormalMap || m == Method::TexgenReflectionMap;
+  return m == Method::TexgenNormalMap || m == Method::TexgenReflectionMap ||
+         m == Method::TexgenSphereMap;
 }
 
 bool implicitDerivatives(ProbeKind k, Method m) {
@@ -204,6 +194,7 @@ std::optional<Parameterization> parameterizationOf(Method m) {
   // name, not by its place in either enum.
   static constexpr std::pair<Method, Parameterization> kMaps[] = {
       {Method::SphereMap, Parameterization::Sphere},
+      {Method::TexgenSphereMap, Parameterization::Sphere},
       {Method::Equirect, Parameterization::Equirect},
       {Method::DualParaboloid, Parameterization::DualParaboloid},
       {Method::Octahedral, Parameterization::Octahedral}};

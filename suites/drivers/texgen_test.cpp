@@ -1,5 +1,6 @@
 // OpenGL's fixed-function cube maps (the texgen-* methods) on the driver of this executable:
-// NORMAL_MAP and REFLECTION_MAP pass the exact NEAREST lookup, widened only by TexgenPrecision,
+// NORMAL_MAP, REFLECTION_MAP and SPHERE_MAP pass the exact NEAREST lookup (the sphere map's
+// oracle for SPHERE_MAP), widened only by TexgenPrecision,
 // and the judge still catches what a broken texture coordinate generation would return: the
 // position not reflected, the normal's opposite, a texel one off.
 #include <gtest/gtest.h>
@@ -35,25 +36,27 @@ TEST_P(TexgenFaults, PassesAndAPlantedFaultFails) {
   // against what it should have: another face.
   std::vector<glm::vec4> unreflected = in.inputs;
   for (size_t k = 0; k < unreflected.size(); ++k)
-    if (GetParam() == Method::TexgenReflectionMap)
-      unreflected[k][int(k % 3)] = -unreflected[k][int(k % 3)];
-    else
+    if (GetParam() == Method::TexgenNormalMap)
       unreflected[k] = -unreflected[k];
+    else
+      unreflected[k][int(k % 3)] = -unreflected[k][int(k % 3)];
   const CaseResult wrong = judgeCase(setup, unreflected, out, opt);
-  EXPECT_GT(wrong.failures[int(Failure::WrongFace)], unreflected.size() / 4) << wrong.headline();
+  EXPECT_GT(wrong.count(Verdict::Fail), unreflected.size() / 4) << wrong.headline();
+  if (GetParam() != Method::TexgenSphereMap)
+    EXPECT_GT(wrong.failures[int(Failure::WrongFace)], unreflected.size() / 4) << wrong.headline();
 
-  // One texel one off, at a sample well inside its texel: the widening is far below a texel.
+  // One texel one off (i, the readback's y, of the cube's and the sphere map's ids alike), at a
+  // random sample: the widening is far below a texel.
   std::vector<glm::vec4> off = out;
-  size_t k = in.inputs.size() - 1;
-  const std::optional<Texel> t = decodeTexelId(off[k], 16);
-  ASSERT_TRUE(t);
-  off[k] = encodeTexel(ProbeKind::Lookup, {t->face, t->i < 8 ? t->i + 1 : t->i - 1, t->j}, 16);
+  const size_t k = in.inputs.size() - 1;
+  off[k].y += off[k].y >= 1.0f ? -1.0f : 1.0f;
   const CaseResult one = judgeCase(setup, in.inputs, off, opt);
   EXPECT_EQ(one.count(Verdict::Fail), right.count(Verdict::Fail) + 1) << one.headline();
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, TexgenFaults,
-                         testing::Values(Method::TexgenNormalMap, Method::TexgenReflectionMap),
+                         testing::Values(Method::TexgenNormalMap, Method::TexgenReflectionMap,
+                                         Method::TexgenSphereMap),
                          [](const testing::TestParamInfo<Method>& i) {
                            std::string s(methodName(i.param));
                            for (char& c : s)

@@ -329,6 +329,8 @@ JudgeOptions JudgeOptions::forSetup(const ProbeSetup& setup) const {
       tier->coordError += delta;
       tier->faceTie += 2.0 * delta;
     }
+  if (setup.method == Method::TexgenSphereMap)
+    o.map.spec.arithmetic = TexgenPrecision::specArithmetic();
   if (filtersLinear(setup) && setup.format == TexelFormat::Srgb8A8) {
     o.linear.strict.valueError = srgbFilterError(setup.faceSize, 0.25);
     o.linear.spec.valueError = srgbFilterError(setup.faceSize, 0.5);

@@ -28,8 +28,12 @@ namespace envmap {
 // no more than GL 4.6 §2.3.4.1's "individual results of floating-point operations are accurate
 // to about 1 part in 10^5", here for five operations in a row (NORMAL_MAP's normal through the
 // inverse modelview, REFLECTION_MAP's dot product, inverse square root and products).
+// SPHERE_MAP's s and t are a formula of r, judged by the sphere map's own oracle: its strict
+// tier float32's, its spec tier §2.3.4.1's 1 part in 10^5 for every operation (at most 168
+// float32 ULPs: a ULP is at least 2^-24 of the value).
 struct TexgenPrecision {
   static constexpr double strict = 0x1p-21, spec = 5e-5;
+  static ArithmeticPrecision specArithmetic() { return {168.0, 168.0, 168.0, true}; }
 };
 
 struct JudgeOptions {

@@ -28,6 +28,15 @@ std::vector<CaseSpec> texgenCases() {
             return joined(nearEdges(s, size, 4096), randomDirections(s + 50000, 4096));
           }));
     }
+  // SPHERE_MAP: the sphere-map method's image at matched memory (parameterization.hpp), its
+  // texel ids sampled at the generated (s, t).
+  const ProbeSetup sphere{ProbeKind::Lookup, Stage::Fragment, 64, true, Method::TexgenSphereMap};
+  cases.push_back(explicitCase(
+      "texgen/sphere-map-64", sphere,
+      "the sphere map of a 64 x 64 cube's memory sampled with SPHERE_MAP texture coordinates, "
+      "no shader: each direction the reflection of the point's position about an axis normal; "
+      "at random",
+      [] { return randomDirections(705000, 8192); }));
   return cases;
 }
 

@@ -60,11 +60,13 @@ constexpr int kProbeKindCount = 13;
 //            emulate cube maps do); sphere-map, equirect, dual-paraboloid, octahedral: another
 //            parameterization of the environment at matched memory (parameterization.hpp),
 //            its formula in the shader and a 2D array sample of its own image;
-//            texgen-normal-map, texgen-reflection-map: no shader at all, the compatibility
-//            profile's texture coordinate generation (GL 4.6 compatibility §12.1.3, Generating
-//            Texture Coordinates) on points, NORMAL_MAP (s, t, r) = n_e, the eye-space normal,
-//            and REFLECTION_MAP r = u - 2 n_e (n_e . u), u the unit vector from the origin to
-//            the vertex in eye coordinates, then the fixed-function cube map sample.
+//            texgen-normal-map, texgen-reflection-map, texgen-sphere-map: no shader at all, the
+//            compatibility profile's texture coordinate generation (GL 4.6 compatibility
+//            §12.1.3, Generating Texture Coordinates) on points, NORMAL_MAP (s, t, r) = n_e, the
+//            eye-space normal, REFLECTION_MAP r = u - 2 n_e (n_e . u), u the unit vector from
+//            the origin to the vertex in eye coordinates, then the fixed-function cube map
+//            sample; SPHERE_MAP s = r_x / m + 1/2, t = r_y / m + 1/2, m = 2 sqrt(r_x^2 + r_y^2 +
+//            (r_z + 1)^2), then a 2D sample of the sphere map's image (sphere-map's).
 //   gather:  builtin, textureGather(cube, P) and textureGather(cube, P, 1) (components 0 and 1);
 //            blue-alpha, components 2 and 3.
 //   compare: builtin, texture(cubeShadow, vec4(P, D_ref)); gather, textureGather(cubeShadow, P,
@@ -99,8 +101,9 @@ enum class Method : uint8_t {
   Gather,
   TexgenNormalMap,
   TexgenReflectionMap,
+  TexgenSphereMap,
 };
-constexpr int kMethodCount = 21;
+constexpr int kMethodCount = 22;
 // The fixed-function methods (texgen-*): drawn on a compatibility context, no shader.
 bool fixedFunction(Method m);
 std::string_view methodName(Method m);
