@@ -168,9 +168,39 @@ TEST(TexelFormats, SrgbFiltersTheDecodedTexelsNotTheCodes) {
   EXPECT_EQ(judgeSample(setup, &in, &codesFirst, opt).verdict, Verdict::Fail);
 }
 
-// A picture's colours (packColours) as the APIs convert floats: binary16 against the
-// compiler's own _Float16 conversion (ties to even) over every exponent, subnormals, the
-// overflow edge, infinities and NaN; UNORM rounded and clamped.
+// binary16 h's value, from its definition (IEEE 754: sign, 5 exponent bits of bias 15, 10
+// fraction bits; exponent 0 subnormal, 31 infinity or NaN).
+double halfValue(uint16_t h) {
+  const int e = (h >> 10) & 31, m = h & 1023;
+  const double v = e == 0    ? std::ldexp(m, -24)
+                   : e == 31 ? (m ? NAN : INFINITY)
+                             : std::ldexp(1024 + m, e - 25);
+  return h & 0x8000 ? -v : v;
+}
+
+// The binary16 nearest to f, ties to the even code, by search over every finite code: the
+// independent reference for packColours' bit arithmetic.
+uint16_t nearestHalfBySearch(float f) {
+  const uint16_t sign = std::signbit(f) ? 0x8000 : 0;
+  const double a = std::fabs(double(f));
+  if (std::isinf(f) || a >= 65520.0) return sign | 0x7c00;  // 65520: the tie, to even, is 2^16
+  uint16_t lo = 0, hi = 0x7bff;                             // the largest code whose value is <= a
+  while (lo < hi) {
+    const uint16_t mid = uint16_t((lo + hi + 1) / 2);
+    if (halfValue(mid) <= a)
+      lo = mid;
+    else
+      hi = uint16_t(mid - 1);
+  }
+  if (lo == 0x7bff) return sign | lo;
+  const double below = a - halfValue(lo), above = halfValue(uint16_t(lo + 1)) - a;
+  const uint16_t h = below < above ? lo : above < below ? uint16_t(lo + 1) : (lo & 1 ? lo + 1 : lo);
+  return sign | h;
+}
+
+// A picture's colours (packColours) as the APIs convert floats: binary16 against a search over
+// every code (ties to even) across every exponent, subnormals, the overflow edge and
+// infinities, NaN kept NaN; UNORM rounded and clamped.
 TEST(PictureColours, HalvesAreTheNearestAndUnormCodesRoundAndClamp) {
   std::vector<float> in = {
       0.0f,     -0.0f,   1.0f,     65504.0f,           65519.99f,         65520.0f,
@@ -187,9 +217,8 @@ TEST(PictureColours, HalvesAreTheNearestAndUnormCodesRoundAndClamp) {
   const std::vector<uint8_t> h = packColours(in, TexelFormat::Rgba16f);
   ASSERT_EQ(h.size(), in.size() * 2);
   for (size_t k = 0; k < in.size(); ++k) {
-    const _Float16 want = _Float16(in[k]);
-    uint16_t w, got;
-    std::memcpy(&w, &want, 2);
+    const uint16_t w = nearestHalfBySearch(in[k]);
+    uint16_t got;
     std::memcpy(&got, &h[k * 2], 2);
     ASSERT_EQ(got, w) << "float " << in[k];
   }
