@@ -129,4 +129,12 @@ UserMap finishUserMap(PendingMap& m) {
   return u;
 }
 
+std::string UserMap::describe() const {
+  std::string text =
+      fmt::format("{}: {} {}, faces of {}, {} dynamic range, read in {:.2f} s\n", map.name, format,
+                  layout, map.source->size, map.highDynamicRange ? "high" : "low", loadSeconds);
+  for (const std::string& c : conversions) text += fmt::format("  converted: {}\n", c);
+  return text;
+}
+
 }  // namespace envmap::cli

@@ -21,6 +21,9 @@ struct UserMap {
   std::string format, layout;            // as envmap-conform-maps read it: "exr", "cross-h"
   std::vector<std::string> conversions;  // what was converted, a line each
   double loadSeconds = 0.0;              // reading, converting and streaming
+  // What a command prints of it: "<path>: exr cross-h, faces of 256, high dynamic range, read
+  // in 0.46 s", then "  converted: ..." a line each.
+  std::string describe() const;
 };
 // The map at `path` (`layout` empty for the file's own, faceSize 0 for the layout's), read in
 // two steps so that the caller may start a driver while the other program reads the file:

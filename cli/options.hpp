@@ -93,4 +93,16 @@ inline CLI::Validator layoutCheck() {
       "LAYOUT");
 }
 
+// A user's map for the scene: `name` FILE and `name`-layout L (scene --map, run --scene-map).
+inline void addMapOptions(CLI::App* sub, const std::string& name, std::string& file,
+                          std::string& layout) {
+  sub->add_option(name, file,
+                  "a map file (EXR, HDR, PNG, JPEG; a faces pattern with {face}): the scene is "
+                  "also drawn with its colours and judged by the colour error a viewer sees")
+      ->check(nonEmptyPath("file"));
+  sub->add_option(name + "-layout", layout,
+                  "its layout: " + layoutNames() + " (default: the file's)")
+      ->check(layoutCheck());
+}
+
 }  // namespace envmap::cli

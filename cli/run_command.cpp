@@ -46,13 +46,7 @@ void addRunCommand(CLI::App& app) {
                   "the scene's error budget: p50|p99|p99.9|max<=LIMIT deg|texel|de (de: "
                   "CIEDE2000, with --scene-map)")
       ->capture_default_str();
-  sub->add_option("--scene-map", opt->sceneMap,
-                  "a map file (EXR, HDR, PNG, JPEG): the scene's frames are also drawn with its "
-                  "colours and judged by the colour error (as scene --map)")
-      ->check(nonEmptyPath("file"));
-  sub->add_option("--scene-map-layout", opt->sceneMapLayout,
-                  "its layout: " + layoutNames() + " (default: the file's)")
-      ->check(layoutCheck());
+  addMapOptions(sub, "--scene-map", opt->sceneMap, opt->sceneMapLayout);
   sub->add_option("--method-samples", opt->methodSamples, "samples per method measurement")
       ->check(wholeIn(1024, uint64_t(1) << 28))
       ->capture_default_str();

@@ -103,10 +103,7 @@ void runCommand(const SceneOptions& o) {
       if (!outExisted) std::filesystem::remove(out, ec);
       throw;
     }
-    fmt::print("map {}: {} {}, faces of {}, {} dynamic range, read in {:.2f} s\n", o.map,
-               user->format, user->layout, user->map.source->size,
-               user->map.highDynamicRange ? "high" : "low", user->loadSeconds);
-    for (const std::string& c : user->conversions) fmt::print("  converted: {}\n", c);
+    fmt::print("map {}", user->describe());
   };
   createOutDir(out, "--out");
   report::RunResults run;
@@ -195,13 +192,7 @@ void addSceneCommand(CLI::App& app) {
   sub->add_option("--budget", opt->budget,
                   "error budget: p50|p99|p99.9|max<=LIMIT deg|texel|de (de: CIEDE2000 on --map; "
                   "default p99<=1deg, with --map p99<=1de)");
-  sub->add_option("--map", opt->map,
-                  "a map file (EXR, HDR, PNG, JPEG; a faces pattern with {face}): the scene is "
-                  "also drawn with its colours and judged by the colour error a viewer sees")
-      ->check(nonEmptyPath("file"));
-  sub->add_option("--map-layout", opt->mapLayout,
-                  "its layout: " + layoutNames() + " (default: the file's)")
-      ->check(layoutCheck());
+  addMapOptions(sub, "--map", opt->map, opt->mapLayout);
   sub->add_option("--map-face-size", opt->mapFaceSize,
                   "the reference cube's faces read from it (0: the layout's own)")
       ->check(wholeIn(0, 4096));

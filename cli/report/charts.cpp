@@ -439,9 +439,7 @@ void sceneChart(const std::filesystem::path& svg, const std::string& material,
   Page page(svg);
   axes(xs.lo, xs.hi, ys.lo, ys.hi);
   offScaleRow(xs, ys);
-  pllab("",
-        fmt::format("viewer's error, {} {}", budget.quantile, budget.unitName())
-            .c_str(),
+  pllab("", fmt::format("viewer's error, {} {}", budget.quantile, budget.unitName()).c_str(),
         fmt::format("the seed's scene, {}: error against frame time", material).c_str());
   plmtex("b", 3.0, 0.5, 0.5, "frame time, ms (the draw, median)");
   PLFLT lx[2] = {xs.lo, xs.hi}, ly[2] = {limitLg, limitLg};

@@ -393,8 +393,8 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
       "<details><summary>Every setup drawn ({})</summary><table><tr><th>driver</th>"
       "<th>setup</th><th>triangles</th><th>frame</th><th>verdict</th><th>headline</th></tr>\n"
       "{}</table></details>\n",
-      esc(budget.text()), esc(budget.quantile), budget.unitName(), rows, charts,
-      gallery, run.scenes.size(), all);
+      esc(budget.text()), esc(budget.quantile), budget.unitName(), rows, charts, gallery,
+      run.scenes.size(), all);
 }
 
 std::string comparisonsSection(const RunResults& run) {

@@ -104,9 +104,7 @@ std::optional<Plan> makePlan(const Options& opt, const std::vector<DriverOffer>&
   if (!opt.sceneMap.empty() && opt.scenes) {
     PendingMap pending = startUserMap(opt.sceneMap, opt.sceneMapLayout, 0);
     UserMap user = finishUserMap(pending);
-    fmt::print("scene map {}: {} {}, faces of {}, read in {:.2f} s\n", opt.sceneMap, user.format,
-               user.layout, user.map.source->size, user.loadSeconds);
-    for (const std::string& c : user.conversions) fmt::print("  converted: {}\n", c);
+    fmt::print("scene map {}", user.describe());
     plan.map = std::move(user.map);
   }
   if (opt.scenes)

@@ -48,11 +48,9 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (const auto& why = caps_.noUpload[int(setup.upload)]) return why;
   if (const auto& why = caps_.noRender[int(setup.render)]; why && setup.kind == ProbeKind::Render)
     return why;
-  if (setup.content &&
-      ((setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear) ||
-       setup.cubeLayers > 0 || setup.content->size != setup.faceSize ||
-       (setup.format != TexelFormat::Rgba32f && setup.format != TexelFormat::Rgba16f &&
-        setup.format != TexelFormat::Rgba8 && setup.format != TexelFormat::Rgb10a2)))
+  if (setup.content && ((setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear) ||
+                        setup.cubeLayers > 0 || setup.content->size != setup.faceSize ||
+                        !packsColours(setup.format)))
     return fmt::format(
         "a picture's colours are uploaded only to a lookup or linear cube of "
         "their size in rgba32f, rgba16f, rgba8 or rgb10a2, not {} {} {}",

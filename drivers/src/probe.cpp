@@ -694,6 +694,11 @@ uint16_t nearestHalf(float f) {
 
 }  // namespace
 
+bool packsColours(TexelFormat f) {
+  return f == TexelFormat::Rgba32f || f == TexelFormat::Rgba16f || f == TexelFormat::Rgba8 ||
+         f == TexelFormat::Rgb10a2;
+}
+
 std::vector<uint8_t> packColours(const std::vector<float>& rgba32f, TexelFormat f) {
   auto unorm = [](float c, double max) {
     return uint32_t(std::lround(std::clamp(double(c), 0.0, 1.0) * max));  // NaN: clamp gives 0

@@ -39,6 +39,10 @@ double srgbDecode(double c) {
   return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
 }
 
+double srgbEncode(double x) {
+  return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+}
+
 Lab labFromLinearSrgb(const glm::dvec3& rgb) {
   double xyz[3], white[3];
   for (int r = 0; r < 3; ++r) {

@@ -445,9 +445,8 @@ void judgeColour(const SceneSetup& s, const SceneGeometry& g, std::span<const gl
     for (auto* img : {&images->colour, &images->reference}) img->assign(size_t(W) * H * 3, 0);
   auto shown = [&](const glm::vec4& v) {
     const glm::dvec3 c = displayColour(glm::dvec3(v), map.highDynamicRange);
-    auto code = [](double x) {  // IEC 61966-2-1's encoding, the inverse of srgbDecode
-      const double e = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-      return uint8_t(std::lround(std::clamp(e, 0.0, 1.0) * 255.0));
+    auto code = [](double x) {
+      return uint8_t(std::lround(std::clamp(srgbEncode(x), 0.0, 1.0) * 255.0));
     };
     return std::array<uint8_t, 3>{code(c.r), code(c.g), code(c.b)};
   };

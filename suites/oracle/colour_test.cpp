@@ -72,6 +72,7 @@ TEST(Colour, WhiteBlackAndGreyLandWhereCielabPutsThem) {
   // 18 % grey is L* 49.5 (CIE 15:2004's formula); sRGB's middle code 0.5 is linear 0.214.
   EXPECT_NEAR(labFromLinearSrgb(glm::dvec3(0.18)).L, 49.496, 1e-3);
   EXPECT_NEAR(srgbDecode(0.5), 0.21404, 1e-5);
+  EXPECT_NEAR(srgbEncode(srgbDecode(0.5)), 0.5, 1e-12);
   // Pure sRGB red: L* 53.24, a* 80.09, b* 67.20 as usually published (from the matrix to more
   // digits; the standard's four give b* 67.22).
   const Lab red = labFromLinearSrgb({1.0, 0.0, 0.0});

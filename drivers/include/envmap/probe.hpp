@@ -284,6 +284,7 @@ std::span<const uint8_t> texelBytes(const std::vector<float>& rgba32f, TexelForm
 // "Conversion from Floating-Point to Normalized Fixed-Point"), RGBA16F to the nearest binary16;
 // RGBA32F, RGBA16F, RGBA8 and RGB10A2 only (Driver::unsupported refuses the others).
 std::vector<uint8_t> packColours(const std::vector<float>& rgba32f, TexelFormat f);
+bool packsColours(TexelFormat f);  // the formats packColours converts to
 
 // The mip chain of the mip probe's cube and how its sampler picks levels: GL 4.6 §8.14.3 and
 // Vulkan's "Image Level(s) Selection". Levels are made 0 .. levels - 1 (each half the one

@@ -27,6 +27,7 @@ struct Lab {
 };
 
 double srgbDecode(double code);                // IEC 61966-2-1: display code to linear
+double srgbEncode(double linear);              // and back
 Lab labFromLinearSrgb(const glm::dvec3& rgb);  // linear sRGB (D65) to CIELAB
 // The display colour a map's value shows as (linear sRGB in [0, 1]): tone-mapped if the map
 // is high dynamic range, else decoded from its sRGB codes.
