@@ -66,17 +66,24 @@ uint8_t acceptCompareNearest(const glm::vec3& r, float ref, int size, CompareOp 
 
 namespace {
 
-// The lowest and highest comparison tap k of q may give; the missing corner tap, the average
-// of the three (strict) or anything between them (spec).
-std::array<std::array<double, 2>, 4> tapRanges(const GatherQuad& q, float ref, int size,
-                                               CompareOp op, const DepthFormat& f, DepthValue depth,
-                                               bool strict) {
+// compareResults of each real tap of q (0 for the missing corner).
+std::array<uint8_t, 4> tapResults(const GatherQuad& q, float ref, int size, CompareOp op,
+                                  const DepthFormat& f, DepthValue depth) {
+  std::array<uint8_t, 4> bits{};
+  for (int k = 0; k < 4; ++k)
+    if (k != q.missing) bits[k] = compareResults(op, ref, depth(q.taps[k], size), f);
+  return bits;
+}
+
+// The lowest and highest comparison tap k of q may give (its compareResults bits); the missing
+// corner tap, the average of the three (strict) or anything between them (spec).
+std::array<std::array<double, 2>, 4> tapRanges(const GatherQuad& q,
+                                               const std::array<uint8_t, 4>& bits, bool strict) {
   std::array<std::array<double, 2>, 4> c{};
   double lo = 1.0, hi = 0.0, sumLo = 0.0, sumHi = 0.0;
   for (int k = 0; k < 4; ++k) {
     if (k == q.missing) continue;
-    const uint8_t bits = compareResults(op, ref, depth(q.taps[k], size), f);
-    c[k] = {bits & 1 ? 0.0 : 1.0, bits & 2 ? 1.0 : 0.0};
+    c[k] = {bits[k] & 1 ? 0.0 : 1.0, bits[k] & 2 ? 1.0 : 0.0};
     lo = std::min(lo, c[k][0]), hi = std::max(hi, c[k][1]);
     sumLo += c[k][0], sumHi += c[k][1];
   }
@@ -90,7 +97,55 @@ std::array<double, 4> weights(double a, double b) {
   return {(1.0 - a) * b, a * b, a * (1.0 - b), (1.0 - a) * (1.0 - b)};
 }
 
+// Quad (i0, j0)'s taps c (tapRanges) folded into acc: the spec tier's range of the taps; the
+// strict tier's blend, bilinear in (alpha, beta) and rising with each comparison, so its
+// extremes lie at the corners of the weights' box (u, v) +- e, every comparison at its low or
+// its high end.
+void foldCompareQuad(const std::array<std::array<double, 2>, 4>& c, double u, double v, int i0,
+                     int j0, double e, bool strict, CompareInterval& acc) {
+  if (!strict) {
+    for (const auto& t : c) acc.lo = std::min(acc.lo, t[0]), acc.hi = std::max(acc.hi, t[1]);
+    return;
+  }
+  const double a[2] = {std::clamp(u - e - i0, 0.0, 1.0), std::clamp(u + e - i0, 0.0, 1.0)};
+  const double b[2] = {std::clamp(v - e - j0, 0.0, 1.0), std::clamp(v + e - j0, 0.0, 1.0)};
+  for (double x : a)
+    for (double y : b) {
+      const std::array<double, 4> w = weights(x, y);
+      double lo = 0.0, hi = 0.0;
+      for (int k = 0; k < 4; ++k) lo += w[k] * c[k][0], hi += w[k] * c[k][1];
+      acc.lo = std::min(acc.lo, lo), acc.hi = std::max(acc.hi, hi);
+    }
+}
+
+// The filter's own arithmetic on the folded interval: valueUlps of 1.0, the largest comparison.
+void addFilterSlack(CompareInterval& acc, const LinearPrecision& p) {
+  const double slack = p.valueUlps * 0x1p-23;
+  acc.lo = std::max(0.0, acc.lo - slack), acc.hi = std::min(1.0, acc.hi + slack);
+}
+
+// The blend of q's comparisons as exact arithmetic gives them, by the weights of (alpha, beta);
+// the missing corner the average of the three.
+double exactBlend(const GatherQuad& q, float ref, int size, CompareOp op, const DepthFormat& f,
+                  DepthValue depth, double alpha, double beta) {
+  const std::array<double, 4> w = weights(alpha, beta);
+  double exact = 0.0, sum = 0.0;
+  for (int k = 0; k < 4; ++k)
+    if (k != q.missing) {
+      const double c = comparePasses(op, f.reference(ref), depth(q.taps[k], size)) ? 1.0 : 0.0;
+      exact += w[k] * c, sum += c;
+    }
+  if (q.missing >= 0) exact += w[q.missing] * sum / 3.0;
+  return exact;
+}
+
 }  // namespace
+
+DepthValue DepthValue::tabulated(int size) const {
+  DepthValue d = *this;
+  d.table = texelTable(fn, size, layer), d.tableSize = size;
+  return d;
+}
 
 bool readsCompareGather(const GatherQuad& q, const float got[4], float ref, int size, CompareOp op,
                         const DepthFormat& f, DepthValue depth, bool strict, bool exact) {
@@ -115,16 +170,8 @@ double exactCompareLinear(const glm::vec3& r, float ref, int size, bool seamless
   const FaceCoord st = faceCoord(r, face);
   const double u = st.s * size - 0.5, v = st.t * size - 0.5;
   const int i0 = floorToInt(u), j0 = floorToInt(v);
-  const GatherQuad q = gatherQuad(face, i0, j0, size, seamless);
-  const std::array<double, 4> w = weights(u - i0, v - j0);
-  double exact = 0.0, sum = 0.0;
-  for (int k = 0; k < 4; ++k)
-    if (k != q.missing) {
-      const double c = comparePasses(op, f.reference(ref), depth(q.taps[k], size)) ? 1.0 : 0.0;
-      exact += w[k] * c, sum += c;
-    }
-  if (q.missing >= 0) exact += w[q.missing] * sum / 3.0;
-  return exact;
+  return exactBlend(gatherQuad(face, i0, j0, size, seamless), ref, size, op, f, depth, u - i0,
+                    v - j0);
 }
 
 CompareInterval acceptCompareLinear(const glm::vec3& r, float ref, int size, bool seamless,
@@ -138,27 +185,42 @@ CompareInterval acceptCompareLinear(const glm::vec3& r, float ref, int size, boo
   forEachReachableQuad(r, size, e, p.faceTie, [&](Face face, double u, double v, int i0, int j0) {
     const GatherQuad q = gatherQuad(face, std::clamp(i0, -1, size - 1),
                                     std::clamp(j0, -1, size - 1), size, seamless);
-    const auto c = tapRanges(q, ref, size, op, f, depth, strict);
-    if (!strict) {
-      for (const auto& t : c) acc.lo = std::min(acc.lo, t[0]), acc.hi = std::max(acc.hi, t[1]);
-      return;
-    }
-    // The blend is bilinear in (alpha, beta) and rises with each comparison: its extremes lie
-    // at the corners of the weights' box, with every comparison at its low or its high end.
-    const double a[2] = {std::clamp(u - e - i0, 0.0, 1.0), std::clamp(u + e - i0, 0.0, 1.0)};
-    const double b[2] = {std::clamp(v - e - j0, 0.0, 1.0), std::clamp(v + e - j0, 0.0, 1.0)};
-    for (double x : a)
-      for (double y : b) {
-        const std::array<double, 4> w = weights(x, y);
-        double lo = 0.0, hi = 0.0;
-        for (int k = 0; k < 4; ++k) lo += w[k] * c[k][0], hi += w[k] * c[k][1];
-        acc.lo = std::min(acc.lo, lo), acc.hi = std::max(acc.hi, hi);
-      }
+    foldCompareQuad(tapRanges(q, tapResults(q, ref, size, op, f, depth), strict), u, v, i0, j0, e,
+                    strict, acc);
   });
-  // The filter's own arithmetic: valueUlps of 1.0, the largest comparison.
-  const double slack = p.valueUlps * 0x1p-23;
-  acc.lo = std::max(0.0, acc.lo - slack), acc.hi = std::min(1.0, acc.hi + slack);
+  addFilterSlack(acc, p);
   return acc;
+}
+
+CompareLinearTiers compareLinearTiers(const glm::vec3& r, float ref, int size, bool seamless,
+                                      CompareOp op, const DepthFormat& f, DepthValue depth,
+                                      const Tiers<LinearPrecision>& tiers) {
+  CompareLinearTiers t;
+  if (!isDefinedDirection(r)) return t;
+  t.defined = true;
+  const double es = tiers.strict.coordError * size + tiers.strict.weightError;
+  const double ep = tiers.spec.coordError * size + tiers.spec.weightError;
+  const std::optional<OnFace> at = onClearFace(r, size, tiers);
+  if (!at || !withinQuad(at->u, at->v, es, at->i0, at->j0) ||
+      !withinQuad(at->u, at->v, ep, at->i0, at->j0)) {
+    t.exact = exactCompareLinear(r, ref, size, seamless, op, f, depth);
+    t.strict = acceptCompareLinear(r, ref, size, seamless, op, f, depth, tiers.strict, true);
+    t.spec = acceptCompareLinear(r, ref, size, seamless, op, f, depth, tiers.spec, false);
+    return t;
+  }
+  // The one quad every tier reaches, i0 = floor(u) within [-1, size - 1]: as the three
+  // functions compute it there, its taps compared once.
+  const auto [face, u, v, i0, j0] = *at;
+  const GatherQuad q = gatherQuad(face, i0, j0, size, seamless);
+  const std::array<uint8_t, 4> bits = tapResults(q, ref, size, op, f, depth);
+  t.exact = exactBlend(q, ref, size, op, f, depth, u - i0, v - j0);
+  for (CompareInterval* acc : {&t.strict, &t.spec}) {
+    const bool strict = acc == &t.strict;
+    acc->defined = true, acc->lo = INFINITY, acc->hi = -INFINITY;
+    foldCompareQuad(tapRanges(q, bits, strict), u, v, i0, j0, strict ? es : ep, strict, *acc);
+    addFilterSlack(*acc, strict ? tiers.strict : tiers.spec);
+  }
+  return t;
 }
 
 }  // namespace envmap

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <vector>
 
 #include "envmap/float_bits.hpp"
 #include "envmap/names.hpp"
@@ -132,6 +134,31 @@ Texel nearestTexel(const glm::vec3& r, int size) {
   const float ma = std::fabs(component(r, axisOf(f)));
   return {f, exactTexelIndex(row.sSign * component(r, row.sAxis), ma, size),
           exactTexelIndex(row.tSign * component(r, row.tAxis), ma, size)};
+}
+
+namespace {
+
+struct TexelTable {
+  TexelFn fn;
+  int size, param;
+  std::vector<double> values;
+};
+thread_local std::vector<std::unique_ptr<TexelTable>> tTexelTables;
+
+}  // namespace
+
+const double* texelTable(TexelFn fn, int size, int param) {
+  for (const auto& t : tTexelTables)
+    if (t->fn == fn && t->size == size && t->param == param) return t->values.data();
+  if (tTexelTables.size() >= 8) tTexelTables.erase(tTexelTables.begin());
+  auto t = std::make_unique<TexelTable>(TexelTable{fn, size, param, {}});
+  t->values.resize(size_t(kFaceCount) * size * size);
+  for (int f = 0; f < kFaceCount; ++f)
+    for (int j = 0; j < size; ++j)
+      for (int i = 0; i < size; ++i)
+        t->values[(size_t(f) * size + j) * size + i] = fn({Face(f), i, j}, size, param);
+  tTexelTables.push_back(std::move(t));
+  return tTexelTables.back()->values.data();
 }
 
 LookupPrecision LookupPrecision::strict() {

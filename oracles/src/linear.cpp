@@ -217,15 +217,6 @@ LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValu
   return verdictFrom(strict.exact, strict.lo, strict.hi, spec.lo, spec.hi, got);
 }
 
-namespace {
-
-// Where a defined direction lands on the face it selects, when no other face lies within
-// either tier's tie: texel coordinates (u, v) less the half texel, and their quad (i0, j0).
-struct OnFace {
-  Face f;
-  double u, v;
-  int i0, j0;
-};
 std::optional<OnFace> onClearFace(const glm::vec3& r, int size,
                                   const Tiers<LinearPrecision>& tiers) {
   if (!isDefinedDirection(r)) return std::nullopt;
@@ -240,13 +231,10 @@ std::optional<OnFace> onClearFace(const glm::vec3& r, int size,
   return OnFace{f, u, v, floorToInt(u), floorToInt(v)};
 }
 
-// Whether the footprint (u, v) +- e lies in quad (i0, j0), as acceptLinear's loops bound it.
 bool withinQuad(double u, double v, double e, int i0, int j0) {
   return floorToInt(u - e) == i0 && floorToInt(u + e) == i0 && floorToInt(v - e) == j0 &&
          floorToInt(v + e) == j0;
 }
-
-}  // namespace
 
 std::optional<LinearVerdict> quickJudgeUniform(const glm::vec3& r, int size, bool seamless,
                                                TexelValue value, const glm::vec4& got,

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "envmap/batch.hpp"
 #include "envmap/compare.hpp"
 #include "envmap/gather.hpp"
 #include "envmap/layer.hpp"
@@ -24,7 +25,8 @@ double depthD16(const Texel& t, int size, int layer) {
 }
 DepthValue depthOf(const ProbeSetup& setup) {
   const int layer = setup.cubeLayers > 0 ? selectLayers(setup.arrayLayer, setup.cubeLayers).lo : 0;
-  return {setup.format == TexelFormat::D16 ? depthD16 : depthD32f, layer};
+  return DepthValue(setup.format == TexelFormat::D16 ? depthD16 : depthD32f, layer)
+      .tabulated(setup.faceSize);
 }
 
 // Whether `got` is a result the bits allow (compareResults: bit 0 for 0.0, bit 1 for 1.0).
@@ -112,11 +114,11 @@ Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out
         taps[0], taps[1], taps[2], taps[3], exactTaps, strict.quads.size(), spec.quads.size());
     return j;
   }
-  const std::optional<double> exact = exactResult(setup, dir, ref);
-  if (!exact) return j;
-  j.defined = true;
-  j.exactValue = *exact;
   if (setup.kind == ProbeKind::Compare) {
+    const std::optional<double> exact = exactResult(setup, dir, ref);
+    if (!exact) return j;
+    j.defined = true;
+    j.exactValue = *exact;
     const Texel t = nearestTexel(dir, n);
     const uint8_t strict =
         acceptCompareNearest(dir, ref, n, setup.compare, f, depth, opt.lookup.strict);
@@ -135,10 +137,13 @@ Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out
                             faceName(t.face), t.i, t.j, depth(t, n), names(strict), names(spec));
     return j;
   }
-  const CompareInterval strict = acceptCompareLinear(dir, ref, n, setup.seamless, setup.compare, f,
-                                                     depth, opt.linear.strict, true);
-  const CompareInterval spec = acceptCompareLinear(dir, ref, n, setup.seamless, setup.compare, f,
-                                                   depth, opt.linear.spec, false);
+  if (std::isnan(ref)) return j;
+  const CompareLinearTiers tiers =
+      compareLinearTiers(dir, ref, n, setup.seamless, setup.compare, f, depth, opt.linear);
+  if (!tiers.defined) return j;
+  j.defined = true;
+  j.exactValue = tiers.exact;
+  const CompareInterval &strict = tiers.strict, &spec = tiers.spec;
   j.exact = got == float(j.exactValue);
   j.inStrict = j.exact || (got >= strict.lo && got <= strict.hi);
   j.inSpec = j.inStrict || (got >= spec.lo && got <= spec.hi);
@@ -184,6 +189,20 @@ std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::ve
   if (!exact) return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
   if (out[0].x != float(*exact)) return std::nullopt;
   return SampleVerdict{Verdict::Exact, 0.0, 0.0};
+}
+
+bool classifyCompareBlock(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                          size_t n, const JudgeOptions& opt, uint8_t* cls, double* units) {
+  if (gathers(setup)) return false;
+  const double* depths = depthOf(setup).table;
+  if (setup.kind == ProbeKind::Compare) {
+    classifyCompareNearests(in, out, n, setup.faceSize, setup.compare, depthFormat(setup.format),
+                            depths, cls);
+    return true;
+  }
+  classifyCompareLinears(in, out, n, setup.faceSize, setup.compare, depthFormat(setup.format),
+                         depths, opt.linear.strict, opt.linear.spec, cls, units);
+  return true;
 }
 
 std::string describeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,

@@ -16,6 +16,11 @@ SampleVerdict judgeCompare(const ProbeSetup& setup, const glm::vec4* in, const g
 // nothing otherwise.
 std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::vec4* in,
                                           const glm::vec4* out, const JudgeOptions& opt);
+// The batch kernels' first look at samples [0, n) of a compare setup but gather's (batch.hpp's
+// classifyCompareNearests and classifyCompareLinears: cls 1 exact, 2 allowed with its bound
+// units, the full verdict's own, 0 unsettled); false for gather, which they do not judge.
+bool classifyCompareBlock(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                          size_t n, const JudgeOptions& opt, uint8_t* cls, double* units);
 std::string describeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                             const JudgeOptions& opt);
 

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "envmap/batch.hpp"
 #include "envmap/gather.hpp"
 #include "probe_judges.hpp"
 
@@ -113,6 +114,21 @@ std::optional<SampleVerdict> quickGather(const ProbeSetup& setup, const glm::vec
   if (!reads(exactGather(dir, setup.faceSize, setup.seamless), out, setup, true))
     return std::nullopt;
   return SampleVerdict{Verdict::Exact, 0.0, 0.0};
+}
+
+namespace {
+// gatherId as a texelTable's function, the component its parameter.
+double gatherIdOf(const Texel& t, int size, int component) {
+  return gatherId(t, component, size);
+}
+}  // namespace
+
+void classifyGatherBlock(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                         size_t n, uint8_t* cls) {
+  const auto [c0, c1] = gatherComponents(setup.method);
+  const int size = setup.faceSize;
+  classifyGathers(in, out, n, size, texelTable(gatherIdOf, size, c0),
+                  texelTable(gatherIdOf, size, c1), cls);
 }
 
 std::string describeGather(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,

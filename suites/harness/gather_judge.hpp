@@ -17,6 +17,10 @@ SampleVerdict judgeGather(const ProbeSetup& setup, const glm::vec4* in, const gl
 // undefined; nothing otherwise.
 std::optional<SampleVerdict> quickGather(const ProbeSetup& setup, const glm::vec4* in,
                                          const glm::vec4* out, const JudgeOptions& opt);
+// The batch kernel's first look at samples [0, n) (batch.hpp's classifyGathers: cls 1 exact,
+// 0 unsettled).
+void classifyGatherBlock(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                         size_t n, uint8_t* cls);
 std::string describeGather(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                            const JudgeOptions& opt);
 

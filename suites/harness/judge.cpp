@@ -2,6 +2,8 @@
 
 #include "array_judge.hpp"
 #include "block_judge.hpp"
+#include "compare_judge.hpp"
+#include "gather_judge.hpp"
 #include "mip_judge.hpp"
 #include "probe_judges.hpp"
 
@@ -81,10 +83,14 @@ constexpr uint8_t kUnsettled = 0xff;
 struct QuickBlock {
   uint8_t verdict[kQuickBlock];
   uint8_t texel[kQuickBlock];  // the batch texel check
+  // An Allowed verdict that is an alternative (SampleVerdict::alternative), listed as the full
+  // judgement lists it: then units are the full judgement's own, not a bound.
+  bool alternative[kQuickBlock];
   double units[kQuickBlock], ulps[kQuickBlock], texels[kQuickBlock];
 
   void settle(int k, const std::optional<SampleVerdict>& v) {
     verdict[k] = v ? uint8_t(v->verdict) : kUnsettled;
+    alternative[k] = v && v->alternative;
     if (v) units[k] = v->boundUnits, ulps[k] = v->ulps, texels[k] = v->texels;
   }
 
@@ -94,6 +100,7 @@ struct QuickBlock {
     const int size = cubeSize(setup.kind, setup.faceSize);
     const ProbeKind kind = setup.kind;
     std::fill(texels, texels + m, 0.0);  // only LINEAR's quick verdicts measure texels
+    std::fill(alternative, alternative + m, false);
     const bool reflects = kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect;
     // Refract's kernel holds for float32 tiers (quickJudgeRefract settles nothing else).
     const bool refractKernel = (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) &&
@@ -120,7 +127,18 @@ struct QuickBlock {
                       opt.lod.strict, opt.lod.spec, verdict, units);
       std::fill(ulps, ulps + m, 0.0);
     }
-    const bool kernel = reflects || refractKernel || linearKernel || mipKernel;
+    // Depth comparisons: LINEAR's Allowed verdicts are alternatives (compare_judge.cpp).
+    const bool compareKernel = compares(kind) && hasQuickPath(setup) &&
+                               classifyCompareBlock(setup, &inputs[b * in], &outputs[b * out],
+                                                    size_t(m), opt, verdict, units);
+    if (compareKernel) {
+      std::fill(ulps, ulps + m, 0.0);
+      for (int k = 0; k < m; ++k) alternative[k] = verdict[k] == 2;
+    }
+    const bool gatherKernel = kind == ProbeKind::Gather && hasQuickPath(setup);
+    if (gatherKernel) classifyGatherBlock(setup, &inputs[b], &outputs[b * out], size_t(m), verdict);
+    const bool kernel =
+        reflects || refractKernel || linearKernel || mipKernel || compareKernel || gatherKernel;
     if (kernel)
       for (int k = 0; k < m; ++k)  // kernel classes 0, 1, 2: unsettled, exact, allowed
         verdict[k] = verdict[k] == 1   ? uint8_t(Verdict::Exact)
@@ -196,6 +214,11 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
         r.maxTexels = std::max(r.maxTexels, v.texels);  // Allowed: a verdict that passed
         ++r.ulpHistogram[ulpBin(v.ulps)];
         ++r.unitHistogram[unitBin(v.boundUnits)];  // an upper bound
+        if (quick->alternative[k]) {  // as the full judgement below records an Allowed one
+          r.alternatives.push_back(firstIndex + s);
+          if (samplesCube(setup.kind))
+            r.heat.add(0, inputVec4s(setup.kind) == 1 ? xyz(i[0]) : xyz(o[0]));
+        }
         continue;
       }
     }

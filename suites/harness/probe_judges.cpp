@@ -39,7 +39,8 @@ glm::vec3 xyz(const glm::vec4& v) {
 // Whether the batch kernels and quick verdicts know the setup: not another parameterization's
 // lookup, nor a cube in another texel format.
 bool hasQuickPath(const ProbeSetup& setup) {
-  return !parameterizationOf(setup.method) && setup.cubeLayers == 0 &&  // arrays: judge.cpp
+  // Arrays: judge.cpp, but the compare probes', which compare against the case's one layer.
+  return !parameterizationOf(setup.method) && (setup.cubeLayers == 0 || compares(setup.kind)) &&
          (setup.format == TexelFormat::Rgba32f || isDepthFormat(setup.format)) &&
          faceWrap(setup) == Wrap::ClampToEdge;  // the quick verdicts clamp to the edge
 }

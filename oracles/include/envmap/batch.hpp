@@ -11,6 +11,7 @@
 #include <glm/vec4.hpp>
 
 #include "envmap/ball.hpp"
+#include "envmap/compare.hpp"
 #include "envmap/linear.hpp"
 #include "envmap/lod.hpp"
 
@@ -52,5 +53,31 @@ void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int 
 void classifyMipLods(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
                      const LodPrecision& strict, const LodPrecision& spec, uint8_t* cls,
                      double* units);
+
+// For LINEAR depth comparisons of a cube (in: the direction and the reference in w; got: the
+// result in x) whose layer holds `depths` (DepthValue::tabulated's table: face by face, row by
+// row) in format f, compare function op: cls[s] = 1 or
+// 2 where the compare judge says Exact or Allowed, with its bound units, else 0. Settled only
+// where the direction lies clearly on one face, both tiers' footprints in one inner quad of it
+// and each tap compares one way (compareResults); everything else is the full judgement's.
+void classifyCompareLinears(const glm::vec4* in, const glm::vec4* got, size_t n, int size,
+                            CompareOp op, const DepthFormat& f, const double* depths,
+                            const LinearPrecision& strict, const LinearPrecision& spec,
+                            uint8_t* cls, double* units);
+
+// For NEAREST depth comparisons of the same cube: cls[s] = 1 where the compare judge says Exact
+// (the result is the comparison of nearestTexel's depth; a defined direction and reference),
+// else 0.
+void classifyCompareNearests(const glm::vec4* in, const glm::vec4* got, size_t n, int size,
+                             CompareOp op, const DepthFormat& f, const double* depths,
+                             uint8_t* cls);
+
+// For textureGather readbacks (dirs: the directions; got: two vec4s a sample, the four taps of
+// the two components read) of a cube whose texels hold ids0 and ids1 in those components
+// (texelTable's layout): cls[s] = 1 where every tap is its texel's id in the exact footprint
+// (exactGather) and that footprint is an inner quad of its face, else 0 (the footprints at face
+// edges, seamless or not, are the full judgement's).
+void classifyGathers(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size,
+                     const double* ids0, const double* ids1, uint8_t* cls);
 
 }  // namespace envmap

@@ -72,9 +72,18 @@ uint8_t compareResults(CompareOp op, float ref, double depth, const DepthFormat&
 struct DepthValue {
   using Fn = double (*)(const Texel& t, int size, int layer);
   DepthValue(Fn fn, int layer = 0) : fn(fn), layer(layer) {}
-  double operator()(const Texel& t, int size) const { return fn(t, size, layer); }
+  double operator()(const Texel& t, int size) const {
+    const bool tabled = table && size == tableSize && unsigned(t.i) < unsigned(size) &&
+                        unsigned(t.j) < unsigned(size);
+    return tabled ? table[(int(t.face) * size + t.j) * size + t.i] : fn(t, size, layer);
+  }
+  // The same depths, fn's own values, read from a table of the layer's 6 size^2 texels made
+  // once a thread (the judges ask for millions a case; fn may divide).
+  DepthValue tabulated(int size) const;
   Fn fn;
   int layer;
+  const double* table = nullptr;
+  int tableSize = 0;
 };
 
 // The results a NEAREST comparison may give under one lookup tier: compareResults over every
@@ -105,5 +114,18 @@ double exactCompareLinear(const glm::vec3& r, float ref, int size, bool seamless
 CompareInterval acceptCompareLinear(const glm::vec3& r, float ref, int size, bool seamless,
                                     CompareOp op, const DepthFormat& f, DepthValue depth,
                                     const LinearPrecision& p, bool strict);
+
+// exactCompareLinear's value and acceptCompareLinear's intervals of both tiers (strict's blend,
+// spec's range) at once: where the direction lies clearly on one face and both tiers'
+// footprints in one quad of it, from that quad's taps compared once (the same arithmetic, so
+// the same numbers); elsewhere by the three functions. Not defined for an undefined direction.
+struct CompareLinearTiers {
+  bool defined = false;
+  double exact = 0.0;
+  CompareInterval strict, spec;
+};
+CompareLinearTiers compareLinearTiers(const glm::vec3& r, float ref, int size, bool seamless,
+                                      CompareOp op, const DepthFormat& f, DepthValue depth,
+                                      const Tiers<LinearPrecision>& tiers);
 
 }  // namespace envmap

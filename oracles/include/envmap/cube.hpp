@@ -107,6 +107,12 @@ inline int exactTexelIndex(float sc, float ma, int size) {
   return i < 0 ? 0 : i > size - 1 ? size - 1 : i;
 }
 Texel nearestTexel(const glm::vec3& r, int size);  // the exact reference texel
+
+// fn(t, size, param) for every texel t of the six size x size faces, at
+// [(face * size + j) * size + i]: a table made once a thread and kept while it judges (the
+// last few made), for the judges that read millions of texels a case.
+using TexelFn = double (*)(const Texel& t, int size, int param);
+const double* texelTable(TexelFn fn, int size, int param);
 // The direction through texel t's centre (Table 8.19 backwards), not normalized.
 glm::dvec3 texelCentreDirection(const Texel& t, int size);
 

@@ -75,6 +75,20 @@ void forEachReachableQuad(const glm::vec3& r, int size, double e, double faceTie
   }
 }
 
+// Where a defined direction lands on the face it selects, when no other face lies within
+// either tier's tie (so forEachReachableQuad visits that face alone): texel coordinates (u, v)
+// less the half texel, and their quad (i0, j0). Nothing elsewhere.
+struct OnFace {
+  Face f;
+  double u, v;
+  int i0, j0;
+};
+std::optional<OnFace> onClearFace(const glm::vec3& r, int size,
+                                  const Tiers<LinearPrecision>& tiers);
+// Whether the footprint (u, v) +- e lies in quad (i0, j0), as forEachReachableQuad's loops
+// bound it.
+bool withinQuad(double u, double v, double e, int i0, int j0);
+
 struct LinearAcceptance {
   bool defined = false;
   glm::dvec4 exact{0.0};        // the exact blend on the selected face
