@@ -27,8 +27,14 @@ struct Options {
 void make(const Options& o) {
   try {
     const PictureLayout layout = *layoutFromName(o.layout);
-    const std::vector<std::string> notes =
-        writeMap(o.path, layout, o.size, mapContent(*contentFromName(o.content)));
+    const MapContent content = *contentFromName(o.content);
+    // The orientation map labelled where its labels can be checked (map_check.hpp); a path
+    // without a map format is writeMap's to refuse.
+    const std::optional<MapFormat> format = mapFormatOf(o.path);
+    const MapPaint paint = content == MapContent::Orientation && format
+                               ? orientationPaint(*format, o.size)
+                               : mapContent(content);
+    const std::vector<std::string> notes = writeMap(o.path, layout, o.size, paint);
     fmt::print("wrote {}: the {} map, {}, faces of {}\n", o.path, o.content, o.layout, o.size);
     for (const std::string& n : notes) fmt::print("converted: {}\n", n);
   } catch (const MapFileError& e) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <numbers>
+#include <optional>
 
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -76,10 +77,73 @@ std::vector<glm::vec3> landmarkDirections() {
   return out;
 }
 
+// The labels' font: 5 x 7 pixels a glyph, rows from the top, bit 4 the leftmost pixel.
+using Glyph = std::array<uint8_t, 7>;
+constexpr Glyph kPlus = {0b00000, 0b00100, 0b00100, 0b11111, 0b00100, 0b00100, 0b00000};
+constexpr Glyph kMinus = {0b00000, 0b00000, 0b00000, 0b11111, 0b00000, 0b00000, 0b00000};
+constexpr std::array<Glyph, 3> kAxes = {{
+    {0b10001, 0b10001, 0b01010, 0b00100, 0b01010, 0b10001, 0b10001},  // X
+    {0b10001, 0b10001, 0b01010, 0b00100, 0b00100, 0b00100, 0b00100},  // Y
+    {0b11111, 0b00001, 0b00010, 0b00100, 0b01000, 0b10000, 0b11111},  // Z
+}};
+// The label "+X" .. "-Z": two glyphs and a pixel between, 11 x 7 cells of kCell face units
+// from (kLeft, kTop), s to the right and t down.
+constexpr int kLabelW = 11, kLabelH = 7;
+constexpr double kCell = 0.5 / kLabelW, kLeft = 0.25, kTop = 0.5 - 0.5 * kLabelH * kCell;
+
+bool labelCell(Face f, int cx, int cy) {
+  if (cx < 0 || cy < 0 || cx >= kLabelW || cy >= kLabelH || cx == 5) return false;
+  const Glyph& g = cx < 5 ? (int(f) % 2 ? kMinus : kPlus) : kAxes[int(f) / 2];
+  return (g[cy] >> (4 - (cx < 5 ? cx : cx - 6))) & 1;
+}
+int cellOf(double x, double origin) {
+  return int(std::floor((x - origin) / kCell));
+}
+
+// Whether a label's edge passes within r face units of (s, t) on face f: the cells the square
+// (s, t) +- r touches are not all alike.
+bool nearLabelEdge(Face f, double s, double t, double r) {
+  const bool here = labelCell(f, cellOf(s, kLeft), cellOf(t, kTop));
+  for (int cy = cellOf(t - r, kTop); cy <= cellOf(t + r, kTop); ++cy)
+    for (int cx = cellOf(s - r, kLeft); cx <= cellOf(s + r, kLeft); ++cx)
+      if (labelCell(f, cx, cy) != here) return true;
+  return false;
+}
+
+// The direction texel t must tell, or nothing where a label's edge is within `reach` texels.
+std::optional<glm::dvec3> expectedDirection(const Texel& t, int n, bool labels, double reach) {
+  const glm::dvec3 c = texelCentreDirection(t, n);
+  if (!labels) return c;
+  // A centre on a cell's edge may be painted either way: at least 2^-20 of a face apart.
+  if (nearLabelEdge(t.face, (t.i + 0.5) / n, (t.j + 0.5) / n, std::max(reach / n, 0x1p-20)))
+    return std::nullopt;
+  return inFaceLabel(c) ? -c : c;
+}
+
 }  // namespace
+
+bool inFaceLabel(const glm::dvec3& d) {
+  const glm::vec3 r(d);
+  if (!isDefinedDirection(r)) return false;
+  const Face f = selectFace(r);
+  const FaceCoord st = faceCoord(r, f);
+  return labelCell(f, cellOf(st.s, kLeft), cellOf(st.t, kTop));
+}
 
 glm::vec3 orientationColour(const glm::dvec3& d) {
   return glm::vec3(0.5 * (glm::normalize(d) + 1.0));
+}
+
+glm::vec3 labelledOrientationColour(const glm::dvec3& d) {
+  return orientationColour(inFaceLabel(d) ? -d : d);
+}
+
+bool orientationLabelled(MapFormat format, int n) {
+  return format != MapFormat::Jpeg && n >= kLabelledFace;
+}
+
+MapPaint orientationPaint(MapFormat format, int n) {
+  return orientationLabelled(format, n) ? labelledOrientationColour : orientationColour;
 }
 
 glm::dvec3 orientationDirection(const glm::vec4& colour) {
@@ -111,13 +175,26 @@ double PicturePrecision::texelRadians(PictureLayout layout, int w, int h) const 
   return m < 1.0 ? std::asin(m) : pi;
 }
 
+double PicturePrecision::labelReach(PictureLayout layout, int n, int w, int h) {
+  const double pi = std::numbers::pi;
+  if (layout == PictureLayout::ExrCube)  // 2 / (w - 1) of the face's [-1, 1], n / 2 texels
+    return (w > 1 ? 2.0 / (w - 1.0) : 2.0) * n / 2.0 + 1.0 / 16.0;
+  if (layout == PictureLayout::LatLong)  // radians, at most 1.5 n / 2 texels each
+    return std::max(h > 1 ? pi / (h - 1.0) : pi, w > 1 ? 2.0 * pi / (w - 1.0) : 2.0 * pi) * 1.5 *
+               n / 2.0 +
+           1.0 / 16.0;
+  return 0.0;
+}
+
 std::string MapCheck::summary() const {
   std::string s = fmt::format(
       "{}: faces of {}, {} of {} texels off (worst {:.3f} deg at {} ({}, {}), bound {:.3f}), "
-      "{} of {} lookups off (worst {:.3f} deg at ({:g}, {:g}, {:g}), bound {:.3f})",
+      "{} of {} lookups off (worst {:.3f} deg at ({:g}, {:g}, {:g}), bound {:.3f}); {} label "
+      "texels judged, {} texels and {} lookups at a label's edge not",
       pass() ? "PASS" : "FAIL", size, texelFails, texels, worstTexelDegrees,
       faceName(worstTexel.face), worstTexel.i, worstTexel.j, texelBoundDegrees, lookupFails,
-      lookups, worstLookupDegrees, worstLookup.x, worstLookup.y, worstLookup.z, lookupBoundDegrees);
+      lookups, worstLookupDegrees, worstLookup.x, worstLookup.y, worstLookup.z, lookupBoundDegrees,
+      labelTexels, labelEdges, lookupLabelEdges);
   for (int f = 0; f < kFaceCount; ++f) {
     const FaceFinding& x = faces[f];
     if (x.shows == Face(f) && x.how == kSymmetries[0].name) continue;
@@ -138,12 +215,22 @@ MapCheck checkOrientation(const LoadedMap& map, size_t lookups) {
                                 .texelRadians(map.layout, map.pictureWidth, map.pictureHeight);
   const double lookupBound = texelBound + std::sqrt(2.0) / n;
   c.texelBoundDegrees = texelBound * kDegrees, c.lookupBoundDegrees = lookupBound * kDegrees;
+  const bool labels = orientationLabelled(
+      map.format, layoutFaceSize(map.layout, map.pictureWidth, map.pictureHeight).value_or(0));
+  const double reach =
+      PicturePrecision::labelReach(map.layout, n, map.pictureWidth, map.pictureHeight);
   for (int f = 0; f < kFaceCount; ++f) {
     double faceWorst = 0.0;
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const Texel t{Face(f), i, j};
-        const double a = angleBetween(orientationDirection(cube.at(t)), texelCentreDirection(t, n));
+        const std::optional<glm::dvec3> want = expectedDirection(t, n, labels, reach);
+        if (!want) {
+          ++c.labelEdges;
+          continue;
+        }
+        c.labelTexels += labels && inFaceLabel(texelCentreDirection(t, n));
+        const double a = angleBetween(orientationDirection(cube.at(t)), *want);
         ++c.texels;
         if (!(a <= texelBound)) ++c.texelFails;
         if (!(a <= c.worstTexelDegrees / kDegrees))
@@ -158,7 +245,14 @@ MapCheck checkOrientation(const LoadedMap& map, size_t lookups) {
   for (const glm::vec4& v : randomInputs(ProbeKind::Lookup, random, 0x6d6170u))
     dirs.emplace_back(v);
   for (const glm::vec3& r : dirs) {
-    const double a = angleBetween(orientationDirection(cube.at(nearestTexel(r, n))), glm::dvec3(r));
+    const Texel t = nearestTexel(r, n);
+    if (!expectedDirection(t, n, labels, reach)) {  // at a label's edge
+      ++c.lookupLabelEdges;
+      continue;
+    }
+    const glm::dvec3 d(r);
+    const bool label = labels && inFaceLabel(texelCentreDirection(t, n));
+    const double a = angleBetween(orientationDirection(cube.at(t)), label ? -d : d);
     ++c.lookups;
     if (!(a <= lookupBound)) ++c.lookupFails;
     if (!(a <= c.worstLookupDegrees / kDegrees))

@@ -22,6 +22,23 @@ namespace envmap {
 glm::vec3 orientationColour(const glm::dvec3& d);
 glm::dvec3 orientationDirection(const glm::vec4& colour);  // the direction a colour paints
 
+// The labelled map: each face carries its name ("+X" .. "-Z") in a 5 x 7 pixel font, centred
+// and half the face wide, upright where the face's picture has texel row j = 0 on top (faces,
+// the crosses). The label's pixels are painted in the opposite direction's colour, so a person
+// sees which face is which and which way is up, and a labelled texel still tells a direction,
+// -d, checked like the others. The font's pixels are squares of the face's (s, t) plane, so the
+// label is a function of the direction and lands the same in every layout.
+glm::vec3 labelledOrientationColour(const glm::dvec3& d);
+bool inFaceLabel(const glm::dvec3& d);  // whether d is one of a label's pixels
+// Whether `map make` labels an orientation map (and `map check` expects the labels) in `format`
+// with faces of n pixels (latlong: its height): not in JPEG, whose 8 x 8 blocks ring at a
+// label's sharp edges far past the channel error it is held to (PicturePrecision), and not on
+// faces under kLabelledFace pixels, where a label is unreadable and a resampled layout's blend
+// reaches across most of the face.
+constexpr int kLabelledFace = 32;
+bool orientationLabelled(MapFormat format, int n);
+MapPaint orientationPaint(MapFormat format, int n);
+
 // How far a texel read back from an orientation map may decode from its centre's direction,
 // in radians: a channel's error e (the format's, for channels in [0, 1]) moves the decoded
 // vector by at most 2 sqrt(3) e; a layout that samples other points than the texels (exr-cube,
@@ -40,10 +57,22 @@ glm::dvec3 orientationDirection(const glm::vec4& colour);  // the direction a co
 //                     layout), allowed 10.
 // A lookup through the face table adds the texel's own reach: a direction meets its NEAREST
 // texel within half the texel's diagonal, sqrt(2) / n on the face plane, and no more in angle.
+// A layout that resamples (exr-cube, latlong) blends a texel from the pixels around it, and
+// where those straddle a label's edge the blend of d's and -d's colours tells neither: a texel
+// (or a lookup's texel) whose centre lies within labelReach texels of a label's edge, along s
+// or t, is not judged (counted apart). A bilinear blend reads pixels within one pixel's spacing
+// of the point: exr-cube's are 2 / (W - 1) apart on the face's [-1, 1], n / 2 texels a unit;
+// latlong's pi / (H - 1) radians in latitude and 2 pi / (W - 1) in longitude, and within the
+// label box (|sc|, |tc| <= 1/2) a radian is at most 1.5 n / 2 texels (d sc / d angle <=
+// 1 + sc^2 + tc^2). Reach is that, plus 1/16 texel. The layouts that hold the texels resample
+// nothing: their reach is 0 (a centre on a label pixel's edge aside). A label's strokes are one
+// font pixel (n / 22 texels) wide, so a resampled label is judged only where that exceeds
+// twice the reach (exr-cube from about 46 texels a face, latlong from about 54).
 struct PicturePrecision {
   double channel = 0.0;  // a channel's error
   static PicturePrecision of(MapFormat f);
   double texelRadians(PictureLayout layout, int pictureWidth, int pictureHeight) const;
+  static double labelReach(PictureLayout layout, int faceSize, int pictureWidth, int pictureHeight);
 };
 
 // One face's finding: which face's picture it holds and how it is turned (from its corners).
@@ -57,6 +86,8 @@ struct MapCheck {
   int size = 0;
   double texelBoundDegrees = 0.0, lookupBoundDegrees = 0.0;
   size_t texels = 0, texelFails = 0;
+  size_t labelTexels = 0, labelEdges = 0;  // texels judged as a label's; not judged, at its edge
+  size_t lookupLabelEdges = 0;             // lookups not judged: their texel at a label's edge
   double worstTexelDegrees = 0.0;
   Texel worstTexel{};
   size_t lookups = 0, lookupFails = 0;

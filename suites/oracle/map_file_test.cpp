@@ -59,17 +59,26 @@ class MapRoundTrip : public testing::TestWithParam<RoundTrip> {};
 TEST_P(MapRoundTrip, LandsOnTheRightFacesTheRightWayUp) {
   const fs::path dir = test::freshDir("map_round_trip");
   fs::create_directories(dir);
-  for (int n : {8, 48}) {
+  for (int n : {8, 48, 64}) {
     const std::string path = mapPath(dir, GetParam().layout, GetParam().format);
-    writeMap(path, GetParam().layout, n, orientationColour);
+    writeMap(path, GetParam().layout, n, orientationPaint(GetParam().format, n));
     const LoadedMap map = loadMap(path);
     EXPECT_EQ(map.layout, GetParam().layout);
     EXPECT_EQ(map.format, GetParam().format);
     EXPECT_EQ(map.cube.size, GetParam().layout == PictureLayout::LatLong ? n / 2 : n);
     const MapCheck c = checkOrientation(map, 5000);
     EXPECT_TRUE(c.pass()) << c.summary();
-    EXPECT_EQ(c.texels, 6u * map.cube.size * map.cube.size);
-    EXPECT_EQ(c.lookups, 5000u);
+    EXPECT_EQ(c.texels + c.labelEdges, 6u * map.cube.size * map.cube.size);
+    EXPECT_EQ(c.lookups + c.lookupLabelEdges, 5000u);
+    // Labelled from 32 pixels a face but in JPEG; their texels judged, those at an edge not
+    // where the layout resamples (and none where it holds the texels).
+    const bool labels = orientationLabelled(GetParam().format, n);
+    if (!labels) EXPECT_EQ(c.labelTexels + c.labelEdges + c.lookupLabelEdges, 0u);
+    if (labels && holdsTexels(GetParam().layout)) {
+      EXPECT_GT(c.labelTexels, 0u) << c.summary();
+      EXPECT_EQ(c.labelEdges, 0u) << c.summary();
+    }
+    if (labels) EXPECT_GT(c.texels, 4u * map.cube.size * map.cube.size) << c.summary();
     // 8-bit formats say that they were read as codes.
     const bool codes = GetParam().format == MapFormat::Png || GetParam().format == MapFormat::Jpeg;
     EXPECT_EQ(map.conversions.size(), codes ? 1u : 0u);
@@ -124,6 +133,10 @@ std::vector<Fault> faults() {
     const double k = 31.0 / 32.0;
     return orientationColour(directionOnFace(o.face, k * o.sc, k * o.tc));
   };
+  const auto labelUpsideDown = [](const glm::dvec3& d) {  // each label turned 180 degrees
+    const OnFace o = onFace(d);
+    return orientationColour(inFaceLabel(directionOnFace(o.face, -o.sc, -o.tc)) ? -d : d);
+  };
   const auto longitudeMirrored = [](const glm::dvec3& d) {  // longitude running the other way
     return orientationColour(glm::dvec3(-d.x, d.y, d.z));
   };
@@ -136,6 +149,8 @@ std::vector<Fault> faults() {
       {"swapped six files", PictureLayout::Faces, MapFormat::Jpeg, swapped,
        "-Y holds +Y's picture"},
       {"half-texel shift", PictureLayout::CrossH, MapFormat::Exr, halfTexel, ""},
+      {"labels upside down", PictureLayout::CrossH, MapFormat::Png, labelUpsideDown, ""},
+      {"no labels", PictureLayout::Faces, MapFormat::Exr, orientationColour, ""},
       {"exr-cube at texel centres", PictureLayout::ExrCube, MapFormat::Exr, texelCentred, ""},
       {"exr-cube at texel centres, 8-bit", PictureLayout::ExrCube, MapFormat::Png, texelCentred,
        ""},
