@@ -470,6 +470,14 @@ struct PassMask {
 static_assert(int(CompareOp::LessOrEqual) == 3 && int(CompareOp::NotEqual) == 5 &&
               int(CompareOp::GreaterOrEqual) == 6 && int(CompareOp::Always) == 7);
 
+// DepthFormat::reference as a clamp to [lo, hi]: [0, 1] for a fixed-point format, no bounds for
+// a float's (clamping to infinities changes nothing).
+struct ReferenceBounds {
+  double lo, hi;
+  explicit ReferenceBounds(const DepthFormat& f)
+      : lo(f.fixedBits ? 0.0 : -INFINITY), hi(f.fixedBits ? 1.0 : INFINITY) {}
+};
+
 // One block of LINEAR depth comparisons in columns (D: direction and reference; G: the result
 // returned), computing what compareLinearTiers and the compare judge compute where the
 // direction lies clearly on one face, the strict footprint in one quad of it and the spec
@@ -582,17 +590,16 @@ void compareLinearVerdicts(const double* G, int n, PassMask pass, double fixed, 
   }
 }
 
+// c: the block's columns, the caller's (55 KiB: made once a call, not once a block).
 void classifyCompareLinearBlock(const double (*D)[kBlock], const double* G, int n, int size,
-                                PassMask pass, int fixedBits, double step, const double* depths,
-                                CompareScale strict, CompareScale spec, double* cls,
-                                double* units) {
-  auto c = std::make_unique<CompareColumns>();
-  // A fixed-point format's reference clamped to [0, 1]; a float's as it is.
-  const double refLo = fixedBits ? 0.0 : -INFINITY, refHi = fixedBits ? 1.0 : INFINITY;
-  compareLinearGeometry(D, n, size, strict, spec, refLo, refHi, *c);
+                                PassMask pass, const DepthFormat& f, const double* depths,
+                                CompareScale strict, CompareScale spec, CompareColumns& c,
+                                double* cls, double* units) {
+  const ReferenceBounds r(f);
+  compareLinearGeometry(D, n, size, strict, spec, r.lo, r.hi, c);
   for (int k = 0; k < kCompareTaps; ++k)
-    for (int s = 0; s < n; ++s) c->depth[k][s] = depths[c->tap[k][s]];
-  compareLinearVerdicts(G, n, pass, flag(fixedBits != 0), step, strict, spec, *c, cls, units);
+    for (int s = 0; s < n; ++s) c.depth[k][s] = depths[c.tap[k][s]];
+  compareLinearVerdicts(G, n, pass, flag(f.fixedBits != 0), f.step(), strict, spec, c, cls, units);
 }
 
 }  // namespace
@@ -608,6 +615,7 @@ void compareNearestBlock(const double (*D)[kBlock], const double* G, int n, int 
                          double refLo, double refHi, const double* depths, double* __restrict cls) {
   const double n1 = double(size);
   int tap[kBlock];
+  double defined[kBlock];
   for (int s = 0; s < n; ++s) {
     // sc, tc and m: the floats nearestTexel takes, exactly.
     const OnFaceColumns at = onFace(D[0][s], D[1][s], D[2][s]);
@@ -621,14 +629,13 @@ void compareNearestBlock(const double (*D)[kBlock], const double* G, int n, int 
       return minOf(maxOf(e, 0.0), n1 - 1.0);
     };
     tap[s] = int((face * n1 + index(tc)) * n1 + index(sc));
+    const double ref = D[3][s];  // defined: a finite direction and reference
+    defined[s] = flag((std::fabs(D[0][s]) <= kFloatMax) & (std::fabs(D[1][s]) <= kFloatMax) &
+                      (std::fabs(D[2][s]) <= kFloatMax) & (m >= kFloatMin) & (ref == ref));
   }
   for (int s = 0; s < n; ++s) {
-    const double x = D[0][s], y = D[1][s], z = D[2][s], ref = D[3][s];
-    const double m = maxOf(maxOf(std::fabs(x), std::fabs(y)), std::fabs(z));
-    const double defined = flag((std::fabs(x) <= kFloatMax) & (std::fabs(y) <= kFloatMax) &
-                                (std::fabs(z) <= kFloatMax) & (m >= kFloatMin) & (ref == ref));
-    const double dRef = minOf(maxOf(ref, refLo), refHi);  // DepthFormat::reference
-    cls[s] = defined * flag(G[s] == pass.passes(dRef, depths[tap[s]]));
+    const double dRef = minOf(maxOf(D[3][s], refLo), refHi);  // DepthFormat::reference
+    cls[s] = defined[s] * flag(G[s] == pass.passes(dRef, depths[tap[s]]));
   }
 }
 
@@ -638,14 +645,14 @@ void classifyCompareNearests(const glm::vec4* in, const glm::vec4* got, size_t n
                              CompareOp op, const DepthFormat& f, const double* depths,
                              uint8_t* cls) {
   double D[4][kBlock], G[kBlock], classes[kBlock];
-  const double refLo = f.fixedBits ? 0.0 : -INFINITY, refHi = f.fixedBits ? 1.0 : INFINITY;
+  const ReferenceBounds r(f);
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
     for (int s = 0; s < m; ++s) {
       for (int k = 0; k < 4; ++k) D[k][s] = in[first + s][k];
       G[s] = got[first + s].x;
     }
-    compareNearestBlock(D, G, m, size, PassMask(op), refLo, refHi, depths, classes);
+    compareNearestBlock(D, G, m, size, PassMask(op), r.lo, r.hi, depths, classes);
     for (int s = 0; s < m; ++s) cls[first + s] = uint8_t(classes[s]);
   }
 }
@@ -703,15 +710,15 @@ void classifyCompareLinears(const glm::vec4* in, const glm::vec4* got, size_t n,
                             const LinearPrecision& strict, const LinearPrecision& spec,
                             uint8_t* cls, double* units) {
   double D[4][kBlock], G[kBlock], classes[kBlock];
+  const auto columns = std::make_unique<CompareColumns>();
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
     for (int s = 0; s < m; ++s) {
       for (int k = 0; k < 4; ++k) D[k][s] = in[first + s][k];
       G[s] = got[first + s].x;
     }
-    classifyCompareLinearBlock(D, G, m, size, PassMask(op), f.fixedBits, f.step(), depths,
-                               CompareScale(strict, size), CompareScale(spec, size), classes,
-                               units + first);
+    classifyCompareLinearBlock(D, G, m, size, PassMask(op), f, depths, CompareScale(strict, size),
+                               CompareScale(spec, size), *columns, classes, units + first);
     for (int s = 0; s < m; ++s) cls[first + s] = uint8_t(classes[s]);
   }
 }

@@ -177,17 +177,12 @@ SampleVerdict judgeCompare(const ProbeSetup& setup, const glm::vec4* in, const g
 
 std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::vec4* in,
                                           const glm::vec4* out, const JudgeOptions&) {
-  if (gathers(setup)) {
-    const glm::vec3 dir = xyz(in[0]);
-    if (!isDefinedDirection(dir) || std::isnan(in[0].w))
-      return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
-    const float taps[4] = {out[0].x, out[0].y, out[0].z, out[0].w};
-    if (!readsExactGather(setup, dir, in[0].w, taps)) return std::nullopt;
-    return SampleVerdict{Verdict::Exact, 0.0, 0.0};
-  }
-  const std::optional<double> exact = exactResult(setup, xyz(in[0]), in[0].w);
-  if (!exact) return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
-  if (out[0].x != float(*exact)) return std::nullopt;
+  if (!gathers(setup)) return std::nullopt;  // the batch kernels' (classifyCompareBlock)
+  const glm::vec3 dir = xyz(in[0]);
+  if (!isDefinedDirection(dir) || std::isnan(in[0].w))
+    return SampleVerdict{Verdict::Undefined, 0.0, 0.0};
+  const float taps[4] = {out[0].x, out[0].y, out[0].z, out[0].w};
+  if (!readsExactGather(setup, dir, in[0].w, taps)) return std::nullopt;
   return SampleVerdict{Verdict::Exact, 0.0, 0.0};
 }
 

@@ -12,8 +12,9 @@ namespace envmap {
 
 SampleVerdict judgeCompare(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                            const JudgeOptions& opt);
-// The full verdict where the readback is the exact result (Exact) or the input is undefined;
-// nothing otherwise.
+// gather with a reference: the full verdict where the readback is the exact footprint's
+// comparisons (Exact) or the input is undefined; nothing otherwise, nor for the other compare
+// setups, which the batch kernels take first (classifyCompareBlock).
 std::optional<SampleVerdict> quickCompare(const ProbeSetup& setup, const glm::vec4* in,
                                           const glm::vec4* out, const JudgeOptions& opt);
 // The batch kernels' first look at samples [0, n) of a compare setup but gather's (batch.hpp's

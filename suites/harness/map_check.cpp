@@ -110,14 +110,17 @@ bool nearLabelEdge(Face f, double s, double t, double r) {
   return false;
 }
 
-// The direction texel t must tell, or nothing where a label's edge is within `reach` texels.
-std::optional<glm::dvec3> expectedDirection(const Texel& t, int n, bool labels, double reach) {
-  const glm::dvec3 c = texelCentreDirection(t, n);
-  if (!labels) return c;
+// What texel t must tell: whether it is a label's pixel (then its direction's opposite), or
+// nothing where a label's edge is within `reach` texels.
+struct Expected {
+  bool label;
+};
+std::optional<Expected> expectedAt(const Texel& t, int n, bool labels, double reach) {
+  if (!labels) return Expected{false};
   // A centre on a cell's edge may be painted either way: at least 2^-20 of a face apart.
   if (nearLabelEdge(t.face, (t.i + 0.5) / n, (t.j + 0.5) / n, std::max(reach / n, 0x1p-20)))
     return std::nullopt;
-  return inFaceLabel(c) ? -c : c;
+  return Expected{inFaceLabel(texelCentreDirection(t, n))};
 }
 
 }  // namespace
@@ -224,13 +227,15 @@ MapCheck checkOrientation(const LoadedMap& map, size_t lookups) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
         const Texel t{Face(f), i, j};
-        const std::optional<glm::dvec3> want = expectedDirection(t, n, labels, reach);
+        const std::optional<Expected> want = expectedAt(t, n, labels, reach);
         if (!want) {
           ++c.labelEdges;
           continue;
         }
-        c.labelTexels += labels && inFaceLabel(texelCentreDirection(t, n));
-        const double a = angleBetween(orientationDirection(cube.at(t)), *want);
+        c.labelTexels += want->label;
+        const glm::dvec3 centre = texelCentreDirection(t, n);
+        const double a =
+            angleBetween(orientationDirection(cube.at(t)), want->label ? -centre : centre);
         ++c.texels;
         if (!(a <= texelBound)) ++c.texelFails;
         if (!(a <= c.worstTexelDegrees / kDegrees))
@@ -246,13 +251,13 @@ MapCheck checkOrientation(const LoadedMap& map, size_t lookups) {
     dirs.emplace_back(v);
   for (const glm::vec3& r : dirs) {
     const Texel t = nearestTexel(r, n);
-    if (!expectedDirection(t, n, labels, reach)) {  // at a label's edge
+    const std::optional<Expected> want = expectedAt(t, n, labels, reach);
+    if (!want) {  // at a label's edge
       ++c.lookupLabelEdges;
       continue;
     }
     const glm::dvec3 d(r);
-    const bool label = labels && inFaceLabel(texelCentreDirection(t, n));
-    const double a = angleBetween(orientationDirection(cube.at(t)), label ? -d : d);
+    const double a = angleBetween(orientationDirection(cube.at(t)), want->label ? -d : d);
     ++c.lookups;
     if (!(a <= lookupBound)) ++c.lookupFails;
     if (!(a <= c.worstLookupDegrees / kDegrees))
