@@ -1,6 +1,6 @@
 # Results (results.json, JUnit, baselines and comparisons) for the command line, and the
 # report renderer, its own program: report.html with PLplot charts and OpenImageIO heat maps.
-add_library(envmap_results STATIC results.cpp outcome.cpp case_run.cpp junit.cpp compare.cpp
+add_library(envmap_results STATIC results.cpp json_io.cpp disk.cpp outcome.cpp case_run.cpp junit.cpp compare.cpp
   render.cpp)
 target_include_directories(envmap_results PUBLIC .)
 target_link_libraries(envmap_results PUBLIC envmap_harness nlohmann_json::nlohmann_json PRIVATE fmt::fmt)

@@ -1,5 +1,6 @@
 // A run's results: what `envmap-conform run` writes as results.json (stable, versioned schema)
-// and renders as junit.xml and report.html.
+// and renders as junit.xml and report.html. Each record's fields are listed once, in
+// results.cpp, for both writing and reading (json_io.hpp).
 //
 // results.json, schema "envmap-conform/results", version 1:
 //   { "schema", "version", "suite_version": the suite's own (--version),

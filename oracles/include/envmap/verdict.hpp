@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string_view>
 
 namespace envmap {
@@ -16,6 +17,7 @@ enum class Verdict : uint8_t {
 constexpr int kVerdictCount = 5;
 
 std::string_view verdictName(Verdict v);
+std::optional<Verdict> verdictFromName(std::string_view name);
 
 // Two named precision tiers of one precision struct (see cube.hpp, vector_acceptance.hpp).
 template <typename Precision>
