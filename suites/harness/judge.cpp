@@ -7,8 +7,6 @@
 #include "mip_judge.hpp"
 #include "probe_judges.hpp"
 
-#include "envmap/batch.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -68,108 +66,15 @@ auto asPlainCube(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* 
   return fn(plain, mipmapped(setup.kind) ? in : &direction, r.plain, r);
 }
 
-std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec4* in,
-                                         const glm::vec4* out, const JudgeOptions& opt) {
-  if (!hasQuickPath(setup)) return std::nullopt;
-  const ProbeJudge& row = probeJudge(setup);
-  return row.quick ? row.quick(setup, in, out, opt) : std::nullopt;
+// The quick look at samples [b, b + m) through the row's batch look (quick_blocks.hpp).
+void quickLook(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
+               std::span<const glm::vec4> outputs, const JudgeOptions& opt, size_t b, int m,
+               QuickBlock& q) {
+  std::fill(q.texels, q.texels + m, 0.0);  // only LINEAR's quick verdicts measure texels
+  std::fill(q.alternative, q.alternative + m, false);
+  probeJudge(setup).block(setup, &inputs[b * inputVec4s(setup.kind)],
+                          &outputs[b * outputVec4s(setup.kind)], m, opt, q);
 }
-
-// What the quick look settled for samples [b, b + m): a verdict, or kUnsettled; for Allowed,
-// an upper bound of the bound units; the ULPs. From the batch kernels where the probe has them
-// (batch.hpp), else sample by sample.
-constexpr int kQuickBlock = 1024;
-constexpr uint8_t kUnsettled = 0xff;
-struct QuickBlock {
-  uint8_t verdict[kQuickBlock];
-  uint8_t texel[kQuickBlock];  // the batch texel check
-  // An Allowed verdict that is an alternative (SampleVerdict::alternative), listed as the full
-  // judgement lists it: then units are the full judgement's own, not a bound.
-  bool alternative[kQuickBlock];
-  double units[kQuickBlock], ulps[kQuickBlock], texels[kQuickBlock];
-
-  void settle(int k, const std::optional<SampleVerdict>& v) {
-    verdict[k] = v ? uint8_t(v->verdict) : kUnsettled;
-    alternative[k] = v && v->alternative;
-    if (v) units[k] = v->boundUnits, ulps[k] = v->ulps, texels[k] = v->texels;
-  }
-
-  void fill(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
-            std::span<const glm::vec4> outputs, const JudgeOptions& opt, size_t b, int m) {
-    const size_t in = inputVec4s(setup.kind), out = outputVec4s(setup.kind);
-    const int size = cubeSize(setup.kind, setup.faceSize);
-    const ProbeKind kind = setup.kind;
-    std::fill(texels, texels + m, 0.0);  // only LINEAR's quick verdicts measure texels
-    std::fill(alternative, alternative + m, false);
-    const bool reflects = kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect;
-    // Refract's kernel holds for float32 tiers (quickJudgeRefract settles nothing else).
-    const bool refractKernel = (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) &&
-                               opt.arithmetic.strict.ulpScale == 1.0 &&
-                               opt.arithmetic.spec.ulpScale == 1.0;
-    if (reflects)
-      classifyReflects(&inputs[b * in], &outputs[b * out], out, size_t(m),
-                       opt.arithmetic.strict.roundUlps, opt.arithmetic.spec.roundUlps, verdict,
-                       units, ulps);
-    if (refractKernel)
-      classifyRefracts(&inputs[b * in], &outputs[b * out], out, size_t(m), opt.arithmetic.strict,
-                       opt.arithmetic.spec, verdict, units, ulps);
-    const bool linearKernel = kind == ProbeKind::Linear && hasQuickPath(setup);
-    if (linearKernel) {
-      classifyLinears(&inputs[b], &outputs[b], size_t(m), size, opt.linear.strict, opt.linear.spec,
-                      verdict, units, texels);
-      std::fill(ulps, ulps + m, 0.0);
-    }
-    // textureLod of the mip chain (the bias within +-2, where acceptMip adds it unclamped).
-    const bool mipKernel = kind == ProbeKind::Mip && setup.method == Method::Lod &&
-                           std::fabs(setup.mip.bias) <= 2.0f && hasQuickPath(setup);
-    if (mipKernel) {
-      classifyMipLods(&inputs[b * in], &outputs[b * out], size_t(m), mipSampler(setup),
-                      opt.lod.strict, opt.lod.spec, verdict, units);
-      std::fill(ulps, ulps + m, 0.0);
-    }
-    // Depth comparisons: LINEAR's Allowed verdicts are alternatives (compare_judge.cpp).
-    const bool compareKernel = compares(kind) && hasQuickPath(setup) &&
-                               classifyCompareBlock(setup, &inputs[b * in], &outputs[b * out],
-                                                    size_t(m), opt, verdict, units);
-    if (compareKernel) {
-      std::fill(ulps, ulps + m, 0.0);
-      for (int k = 0; k < m; ++k) alternative[k] = verdict[k] == 2;
-    }
-    const bool gatherKernel = kind == ProbeKind::Gather && hasQuickPath(setup);
-    if (gatherKernel) classifyGatherBlock(setup, &inputs[b], &outputs[b * out], size_t(m), verdict);
-    const bool kernel =
-        reflects || refractKernel || linearKernel || mipKernel || compareKernel || gatherKernel;
-    if (kernel)
-      for (int k = 0; k < m; ++k)  // kernel classes 0, 1, 2: unsettled, exact, allowed
-        verdict[k] = verdict[k] == 1   ? uint8_t(Verdict::Exact)
-                     : verdict[k] == 2 ? uint8_t(Verdict::Allowed)
-                                       : kUnsettled;
-    if (kind == ProbeKind::Lookup && hasQuickPath(setup))
-      markExactTexels(&inputs[b], 1, &outputs[b], 1, size_t(m), size, texel);
-    if (kind == ProbeKind::Faces) {  // the seed colours as texel ids of the 1x1 faces
-      glm::vec4 ids[kQuickBlock];
-      for (int k = 0; k < m; ++k) {
-        const std::optional<Texel> t = decodeFaceColour(outputs[b + k]);
-        ids[k] = t ? glm::vec4(float(t->face), 0.0f, 0.0f, 1.0f) : glm::vec4(-1.0f);
-      }
-      markExactTexels(&inputs[b], 1, ids, 1, size_t(m), 1, texel);
-    }
-    const bool envmap = kind == ProbeKind::EnvmapReflect || kind == ProbeKind::EnvmapRefract;
-    if (envmap)  // the texel looked up with the driver's vector
-      markExactTexels(&outputs[b * 2], 2, &outputs[b * 2 + 1], 2, size_t(m), size, texel);
-    for (int k = 0; k < m; ++k) {
-      const size_t s = b + k;
-      if (kernel && !envmap) continue;  // the kernels settle all the scalar look would
-      if ((kind == ProbeKind::Lookup || kind == ProbeKind::Faces) && texel[k]) {
-        verdict[k] = uint8_t(Verdict::Exact), units[k] = ulps[k] = 0.0;
-        continue;
-      }
-      if (envmap && texel[k] && kernel) continue;  // an exact texel: the vector's verdict stands
-      if (envmap) verdict[k] = kUnsettled;
-      settle(k, quickSample(setup, &inputs[s * in], &outputs[s * out], opt));
-    }
-  }
-};
 
 // Worst first: the higher verdict rank, then the more bound units.
 bool worseThan(const SampleVerdict& a, const SampleVerdict& b) {
@@ -202,7 +107,8 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
     const glm::vec4* o = &outputs[s * out];
     const int k = int((s - begin) % kQuickBlock);
     if (opt.quick && k == 0)
-      quick->fill(setup, inputs, outputs, opt, s, int(std::min<size_t>(kQuickBlock, end - s)));
+      quickLook(setup, inputs, outputs, opt, s, int(std::min<size_t>(kQuickBlock, end - s)),
+                *quick);
     if (const uint8_t q = quick->verdict[k]; q != kUnsettled) {
       exact += q == uint8_t(Verdict::Exact);
       undefined += q == uint8_t(Verdict::Undefined);

@@ -6,6 +6,7 @@
 #include "compare_judge.hpp"
 #include "gather_judge.hpp"
 #include "mip_judge.hpp"
+#include "quick_blocks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -483,28 +484,37 @@ double notScored(const ProbeSetup&, const glm::vec4*, const glm::vec4*, const Ju
 
 // In ProbeKind's order. LINEAR's quick verdicts live in judgeFiltered itself.
 constexpr ProbeJudge kByKind[kProbeKindCount] = {
-    {judgeCubeTexel, describeCubeTexel, quickCubeTexel, viewerCubeTexel},        // lookup
-    {judgeCubeTexel, describeCubeTexel, quickCubeTexel, notScored},              // faces
-    {judgeVectorSample, describeVectorSample, quickVectorSample, viewerVector},  // reflect
-    {judgeVectorSample, describeVectorSample, quickVectorSample, viewerVector},  // refract
-    {judgeEnvmap, describeEnvmap, quickEnvmap, notScored},                       // envmap-reflect
-    {judgeEnvmap, describeEnvmap, quickEnvmap, notScored},                       // envmap-refract
-    {judgeLinearSample, describeLinearSample, nullptr, viewerLinear},            // linear
-    {judgeLinearSample, describeLinearSample, nullptr, notScored},               // linear-corners
-    {judgeMip, describeMip, quickMip, viewerMip},                                // mip
-    {judgeGather, describeGather, quickGather, notScored},                       // gather
-    {judgeCompare, describeCompare, quickCompare, notScored},                    // compare
-    {judgeCompare, describeCompare, quickCompare, notScored},                    // compare-linear
-    {judgeCubeTexel, describeCubeTexel, quickCubeTexel, viewerCubeTexel},        // render
+    {judgeCubeTexel, describeCubeTexel, quickCubeTexel, viewerCubeTexel, quickLookups},  // lookup
+    {judgeCubeTexel, describeCubeTexel, quickCubeTexel, notScored, quickFaces},          // faces
+    {judgeVectorSample, describeVectorSample, quickVectorSample, viewerVector,
+     quickVectors},  // reflect
+    {judgeVectorSample, describeVectorSample, quickVectorSample, viewerVector,
+     quickVectors},                                                       // refract
+    {judgeEnvmap, describeEnvmap, quickEnvmap, notScored, quickEnvmaps},  // envmap-reflect
+    {judgeEnvmap, describeEnvmap, quickEnvmap, notScored, quickEnvmaps},  // envmap-refract
+    {judgeLinearSample, describeLinearSample, nullptr, viewerLinear, quickLinears},  // linear
+    {judgeLinearSample, describeLinearSample, nullptr, notScored, quickEach},  // linear-corners
+    {judgeMip, describeMip, quickMip, viewerMip, quickMips},                   // mip
+    {judgeGather, describeGather, quickGather, notScored, quickGathers},       // gather
+    {judgeCompare, describeCompare, quickCompare, notScored, quickCompares},   // compare
+    {judgeCompare, describeCompare, quickCompare, notScored, quickCompares},   // compare-linear
+    {judgeCubeTexel, describeCubeTexel, quickCubeTexel, viewerCubeTexel, quickEach},  // render
 };
 static_assert(kByKind[kProbeKindCount - 1].judge != nullptr, "a row for every ProbeKind");
 // A lookup of another parameterization than the cube (parameterization.hpp).
-constexpr ProbeJudge kMap = {judgeMap, describeMap, nullptr, viewerMap};
+constexpr ProbeJudge kMap = {judgeMap, describeMap, nullptr, viewerMap, quickEach};
 
 }  // namespace
 
 const ProbeJudge& probeJudge(const ProbeSetup& setup) {
   return parameterizationOf(setup.method) ? kMap : kByKind[int(setup.kind)];
+}
+
+std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec4* in,
+                                         const glm::vec4* out, const JudgeOptions& opt) {
+  if (!hasQuickPath(setup)) return std::nullopt;
+  const ProbeJudge& row = probeJudge(setup);
+  return row.quick ? row.quick(setup, in, out, opt) : std::nullopt;
 }
 
 }  // namespace envmap
