@@ -1,6 +1,8 @@
 # The GPU-free oracle library: exact references and precision-aware acceptance sets.
 add_library(envmap_oracles STATIC
   src/batch.cpp
+  src/batch_filter.cpp
+  src/batch_depth.cpp
   src/block.cpp
   src/cube.cpp
   src/linear.cpp
@@ -19,4 +21,5 @@ target_include_directories(envmap_oracles PUBLIC include)
 target_link_libraries(envmap_oracles PUBLIC glm::glm)
 # The batch kernels are written for the vectorizer: without trapping math it may turn
 # comparisons into selects (results are the same; the suite reads no floating-point flags).
-set_source_files_properties(src/batch.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+set_source_files_properties(src/batch.cpp src/batch_filter.cpp src/batch_depth.cpp
+  PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
