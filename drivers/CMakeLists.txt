@@ -14,7 +14,7 @@ endforeach()
 string(APPEND embedded "}  // namespace envmap\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shader_text.cpp CONTENT "${embedded}" @ONLY)
 
-add_library(envmap_driver_core STATIC src/probe.cpp src/blocks.cpp src/driver_core.cpp
+add_library(envmap_driver_core STATIC src/probe.cpp src/probe_formats.cpp src/probe_images.cpp src/blocks.cpp src/driver_core.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shader_text.cpp)
 target_include_directories(envmap_driver_core PUBLIC include)
 target_link_libraries(envmap_driver_core PUBLIC envmap_oracles PRIVATE fmt::fmt)
