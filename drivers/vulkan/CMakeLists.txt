@@ -1,5 +1,5 @@
 # Any Vulkan ICD through the loader (lavapipe here); GLSL compiled to SPIR-V at run time.
-add_library(envmap_vulkan STATIC vulkan_driver.cpp vulkan_devices.cpp glsl_to_spirv.cpp)
+add_library(envmap_vulkan STATIC vulkan_driver.cpp vulkan_runs.cpp vulkan_cubes.cpp vulkan_devices.cpp glsl_to_spirv.cpp)
 target_link_libraries(envmap_vulkan PUBLIC envmap_driver_core PRIVATE fmt::fmt Vulkan::Vulkan
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 target_include_directories(envmap_vulkan PRIVATE ../src)
