@@ -12,10 +12,6 @@
 namespace envmap {
 namespace {
 
-bool whole(float v) {
-  return std::isfinite(v) && v == std::floor(v);
-}
-
 // A blend of two levels' texel ids may be off by the blend's own arithmetic: 2^-12 of a texel
 // plus 2^-20 of the face (16 ULPs of the largest id, for faces up to 2^16).
 double blendSlack(int size) {
@@ -25,7 +21,7 @@ double blendSlack(int size) {
 // The face whose derivatives pick the level: the readback's, where the direction may select
 // it, else the reference face.
 Face levelFace(const glm::vec3& dir, const glm::vec4& got, const LookupAcceptance& spec) {
-  if (whole(got.x) && got.x >= 0.0f && got.x < float(kFaceCount) && spec.faces.has(Face(got.x)))
+  if (isWholeNumber(got.x) && got.x >= 0.0f && got.x < float(kFaceCount) && spec.faces.has(Face(got.x)))
     return Face(int(got.x));
   return spec.reference.face;
 }
@@ -49,7 +45,7 @@ struct TierCheck {
 // NEAREST: a whole level of the level set), and how many levels outside it is.
 void checkLevel(float d, const MipAcceptance& acc, const MipSampler& s, TierCheck& c) {
   const double lo = s.linear ? acc.dLo : acc.levelLo, hi = s.linear ? acc.dHi : acc.levelHi;
-  c.levelOk = std::isfinite(d) && d >= lo && d <= hi && (s.linear || whole(d));
+  c.levelOk = std::isfinite(d) && d >= lo && d <= hi && (s.linear || isWholeNumber(d));
   c.levelOff = std::isfinite(d) ? std::max({0.0, lo - d, d - hi}) : INFINITY;
 }
 
@@ -57,8 +53,8 @@ void checkLevel(float d, const MipAcceptance& acc, const MipSampler& s, TierChec
 // one (no mipmapping), one level where LINEAR between levels blends two, or another level.
 Failure levelFailure(float d, const MipAcceptance& spec, const MipSampler& s) {
   const double lo = s.linear ? spec.dLo : spec.levelLo;
-  if (whole(d) && int(d) == s.base && lo > s.base) return Failure::BaseLevelOnly;
-  return whole(d) && s.linear ? Failure::Unblended : Failure::WrongLevel;
+  if (isWholeNumber(d) && int(d) == s.base && lo > s.base) return Failure::BaseLevelOnly;
+  return isWholeNumber(d) && s.linear ? Failure::Unblended : Failure::WrongLevel;
 }
 
 bool onChain(float d, const MipSampler& s) {
@@ -71,7 +67,7 @@ TierCheck check(const glm::vec3& dir, const glm::vec4& got, const MipAcceptance&
   const float d = got.w;
   checkLevel(d, acc, s, c);
   if (!onChain(d, s)) return c;
-  if (whole(d)) {  // one level's texel
+  if (isWholeNumber(d)) {  // one level's texel
     const auto t = decodeMipTexel(got, s.size);
     c.texelOk = t && acceptLookup(dir, s.levelSize(t->level), lp).contains(t->texel);
     return c;
@@ -82,7 +78,7 @@ TierCheck check(const glm::vec3& dir, const glm::vec4& got, const MipAcceptance&
   const double delta = double(d) - hiLevel;
   const LookupAcceptance a = acceptLookup(dir, s.levelSize(hiLevel), lp);
   const LookupAcceptance b = acceptLookup(dir, s.levelSize(loLevel), lp);
-  const TexelRange* ra = whole(got.x) && got.x >= 0.0f && got.x < float(kFaceCount)
+  const TexelRange* ra = isWholeNumber(got.x) && got.x >= 0.0f && got.x < float(kFaceCount)
                              ? rangeOn(a, Face(int(got.x)))
                              : nullptr;
   const TexelRange* rb = ra ? rangeOn(b, ra->face) : nullptr;
@@ -149,41 +145,13 @@ double levelUnits(float d, const MipAcceptance& spec, const MipSampler& s, doubl
 // Whether level coordinate d is the exact one: NEAREST's level, or LINEAR's d' in float.
 bool exactLevel(float d, const MipAcceptance& strict, const MipSampler& s) {
   return s.linear ? double(d) == double(float(strict.exactD))
-                  : whole(d) && int(d) == strict.exactLevel;
+                  : isWholeNumber(d) && int(d) == strict.exactLevel;
 }
 
 std::string levels(const MipAcceptance& a, bool linear) {
   if (!a.defined) return "undefined";
   return linear ? fmt::format("d' {:.6g} .. {:.6g}", a.dLo, a.dHi)
                 : fmt::format("level {} .. {}", a.levelLo, a.levelHi);
-}
-
-// How far v is from the exact value over the room the window [lo, hi] leaves on that side: <= 1
-// inside, past 1 by how far outside (off).
-double windowUnits(double v, double exact, double lo, double hi, double off) {
-  if (!std::isfinite(v)) return INFINITY;
-  if (v == exact) return 0.0;
-  const double room = v > exact ? hi - exact : exact - lo;
-  const double units = room > 0.0 ? std::fabs(v - exact) / room : INFINITY;
-  return off == 0.0 ? std::min(units, 1.0) : std::max(units, 1.0 + off);
-}
-
-// textureQueryLod's (x, y): x the level accessed relative to the base (lod.hpp's "query"), y
-// lambda' relative to the base, each in its tier's window.
-struct QueryCheck {
-  double xOff = 0.0, yOff = 0.0;
-  bool ok() const { return xOff == 0.0 && yOff == 0.0; }
-};
-QueryCheck checkQuery(const glm::vec4& got, const MipAcceptance& a, const MipSampler& s) {
-  auto off = [](double v, double lo, double hi) {
-    return std::isfinite(v) ? std::max({0.0, lo - v, v - hi}) : INFINITY;
-  };
-  QueryCheck c;
-  const double x = double(got.x) + s.base;
-  c.xOff = s.linear ? off(x, a.dLo, a.dHi) : off(x, a.levelLo, a.levelHi);
-  if (!s.linear && c.xOff == 0.0 && !whole(got.x)) c.xOff = std::fabs(x - std::round(x));
-  c.yOff = off(got.y, a.lambdaLo, a.lambdaHi);
-  return c;
 }
 
 // LINEAR within a level: every conformant bilinear blend of level d's texel ids (acceptLinear
@@ -242,24 +210,6 @@ FilteredBoxes filteredBoxes(const glm::vec3& dir, float d, const MipSampler& s, 
   return b;
 }
 
-// A sample's query, sampler and both tiers' level windows on the face its direction selects;
-// nothing where the spec defines no result.
-struct MipWindows {
-  LodQuery q;
-  MipSampler s;
-  MipAcceptance spec, strict;
-};
-std::optional<MipWindows> windowsOn(const ProbeSetup& setup, const glm::vec4* in,
-                                    const JudgeOptions& opt) {
-  MipWindows w{lodQuery(setup, in), mipSampler(setup), {}, {}};
-  if (!isDefinedDirection(w.q.dir)) return std::nullopt;
-  const Face face = selectFace(w.q.dir);
-  w.spec = acceptFor(setup, in, face, w.s, opt.lod.spec);
-  if (!w.spec.defined) return std::nullopt;
-  w.strict = acceptFor(setup, in, face, w.s, opt.lod.strict);
-  return w;
-}
-
 // A bilinear (or trilinear) readback: its level coordinate as for NEAREST within a level, its
 // channels in the box; failures named as the linear probe names them (unfiltered, seams off).
 SampleVerdict judgeMipFiltered(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
@@ -297,7 +247,7 @@ SampleVerdict judgeMipFiltered(const ProbeSetup& setup, const glm::vec4* in, con
   } else if (!p.levelOk) {
     v.failure = levelFailure(d, spec, s);
     v.measure = p.levelOff;
-  } else if (whole(d) && decodeMipTexel(got, s.size)) {
+  } else if (isWholeNumber(d) && decodeMipTexel(got, s.size)) {
     v.failure = Failure::Unfiltered;  // one texel's id where LINEAR blends four
     v.measure = v.texels;
   } else if (setup.seamless && filteredBoxes(q.dir, d, s, false, opt.linear).spec.contains(got)) {
@@ -311,39 +261,22 @@ SampleVerdict judgeMipFiltered(const ProbeSetup& setup, const glm::vec4* in, con
   return v;
 }
 
-SampleVerdict judgeQueryLod(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
-                            const JudgeOptions& opt) {
-  const std::optional<MipWindows> w = windowsOn(setup, in, opt);
-  if (!w) return {Verdict::Undefined, 0.0, 0.0};
-  const auto& [q, s, spec, strict] = *w;
-  const glm::vec4& got = out[0];
-  const QueryCheck p = checkQuery(got, spec, s), t = checkQuery(got, strict, s);
-  const double exactX =
-      s.linear ? double(float(strict.exactD - s.base)) : double(strict.exactLevel - s.base);
-  const bool exact = double(got.x) == exactX && double(got.y) == double(float(strict.exactLambda));
-  SampleVerdict v{classify(exact, t.ok(), p.ok()), 0.0, 0.0};
-  // x's units: LINEAR as a level coordinate's; NEAREST 0 at the exact level, 1 at another
-  // allowed one, past 1 by the levels outside.
-  const double xUnits =
-      s.linear       ? windowUnits(got.x, exactX, spec.dLo - s.base, spec.dHi - s.base, p.xOff)
-      : p.xOff > 0.0 ? 1.0 + p.xOff
-                     : double(got.x != exactX);
-  v.boundUnits = std::max(
-      xUnits, windowUnits(got.y, strict.exactLambda, spec.lambdaLo, spec.lambdaHi, p.yOff));
-  if (v.verdict != Verdict::Fail) return v;
-  if (!std::isfinite(got.x) || !std::isfinite(got.y)) {
-    v.failure = Failure::NanInf;
-  } else if (p.xOff > 0.0) {
-    v.failure = Failure::WrongLevel;
-    v.measure = p.xOff;
-  } else {
-    v.failure = Failure::WrongLod;
-    v.measure = p.yOff;
-  }
-  return v;
+}  // namespace
+
+bool isWholeNumber(float v) {
+  return std::isfinite(v) && v == std::floor(v);
 }
 
-}  // namespace
+std::optional<MipWindows> windowsOn(const ProbeSetup& setup, const glm::vec4* in,
+                                    const JudgeOptions& opt) {
+  MipWindows w{lodQuery(setup, in), mipSampler(setup), {}, {}};
+  if (!isDefinedDirection(w.q.dir)) return std::nullopt;
+  const Face face = selectFace(w.q.dir);
+  w.spec = acceptFor(setup, in, face, w.s, opt.lod.spec);
+  if (!w.spec.defined) return std::nullopt;
+  w.strict = acceptFor(setup, in, face, w.s, opt.lod.strict);
+  return w;
+}
 
 MipSampler mipSampler(const ProbeSetup& setup) {
   const MipChain& m = setup.mip;
@@ -376,7 +309,7 @@ SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::
   const TierCheck p = check(q.dir, got, spec, s, opt.lookup.spec);
   const TierCheck t = check(q.dir, got, strict, s, opt.lookup.strict);
   const float d = got.w;
-  const bool single = whole(d);
+  const bool single = isWholeNumber(d);
   const auto texel = single ? decodeMipTexel(got, s.size) : std::nullopt;
   // One level's texel: the lookup oracle's verdict at that level's size.
   LookupVerdict lv{Verdict::Exact, 0.0, 0.0};
@@ -401,7 +334,7 @@ SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::
     // A blend on a face the direction cannot select (or of two faces' ids): degrees to the
     // centre of the face it names, 180 where it names none.
     v.failure = Failure::WrongFace;
-    v.measure = whole(got.x) && got.x >= 0.0f && got.x < float(kFaceCount)
+    v.measure = isWholeNumber(got.x) && got.x >= 0.0f && got.x < float(kFaceCount)
                     ? degreesBetween(glm::dvec3(q.dir), directionOnFace(Face(int(got.x)), 0.0, 0.0))
                     : 180.0;
   } else if (texel && !std::isfinite(lv.texelDistance)) {
@@ -431,7 +364,7 @@ std::optional<SampleVerdict> quickMip(const ProbeSetup& setup, const glm::vec4* 
   if (!strict.defined || !std::isfinite(d)) return std::nullopt;
   const double lo = s.linear ? strict.dLo : strict.levelLo;
   const double hi = s.linear ? strict.dHi : strict.levelHi;
-  if (!(d >= lo && d <= hi) || (!s.linear && !whole(d))) return std::nullopt;
+  if (!(d >= lo && d <= hi) || (!s.linear && !isWholeNumber(d))) return std::nullopt;
   const double delta = double(d) - std::floor(double(d));
   const int hiLevel = int(std::floor(d)), loLevel = delta > 0.0 ? hiLevel + 1 : hiLevel;
   if (loLevel > s.top) return std::nullopt;
@@ -510,7 +443,7 @@ double viewerMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* 
   const glm::vec3 dir = xyz(in[0]);
   if (!isDefinedDirection(dir) || setup.method == Method::QueryLod || setup.mip.bilinear)
     return NAN;                      // no one texel
-  if (!whole(out[0].w)) return NAN;  // a blend of two levels: no one texel to score
+  if (!isWholeNumber(out[0].w)) return NAN;  // a blend of two levels: no one texel to score
   const auto t = decodeMipTexel(out[0], setup.faceSize);
   if (!t) return 180.0;
   return degreesBetween(glm::dvec3(dir),

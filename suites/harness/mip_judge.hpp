@@ -24,6 +24,22 @@ std::optional<SampleVerdict> quickMip(const ProbeSetup& setup, const glm::vec4* 
                                       const glm::vec4* out, const JudgeOptions& opt);
 std::string describeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                         const JudgeOptions& opt);
+// textureQueryLod's readback (lod_query_judge.cpp).
+SampleVerdict judgeQueryLod(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+                            const JudgeOptions& opt);
+
+// Shared with lod_query_judge.cpp: a sample's query, sampler and both tiers' level windows on
+// the face its direction selects (nothing where the spec defines no result); whether v is a
+// whole number.
+struct MipWindows {
+  LodQuery q;
+  MipSampler s;
+  MipAcceptance spec, strict;
+};
+std::optional<MipWindows> windowsOn(const ProbeSetup& setup, const glm::vec4* in,
+                                    const JudgeOptions& opt);
+bool isWholeNumber(float v);
+
 // The viewer's error of a single level's texel (its centre's direction); NaN for a blend.
 double viewerMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                  const JudgeOptions& opt);

@@ -60,11 +60,13 @@ std::optional<SampleVerdict> quickSample(const ProbeSetup& setup, const glm::vec
                                          const glm::vec4* out, const JudgeOptions& opt);
 
 // Shared with judge.cpp: a verdict's severity rank (an undefined part never hides a failure),
-// the worse of two checks of one sample, a vec4's xyz, and whether the batch kernels and quick
-// verdicts know the setup (not another parameterization, nor another texel format).
+// the worse of two checks of one sample, a vec4's xyz, a vec3 as text "(x, y, z)", and whether the
+// batch kernels and quick verdicts know the setup (not another parameterization, nor another texel
+// format).
 int rank(Verdict v);
 SampleVerdict worse(const SampleVerdict& a, const SampleVerdict& b);
 glm::vec3 xyz(const glm::vec4& v);
+std::string str(const glm::vec3& v);
 bool hasQuickPath(const ProbeSetup& setup);
 
 }  // namespace envmap
