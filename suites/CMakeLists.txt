@@ -8,6 +8,8 @@ add_executable(oracle_tests
   oracle/cli_test.cpp
   oracle/harness_test.cpp
   oracle/fast_path_test.cpp
+  oracle/fast_path_sampler_test.cpp
+  oracle/fast_path_filter_test.cpp
   oracle/linear_test.cpp
   oracle/lod_test.cpp
   oracle/gather_test.cpp
@@ -83,7 +85,7 @@ endif()
 
 # The main job end to end: `run` on both drivers, its outputs, and the report in Chromium.
 add_executable(report_tests report/run_test.cpp report/regression_mechanics_test.cpp
-  report/trust_test.cpp report/hostile_input_test.cpp report/outputs_test.cpp)
+  report/trust_test.cpp report/hostile_input_test.cpp report/hostile_files_test.cpp report/hostile.cpp report/signals_test.cpp report/outputs_test.cpp)
 target_link_libraries(report_tests PRIVATE fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(report_tests PRIVATE .)
 target_compile_definitions(report_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"

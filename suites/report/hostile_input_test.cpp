@@ -1,7 +1,6 @@
 // Hostile input, table-driven: every bad option, file and results field gives one short line on
 // stderr naming the input and the problem, exit status 2 (1 where a run is refused), and
-// nothing new in or beside --out. Signals: Ctrl-C and SIGTERM stop a run within about a second
-// and still write its outputs; a killed parent takes its worker with it.
+// nothing new in or beside --out (hostile_files_test.cpp: files; signals_test.cpp: signals).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/mount.h>
@@ -20,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include "report/hostile.hpp"
 
 namespace envmap {
 namespace {
@@ -28,69 +28,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using test::runCli;
 using test::runShell;
-
-const fs::path& dir() {
-  static const fs::path d = [] {
-    const fs::path p = fs::path(testing::TempDir()) / fmt::format("envmap_hostile_{}", getpid());
-    fs::remove_all(p);
-    fs::create_directories(p / "goldens");
-    std::ofstream(p / "file") << "a file";
-    return p;
-  }();
-  return d;
-}
-
-// A small real results.json, made once, for the results-file mutations.
-const json& results() {
-  static const json r = [] {
-    const fs::path out = dir() / "good";
-    const test::CliRun run =
-        runCli(fmt::format("run --driver gl-osmesa --no-methods --samples 4096 --filter "
-                           "'lookup/texel-boundary-sweep' --filter 'random/lookup-64' --out '{}'",
-                           out.string()));
-    EXPECT_EQ(run.status, 0) << run.err;
-    std::ifstream in(out / "results.json");
-    return json::parse(in);
-  }();
-  return r;
-}
-
-// A small real scene study's results (one cube frame), made once, for the scene fields.
-const fs::path& sceneRun() {
-  static const fs::path out = [] {
-    const fs::path o = dir() / "scene-good";
-    const test::CliRun run = runCli(fmt::format(
-        "scene --driver gl-osmesa --object cube --material mirror --sizes 8 --formats rgba8 "
-        "--filters nearest --shading per-vertex --width 32 --height 32 --repeats 1 --out '{}'",
-        o.string()));
-    EXPECT_EQ(run.status, 0) << run.err;
-    return o;
-  }();
-  return out;
-}
-
-std::string writeJson(const std::string& name, json r, const std::function<void(json&)>& change) {
-  change(r);
-  const fs::path file = dir() / (name + ".json");
-  std::ofstream(file) << r.dump();
-  return file.string();
-}
-
-std::string writeResults(const std::string& name, const std::function<void(json&)>& change) {
-  return writeJson(name, results(), change);
-}
-
-std::string writeSceneResults(const std::string& name, const std::function<void(json&)>& change) {
-  return writeJson(name, test::readJson(sceneRun() / "results.json"), change);
-}
-
-// compare against gl-osmesa's golden, altered by `change`, written as <name>.json.
-std::string compareWithAltered(const std::string& name, const std::function<void(json&)>& change) {
-  const std::string baseline =
-      writeJson(name, test::readJson(fs::path(ENVMAP_GOLDENS) / "gl-osmesa.json"), change);
-  return fmt::format("compare --baseline '{}' {}", baseline,
-                     writeResults(name + "-run", [](json&) {}));
-}
+using namespace test;
 
 struct BadInput {
   std::string name;
@@ -124,10 +62,6 @@ TEST_P(Hostile, OneLineNamingTheProblemAndNothingWritten) {
   for (const auto& e : fs::directory_iterator(dir()))
     EXPECT_EQ(e.path().filename().string().rfind(".baseline-run", 0), std::string::npos)
         << "left behind: " << e.path();
-}
-
-std::string quoted(const fs::path& p) {
-  return "'" + p.string() + "'";
 }
 
 const std::vector<BadInput> kBad = {
@@ -394,250 +328,6 @@ INSTANTIATE_TEST_SUITE_P(Inputs, Hostile, testing::ValuesIn(kBad), [](const auto
     if (c == '-') c = '_';
   return n;
 });
-
-// judge's output is CSV: a failing row's detail (vectors with commas) is one quoted field.
-TEST(HostileFiles, JudgesOutputIsCsvWithTheDetailQuoted) {
-  const test::CliRun r =
-      runCli("judge --probe lookup --size 8 -", "x,y,z,face,i,j\n-4,3,-1,+Y,0,0\n");
-  EXPECT_EQ(r.status, 1) << r.err;
-  std::istringstream lines(r.out);
-  std::string header, row;
-  std::getline(lines, header);
-  std::getline(lines, row);
-  EXPECT_EQ(header, "line,verdict,bound_units,detail");
-  ASSERT_NE(row.find(",fail,"), std::string::npos) << row;
-  // Three plain fields, then one quoted field holding the commas, to the end of the line.
-  size_t at = 0;
-  for (int k = 0; k < 3; ++k) at = row.find(',', at) + 1;
-  ASSERT_LT(at, row.size());
-  EXPECT_EQ(row[at], '"') << row;
-  EXPECT_EQ(row.back(), '"') << row;
-  EXPECT_NE(row.find(',', at), std::string::npos) << "the detail holds commas: " << row;
-}
-
-// A budget of 0 has no finite log: the report still renders, and quickly.
-TEST(HostileFiles, ABudgetOfZeroStillRendersTheReport) {
-  const fs::path out = dir() / "budget-zero";
-  const auto start = std::chrono::steady_clock::now();
-  const test::CliRun r = runCli(fmt::format(
-      "scene --driver gl-osmesa --object cube --material mirror --sizes 8 --formats rgba8 "
-      "--filters nearest --shading per-vertex --width 32 --height 32 --repeats 1 "
-      "--budget 'p99<=0deg' --out {}",
-      quoted(out)));
-  EXPECT_EQ(r.status, 0) << r.out << r.err;
-  EXPECT_TRUE(fs::exists(out / "report.html")) << r.err;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 60.0);
-}
-
-// A baseline case whose id matches but whose setup does not is named as changed, field by field.
-TEST(HostileFiles, ARedefinedCaseIsNotedInTheComparison) {
-  const std::string from = writeResults("redefined-run", [](json&) {});
-  const fs::path baseline = dir() / "redefined-baseline.json";
-  const test::CliRun rec =
-      runCli(fmt::format("baseline record --driver gl-osmesa --from {} --out {}",
-                         quoted(fs::path(from)), quoted(baseline)));
-  ASSERT_EQ(rec.status, 0) << rec.err;
-  json b = test::readJson(baseline);
-  b["cases"][0]["face_size"] = b["cases"][0]["face_size"].get<int>() + 1;
-  std::ofstream(baseline) << b.dump();
-  const test::CliRun cmp =
-      runCli(fmt::format("compare --baseline {} {}", quoted(baseline), quoted(fs::path(from))));
-  EXPECT_EQ(cmp.status, 0) << cmp.out << cmp.err;  // changed, not regressed
-  EXPECT_NE(cmp.out.find("changed " + b["cases"][0]["id"].get<std::string>() + ": face_size "),
-            std::string::npos)
-      << cmp.out;
-}
-
-// merge keeps every scene, and its images.
-TEST(HostileFiles, MergeKeepsTheScenes) {
-  const fs::path out = dir() / "merged-scenes";
-  const json in = test::readJson(sceneRun() / "results.json");
-  ASSERT_FALSE(in.at("scenes").empty());
-  const test::CliRun r =
-      runCli(fmt::format("merge --out {} {}", quoted(out), quoted(sceneRun() / "results.json")));
-  ASSERT_EQ(r.status, 0) << r.err;
-  const json merged = test::readJson(out / "results.json");
-  ASSERT_EQ(merged.at("scenes").size(), in.at("scenes").size());
-  for (const json& s : merged.at("scenes"))
-    if (!s.at("images").get<std::string>().empty())
-      EXPECT_TRUE(fs::exists(out / (s.at("images").get<std::string>() + "-frame.png")))
-          << s.at("images");
-}
-
-// A small file system of our own (a tmpfs, as root), unmounted when done; skips where none can
-// be mounted.
-struct SmallDisk {
-  fs::path root;
-  bool mounted = false;
-  SmallDisk(const std::string& name, unsigned long flags) : root(dir() / name) {
-    fs::create_directories(root);
-    mounted = mount("tmpfs", root.c_str(), "tmpfs", flags, "size=4k") == 0;
-  }
-  ~SmallDisk() {
-    if (mounted) umount2(root.c_str(), MNT_DETACH);
-  }
-};
-
-// A full disk: the error names the file and the OS's reason, exit 1, no temporary left.
-TEST(HostileFiles, AFullDiskIsADiskErrorAndLeavesNothingHalfWritten) {
-  SmallDisk disk("full-disk", 0);
-  if (!disk.mounted) GTEST_SKIP() << "cannot mount a 4 KiB tmpfs here (needs root)";
-  const test::CliRun r =
-      runCli(fmt::format("run --driver gl-osmesa --no-methods --no-scenes --filter 'lookup/*' "
-                         "--out {}",
-                         quoted(disk.root / "out")));
-  EXPECT_EQ(r.status, 1) << r.out << r.err;
-  EXPECT_NE(r.err.find("envmap-conform: disk error: "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
-  for (const auto& e : fs::recursive_directory_iterator(disk.root))
-    EXPECT_NE(e.path().extension(), ".tmp") << "left behind: " << e.path();
-}
-
-// A read-only folder for bench --json: refused before the bench runs, with the reason.
-TEST(HostileFiles, AReadOnlyFolderIsRefusedBeforeAnyWork) {
-  SmallDisk disk("read-only", MS_RDONLY);
-  if (!disk.mounted) GTEST_SKIP() << "cannot mount a read-only tmpfs here (needs root)";
-  const auto start = std::chrono::steady_clock::now();
-  const test::CliRun r =
-      runCli(fmt::format("bench --driver gl-osmesa --samples 1024 --repeats 1 --json {}",
-                         quoted(disk.root / "b.json")));
-  EXPECT_EQ(r.status, 2) << r.out << r.err;
-  EXPECT_NE(r.err.find("cannot write in"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("Read-only file system"), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty()) << "nothing benched: " << r.out;
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
-}
-
-// A byte-order mark before the first expectation does not hide it.
-TEST(HostileFiles, AByteOrderMarkIsSkipped) {
-  const fs::path goldens = dir() / "bom";
-  fs::create_directories(goldens);
-  std::ofstream(goldens / "gl-osmesa-expected.txt")
-      << "\xEF\xBB\xBFgl-osmesa.lookup.texel-boundaries-2.fragment,Fail\n";
-  const test::CliRun r =
-      runCli(fmt::format("run --driver gl-osmesa --no-methods --stage fragment --filter "
-                         "'lookup/texel-boundaries-2' --goldens {} --out {}",
-                         quoted(goldens), quoted(dir() / "bom-out")),
-             "", "ENVMAP_INJECT_FAIL='*'");
-  EXPECT_EQ(r.status, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("expected-fail"), std::string::npos) << r.out;
-}
-
-// Runs `run` in a child, waits for `ready` in its results, sends `sig`.
-struct Running {
-  pid_t pid;
-  fs::path out;
-  Running(const std::string& name, const std::string& hang) : out(dir() / name) {
-    pid = fork();
-    if (pid == 0) {
-      setenv("ENVMAP_INJECT_HANG", hang.c_str(), 1);
-      const int null = open("/dev/null", O_WRONLY);
-      dup2(null, 1);
-      execl(ENVMAP_CLI, ENVMAP_CLI, "run", "--driver", "gl-osmesa", "--no-methods", "--filter",
-            "lookup/texel-boundaries-*", "--out", out.c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-  }
-  // The worker: the child of the run that is not the renderer.
-  pid_t worker() const {
-    for (int k = 0; k < 300; ++k) {
-      const test::CliRun r = runShell(fmt::format("pgrep -P {}", pid));
-      if (r.status == 0) return pid_t(std::stol(r.out));
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return 0;
-  }
-};
-
-bool alive(pid_t p) {
-  return kill(p, 0) == 0;
-}
-
-TEST(Signals, InterruptAndTerminateStopWithinASecondAndWriteTheOutputs) {
-  for (int sig : {SIGINT, SIGTERM}) {
-    Running run(fmt::format("signal-{}", sig), "gl-osmesa.lookup.texel-boundaries-64.*");
-    const pid_t worker = run.worker();
-    ASSERT_NE(worker, 0);
-    // Wait until the worker hangs in its item: results.json lists a finished case.
-    for (int k = 0; k < 300 && !fs::exists(run.out / "results.json"); ++k)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    const auto sent = std::chrono::steady_clock::now();
-    kill(run.pid, sig);
-    int status = 0;
-    waitpid(run.pid, &status, 0);
-    const double took =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
-    EXPECT_LT(took, 5.0) << "signal " << sig;  // about a second; the report takes its share
-    EXPECT_EQ(WEXITSTATUS(status), 1);
-    std::ifstream in(run.out / "results.json");
-    const json r = json::parse(in);
-    EXPECT_EQ(r.at("state"), "interrupted");
-    EXPECT_TRUE(fs::exists(run.out / "junit.xml"));
-    EXPECT_TRUE(fs::exists(run.out / "report.html"));
-    EXPECT_FALSE(alive(worker)) << "the worker is gone";
-  }
-}
-
-// SIGKILL while a method runs long: every case that had finished is in results.json (it is
-// rewritten about a second after an item finishes, whatever runs next).
-TEST(Signals, AKillDuringTheMethodsKeepsTheFinishedCases) {
-  const fs::path out = dir() / "killed-in-methods";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setenv("ENVMAP_INJECT_HANG", "gl-osmesa.methods.*", 1);
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    execl(ENVMAP_CLI, ENVMAP_CLI, "run", "--driver", "gl-osmesa", "--no-scenes", "--filter",
-          "random/lookup-64", "--filter", "lookup/texel-boundaries-2", "--filter",
-          "methods/reflect/builtin", "--out", out.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // The method hangs for good: results.json must come to hold both cases at both stages
-  // finished while it hangs, within a few seconds.
-  auto finished = [&] {
-    std::ifstream in(out / "results.json");
-    const json r = json::parse(in, nullptr, false);
-    if (r.is_discarded() || !r.contains("cases") || r.at("cases").size() != 4) return false;
-    for (const json& c : r.at("cases"))
-      if (c.at("status") == "not-run") return false;
-    return true;
-  };
-  bool all = false;
-  for (int k = 0; k < 300 && !all; ++k) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    all = finished();
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  EXPECT_TRUE(all) << "results.json still lacks finished cases 30 s in";
-  EXPECT_TRUE(finished());
-  // The method that hung, and the one after it, are listed as not run.
-  std::ifstream in(out / "results.json");
-  const json r = json::parse(in, nullptr, false);
-  ASSERT_FALSE(r.is_discarded());
-  ASSERT_EQ(r.at("methods").size(), 2u) << "builtin reflect at both stages";
-  for (const json& m : r.at("methods")) {
-    EXPECT_EQ(m.at("status"), "not-run") << m.dump().substr(0, 200);
-    EXPECT_EQ(m.at("note"), "not reached");
-  }
-}
-
-TEST(Signals, AKilledRunTakesItsWorkerWithIt) {
-  Running run("killed", "*");
-  const pid_t worker = run.worker();
-  ASSERT_NE(worker, 0);
-  kill(run.pid, SIGKILL);
-  waitpid(run.pid, nullptr, 0);
-  bool gone = false;
-  for (int k = 0; k < 100 && !gone; ++k) {
-    gone = !alive(worker) ||
-           runShell(fmt::format("ps -o stat= -p {}", worker)).out.find('Z') != std::string::npos;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  EXPECT_TRUE(gone) << "worker " << worker << " outlived its parent";
-}
 
 }  // namespace
 }  // namespace envmap
