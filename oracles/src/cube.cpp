@@ -197,12 +197,16 @@ LookupAcceptance acceptLookup(const glm::vec3& r, int size, const LookupPrecisio
   return acc;
 }
 
+LookupAnswer answerLookup(const glm::vec3& r, int size, const Tiers<LookupPrecision>& tiers) {
+  return {acceptLookup(r, size, tiers.strict), acceptLookup(r, size, tiers.spec)};
+}
+
 LookupVerdict judgeLookup(const glm::vec3& r, int size, const Texel& got,
                           const Tiers<LookupPrecision>& tiers) {
   if (!isDefinedDirection(r)) return {Verdict::Undefined, 0.0, 0.0};
   if (got == nearestTexel(r, size)) return {Verdict::Exact, 0.0, 0.0};  // the common case
-  const LookupAcceptance strict = acceptLookup(r, size, tiers.strict);
-  const LookupAcceptance spec = acceptLookup(r, size, tiers.spec);
+  const LookupAnswer answer = answerLookup(r, size, tiers);
+  const LookupAcceptance &strict = answer.strict, &spec = answer.spec;
 
   // How far the exact coordinate, projected on the returned face, lies from the returned texel.
   const double ma = majorMagnitude(r);
@@ -219,7 +223,7 @@ LookupVerdict judgeLookup(const glm::vec3& r, int size, const Texel& got,
   }
   const double units = std::max(distance / tiers.spec.texelError(size), faceUnits);
   const Verdict v = classify(got == strict.reference, strict.contains(got), spec.contains(got));
-  return {v, distance, units};
+  return {v, distance, units, answer};
 }
 
 }  // namespace envmap

@@ -86,8 +86,8 @@ SampleVerdict judgeTexel(ProbeKind kind, int size, const glm::vec3& dir, const g
   const LookupVerdict v = judgeLookup(dir, size, *t, opt.lookup);
   const bool other = v.verdict != Verdict::Exact;  // exact: the reference texel itself
   SampleVerdict s{v.verdict, v.boundUnits, 0.0, other ? v.texelDistance : 0.0, other};
-  if (v.verdict == Verdict::Fail) {
-    const LookupAcceptance spec = acceptLookup(dir, size, opt.lookup.spec);
+  if (v.verdict == Verdict::Fail) {  // on the spec tier's set the verdict was decided on
+    const LookupAcceptance& spec = v.answer.spec;
     bool faceAllowed = false;
     for (int k = 0; k < spec.rangeCount; ++k) faceAllowed |= spec.ranges[k].face == t->face;
     if (faceAllowed && std::isfinite(v.texelDistance)) {
@@ -208,11 +208,12 @@ std::string describeTexel(ProbeKind kind, int size, const glm::vec3& dir, const 
   const std::string got =
       t ? fmt::format("{}(i {}, j {})", faceName(t->face), t->i, t->j)
         : fmt::format("no texel: raw({}, {}, {}, {})", texel.x, texel.y, texel.z, texel.w);
-  const LookupAcceptance strict = acceptLookup(dir, size, opt.lookup.strict);
-  const Texel& ref = strict.reference;
+  // The oracle's own answer: the sets a verdict on this lookup is decided on.
+  const LookupAnswer a = answerLookup(dir, size, opt.lookup);
+  const Texel& ref = a.strict.reference;
   return fmt::format("lookup dir={} got={} exact={}(i {}, j {}) strict=[{}] spec=[{}]", str(dir),
-                     got, faceName(ref.face), ref.i, ref.j, describeRange(strict),
-                     describeRange(acceptLookup(dir, size, opt.lookup.spec)));
+                     got, faceName(ref.face), ref.i, ref.j, describeRange(a.strict),
+                     describeRange(a.spec));
 }
 
 std::string describeVector(ProbeKind kind, const glm::vec4* in, const glm::vec3& got,

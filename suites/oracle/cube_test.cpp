@@ -1,5 +1,6 @@
 // Face selection, face coordinates and NEAREST texel acceptance (oracles/cube.hpp).
 #include <cmath>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -135,6 +136,32 @@ TEST(LookupAcceptance, TexelBoundaryAllowsBothSides) {
   EXPECT_EQ(judgeLookup(r, 2, {Face::PosZ, 0, 0}).verdict, Verdict::Allowed);
   EXPECT_EQ(judgeLookup(r, 2, {Face::NegZ, 1, 1}).verdict, Verdict::Fail);
   EXPECT_EQ(judgeLookup(r, 64, {Face::PosZ, 30, 32}).verdict, Verdict::Fail);
+}
+
+// A verdict carries the acceptance sets it was decided on (both tiers, as acceptLookup builds
+// them), so that the diagnosis and the evidence read them; none where the reference settled it.
+TEST(LookupAcceptance, AVerdictCarriesTheSetsItWasDecidedOn) {
+  auto same = [](const LookupAcceptance& a, const LookupAcceptance& b) {
+    bool eq = a.defined == b.defined && a.reference == b.reference && a.rangeCount == b.rangeCount;
+    for (int k = 0; eq && k < a.rangeCount; ++k)
+      eq = a.ranges[k].face == b.ranges[k].face && a.ranges[k].i0 == b.ranges[k].i0 &&
+           a.ranges[k].i1 == b.ranges[k].i1 && a.ranges[k].j0 == b.ranges[k].j0 &&
+           a.ranges[k].j1 == b.ranges[k].j1;
+    return eq;
+  };
+  const glm::vec3 corner(1.0f, 1.0f, 1.0f), edge(0.0f, 0.0f, 1.0f);
+  for (const auto& [r, got] :
+       {std::pair{edge, Texel{Face::PosZ, 0, 1}}, std::pair{edge, Texel{Face::NegZ, 1, 1}},
+        std::pair{corner, Texel{Face::PosY, 1, 0}}}) {
+    const LookupVerdict v = judgeLookup(r, 2, got);
+    ASSERT_NE(v.verdict, Verdict::Exact);
+    const Tiers<LookupPrecision> tiers;
+    EXPECT_TRUE(same(v.answer.strict, acceptLookup(r, 2, tiers.strict)));
+    EXPECT_TRUE(same(v.answer.spec, acceptLookup(r, 2, tiers.spec)));
+    EXPECT_TRUE(v.answer.spec.defined);
+  }
+  EXPECT_FALSE(judgeLookup(edge, 2, {Face::PosZ, 1, 1}).answer.spec.defined);  // exact
+  EXPECT_FALSE(judgeLookup({0.0f, 0.0f, 0.0f}, 2, {Face::PosZ, 0, 0}).answer.spec.defined);
 }
 
 // A coordinate 0.01 texels from a boundary: beyond the strict tier (2^-16 texels at size 64),

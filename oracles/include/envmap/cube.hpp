@@ -158,6 +158,12 @@ struct LookupAcceptance {
 LookupAcceptance acceptLookup(const glm::vec3& r, int size, const LookupPrecision& p,
                               bool clampToFace = true);
 
+// Both tiers' acceptance sets of one lookup: what a verdict on it was decided on.
+struct LookupAnswer {
+  LookupAcceptance strict, spec;
+};
+LookupAnswer answerLookup(const glm::vec3& r, int size, const Tiers<LookupPrecision>& tiers = {});
+
 struct LookupVerdict {
   Verdict verdict;
   // Texels from the exact coordinate to the returned texel's footprint on its face (0 when the
@@ -166,6 +172,9 @@ struct LookupVerdict {
   // The larger of texelDistance / E and the face tie gap / faceTie, both of the spec tier:
   // <= 1 is within what the spec allows.
   double boundUnits;
+  // The acceptance sets the verdict was decided on, for the diagnosis and the evidence to read;
+  // none (defined false) where the reference texel itself settled it or r is undefined.
+  LookupAnswer answer{};
 };
 LookupVerdict judgeLookup(const glm::vec3& r, int size, const Texel& got,
                           const Tiers<LookupPrecision>& tiers = {});
