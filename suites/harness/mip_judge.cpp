@@ -21,7 +21,8 @@ double blendSlack(int size) {
 // The face whose derivatives pick the level: the readback's, where the direction may select
 // it, else the reference face.
 Face levelFace(const glm::vec3& dir, const glm::vec4& got, const LookupAcceptance& spec) {
-  if (isWholeNumber(got.x) && got.x >= 0.0f && got.x < float(kFaceCount) && spec.faces.has(Face(got.x)))
+  if (isWholeNumber(got.x) && got.x >= 0.0f && got.x < float(kFaceCount) &&
+      spec.faces.has(Face(got.x)))
     return Face(int(got.x));
   return spec.reference.face;
 }
@@ -442,7 +443,7 @@ double viewerMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* 
                  const JudgeOptions&) {
   const glm::vec3 dir = xyz(in[0]);
   if (!isDefinedDirection(dir) || setup.method == Method::QueryLod || setup.mip.bilinear)
-    return NAN;                      // no one texel
+    return NAN;                              // no one texel
   if (!isWholeNumber(out[0].w)) return NAN;  // a blend of two levels: no one texel to score
   const auto t = decodeMipTexel(out[0], setup.faceSize);
   if (!t) return 180.0;
