@@ -62,15 +62,16 @@ bool onChain(float d, const MipSampler& s) {
   return std::isfinite(d) && d >= float(s.base) && d <= float(s.top);
 }
 
+// singleTexelOk: for one level's texel, whether the tier's set holds it (the caller's, from
+// the lookup oracle's verdict at that level).
 TierCheck check(const glm::vec3& dir, const glm::vec4& got, const MipAcceptance& acc,
-                const MipSampler& s, const LookupPrecision& lp) {
+                const MipSampler& s, const LookupPrecision& lp, bool singleTexelOk) {
   TierCheck c;
   const float d = got.w;
   checkLevel(d, acc, s, c);
   if (!onChain(d, s)) return c;
   if (isWholeNumber(d)) {  // one level's texel
-    const auto t = decodeMipTexel(got, s.size);
-    c.texelOk = t && acceptLookup(dir, s.levelSize(t->level), lp).contains(t->texel);
+    c.texelOk = singleTexelOk;
     return c;
   }
   // Two levels blended by delta = d - d_hi: each channel between the blends of the two levels'
@@ -307,14 +308,18 @@ SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::
   const MipAcceptance spec = acceptFor(setup, in, face, s, opt.lod.spec);
   const MipAcceptance strict = acceptFor(setup, in, face, s, opt.lod.strict);
   if (!spec.defined) return {Verdict::Undefined, 0.0, 0.0};
-  const TierCheck p = check(q.dir, got, spec, s, opt.lookup.spec);
-  const TierCheck t = check(q.dir, got, strict, s, opt.lookup.strict);
   const float d = got.w;
   const bool single = isWholeNumber(d);
   const auto texel = single ? decodeMipTexel(got, s.size) : std::nullopt;
-  // One level's texel: the lookup oracle's verdict at that level's size.
+  // One level's texel: the lookup oracle's verdict at that level's size, and the texel judged
+  // on the sets that verdict was decided on (the reference texel lies in both).
   LookupVerdict lv{Verdict::Exact, 0.0, 0.0};
   if (texel) lv = judgeLookup(q.dir, s.levelSize(texel->level), texel->texel, opt.lookup);
+  auto inSet = [&](const LookupAcceptance& set) {
+    return texel && (lv.verdict == Verdict::Exact || set.contains(texel->texel));
+  };
+  const TierCheck p = check(q.dir, got, spec, s, opt.lookup.spec, inSet(lv.answer.spec));
+  const TierCheck t = check(q.dir, got, strict, s, opt.lookup.strict, inSet(lv.answer.strict));
   const bool exact = exactLevel(d, strict, s) && texel && lv.verdict == Verdict::Exact;
   SampleVerdict v{classify(exact, t.levelOk && t.texelOk, p.levelOk && p.texelOk), 0.0, 0.0};
   // Bound units: the level coordinate's, and the texel's (the lookup's, or the blend's miss).
