@@ -125,7 +125,7 @@ UserMap finishUserMap(PendingMap& m) {
   u.map.name = path;
   for (const std::string& l : lines)
     if (l.rfind("converted: ", 0) == 0) u.conversions.push_back(l.substr(11));
-  u.loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m.start).count();
+  u.loadSeconds = since(m.start);
   return u;
 }
 

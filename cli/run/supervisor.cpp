@@ -45,8 +45,7 @@ class Progress {
     if (!tty_) return;
     constexpr int kWidth = 20;
     const int filled = int(kWidth * done / std::max<size_t>(1, total_));
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double s = since(start_);
     const std::string eta =
         done ? fmt::format("{:.0f} s left", s / double(done) * double(total_ - done)) : "";
     fmt::print("\r[{}{}] {}/{} {} failing {:.1f}M samples/s {} | {:<40.40}",

@@ -10,15 +10,6 @@
 #include <fmt/format.h>
 
 namespace envmap {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-}  // namespace
-
 GlDriver::GlDriver(std::unique_ptr<GlContext> context, std::string name)
     : context_(std::move(context)), es_(context_->es()) {
   context_->makeCurrent();

@@ -14,11 +14,6 @@ constexpr GLenum kTextureGenS = 0x0C60, kTextureGenT = 0x0C61, kTextureGenR = 0x
 constexpr GLenum kNormalMap = 0x8511, kReflectionMap = 0x8512, kSphereMap = 0x2402;
 constexpr GLenum kTextureEnv = 0x2300, kTextureEnvMode = 0x2200, kReplace = 0x1E01;
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 }  // namespace
 
 GlTexgen::GlTexgen(std::unique_ptr<GlContext> compat) : context_(std::move(compat)) {

@@ -17,11 +17,6 @@
 
 namespace envmap {
 
-using Clock = std::chrono::steady_clock;
-inline double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 inline void vk(VkResult r, const char* what) {
   if (r != VK_SUCCESS) throw DriverError(fmt::format("{} failed: VkResult {}", what, int(r)));
 }

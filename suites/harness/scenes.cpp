@@ -15,11 +15,6 @@
 namespace envmap {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 glm::vec3 xyz(const glm::vec4& v) {
   return {v.x, v.y, v.z};
 }

@@ -25,8 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using test::runCli;
-using test::runShell;
 using namespace test;
 
 // judge's output is CSV: a failing row's detail (vectors with commas) is one quoted field.

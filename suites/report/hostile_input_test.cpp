@@ -26,8 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using test::runCli;
-using test::runShell;
 using namespace test;
 
 struct BadInput {

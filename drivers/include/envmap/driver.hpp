@@ -16,6 +16,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <span>
@@ -43,6 +44,12 @@ struct DriverIdentity {
   int subTexelPrecisionBits;    // Vulkan's limit; 0 where the API does not report one
   int mipmapPrecisionBits = 0;  // Vulkan's limit; 0 where the API does not report one
 };
+
+// The phases' clock, and the seconds since t on it (DriverTimings, a scene's judging time).
+using Clock = std::chrono::steady_clock;
+inline double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // Seconds spent per phase of run(), summed over its chunks, and the set-up before them.
 struct DriverTimings {
