@@ -91,10 +91,16 @@ target_include_directories(report_tests PRIVATE .)
 target_compile_definitions(report_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
   ENVMAP_ORACLE_TESTS="$<TARGET_FILE:oracle_tests>" ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
 add_dependencies(report_tests envmap-conform envmap-conform-gtest oracle_tests)
-gtest_discover_tests(report_tests PROPERTIES LABELS report)
+# The hostile tests' seeds (a small real run and scene study) are made once, by HostileSeeds, as a
+# ctest fixture every other report test reads from, instead of once per test process.
+set(hostile_seeds ENVIRONMENT ENVMAP_HOSTILE_SEEDS=${CMAKE_CURRENT_BINARY_DIR}/hostile-seeds)
+gtest_discover_tests(report_tests TEST_FILTER "HostileSeeds.*"
+  PROPERTIES LABELS report FIXTURES_SETUP hostile_seeds ${hostile_seeds})
+gtest_discover_tests(report_tests TEST_FILTER "-HostileSeeds.*"
+  PROPERTIES LABELS report FIXTURES_REQUIRED hostile_seeds ${hostile_seeds})
 
 # Suites that run envmap-conform on this machine's drivers, with the committed goldens.
-function(envmap_driver_cli_suite name label source)
+function(envmap_driver_cli_suite name label source cost)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE envmap_drivers fmt::fmt nlohmann_json::nlohmann_json
     GTest::gtest_main)
@@ -102,12 +108,13 @@ function(envmap_driver_cli_suite name label source)
   target_compile_definitions(${name} PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
     ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
   add_dependencies(${name} envmap-conform)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} COST ${cost})
 endfunction()
-# This machine's drivers against the committed goldens.
-envmap_driver_cli_suite(regression_tests regression regression/golden_test.cpp)
+# This machine's drivers against the committed goldens. The last argument is each test's rough
+# seconds (ctest's COST): the longest start first, so that none is left running alone at the end.
+envmap_driver_cli_suite(regression_tests regression regression/golden_test.cpp 15)
 # Every probe x stage on every Vulkan device under the Khronos validation layer.
-envmap_driver_cli_suite(validation_tests validation validation/validation_test.cpp)
+envmap_driver_cli_suite(validation_tests validation validation/validation_test.cpp 5)
 
 # libFuzzer targets: only with clang in the sanitizer configuration (ci/test --sanitize).
 if(ENVMAP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -15,5 +15,6 @@ foreach(target input_lines expectations results baseline readbacks scene_options
     COMMAND sh -c "mkdir -p '${scratch}' && exec '$<TARGET_FILE:fuzz_${target}>' \
 -max_total_time=${ENVMAP_FUZZ_SECONDS} -max_len=65536 -timeout=10 -rss_limit_mb=4096 \
 -print_final_stats=1 '${scratch}' '${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}'")
-  set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz)
+  # COST: ctest starts the longest tests first, so that none is left running alone at the end.
+  set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz COST ${ENVMAP_FUZZ_SECONDS})
 endforeach()

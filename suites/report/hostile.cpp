@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -25,33 +26,45 @@ const fs::path& dir() {
   return d;
 }
 
-// A small real results.json, made once, for the results-file mutations.
-const json& results() {
-  static const json r = [] {
-    const fs::path out = dir() / "good";
-    const test::CliRun run =
-        runCli(fmt::format("run --driver gl-osmesa --no-methods --samples 4096 --filter "
-                           "'lookup/texel-boundary-sweep' --filter 'random/lookup-64' --out '{}'",
-                           out.string()));
-    EXPECT_EQ(run.status, 0) << run.err;
-    std::ifstream in(out / "results.json");
-    return json::parse(in);
+// Where the seeds lie: $ENVMAP_HOSTILE_SEEDS, which ctest's fixture HostileSeeds fills once
+// for every test process, or this process's own folder when the program is run alone.
+fs::path seedsDir() {
+  const char* shared = std::getenv("ENVMAP_HOSTILE_SEEDS");
+  return shared != nullptr && *shared != '\0' ? fs::path(shared) : dir();
+}
+
+// A small real run (results.json) and a small real scene study (one cube frame) into `under`.
+void makeSeeds(const fs::path& under) {
+  const test::CliRun run =
+      runCli(fmt::format("run --driver gl-osmesa --no-methods --samples 4096 --filter "
+                         "'lookup/texel-boundary-sweep' --filter 'random/lookup-64' --out '{}'",
+                         (under / "good").string()));
+  ASSERT_EQ(run.status, 0) << run.err;
+  const test::CliRun scene = runCli(fmt::format(
+      "scene --driver gl-osmesa --object cube --material mirror --sizes 8 --formats rgba8 "
+      "--filters nearest --shading per-vertex --width 32 --height 32 --repeats 1 --out '{}'",
+      (under / "scene-good").string()));
+  ASSERT_EQ(scene.status, 0) << scene.err;
+}
+
+// The seeds' folder, made here first where the fixture has not made it (a process of its own).
+const fs::path& seeds() {
+  static const fs::path at = [] {
+    const fs::path s = seedsDir();
+    if (!fs::exists(s / "good" / "results.json") || !fs::exists(s / "scene-good" / "results.json"))
+      makeSeeds(s);
+    return s;
   }();
+  return at;
+}
+
+const json& results() {
+  static const json r = test::readJson(seeds() / "good" / "results.json");
   return r;
 }
 
-// A small real scene study's results (one cube frame), made once, for the scene fields.
-const fs::path& sceneRun() {
-  static const fs::path out = [] {
-    const fs::path o = dir() / "scene-good";
-    const test::CliRun run = runCli(fmt::format(
-        "scene --driver gl-osmesa --object cube --material mirror --sizes 8 --formats rgba8 "
-        "--filters nearest --shading per-vertex --width 32 --height 32 --repeats 1 --out '{}'",
-        o.string()));
-    EXPECT_EQ(run.status, 0) << run.err;
-    return o;
-  }();
-  return out;
+fs::path sceneRun() {
+  return seeds() / "scene-good";
 }
 
 std::string writeJson(const std::string& name, json r, const std::function<void(json&)>& change) {

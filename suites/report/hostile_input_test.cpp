@@ -28,18 +28,36 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace test;
 
+// A row's stdin: a function where the text is big (hundreds of MB), so that the table costs
+// nothing until that row runs (every test process builds the whole table).
+struct Text {
+  std::function<std::string()> make;
+  Text(std::string s = "") : make([s = std::move(s)] { return s; }) {}
+  Text(const char* s) : Text(std::string(s)) {}
+  template <class F, class = std::enable_if_t<std::is_invocable_r_v<std::string, F>>>
+  Text(F f) : make(std::move(f)) {}
+};
+
 struct BadInput {
   std::string name;
   std::function<std::string()> args;  // the command line, made when the test runs
   std::string says;                   // a part of the one-line error
   int status = 2;
-  std::string stdinText = "";
+  Text stdinText = "";
   std::string env = "";
 };
 
 // ctest's names show the row's name, not the struct's bytes.
 void PrintTo(const BadInput& b, std::ostream* os) {
   *os << b.name;
+}
+
+// The seeds the hostile tests alter, made afresh; ctest runs this before them (the fixture
+// hostile_seeds in suites/CMakeLists.txt), so each test process reads them instead of making them.
+TEST(HostileSeeds, ARealRunAndASceneStudy) {
+  fs::remove_all(seedsDir() / "good");
+  fs::remove_all(seedsDir() / "scene-good");
+  makeSeeds(seedsDir());
 }
 
 class Hostile : public testing::TestWithParam<BadInput> {};
@@ -49,7 +67,7 @@ TEST_P(Hostile, OneLineNamingTheProblemAndNothingWritten) {
   const fs::path out = dir() / ("out-" + b.name);
   std::string args = b.args();
   for (size_t at; (at = args.find("OUT")) != std::string::npos;) args.replace(at, 3, out.string());
-  const test::CliRun r = runCli(args, b.stdinText, b.env);
+  const test::CliRun r = runCli(args, b.stdinText.make(), b.env);
   EXPECT_EQ(r.status, b.status) << args << "\n" << r.out << r.err;
   EXPECT_NE(r.err.find(b.says), std::string::npos) << args << "\nstderr: " << r.err;
   const size_t errors = std::count(r.err.begin(), r.err.end(), '\n');
@@ -239,7 +257,7 @@ const std::vector<BadInput> kBad = {
     {"input-folder", [] { return fmt::format("oracle lookup {}", quoted(dir())); },
      "is a folder, not a file"},
     {"huge-token", [] { return std::string("oracle lookup -"); }, "<stdin>:1: 'xxxxxxxx", 2,
-     std::string(1 << 20, 'x') + " 1 2\n"},
+     [] { return std::string(1 << 20, 'x') + " 1 2\n"; }},
     {"control-bytes", [] { return std::string("oracle lookup -"); },
      "<stdin>:1: '\\x01\\x1b[2J' is not a number", 2, "\x01\x1b[2J 1 2\n"},
     // Readbacks for judge: its header, its faces and indices.
@@ -252,7 +270,7 @@ const std::vector<BadInput> kBad = {
      "x,y,z,face,i,j\n1,0,0,+X,4,4\n1,0,0,+X,8,1\n"},
     {"judge-commas", [] { return std::string("judge --probe lookup -"); },
      "<stdin>:2: expected 6 columns (x,y,z,face,i,j), found 100000001", 2,
-     "x,y,z,face,i,j\n" + std::string(100000000, ',') + "\n"},
+     [] { return "x,y,z,face,i,j\n" + std::string(100000000, ',') + "\n"; }},
     {"judge-method-bogus", [] { return std::string("judge --probe lookup --method bogus -"); },
      "--method: bogus not in"},
     {"judge-method-empty", [] { return std::string("judge --probe lookup --method '' -"); },
