@@ -1,6 +1,20 @@
 # GoogleTest suites, one executable per layer, discovered into ctest with a label per layer.
 add_subdirectory(harness)
 
+# The paths the tests run and read (test_paths.hpp), in one generated file: the other test
+# objects' compile lines hold no path of the checkout, so the compiler cache serves any clone.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp CONTENT
+"#include \"test_paths.hpp\"
+namespace envmap::test::paths {
+const char* const cli = \"$<TARGET_FILE:envmap-conform>\";
+const char* const oracleTests = \"$<TARGET_FILE:oracle_tests>\";
+const char* const goldens = \"${PROJECT_SOURCE_DIR}/goldens\";
+const char* const testData = \"${CMAKE_CURRENT_SOURCE_DIR}/oracle/data\";
+}  // namespace envmap::test::paths
+")
+add_library(envmap_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp)
+target_include_directories(envmap_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_executable(oracle_tests
   oracle/cube_test.cpp
   oracle/vector_test.cpp
@@ -24,20 +38,17 @@ add_executable(oracle_tests
   oracle/scene_test.cpp
   oracle/position_test.cpp
   oracle/outcome_test.cpp)
-target_link_libraries(oracle_tests PRIVATE envmap_harness envmap_results fmt::fmt
-  GTest::gtest_main)
+target_link_libraries(oracle_tests PRIVATE envmap_harness envmap_results envmap_test_paths
+  fmt::fmt GTest::gtest_main)
 target_include_directories(oracle_tests PRIVATE .)
-target_compile_definitions(oracle_tests PRIVATE
-  ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
-  ENVMAP_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/oracle/data")
 add_dependencies(oracle_tests envmap-conform)
 gtest_discover_tests(oracle_tests PROPERTIES LABELS oracle)
 
 # Map files (OpenImageIO): a program of their own, so that only it loads OpenImageIO's plugins.
 add_executable(map_tests oracle/map_file_test.cpp)
-target_link_libraries(map_tests PRIVATE envmap_maps fmt::fmt PkgConfig::OIIO GTest::gtest_main)
+target_link_libraries(map_tests PRIVATE envmap_maps envmap_test_paths fmt::fmt PkgConfig::OIIO
+  GTest::gtest_main)
 target_include_directories(map_tests PRIVATE .)
-target_compile_definitions(map_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>")
 add_dependencies(map_tests envmap-conform)
 gtest_discover_tests(map_tests PROPERTIES LABELS oracle)
 
@@ -59,11 +70,10 @@ foreach(driver gl egl gles vulkan)
   if(driver STREQUAL vulkan)
     target_sources(${driver}_tests PRIVATE drivers/vulkan_loader_test.cpp)
   endif()
-  target_link_libraries(${driver}_tests PRIVATE envmap_drivers envmap_harness fmt::fmt
-    nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(${driver}_tests PRIVATE envmap_drivers envmap_harness envmap_test_paths
+    fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
   target_include_directories(${driver}_tests PRIVATE .)
-  target_compile_definitions(${driver}_tests PRIVATE ENVMAP_DRIVERS="${name}"
-    ENVMAP_CLI="$<TARGET_FILE:envmap-conform>")
+  target_compile_definitions(${driver}_tests PRIVATE ENVMAP_DRIVERS="${name}")
   add_dependencies(${driver}_tests envmap-conform)
   gtest_discover_tests(${driver}_tests PROPERTIES LABELS ${driver} DISCOVERY_TIMEOUT 60)
 endforeach()
@@ -86,10 +96,9 @@ endif()
 # The main job end to end: `run` on both drivers, its outputs, and the report in Chromium.
 add_executable(report_tests report/run_test.cpp report/regression_mechanics_test.cpp
   report/trust_test.cpp report/hostile_input_test.cpp report/hostile_files_test.cpp report/hostile.cpp report/signals_test.cpp report/outputs_test.cpp)
-target_link_libraries(report_tests PRIVATE fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(report_tests PRIVATE envmap_test_paths fmt::fmt nlohmann_json::nlohmann_json
+  GTest::gtest_main)
 target_include_directories(report_tests PRIVATE .)
-target_compile_definitions(report_tests PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
-  ENVMAP_ORACLE_TESTS="$<TARGET_FILE:oracle_tests>" ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
 add_dependencies(report_tests envmap-conform envmap-conform-gtest oracle_tests)
 # The hostile tests' seeds (a small real run and scene study) are made once, by HostileSeeds, as a
 # ctest fixture every other report test reads from, instead of once per test process.
@@ -102,11 +111,9 @@ gtest_discover_tests(report_tests TEST_FILTER "-HostileSeeds.*"
 # Suites that run envmap-conform on this machine's drivers, with the committed goldens.
 function(envmap_driver_cli_suite name label source cost)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE envmap_drivers fmt::fmt nlohmann_json::nlohmann_json
-    GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE envmap_drivers envmap_test_paths fmt::fmt
+    nlohmann_json::nlohmann_json GTest::gtest_main)
   target_include_directories(${name} PRIVATE .)
-  target_compile_definitions(${name} PRIVATE ENVMAP_CLI="$<TARGET_FILE:envmap-conform>"
-    ENVMAP_GOLDENS="${PROJECT_SOURCE_DIR}/goldens")
   add_dependencies(${name} envmap-conform)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} COST ${cost})
 endfunction()
