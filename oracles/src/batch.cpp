@@ -76,6 +76,37 @@ void markExactTexels(const glm::vec4* dirs, size_t dirStride, const glm::vec4* t
 
 namespace {
 
+// One block of heatCells in columns (D: the directions, as doubles: exact), in faceCoord's
+// double operations on onFace's face and coordinates.
+ENVMAP_KERNEL
+void heatCellBlock(const double (*D)[kBlock], int n, int bins, int* __restrict cell) {
+  const double nb = double(bins);
+  for (int s = 0; s < n; ++s) {
+    const double x = D[0][s], y = D[1][s], z = D[2][s];
+    const OnFaceColumns at = onFace(x, y, z);  // selectFace, Table 8.19
+    const bool defined = (std::fabs(x) <= kFloatMax) & (std::fabs(y) <= kFloatMax) &
+                         (std::fabs(z) <= kFloatMax) & (at.m >= kFloatMin);
+    const double sb = 0.5 * (at.sc / at.m + 1.0) * nb, tb = 0.5 * (at.tc / at.m + 1.0) * nb;
+    const double si = minOf(maxOf(floorOf(sb), 0.0), nb - 1.0);  // int() then clamped: the
+    const double ti = minOf(maxOf(floorOf(tb), 0.0), nb - 1.0);  // same for s, t in [0, 1]
+    cell[s] = defined ? int((at.face * nb + ti) * nb + si) : -1;
+  }
+}
+
+}  // namespace
+
+void heatCells(const glm::vec4* dirs, size_t dirStride, size_t n, int bins, int* cell) {
+  double D[3][kBlock];
+  for (size_t first = 0; first < n; first += kBlock) {
+    const int m = int(std::min<size_t>(kBlock, n - first));
+    for (int s = 0; s < m; ++s)
+      for (int k = 0; k < 3; ++k) D[k][s] = dirs[(first + s) * dirStride][k];
+    heatCellBlock(D, m, bins, cell + first);
+  }
+}
+
+namespace {
+
 // One block of vector samples, from first on, in columns of doubles: I, N and eta (I's w) as
 // probe.hpp lays them out, and the result returned. load() gives the block's sample count.
 struct VectorColumns {

@@ -3,6 +3,7 @@
 #include "array_judge.hpp"
 #include "block_judge.hpp"
 #include "compare_judge.hpp"
+#include "envmap/batch.hpp"
 #include "gather_judge.hpp"
 #include "mip_judge.hpp"
 #include "probe_judges.hpp"
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <thread>
 
@@ -74,6 +76,12 @@ void quickLook(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
   std::fill(q.alternative, q.alternative + m, false);
   probeJudge(setup).block(setup, &inputs[b * inputVec4s(setup.kind)],
                           &outputs[b * outputVec4s(setup.kind)], m, opt, q);
+  // The alternatives' heat cells, where there are any (FaceHeat::add's, for the whole block).
+  if (!samplesCube(setup.kind) || std::none_of(q.alternative, q.alternative + m, std::identity{}))
+    return;
+  const bool byInput = inputVec4s(setup.kind) == 1;
+  const size_t stride = byInput ? 1 : outputVec4s(setup.kind);
+  heatCells(byInput ? &inputs[b] : &outputs[b * stride], stride, size_t(m), kHeatBins, q.heat);
 }
 
 // Worst first: the higher verdict rank, then the more bound units.
@@ -122,8 +130,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
         ++r.unitHistogram[unitBin(v.boundUnits)];  // an upper bound
         if (quick->alternative[k]) {  // as the full judgement below records an Allowed one
           r.alternatives.push_back(firstIndex + s);
-          if (samplesCube(setup.kind))
-            r.heat.add(0, inputVec4s(setup.kind) == 1 ? xyz(i[0]) : xyz(o[0]));
+          if (samplesCube(setup.kind)) r.heat.addCell(0, quick->heat[k]);
         }
         continue;
       }
@@ -189,12 +196,17 @@ double unitBinTop(int bin) {
 
 void FaceHeat::add(int cls, const glm::vec3& dir) {
   if (!isDefinedDirection(dir)) return;
-  if (cells.empty()) cells.assign(size_t(3) * kFaceCount * kHeatBins * kHeatBins, 0);
   const Face f = selectFace(dir);
   const FaceCoord st = faceCoord(dir, f);
   const int sb = std::clamp(int(st.s * kHeatBins), 0, kHeatBins - 1);
   const int tb = std::clamp(int(st.t * kHeatBins), 0, kHeatBins - 1);
-  ++cells[((cls * kFaceCount + int(f)) * kHeatBins + tb) * kHeatBins + sb];
+  addCell(cls, (int(f) * kHeatBins + tb) * kHeatBins + sb);
+}
+
+void FaceHeat::addCell(int cls, int cell) {
+  if (cell < 0) return;
+  if (cells.empty()) cells.assign(size_t(3) * kFaceCount * kHeatBins * kHeatBins, 0);
+  ++cells[size_t(cls) * kFaceCount * kHeatBins * kHeatBins + size_t(cell)];
 }
 
 void FaceHeat::merge(const FaceHeat& other) {

@@ -150,6 +150,7 @@ constexpr int kHeatBins = 32;
 struct FaceHeat {
   std::vector<uint32_t> cells;  // [class][face][t bin][s bin], or empty
   void add(int cls, const glm::vec3& dir);
+  void addCell(int cls, int cell);  // a cell of heatCells (batch.hpp): -1 adds nothing
   void merge(const FaceHeat& other);
   uint32_t at(int cls, int face, int tb, int sb) const {
     return cells.empty() ? 0 : cells[((cls * kFaceCount + face) * kHeatBins + tb) * kHeatBins + sb];

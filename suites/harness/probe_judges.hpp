@@ -20,6 +20,7 @@ struct QuickBlock {
   // judgement lists it: then units are the full judgement's own, not a bound.
   bool alternative[kQuickBlock];
   double units[kQuickBlock], ulps[kQuickBlock], texels[kQuickBlock];
+  int heat[kQuickBlock];  // where the block has alternatives: their heat cells (heatCells)
 
   void settle(int k, const std::optional<SampleVerdict>& v) {
     verdict[k] = v ? uint8_t(v->verdict) : kUnsettled;

@@ -287,8 +287,8 @@ TEST(FastPaths, EnvmapCasesAreTheSameWithOrWithoutThem) {
                           withTexels(reflects.got, 64), false);
 }
 
-TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
-  // Random directions, face edges and corners, texel boundaries, signed zeros, undefined ones.
+// Random directions, face edges and corners, texel boundaries, signed zeros, undefined ones.
+std::vector<glm::vec4> hardDirections() {
   std::vector<glm::vec4> dirs = randomInputs(ProbeKind::Lookup, 20000, 22);
   for (float e : {1.0f, 0.5f, 0.25f, 0.0f, -0.0f, -0.5f})
     for (float f : {1.0f, -1.0f, 0.75f, -0.0f}) {
@@ -310,6 +310,11 @@ TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
       dirs.emplace_back(3.0f * e, 3.0f * b, -3.0f, 0.0f);
     }
   }
+  return dirs;
+}
+
+TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
+  const std::vector<glm::vec4> dirs = hardDirections();
   for (int size : {1, 2, 7, 64}) {
     std::vector<glm::vec4> texels;
     for (size_t s = 0; s < dirs.size(); ++s) {
@@ -331,6 +336,25 @@ TEST(FastPaths, BatchTexelsAgreeWithNearestTexel) {
       ASSERT_EQ(bool(exact[s]), want) << "size " << size << " sample " << s;
     }
   }
+}
+
+// The alternatives' heat cells, made for a block at once, are FaceHeat::add's.
+TEST(FastPaths, BatchHeatCellsAreTheHeatMapsCells) {
+  const std::vector<glm::vec4> dirs = hardDirections();
+  std::vector<int> cells(dirs.size());
+  heatCells(dirs.data(), 1, dirs.size(), kHeatBins, cells.data());
+  for (size_t s = 0; s < dirs.size(); ++s) {
+    FaceHeat scalar, batch;
+    scalar.add(1, xyz(dirs[s]));
+    batch.addCell(1, cells[s]);
+    ASSERT_EQ(scalar.cells, batch.cells) << "sample " << s << " cell " << cells[s];
+  }
+  // Every other vec4 (directions that are outputs, two vec4s a sample).
+  std::vector<glm::vec4> strided;
+  for (const glm::vec4& d : dirs) strided.insert(strided.end(), {d, glm::vec4(NAN)});
+  std::vector<int> again(dirs.size());
+  heatCells(strided.data(), 2, dirs.size(), kHeatBins, again.data());
+  EXPECT_EQ(again, cells);
 }
 
 TEST(FastPaths, JudgingWithOrWithoutThemOnAnyThreadsGivesTheSameCase) {

@@ -22,6 +22,12 @@ namespace envmap {
 void markExactTexels(const glm::vec4* dirs, size_t dirStride, const glm::vec4* texels,
                      size_t texelStride, size_t n, int size, uint8_t* exact);
 
+// The cell of a face's bins x bins grid each direction (dirs[s * dirStride]) falls in, as
+// selectFace and faceCoord place it: cell[s] = (face * bins + tb) * bins + sb, sb and tb the
+// face coordinates s and t times bins, truncated and clamped to [0, bins - 1]; -1 where the
+// direction is undefined (isDefinedDirection). For the report's heat maps.
+void heatCells(const glm::vec4* dirs, size_t dirStride, size_t n, int bins, int* cell);
+
 // For reflect samples (inputs I, N as probe.hpp lays them out, got = the vector returned):
 // cls[s] = 1 when got equals the exact result rounded to float32, 2 when it lies within the
 // strict floor (quickJudgeReflect), 0 when only the full judgement can tell. For cls 2,
