@@ -35,8 +35,9 @@ struct PassMask {
   double lt, eq, gt;
   explicit PassMask(CompareOp op)
       : lt(flag(int(op) & 1)), eq(flag(int(op) & 2)), gt(flag(int(op) & 4)) {}
+  // For numbers (not NaN: the kernels' NaN references are unsettled anyway), as two selects.
   double passes(double ref, double depth) const {
-    return lt * flag(ref < depth) + eq * flag(ref == depth) + gt * flag(ref > depth);
+    return ref < depth ? lt : ref == depth ? eq : gt;
   }
 };
 static_assert(int(CompareOp::LessOrEqual) == 3 && int(CompareOp::NotEqual) == 5 &&
@@ -112,10 +113,12 @@ void compareLinearGeometry(const double (*D)[kBlock], int n, int size, CompareSc
   }
 }
 
-ENVMAP_KERNEL
-void compareLinearVerdicts(const double* G, int n, PassMask pass, double fixed, double step,
-                           CompareScale strict, CompareScale spec, const CompareColumns& c,
-                           double* __restrict cls, double* __restrict units) {
+// (fixed, whether the format is fixed-point, is a template parameter: a float format's taps
+// have no step to be within.)
+template <bool fixed>
+inline __attribute__((always_inline)) void compareLinearVerdicts(
+    const double* G, int n, PassMask pass, double step, CompareScale strict, CompareScale spec,
+    const CompareColumns& c, double* __restrict cls, double* __restrict units) {
   for (int s = 0; s < n; ++s) {
     const double dRef = c.dRef[s], u = c.u[s], v = c.v[s], i0 = c.i0[s], j0 = c.j0[s];
     double ok = c.ok[s];
@@ -126,8 +129,10 @@ void compareLinearVerdicts(const double* G, int n, PassMask pass, double fixed, 
     for (int k = 0; k < 9; ++k) {
       const double in = flag((k % 3 <= c.spanI[s] + 1.0) & (k / 3 <= c.spanJ[s] + 1.0));
       const double d = c.depth[k][s], p = pass.passes(dRef, d);
-      const double end = flag((dRef == d) & ((d == 0.0) | (d == 1.0)));
-      ok *= 1.0 - in * fixed * flag(std::fabs(dRef - d) < step) * (1.0 - end);
+      if constexpr (fixed) {
+        const double end = flag((dRef == d) & ((d == 0.0) | (d == 1.0)));
+        ok *= 1.0 - in * flag(std::fabs(dRef - d) < step) * (1.0 - end);
+      }
       cLo = minOf(cLo, in * p + (1.0 - in)), cHi = maxOf(cHi, in * p);
     }
     double t[4];
@@ -162,6 +167,19 @@ void compareLinearVerdicts(const double* G, int n, PassMask pass, double fixed, 
   }
 }
 
+ENVMAP_KERNEL
+void compareLinearVerdictsFixed(const double* G, int n, PassMask pass, double step,
+                                CompareScale strict, CompareScale spec, const CompareColumns& c,
+                                double* cls, double* units) {
+  compareLinearVerdicts<true>(G, n, pass, step, strict, spec, c, cls, units);
+}
+ENVMAP_KERNEL
+void compareLinearVerdictsFloat(const double* G, int n, PassMask pass, double step,
+                                CompareScale strict, CompareScale spec, const CompareColumns& c,
+                                double* cls, double* units) {
+  compareLinearVerdicts<false>(G, n, pass, step, strict, spec, c, cls, units);
+}
+
 // c: the block's columns, the caller's (55 KiB: made once a call, not once a block).
 void classifyCompareLinearBlock(const double (*D)[kBlock], const double* G, int n, int size,
                                 PassMask pass, const DepthFormat& f, const double* depths,
@@ -171,7 +189,8 @@ void classifyCompareLinearBlock(const double (*D)[kBlock], const double* G, int 
   compareLinearGeometry(D, n, size, strict, spec, r.lo, r.hi, c);
   for (int k = 0; k < kCompareTaps; ++k)
     for (int s = 0; s < n; ++s) c.depth[k][s] = depths[c.tap[k][s]];
-  compareLinearVerdicts(G, n, pass, flag(f.fixedBits != 0), f.step(), strict, spec, c, cls, units);
+  (f.fixedBits != 0 ? compareLinearVerdictsFixed : compareLinearVerdictsFloat)(
+      G, n, pass, f.step(), strict, spec, c, cls, units);
 }
 
 }  // namespace
@@ -282,7 +301,8 @@ void classifyCompareLinears(const glm::vec4* in, const glm::vec4* got, size_t n,
                             const LinearPrecision& strict, const LinearPrecision& spec,
                             uint8_t* cls, double* units) {
   double D[4][kBlock], G[kBlock], classes[kBlock];
-  const auto columns = std::make_unique<CompareColumns>();
+  // Not zeroed: each block writes every column it reads.
+  const auto columns = std::make_unique_for_overwrite<CompareColumns>();
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
     for (int s = 0; s < m; ++s) {
