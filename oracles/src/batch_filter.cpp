@@ -118,18 +118,15 @@ inline __attribute__((always_inline)) void mipLodBlock(
   for (int s = 0; s < n; ++s) {
     // The floats as doubles (exact), so every operation below is on doubles.
     const double x = D[0][s], y = D[1][s], z = D[2][s], lod = D[3][s];
-    const double ax = std::fabs(x), ay = std::fabs(y), az = std::fabs(z);
-    const bool zw = (az >= ax) & (az >= ay), yw = !zw & (ay >= ax), xw = !zw & !yw;
-    const double m = zw ? az : yw ? ay : ax;
-    const double major = zw ? z : yw ? y : x;
-    const bool neg = major < 0.0;  // the sign bit where defined (|major| >= FLT_MIN)
-    const double face = 2.0 * (2.0 * flag(zw) + flag(yw)) + flag(neg);
-    const double sc = xw ? (neg ? z : -z) : yw ? x : (neg ? -x : x);
-    const double tc = yw ? (neg ? -z : z) : -y;
+    const OnFaceColumns at = onFace(x, y, z);  // selectFace, Table 8.19
+    const double m = at.m, face = at.face, sc = at.sc, tc = at.tc;
     // An infinite lambda is clamped to the chain; NaN is undefined.
-    const bool defined = (std::fabs(x) <= 0x1.fffffep127) & (std::fabs(y) <= 0x1.fffffep127) &
-                         (std::fabs(z) <= 0x1.fffffep127) & (m >= kFloatMin) & (lod == lod);
-    const double lp = (defined ? lod : 0.0) + bias;  // lambda'
+    // Conditions as 0/1 numbers combined by products and maxima: selects between bools of
+    // doubles' compares do not vectorize.
+    const double defined =
+        flag((std::fabs(x) <= 0x1.fffffep127) & (std::fabs(y) <= 0x1.fffffep127) &
+             (std::fabs(z) <= 0x1.fffffep127) & (m >= kFloatMin) & (lod == lod));
+    const double lp = (defined > 0.0 ? lod : 0.0) + bias;  // lambda'
     const double sLo = coordinate(lp - sErr), sHi = coordinate(lp + sErr);
     const double exactD = coordinate(lp);
     const double exactLevel = std::ceil(exactD + 0.5) - 1.0;
@@ -138,11 +135,13 @@ inline __attribute__((always_inline)) void mipLodBlock(
     const double hi =
         linear ? std::min(top, sHi + sStep) : std::clamp(std::floor(sHi + 0.5), base, top);
     const double d = G[3][s];
-    const bool inWindow = (d >= lo) & (d <= hi) & (d >= base) & (d <= top);
-    const double dd = inWindow ? d : base;  // a level in range, for the arithmetic below
+    const double inWindow = flag((d >= lo) & (d <= hi) & (d >= base) & (d <= top));
+    const double dd = inWindow > 0.0 ? d : base;  // a level in range, for the arithmetic below
     const double hiLevel = std::floor(dd), delta = dd - hiLevel;
-    const bool blend = delta > 0.0;
-    const bool levelOk = inWindow & (linear | !blend) & (!blend | (hiLevel + 1.0 <= top));
+    const double fBlend = flag(delta > 0.0);
+    // inWindow, and (linear or no blend), and (no blend or a level above hiLevel).
+    const double levelOk =
+        inWindow * (linear ? 1.0 : 1.0 - fBlend) * maxOf(1.0 - fBlend, flag(hiLevel + 1.0 <= top));
     // The reference texel at level hiLevel (size na), then the coarser level's (index halved).
     // 2^-hiLevel built from its exponent bits (hiLevel + 2^52 holds hiLevel in its low bits),
     // as integer operations that vectorize.
@@ -154,18 +153,16 @@ inline __attribute__((always_inline)) void mipLodBlock(
     const double u = 0.5 * (sc / md + 1.0) * na, v = 0.5 * (tc / md + 1.0) * na;
     const double fu = std::floor(u), fv = std::floor(v);
     const double i = std::min(std::max(fu, 0.0), last), j = std::min(std::max(fv, 0.0), last);
-    const bool inS = ((i == 0.0) | (su - (2.0 * i - na) * md >= 0.0)) &
-                     ((i == last) | (su - (2.0 * i + 2.0 - na) * md < 0.0));
-    const bool inT = ((j == 0.0) | (tv - (2.0 * j - na) * md >= 0.0)) &
-                     ((j == last) | (tv - (2.0 * j + 2.0 - na) * md < 0.0));
-    const double bi = blend ? std::floor(i * 0.5) : i, bj = blend ? std::floor(j * 0.5) : j;
-    const double slack = blend ? 0x1p-12 + 0x1p-20 * na : 0.0;
-    const bool texOk = (std::fabs(G[1][s] - ((1.0 - delta) * i + delta * bi)) <= slack) &
-                       (std::fabs(G[2][s] - ((1.0 - delta) * j + delta * bj)) <= slack);
-    // Combined as numbers (selects between bools of doubles' compares do not vectorize).
-    const double ok =
-        flag(defined) * flag(G[0][s] == face) * flag(levelOk) * flag(inS) * flag(inT) * flag(texOk);
-    const double fBlend = flag(blend);
+    const double inS = maxOf(flag(i == 0.0), flag(su - (2.0 * i - na) * md >= 0.0)) *
+                       maxOf(flag(i == last), flag(su - (2.0 * i + 2.0 - na) * md < 0.0));
+    const double inT = maxOf(flag(j == 0.0), flag(tv - (2.0 * j - na) * md >= 0.0)) *
+                       maxOf(flag(j == last), flag(tv - (2.0 * j + 2.0 - na) * md < 0.0));
+    const double bi = fBlend > 0.0 ? std::floor(i * 0.5) : i;
+    const double bj = fBlend > 0.0 ? std::floor(j * 0.5) : j;
+    const double slack = fBlend * (0x1p-12 + 0x1p-20 * na);
+    const double texOk = flag(std::fabs(G[1][s] - ((1.0 - delta) * i + delta * bi)) <= slack) *
+                         flag(std::fabs(G[2][s] - ((1.0 - delta) * j + delta * bj)) <= slack);
+    const double ok = defined * flag(G[0][s] == face) * levelOk * inS * inT * texOk;
     const double fExact =
         (1.0 - fBlend) * flag(linear ? d == double(float(exactD)) : d == exactLevel);
     classes[s] = ok * (fExact + 2.0 * fBlend);  // 1 exact, 2 a blend (allowed), 0 unsettled
