@@ -68,6 +68,18 @@ auto asPlainCube(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* 
   return fn(plain, mipmapped(setup.kind) ? in : &direction, r.plain, r);
 }
 
+// Where a sample's heat-map direction lies: its input's xyz where it has one input vec4 (the
+// direction looked up), else its first output's (the vector returned); stride: the vec4s a
+// sample takes there.
+struct HeatSource {
+  const glm::vec4* at;
+  size_t stride;
+};
+HeatSource heatSource(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out) {
+  return inputVec4s(setup.kind) == 1 ? HeatSource{in, 1}
+                                     : HeatSource{out, size_t(outputVec4s(setup.kind))};
+}
+
 // The quick look at samples [b, b + m) through the row's batch look (quick_blocks.hpp).
 void quickLook(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
                std::span<const glm::vec4> outputs, const JudgeOptions& opt, size_t b, int m,
@@ -79,9 +91,9 @@ void quickLook(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
   // The alternatives' heat cells, where there are any (FaceHeat::add's, for the whole block).
   if (!samplesCube(setup.kind) || std::none_of(q.alternative, q.alternative + m, std::identity{}))
     return;
-  const bool byInput = inputVec4s(setup.kind) == 1;
-  const size_t stride = byInput ? 1 : outputVec4s(setup.kind);
-  heatCells(byInput ? &inputs[b] : &outputs[b * stride], stride, size_t(m), kHeatBins, q.heat);
+  const HeatSource h =
+      heatSource(setup, &inputs[b * inputVec4s(setup.kind)], &outputs[b * outputVec4s(setup.kind)]);
+  heatCells(h.at, h.stride, size_t(m), kHeatBins, q.heat);
 }
 
 // Worst first: the higher verdict rank, then the more bound units.
@@ -148,7 +160,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       const int cls = v.verdict == Verdict::Allowed          ? 0
                       : v.verdict == Verdict::QualityWarning ? 1
                                                              : 2;
-      r.heat.add(cls, inputVec4s(setup.kind) == 1 ? xyz(i[0]) : xyz(o[0]));
+      r.heat.add(cls, xyz(heatSource(setup, i, o).at[0]));
     }
     r.maxBoundUnits = std::max(r.maxBoundUnits, v.boundUnits);
     r.maxUlps = std::max(r.maxUlps, v.ulps);
