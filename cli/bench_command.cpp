@@ -26,6 +26,7 @@ namespace {
 
 struct Options {
   std::vector<std::string> drivers, probes, stages;
+  std::vector<std::string> mipMethods{"lod", "grad"}, mipFilters{"nearest", "linear"};
   std::string device, json;
   size_t samples = size_t(4) << 20;
   int repeats = 5;
@@ -109,10 +110,35 @@ std::vector<T> parseAll(const std::vector<std::string>& names, Name fromName) {
   return out;
 }
 
+// A row of the table: a probe, and for the mip probe the method that picks the level and the
+// filter within a level (the rows mip/lod/nearest .. mip/grad/linear: textureLod or textureGrad,
+// NEAREST or LINEAR within each level; LINEAR between levels always).
+struct BenchRow {
+  ProbeKind kind;
+  std::string name;
+  Method method = Method::Builtin;
+  bool bilinear = false;
+};
+
+std::vector<BenchRow> benchRows(const Options& opt) {
+  std::vector<BenchRow> rows;
+  for (const ProbeKind kind : parseAll<ProbeKind>(opt.probes, probeFromName)) {
+    if (!mipmapped(kind)) {
+      rows.push_back({kind, std::string(probeName(kind))});
+      continue;
+    }
+    for (const std::string& m : opt.mipMethods)
+      for (const std::string& f : opt.mipFilters)
+        rows.push_back({kind, fmt::format("{}/{}/{}", probeName(kind), m, f), *methodFromName(m),
+                        f == "linear"});
+  }
+  return rows;
+}
+
 void runBench(const Options& opt) {
   if (!opt.json.empty()) checkOutFile(opt.json, "--json");  // before the bench, not after
   std::vector<std::string> drivers = opt.drivers.empty() ? driverNames() : opt.drivers;
-  const auto probes = parseAll<ProbeKind>(opt.probes, probeFromName);
+  const std::vector<BenchRow> rows = benchRows(opt);
   const auto stages = parseAll<Stage>(opt.stages, stageFromName);
   nlohmann::json records = nlohmann::json::array();
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -130,21 +156,22 @@ void runBench(const Options& opt) {
       continue;
     }
     Driver& driver = *start.driver;
-    for (ProbeKind kind : probes)
+    for (const BenchRow& row : rows)
       for (Stage stage : stages) {
+        const ProbeKind kind = row.kind;
         StreamPlan plan;
         plan.setup = {kind, stage, 64};
-        if (mipmapped(kind)) {  // textureLod of the full chain, LINEAR between levels
-          plan.setup.method = Method::Lod;
+        if (mipmapped(kind)) {  // the full chain, LINEAR between levels
+          plan.setup.method = row.method;
           plan.setup.mip = {fullChain(64), 0, 1000, -1000.0f, 1000.0f, true};
+          plan.setup.mip.bilinear = row.bilinear;
         }
         if (compares(kind)) plan.setup.format = TexelFormat::D32f;  // LESS_OR_EQUAL
         plan.seed = opt.seed;
         plan.threads = opt.threads;
         plan.judge = JudgeOptions::forDriver(driver.identity());
         if (auto why = driver.unsupported(plan.setup)) {
-          fmt::print("{:<10} {:<15} {:<8} skipped: {}\n", name, probeName(kind), stageName(stage),
-                     *why);
+          fmt::print("{:<10} {:<15} {:<8} skipped: {}\n", name, row.name, stageName(stage), *why);
           continue;
         }
         StreamVerifier verifier;
@@ -166,6 +193,7 @@ void runBench(const Options& opt) {
         nlohmann::json rec = {{"driver", name},
                               {"device", driver.identity().device},
                               {"probe", probeName(kind)},
+                              {"row", row.name},
                               {"stage", stageName(stage)},
                               {"samples", opt.samples},
                               {"repeats", opt.repeats},
@@ -207,8 +235,8 @@ void runBench(const Options& opt) {
         fmt::print(
             "{:<10} {:<15} {:<8} {:>9} {:>9.4f} {:>9.4f} {:>9.4f} {:>9.4f} {:>7.2f} {:>7.3f} "
             "{:>11.1f}M {:>8.0f} {:>6} {:>9} {:>7}\n",
-            name, probeName(kind), stageName(stage), opt.samples, median(drv), median(ora),
-            median(har), median(tot), median(tot) / median(drv), median(cpu),
+            name, row.name, stageName(stage), opt.samples, median(drv), median(ora), median(har),
+            median(tot), median(tot) / median(drv), median(cpu),
             double(opt.samples) / median(tot) / 1e6, peakRssMiB(), fails, bareText, ratioText);
         std::fflush(stdout);
         records.push_back(rec);
@@ -233,6 +261,12 @@ void addBenchCommand(CLI::App& app) {
       ->check(driverNameCheck());
   sub->add_option("--probe", opt->probes, "probes (default: all)")->check(CLI::IsMember(probes));
   sub->add_option("--stage", opt->stages, "stages (default: both)")->check(CLI::IsMember(stages));
+  sub->add_option("--mip-method", opt->mipMethods,
+                  "the mip probe's level choice: textureLod, textureGrad (default: both)")
+      ->check(CLI::IsMember({"lod", "grad"}));
+  sub->add_option("--mip-filter", opt->mipFilters,
+                  "the mip probe's filter within a level (default: both; LINEAR between levels)")
+      ->check(CLI::IsMember({"nearest", "linear"}));
   sub->add_option(
       "--device", opt->device,
       "with --driver vulkan: the device named so (e.g. swiftshader) or whose name contains this");
