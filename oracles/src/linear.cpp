@@ -303,8 +303,8 @@ std::optional<LinearVerdict> quickJudgeQuad(const glm::vec3& r, int size, bool s
   return verdictFrom(b->exact, b->lo[0], b->hi[0], b->lo[1], b->hi[1], got);
 }
 
-std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,
-                                              const Tiers<LinearPrecision>& tiers) {
+std::optional<LinearBoxes> innerQuadBoxes(const glm::vec3& r, int size,
+                                          const Tiers<LinearPrecision>& tiers) {
   const std::optional<OnFace> at = onClearFace(r, size, tiers);
   if (!at) return std::nullopt;
   const auto [f, u, v, i0, j0] = *at;
@@ -313,8 +313,8 @@ std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, cons
   // once (lerp: a + (b - a) t), so every box acceptLinear would build is computed here as it
   // computes it.
   const double largest = std::max({double(int(f)), double(i0 + 1), double(j0 + 1), 1.0});
-  const glm::dvec4 exact(double(int(f)), i0 + (u - i0), j0 + (v - j0), 1.0);
-  glm::dvec4 box[2][2];  // [tier][lo, hi]
+  LinearBoxes b;
+  b.exact = glm::dvec4(double(int(f)), i0 + (u - i0), j0 + (v - j0), 1.0);
   for (int k = 0; k < 2; ++k) {
     const LinearPrecision& p = k == 0 ? tiers.strict : tiers.spec;
     const double e = p.coordError * size;
@@ -322,14 +322,21 @@ std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, cons
     const double a0 = std::clamp(u - e - i0, 0.0, 1.0), a1 = std::clamp(u + e - i0, 0.0, 1.0);
     const double b0 = std::clamp(v - e - j0, 0.0, 1.0), b1 = std::clamp(v + e - j0, 0.0, 1.0);
     const double slack = p.valueUlps * ulpF32(largest);
-    box[k][0] = glm::dvec4(exact.x, i0 + std::max(0.0, a0 - p.weightError),
-                           j0 + std::max(0.0, b0 - p.weightError), 1.0) -
-                slack - p.valueError;
-    box[k][1] = glm::dvec4(exact.x, i0 + std::min(1.0, a1 + p.weightError),
-                           j0 + std::min(1.0, b1 + p.weightError), 1.0) +
-                slack + p.valueError;
+    b.lo[k] = glm::dvec4(b.exact.x, i0 + std::max(0.0, a0 - p.weightError),
+                         j0 + std::max(0.0, b0 - p.weightError), 1.0) -
+              slack - p.valueError;
+    b.hi[k] = glm::dvec4(b.exact.x, i0 + std::min(1.0, a1 + p.weightError),
+                         j0 + std::min(1.0, b1 + p.weightError), 1.0) +
+              slack + p.valueError;
   }
-  return verdictFrom(exact, box[0][0], box[0][1], box[1][0], box[1][1], got);
+  return b;
+}
+
+std::optional<LinearVerdict> quickJudgeLinear(const glm::vec3& r, int size, const glm::vec4& got,
+                                              const Tiers<LinearPrecision>& tiers) {
+  const std::optional<LinearBoxes> b = innerQuadBoxes(r, size, tiers);
+  if (!b) return std::nullopt;
+  return verdictFrom(b->exact, b->lo[0], b->hi[0], b->lo[1], b->hi[1], got);
 }
 
 }  // namespace envmap

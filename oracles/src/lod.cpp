@@ -15,11 +15,6 @@ bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-// log2 of a scale factor: -inf for 0 (zero derivatives: the footprint is a point).
-double lambdaOf(double rho) {
-  return rho > 0.0 ? std::log2(rho) : -INFINITY;
-}
-
 // d' = level_base + clamp(lambda, 0, q) for lambda already clamped to [lod_min, lod_max].
 double levelCoordinate(double lambda, const MipSampler& s) {
   const double clamped = std::clamp(lambda, s.minLod, s.maxLod);
@@ -37,6 +32,10 @@ std::pair<double, double> biasRange(const LodQuery& q, const MipSampler& s) {
 }
 
 }  // namespace
+
+double lambdaOf(double rho) {
+  return rho > 0.0 ? std::log2(rho) : -INFINITY;
+}
 
 LodPrecision LodPrecision::strict() {
   return {0x1p-8, 0x1p-8, false, 0x1p-18};
@@ -61,11 +60,34 @@ FaceDerivatives faceDerivatives(const glm::vec3& dir, const glm::vec3& dPdx, con
           d(sc, a.sAxis, a.sSign, dPdy), d(tc, a.tAxis, a.tSign, dPdy)};
 }
 
+// The plain formula, within an ULP of the length as hypot is: derivatives of float inputs stay
+// below 2^510 in double, so their squares do not overflow; lengths below 2^-537 (a lambda past
+// -500, the base level either way) may underflow to 0.
+DerivativeLengths derivativeLengths(const FaceDerivatives& d) {
+  return {std::sqrt(d.sx * d.sx + d.tx * d.tx), std::sqrt(d.sy * d.sy + d.ty * d.ty)};
+}
+
+double exactLambdaOf(const DerivativeLengths& len, int baseSize) {
+  return lambdaOf(std::max(len.x, len.y) * baseSize);
+}
+
 double exactLambda(const LodQuery& q, Face f, int baseSize) {
   if (q.explicitLod) return double(q.lod);
-  const FaceDerivatives d = faceDerivatives(q.dir, q.dPdx, q.dPdy, f);
-  const double rho = std::max(std::hypot(d.sx, d.tx), std::hypot(d.sy, d.ty)) * baseSize;
-  return lambdaOf(rho);
+  return exactLambdaOf(derivativeLengths(faceDerivatives(q.dir, q.dPdx, q.dPdy, f)), baseSize);
+}
+
+LambdaRange lambdaRange(const FaceDerivatives& d, const DerivativeLengths& len, int w,
+                        const LodPrecision& p) {
+  const double ux = std::fabs(d.sx) * w, vx = std::fabs(d.tx) * w;
+  const double uy = std::fabs(d.sy) * w, vy = std::fabs(d.ty) * w;
+  // rho_x's allowed range: the approximation rule, or the length alone (the scaled vector's
+  // length, within rounding; exactly for a power-of-two w).
+  const double loX = p.rhoApprox ? std::max(ux, vx) : len.x * w;
+  const double hiX = p.rhoApprox ? std::sqrt(2.0) * (ux + vx) : len.x * w;
+  const double loY = p.rhoApprox ? std::max(uy, vy) : len.y * w;
+  const double hiY = p.rhoApprox ? std::sqrt(2.0) * (uy + vy) : len.y * w;
+  return {lambdaOf(std::max(loX, loY) * (1.0 - p.derivError)),
+          lambdaOf(std::max(hiX, hiY) * (1.0 + p.derivError))};
 }
 
 MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const LodPrecision& p) {
@@ -78,16 +100,8 @@ MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const Lo
   } else {
     if (!finite(q.dPdx) || !finite(q.dPdy)) return a;
     const FaceDerivatives d = faceDerivatives(q.dir, q.dPdx, q.dPdy, f);
-    const double w = s.levelSize(s.base);
-    const double ux = std::fabs(d.sx) * w, vx = std::fabs(d.tx) * w;
-    const double uy = std::fabs(d.sy) * w, vy = std::fabs(d.ty) * w;
-    // rho_x's allowed range: the approximation rule, or the length alone.
-    const double loX = p.rhoApprox ? std::max(ux, vx) : std::hypot(ux, vx);
-    const double hiX = p.rhoApprox ? std::sqrt(2.0) * (ux + vx) : std::hypot(ux, vx);
-    const double loY = p.rhoApprox ? std::max(uy, vy) : std::hypot(uy, vy);
-    const double hiY = p.rhoApprox ? std::sqrt(2.0) * (uy + vy) : std::hypot(uy, vy);
-    lo = lambdaOf(std::max(loX, loY) * (1.0 - p.derivError));
-    hi = lambdaOf(std::max(hiX, hiY) * (1.0 + p.derivError));
+    const LambdaRange r = lambdaRange(d, derivativeLengths(d), s.levelSize(s.base), p);
+    lo = r.lo, hi = r.hi;
     if (std::isnan(lo) || std::isnan(hi)) return a;
   }
   const auto [biasLo, biasHi] = biasRange(q, s);

@@ -88,9 +88,12 @@ void quickLook(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
   std::fill(q.alternative, q.alternative + m, false);
   probeJudge(setup).block(setup, &inputs[b * inputVec4s(setup.kind)],
                           &outputs[b * outputVec4s(setup.kind)], m, opt, q);
-  // The alternatives' heat cells, where there are any (FaceHeat::add's, for the whole block).
-  if (!samplesCube(setup.kind) || std::none_of(q.alternative, q.alternative + m, std::identity{}))
-    return;
+  // The heat cells of the alternatives and quality warnings, where there are any
+  // (FaceHeat::add's, for the whole block).
+  const bool placed =
+      std::any_of(q.alternative, q.alternative + m, std::identity{}) ||
+      std::find(q.verdict, q.verdict + m, uint8_t(Verdict::QualityWarning)) != q.verdict + m;
+  if (!samplesCube(setup.kind) || !placed) return;
   const HeatSource h =
       heatSource(setup, &inputs[b * inputVec4s(setup.kind)], &outputs[b * outputVec4s(setup.kind)]);
   heatCells(h.at, h.stride, size_t(m), kHeatBins, q.heat);
@@ -143,6 +146,11 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
         if (quick->alternative[k]) {  // as the full judgement below records an Allowed one
           r.alternatives.push_back(firstIndex + s);
           if (samplesCube(setup.kind)) r.heat.addCell(0, quick->heat[k]);
+        } else if (v.verdict == Verdict::QualityWarning) {  // and a quality warning
+          if (samplesCube(setup.kind))
+            r.heat.addCell(1, quick->heat[k]);
+          else
+            r.heat.add(1, xyz(heatSource(setup, i, o).at[0]));
         }
         continue;
       }

@@ -181,10 +181,13 @@ float filteredLevel(float a) {
 }
 
 // The boxes of one level of the texel-id cube: from its one quad where the footprint lies in
-// one (linear.hpp's quick boxes, the same as acceptLinear's there), else acceptLinear's.
+// one (linear.hpp's quick boxes, in closed form on an inner quad; the same as acceptLinear's
+// there), else acceptLinear's.
 FilteredBoxes levelBoxes(const glm::vec3& dir, int size, bool seamless,
                          const Tiers<LinearPrecision>& tiers) {
-  if (const auto q = quickAcceptLinear(dir, size, seamless, texelIdValue, tiers)) {
+  std::optional<LinearBoxes> q = innerQuadBoxes(dir, size, tiers);
+  if (!q) q = quickAcceptLinear(dir, size, seamless, texelIdValue, tiers);
+  if (q) {
     const glm::dvec3 e(q->exact);
     return {{true, glm::dvec3(q->lo[0]), glm::dvec3(q->hi[0]), e},
             {true, glm::dvec3(q->lo[1]), glm::dvec3(q->hi[1]), e}};
@@ -368,9 +371,19 @@ std::optional<SampleVerdict> quickMip(const ProbeSetup& setup, const glm::vec4* 
   const MipAcceptance strict = acceptFor(setup, in, face, s, opt.lod.strict);
   const float d = got.w;
   if (!strict.defined || !std::isfinite(d)) return std::nullopt;
-  const double lo = s.linear ? strict.dLo : strict.levelLo;
-  const double hi = s.linear ? strict.dHi : strict.levelHi;
-  if (!(d >= lo && d <= hi) || (!s.linear && !isWholeNumber(d))) return std::nullopt;
+  auto inWindow = [&](const MipAcceptance& a) {
+    return s.linear ? d >= a.dLo && d <= a.dHi
+                    : d >= a.levelLo && d <= a.levelHi && isWholeNumber(d);
+  };
+  // Past the strict window, a blend of two levels inside the spec's is a quality warning (one
+  // level there is another level: the full verdict lists it).
+  const bool inStrict = inWindow(strict);
+  std::optional<MipAcceptance> spec;
+  if (!inStrict) {
+    if (!s.linear || isWholeNumber(d)) return std::nullopt;
+    spec = acceptFor(setup, in, face, s, opt.lod.spec);
+    if (!inWindow(*spec)) return std::nullopt;
+  }
   const double delta = double(d) - std::floor(double(d));
   const int hiLevel = int(std::floor(d)), loLevel = delta > 0.0 ? hiLevel + 1 : hiLevel;
   if (loLevel > s.top) return std::nullopt;
@@ -386,8 +399,9 @@ std::optional<SampleVerdict> quickMip(const ProbeSetup& setup, const glm::vec4* 
   const bool exact = delta == 0.0 && exactLevel(d, strict, s);
   if (exact) return SampleVerdict{Verdict::Exact, 0.0, 0.0};
   if (delta == 0.0) return std::nullopt;  // another level: the full verdict lists it
-  const MipAcceptance spec = acceptFor(setup, in, face, s, opt.lod.spec);
-  return SampleVerdict{Verdict::Allowed, levelUnits(d, spec, s, 0.0), 0.0};
+  if (!spec) spec = acceptFor(setup, in, face, s, opt.lod.spec);
+  return SampleVerdict{inStrict ? Verdict::Allowed : Verdict::QualityWarning,
+                       levelUnits(d, *spec, s, 0.0), 0.0};
 }
 
 std::string describeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,

@@ -27,11 +27,13 @@ struct QuickBlock {
     alternative[k] = v && v->alternative;
     if (v) units[k] = v->boundUnits, ulps[k] = v->ulps, texels[k] = v->texels;
   }
-  // The batch kernels' classes (batch.hpp) 0, 1, 2 as unsettled, Exact, Allowed.
+  // The batch kernels' classes (batch.hpp) 0, 1, 2, 3 as unsettled, Exact, Allowed,
+  // QualityWarning.
   void fromClasses(int m) {
     for (int k = 0; k < m; ++k)
       verdict[k] = verdict[k] == 1   ? uint8_t(Verdict::Exact)
                    : verdict[k] == 2 ? uint8_t(Verdict::Allowed)
+                   : verdict[k] == 3 ? uint8_t(Verdict::QualityWarning)
                                      : kUnsettled;
   }
 };

@@ -100,13 +100,23 @@ void quickLinears(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4*
   q.fromClasses(m);
 }
 
-// textureLod of the mip chain (the bias within +-2, where acceptMip adds it unclamped).
+// textureLod or textureGrad of the mip chain (the bias within +-2, where acceptMip adds it
+// unclamped): NEAREST within a level, or trilinear.
 void quickMips(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out, int m,
                const JudgeOptions& opt, QuickBlock& q) {
-  if (setup.method != Method::Lod || !(std::fabs(setup.mip.bias) <= 2.0f) || !hasQuickPath(setup))
+  const bool lod = setup.method == Method::Lod;
+  const MipSampler s = mipSampler(setup);
+  const bool bilinear = setup.mip.bilinear,
+             plainValues = opt.linear.strict.valueError == glm::dvec4(0.0) &&
+                           opt.linear.spec.valueError == glm::dvec4(0.0);
+  if ((!lod && setup.method != Method::Grad) || (bilinear && (!s.linear || !plainValues)) ||
+      !(std::fabs(setup.mip.bias) <= 2.0f) || !hasQuickPath(setup))
     return quickEach(setup, in, out, m, opt, q);
-  classifyMipLods(in, out, size_t(m), mipSampler(setup), opt.lod.strict, opt.lod.spec, q.verdict,
-                  q.units);
+  if (bilinear)
+    classifyMipFiltered(in, out, size_t(m), s, lod, opt.lod.strict, opt.lod.spec, opt.linear.strict,
+                        opt.linear.spec, q.verdict, q.units, q.texels);
+  else
+    classifyMipLevels(in, out, size_t(m), s, lod, opt.lod.strict, opt.lod.spec, q.verdict, q.units);
   std::fill(q.ulps, q.ulps + m, 0.0);
   q.fromClasses(m);
 }

@@ -221,10 +221,16 @@ TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
     }
 }
 
-// The textureLod kernel settles exactly the samples quickMip settles, with its verdicts and
-// bound units: exact levels, blends past the strict window, other levels, texels off, texel
-// boundaries of every level, clamps and a bias, NaN and infinite lambdas and directions.
-TEST(FastPaths, BatchMipLodClassesEqualTheQuickVerdicts) {
+// The strict tier's acceptance of query q on the face its direction selects.
+MipAcceptance strictAcceptance(const ProbeSetup& setup, const LodQuery& q) {
+  return acceptMip(q, selectFace(q.dir), mipSampler(setup), LodPrecision::strict());
+}
+
+// The textureLod and textureGrad kernel settles exactly the samples quickMip settles, with its
+// verdicts and bound units: exact levels, blends past the strict window, other levels, texels
+// off, texel boundaries of every level, clamps and a bias, NaN and infinite lambdas and
+// directions; zero, denormal, huge, infinite and NaN gradients, and one of the two zero.
+TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
   const size_t n = 20000;
   std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 53);
   for (size_t k = 0; k < 600; ++k) {
@@ -247,41 +253,126 @@ TEST(FastPaths, BatchMipLodClassesEqualTheQuickVerdicts) {
         p.w = -1e30f;
     }
   }
-  for (const bool linear : {false, true})
-    for (const float bias : {0.0f, 1.5f}) {
-      SCOPED_TRACE(fmt::format("linear {} bias {}", linear, bias));
-      ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, Method::Lod};
-      setup.mip = {7, 1, 5, -0.5f, 4.25f, linear, bias};
-      const JudgeOptions opt;
-      const MipSampler sampler = mipSampler(setup);
-      std::vector<glm::vec4> got;
-      for (size_t k = 0; k < n; ++k) {
-        const LodQuery q = lodQuery(setup, &in[3 * k]);
-        const MipAcceptance a = acceptMip(q, selectFace(q.dir), sampler, opt.lod.strict);
-        double d = !a.defined ? 1.0 : linear ? a.exactD : a.exactLevel;
-        if (k % 7 == 1) d = std::min(5.0, d + (linear ? 0x1p-6 : 1.0));  // past strict
-        if (k % 11 == 2) d = std::floor(d) + 0.5;
-        glm::vec4 g = mipReadback(q.dir, d, 5);
-        if (k % 13 == 3) g.y += 1.0f;  // a texel off
-        if (k % 17 == 4) g.x = float((int(g.x) + 1) % 6);
-        got.push_back(g);
+  const float inf = INFINITY, nan = NAN;
+  const float odd[] = {0.0f, -0.0f, 1e-40f, 1e-38f, 1e-20f, 1e-3f, 1e6f, 1e30f, inf, nan};
+  for (size_t k = 600; k < 1800; ++k) {
+    const float a = odd[k % 10], b = odd[(k / 10) % 10];
+    in[3 * k + 1] = k % 3 ? glm::vec4(a, a, 0.0f, 0.0f) : glm::vec4(0.0f, a, 0.0f, 0.0f);
+    in[3 * k + 2] = k % 2 ? glm::vec4(0.0f, b, b, 0.0f) : glm::vec4(0.0f);
+  }
+  for (const Method method : {Method::Lod, Method::Grad})
+    for (const bool linear : {false, true})
+      for (const float bias : {0.0f, 1.5f}) {
+        SCOPED_TRACE(fmt::format("{} linear {} bias {}", methodName(method), linear, bias));
+        ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, method};
+        setup.mip = {7, 1, 5, -0.5f, 4.25f, linear, bias};
+        const JudgeOptions opt;
+        const MipSampler sampler = mipSampler(setup);
+        std::vector<glm::vec4> got;
+        for (size_t k = 0; k < n; ++k) {
+          const LodQuery q = lodQuery(setup, &in[3 * k]);
+          const MipAcceptance a = strictAcceptance(setup, q);
+          double d = !a.defined ? 1.0 : linear ? a.exactD : a.exactLevel;
+          if (k % 7 == 1) d = std::min(5.0, d + (linear ? 0x1p-6 : 1.0));  // past strict
+          if (k % 11 == 2) d = std::floor(d) + 0.5;
+          glm::vec4 g = mipReadback(q.dir, d, 5);
+          if (k % 13 == 3) g.y += 1.0f;  // a texel off
+          if (k % 17 == 4) g.x = float((int(g.x) + 1) % 6);
+          got.push_back(g);
+        }
+        std::vector<uint8_t> cls(n);
+        std::vector<double> units(n);
+        classifyMipLevels(in.data(), got.data(), n, sampler, method == Method::Lod, opt.lod.strict,
+                          opt.lod.spec, cls.data(), units.data());
+        int settled[4] = {};
+        for (size_t k = 0; k < n; ++k) {
+          const std::optional<SampleVerdict> q = quickMip(setup, &in[3 * k], &got[k], opt);
+          const int expected = !q                                      ? 0
+                               : q->verdict == Verdict::Exact          ? 1
+                               : q->verdict == Verdict::Allowed        ? 2
+                               : q->verdict == Verdict::QualityWarning ? 3
+                                                                       : 0;
+          ++settled[cls[k]];
+          ASSERT_EQ(cls[k], expected) << "sample " << k;
+          if (cls[k] >= 2) ASSERT_EQ(units[k], q->boundUnits) << "sample " << k;
+        }
+        EXPECT_GT(settled[0], 1000);
+        EXPECT_GT(settled[1], 1000);
+        if (linear) EXPECT_GT(settled[2], 1000);
+        if (linear) EXPECT_GT(settled[3], 500);  // blends past the strict window
+        if (linear) EXPECT_GT(settled[2], 1000);
       }
-      std::vector<uint8_t> cls(n);
-      std::vector<double> units(n);
-      classifyMipLods(in.data(), got.data(), n, sampler, opt.lod.strict, opt.lod.spec, cls.data(),
-                      units.data());
-      int settled[3] = {};
-      for (size_t k = 0; k < n; ++k) {
-        const std::optional<SampleVerdict> q = quickMip(setup, &in[3 * k], &got[k], opt);
-        const bool certain = q && (q->verdict == Verdict::Exact || q->verdict == Verdict::Allowed);
-        ++settled[cls[k]];
-        ASSERT_EQ(cls[k], !certain ? 0 : q->verdict == Verdict::Exact ? 1 : 2) << "sample " << k;
-        if (cls[k] == 2) ASSERT_EQ(units[k], q->boundUnits) << "sample " << k;
-      }
-      EXPECT_GT(settled[0], 1000);
-      EXPECT_GT(settled[1], 1000);
-      if (linear) EXPECT_GT(settled[2], 1000);
+}
+
+// A trilinear readback of direction dir at level coordinate d: each level's texel-coordinate
+// blend (s n - 1/2, t n - 1/2 on the face dir selects), blended by d's fraction.
+glm::vec4 trilinearReadback(const glm::vec3& dir, double d) {
+  const Face f = selectFace(dir);
+  const FaceCoord st = faceCoord(dir, f);
+  const int hi = int(std::floor(d));
+  const double delta = d - hi, na = std::max(1, 64 >> hi), nb = std::max(1, 64 >> (hi + 1));
+  auto at = [&](double c, double n) {
+    return (1.0 - delta) * (c * na - 0.5) + delta * (c * nb - 0.5);
+  };
+  return {float(int(f)), float(at(st.s, na)), float(at(st.t, nb)), float(d)};
+}
+
+// The trilinear kernel settles only what the full judgement decides the same way: its verdict
+// (Exact, Allowed or QualityWarning), bound units and texel error, for textureLod and
+// textureGrad; the whole case is the same with or without it. Readbacks: exact blends, d past
+// the strict window, whole levels (unblended), texels a little and far off, a wrong face,
+// level coordinates 16 ULPs from a whole level, NaN.
+TEST(FastPaths, BatchMipFilteredClassesEqualTheFullVerdicts) {
+  const size_t n = 20000;
+  std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 59);
+  for (const Method method : {Method::Lod, Method::Grad}) {
+    SCOPED_TRACE(methodName(method));
+    ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, method};
+    setup.mip = {7, 0, 1000, -1000.0f, 1000.0f, true};
+    setup.mip.bilinear = true;
+    const JudgeOptions opt;
+    const MipSampler sampler = mipSampler(setup);
+    std::vector<glm::vec4> got;
+    for (size_t k = 0; k < n; ++k) {
+      const LodQuery q = lodQuery(setup, &in[3 * k]);
+      const MipAcceptance a = strictAcceptance(setup, q);
+      double d = a.defined ? a.exactD : 1.0;
+      const size_t planted = k % 4 == 3 ? 3 + (k / 4) % 7 : k % 4;  // 0 .. 9
+      if (planted == 2) d = std::min(6.0, d + 0x1p-6);              // past strict
+      if (planted == 3) d = std::floor(d);                          // one level
+      glm::vec4 g = trilinearReadback(q.dir, d);
+      if (planted == 1) g.y += 1e-4f;  // within the strict box
+      if (planted == 4) g.y += 1.0f;   // a texel off
+      if (planted == 5) g.z = stepUlps(g.z, 3);
+      if (planted == 6) g.x = float((int(g.x) + 1) % 6);
+      if (planted == 7) g.w = stepUlps(std::round(g.w), 12);  // a whole level, 12 ULPs off
+      if (planted == 8) g.w = NAN;
+      if (planted == 9) g.z -= 0.01f;  // past the strict box
+      got.push_back(g);
     }
+    std::vector<uint8_t> cls(n);
+    std::vector<double> units(n), texels(n);
+    classifyMipFiltered(in.data(), got.data(), n, sampler, method == Method::Lod, opt.lod.strict,
+                        opt.lod.spec, opt.linear.strict, opt.linear.spec, cls.data(), units.data(),
+                        texels.data());
+    int settled[4] = {};
+    for (size_t k = 0; k < n; ++k) {
+      ++settled[cls[k]];
+      if (cls[k] == 0) continue;
+      const SampleVerdict v = judgeMip(setup, &in[3 * k], &got[k], opt);
+      const Verdict expected[] = {Verdict::Fail, Verdict::Exact, Verdict::Allowed,
+                                  Verdict::QualityWarning};
+      ASSERT_EQ(v.verdict, expected[cls[k]]) << "sample " << k;
+      if (cls[k] == 1) continue;
+      ASSERT_EQ(units[k], v.boundUnits) << "sample " << k;
+      ASSERT_EQ(texels[k], v.texels) << "sample " << k;
+    }
+    EXPECT_GT(settled[0], 2000);
+    EXPECT_GT(settled[1], 500);
+    EXPECT_GT(settled[2], 2000);
+    EXPECT_GT(settled[3], 1000);
+    expectSameWithOrWithout(setup, in, got, true);
+  }
 }
 
 }  // namespace

@@ -51,14 +51,26 @@ void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int 
                      const LinearPrecision& strict, const LinearPrecision& spec, uint8_t* cls,
                      double* units, double* texels);
 
-// For textureLod samples of the mipmapped texel-id cube (in: P and lambda, dPdx, dPdy as
-// probe.hpp lays them out; got: (face, i, j, d) returned) through sampler s, whose LOD bias is
-// within +-2: cls[s] = 1 where quickMip (mip_judge.hpp) says Exact, 2 where it says Allowed
-// (a blend of the reference texels of both levels, d in the strict window) with its bound
-// units, else 0.
-void classifyMipLods(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
-                     const LodPrecision& strict, const LodPrecision& spec, uint8_t* cls,
-                     double* units);
+// For textureLod (explicitLod) or textureGrad samples of the mipmapped texel-id cube (in: P and
+// lambda, dPdx, dPdy as probe.hpp lays them out; got: (face, i, j, d) returned) through sampler
+// s, whose LOD bias is within +-2: cls[s] = 1 where quickMip (mip_judge.hpp) says Exact, 2
+// where it says Allowed (a blend of the reference texels of both levels, d in the strict
+// window) with its bound units, else 0. textureGrad's lambda bounds are acceptMip's (lod.hpp:
+// lambdaRange, exactLambdaOf), computed a sample at a time; the rest is vectorized.
+void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
+                       bool explicitLod, const LodPrecision& strict, const LodPrecision& spec,
+                       uint8_t* cls, double* units);
+
+// The same for trilinear samples (LINEAR within each level and between levels: s.linear) of
+// the cube through a bilinear sampler, tiers lStrict and lSpec within each level (valueError
+// 0): cls[s] = 1, 2 or 3 where the full judgement (judgeMip, mip_judge.hpp) says Exact, Allowed
+// or QualityWarning, with its bound units and texel error; 0 where it is left to that
+// judgement (a tier's footprint beyond one inner quad of a level, a face not clear of the
+// others, and every failure).
+void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
+                         bool explicitLod, const LodPrecision& strict, const LodPrecision& spec,
+                         const LinearPrecision& lStrict, const LinearPrecision& lSpec, uint8_t* cls,
+                         double* units, double* texels);
 
 // For LINEAR depth comparisons of a cube (in: the direction and the reference in w; got: the
 // result in x) whose layer holds `depths` (DepthValue::tabulated's table: face by face, row by

@@ -125,6 +125,10 @@ struct LinearBoxes {
 std::optional<LinearBoxes> quickAcceptLinear(const glm::vec3& r, int size, bool seamless,
                                              TexelValue value,
                                              const Tiers<LinearPrecision>& tiers = {});
+// The same boxes for the texel-id cube (texelIdValue) where the footprints lie in one inner
+// quad (quickJudgeLinear's), in closed form: no quad is built.
+std::optional<LinearBoxes> innerQuadBoxes(const glm::vec3& r, int size,
+                                          const Tiers<LinearPrecision>& tiers = {});
 // judgeLinear's verdict for any cube where the direction lies clearly on one face and every
 // tier's footprint inside one quad of it (an outer one too, seamless or not): the boxes
 // acceptLinear builds from that quad, computed once for both tiers. Nothing elsewhere.

@@ -87,6 +87,27 @@ FaceDerivatives faceDerivatives(const glm::vec3& dir, const glm::vec3& dPdx, con
 // lengths; -inf for zero derivatives.
 double exactLambda(const LodQuery& q, Face f, int baseSize);
 
+// log2 of a scale factor: -inf for 0 (zero derivatives: the footprint is a point).
+double lambdaOf(double rho);
+
+// The lengths of the face derivative vectors, |(ds/dx, dt/dx)| and |(ds/dy, dt/dy)|: rho_x and
+// rho_y over the base level's size where rho is the lengths.
+struct DerivativeLengths {
+  double x, y;
+};
+DerivativeLengths derivativeLengths(const FaceDerivatives& d);
+
+// The lambda_base a tier allows for face derivatives d (of lengths len) on a base level of w
+// texels, before the bias: [lo, hi] (acceptMip's, and the textureGrad kernel's, batch.hpp); NaN
+// where undefined.
+struct LambdaRange {
+  double lo, hi;
+};
+LambdaRange lambdaRange(const FaceDerivatives& d, const DerivativeLengths& len, int w,
+                        const LodPrecision& p);
+// exactLambda's for derivatives of lengths len: log2 of rho_max, rho the lengths.
+double exactLambdaOf(const DerivativeLengths& len, int baseSize);
+
 struct MipAcceptance {
   bool defined = false;          // false: NaN or infinite inputs, the spec defines nothing
   double dLo = 0.0, dHi = 0.0;   // every level coordinate d' a conformant sampler may use
