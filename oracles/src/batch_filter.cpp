@@ -401,40 +401,70 @@ void gradRhoBlock(const double (*D)[kBlock], int n, double w, const LodPrecision
   }
 }
 
-// A block's columns for the mip kernels: D the direction (and, for textureGrad, dPdx and dPdy),
-// G the readback, L the lambda rows: the lod itself in every row (textureLod), or log2 of
-// gradRhoBlock's scale factors (lambdaOf), a sample at a time.
+// A block's columns for the mip kernels: D the direction (and, but for textureLod, dPdx and
+// dPdy), G the readback, L the lambda rows: the lod itself in every row (textureLod), or log2 of
+// gradRhoBlock's scale factors (lambdaOf), a sample at a time; for texture()'s implicit
+// derivatives the union over the quad's pixels, each on its own face (acceptFor, mip_judge.cpp:
+// the level windows are monotonic in lambda, so the union of the windows is the window of the
+// least lower and the greatest upper lambda).
 struct MipColumns {
   double D[9][kBlock], L[kLambdaRows][kBlock], G[4][kBlock], finite[kBlock];
-  void fill(const glm::vec4* in, const glm::vec4* got, int m, int w, bool explicitLod,
+  double P[9][kBlock], R[kLambdaRows][kBlock];  // a quad's other pixel, and its rows
+  void fill(const glm::vec4* in, const glm::vec4* got, int m, int w, LevelChoice how,
             const LodPrecision& strict, const LodPrecision& spec) {
     for (int k = 0; k < m; ++k) {
       for (int c = 0; c < 3; ++c) D[c][k] = in[3 * k][c];
       for (int c = 0; c < 4; ++c) G[c][k] = got[k][c];
     }
-    if (explicitLod) {  // textureLod: lambda_base is the lod itself, in every tier
+    if (how == LevelChoice::Lod) {  // textureLod: lambda_base is the lod itself, in every tier
       for (int k = 0; k < m; ++k)
         for (int r = 0; r < kLambdaRows; ++r) L[r][k] = in[3 * k].w;
       return;
     }
     for (int k = 0; k < m; ++k)
       for (int c = 0; c < 6; ++c) D[3 + c][k] = in[3 * k + 1 + c / 3][c % 3];
-    gradRhoBlock(D, m, w, strict, spec, L, finite);
+    lambdas(D, m, w, strict, spec, L);
+    if (how != LevelChoice::Implicit) return;
+    for (int corner = 0; corner < 4; ++corner) {
+      bool used[kBlock];
+      for (int k = 0; k < m; ++k) {  // the pixel at the corner, as acceptFor makes it (float)
+        const glm::vec4* q = in + 3 * k;
+        const glm::vec3 dir(q[0]), dx(q[1]), dy(q[2]);
+        const glm::vec3 p0 = dir - q[1].w * dx - q[2].w * dy;
+        const glm::vec3 other = p0 + float(corner & 1) * dx + float(corner >> 1) * dy;
+        used[k] = other != dir && isDefinedDirection(other);
+        for (int c = 0; c < 3; ++c) P[c][k] = used[k] ? other[c] : dir[c];
+        for (int c = 3; c < 9; ++c) P[c][k] = D[c][k];
+      }
+      lambdas(P, m, w, strict, spec, R);
+      for (int k = 0; k < m; ++k) {
+        if (!used[k]) continue;
+        L[kStrictLo][k] = std::min(L[kStrictLo][k], R[kStrictLo][k]);
+        L[kSpecLo][k] = std::min(L[kSpecLo][k], R[kSpecLo][k]);
+        L[kStrictHi][k] = std::max(L[kStrictHi][k], R[kStrictHi][k]);
+        L[kSpecHi][k] = std::max(L[kSpecHi][k], R[kSpecHi][k]);
+      }
+    }
+  }
+  // The rows of directions and derivatives in columns X.
+  void lambdas(const double (*X)[kBlock], int m, int w, const LodPrecision& strict,
+               const LodPrecision& spec, double (*rows)[kBlock]) {
+    gradRhoBlock(X, m, w, strict, spec, rows, finite);
     for (int r = 0; r < kLambdaRows; ++r)
-      for (int k = 0; k < m; ++k) L[r][k] = finite[k] > 0.0 ? lambdaOf(L[r][k]) : NAN;
+      for (int k = 0; k < m; ++k) rows[r][k] = finite[k] > 0.0 ? lambdaOf(rows[r][k]) : NAN;
   }
 };
 
 }  // namespace
 
 void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
-                       bool explicitLod, const LodPrecision& strict, const LodPrecision& spec,
+                       LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
                        uint8_t* cls, double* units) {
   const auto c = std::make_unique_for_overwrite<MipColumns>();
   double classes[kBlock];
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
-    c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), explicitLod, strict, spec);
+    c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), how, strict, spec);
     (s.linear ? mipLodBlockLinear : mipLodBlockNearest)(c->D, c->L, c->G, m, s, strict, spec,
                                                         classes, units + first);
     for (int k = 0; k < m; ++k) cls[first + k] = uint8_t(classes[k]);
@@ -442,14 +472,14 @@ void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, cons
 }
 
 void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
-                         bool explicitLod, const LodPrecision& strict, const LodPrecision& spec,
+                         LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
                          const LinearPrecision& lStrict, const LinearPrecision& lSpec, uint8_t* cls,
                          double* units, double* texels) {
   const auto c = std::make_unique_for_overwrite<MipColumns>();
   double classes[kBlock];
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
-    c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), explicitLod, strict, spec);
+    c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), how, strict, spec);
     mipFilteredBlock(c->D, c->L, c->G, m, s, strict, spec, lStrict, lSpec, classes, units + first,
                      texels + first);
     for (int k = 0; k < m; ++k) cls[first + k] = uint8_t(classes[k]);

@@ -104,19 +104,25 @@ void quickLinears(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4*
 // unclamped): NEAREST within a level, or trilinear.
 void quickMips(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out, int m,
                const JudgeOptions& opt, QuickBlock& q) {
-  const bool lod = setup.method == Method::Lod;
+  // texture() with a shader bias (per sample) and textureQueryLod: sample by sample.
+  const std::optional<LevelChoice> how = setup.method == Method::Lod    ? LevelChoice::Lod
+                                         : setup.method == Method::Grad ? LevelChoice::Grad
+                                         : setup.method == Method::Builtin
+                                             ? std::optional(LevelChoice::Implicit)
+                                             : std::nullopt;
   const MipSampler s = mipSampler(setup);
   const bool bilinear = setup.mip.bilinear,
              plainValues = opt.linear.strict.valueError == glm::dvec4(0.0) &&
                            opt.linear.spec.valueError == glm::dvec4(0.0);
-  if ((!lod && setup.method != Method::Grad) || (bilinear && (!s.linear || !plainValues)) ||
-      !(std::fabs(setup.mip.bias) <= 2.0f) || !hasQuickPath(setup))
+  if (!how || (bilinear && (!s.linear || !plainValues)) || !(std::fabs(setup.mip.bias) <= 2.0f) ||
+      !hasQuickPath(setup))
     return quickEach(setup, in, out, m, opt, q);
   if (bilinear)
-    classifyMipFiltered(in, out, size_t(m), s, lod, opt.lod.strict, opt.lod.spec, opt.linear.strict,
-                        opt.linear.spec, q.verdict, q.units, q.texels);
+    classifyMipFiltered(in, out, size_t(m), s, *how, opt.lod.strict, opt.lod.spec,
+                        opt.linear.strict, opt.linear.spec, q.verdict, q.units, q.texels);
   else
-    classifyMipLevels(in, out, size_t(m), s, lod, opt.lod.strict, opt.lod.spec, q.verdict, q.units);
+    classifyMipLevels(in, out, size_t(m), s, *how, opt.lod.strict, opt.lod.spec, q.verdict,
+                      q.units);
   std::fill(q.ulps, q.ulps + m, 0.0);
   q.fromClasses(m);
 }

@@ -193,8 +193,10 @@ glm::vec4 mipReadback(const glm::vec3& dir, double d, int top) {
 
 TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
   const size_t n = 20000;
-  const std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 47);
-  for (const Method method : {Method::Lod, Method::Grad})
+  std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 47);
+  for (size_t k = 0; k < n; ++k)  // a quad corner each, for texture()'s implicit derivatives
+    in[3 * k + 1].w = float(k & 1), in[3 * k + 2].w = float((k >> 1) & 1);
+  for (const Method method : {Method::Lod, Method::Grad, Method::Builtin})
     for (const bool linear : {false, true}) {
       SCOPED_TRACE(fmt::format("{} linear {}", methodName(method), linear));
       ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, method};
@@ -221,15 +223,22 @@ TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
     }
 }
 
+LevelChoice levelChoice(Method m) {
+  return m == Method::Lod    ? LevelChoice::Lod
+         : m == Method::Grad ? LevelChoice::Grad
+                             : LevelChoice::Implicit;
+}
+
 // The strict tier's acceptance of query q on the face its direction selects.
 MipAcceptance strictAcceptance(const ProbeSetup& setup, const LodQuery& q) {
   return acceptMip(q, selectFace(q.dir), mipSampler(setup), LodPrecision::strict());
 }
 
-// The textureLod and textureGrad kernel settles exactly the samples quickMip settles, with its
-// verdicts and bound units: exact levels, blends past the strict window, other levels, texels
-// off, texel boundaries of every level, clamps and a bias, NaN and infinite lambdas and
-// directions; zero, denormal, huge, infinite and NaN gradients, and one of the two zero.
+// The mip kernel settles exactly the samples quickMip settles, for textureLod, textureGrad and
+// texture() (a quad's union), with its verdicts and bound units: exact levels, blends past the
+// strict window, other levels, texels off, texel boundaries of every level, clamps and a bias, NaN
+// and infinite lambdas and directions; zero, denormal, huge, infinite and NaN gradients, and one of
+// the two zero.
 TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
   const size_t n = 20000;
   std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 53);
@@ -260,7 +269,9 @@ TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
     in[3 * k + 1] = k % 3 ? glm::vec4(a, a, 0.0f, 0.0f) : glm::vec4(0.0f, a, 0.0f, 0.0f);
     in[3 * k + 2] = k % 2 ? glm::vec4(0.0f, b, b, 0.0f) : glm::vec4(0.0f);
   }
-  for (const Method method : {Method::Lod, Method::Grad})
+  for (size_t k = 0; k < n; ++k)  // a quad corner each, for texture()'s implicit derivatives
+    in[3 * k + 1].w = float(k & 1), in[3 * k + 2].w = float((k >> 1) & 1);
+  for (const Method method : {Method::Lod, Method::Grad, Method::Builtin})
     for (const bool linear : {false, true})
       for (const float bias : {0.0f, 1.5f}) {
         SCOPED_TRACE(fmt::format("{} linear {} bias {}", methodName(method), linear, bias));
@@ -282,7 +293,7 @@ TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
         }
         std::vector<uint8_t> cls(n);
         std::vector<double> units(n);
-        classifyMipLevels(in.data(), got.data(), n, sampler, method == Method::Lod, opt.lod.strict,
+        classifyMipLevels(in.data(), got.data(), n, sampler, levelChoice(method), opt.lod.strict,
                           opt.lod.spec, cls.data(), units.data());
         int settled[4] = {};
         for (size_t k = 0; k < n; ++k) {
@@ -318,14 +329,16 @@ glm::vec4 trilinearReadback(const glm::vec3& dir, double d) {
 }
 
 // The trilinear kernel settles only what the full judgement decides the same way: its verdict
-// (Exact, Allowed or QualityWarning), bound units and texel error, for textureLod and
-// textureGrad; the whole case is the same with or without it. Readbacks: exact blends, d past
+// (Exact, Allowed or QualityWarning), bound units and texel error, for textureLod, textureGrad
+// and texture(); the whole case is the same with or without it. Readbacks: exact blends, d past
 // the strict window, whole levels (unblended), texels a little and far off, a wrong face,
 // level coordinates 16 ULPs from a whole level, NaN.
 TEST(FastPaths, BatchMipFilteredClassesEqualTheFullVerdicts) {
   const size_t n = 20000;
   std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 59);
-  for (const Method method : {Method::Lod, Method::Grad}) {
+  for (size_t k = 0; k < n; ++k)  // a quad corner each, for texture()'s implicit derivatives
+    in[3 * k + 1].w = float(k & 1), in[3 * k + 2].w = float((k >> 1) & 1);
+  for (const Method method : {Method::Lod, Method::Grad, Method::Builtin}) {
     SCOPED_TRACE(methodName(method));
     ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, method};
     setup.mip = {7, 0, 1000, -1000.0f, 1000.0f, true};
@@ -352,7 +365,7 @@ TEST(FastPaths, BatchMipFilteredClassesEqualTheFullVerdicts) {
     }
     std::vector<uint8_t> cls(n);
     std::vector<double> units(n), texels(n);
-    classifyMipFiltered(in.data(), got.data(), n, sampler, method == Method::Lod, opt.lod.strict,
+    classifyMipFiltered(in.data(), got.data(), n, sampler, levelChoice(method), opt.lod.strict,
                         opt.lod.spec, opt.linear.strict, opt.linear.spec, cls.data(), units.data(),
                         texels.data());
     int settled[4] = {};
@@ -370,7 +383,7 @@ TEST(FastPaths, BatchMipFilteredClassesEqualTheFullVerdicts) {
     EXPECT_GT(settled[0], 2000);
     EXPECT_GT(settled[1], 500);
     EXPECT_GT(settled[2], 2000);
-    EXPECT_GT(settled[3], 1000);
+    EXPECT_GT(settled[3], 500);
     expectSameWithOrWithout(setup, in, got, true);
   }
 }

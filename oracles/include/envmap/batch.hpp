@@ -51,14 +51,20 @@ void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int 
                      const LinearPrecision& strict, const LinearPrecision& spec, uint8_t* cls,
                      double* units, double* texels);
 
-// For textureLod (explicitLod) or textureGrad samples of the mipmapped texel-id cube (in: P and
+// How a mip sample's level is chosen: textureLod's lambda, textureGrad's derivatives, or
+// texture()'s implicit ones, which a quad may share (mip_judge.hpp's acceptFor: the union of its
+// pixels' windows; mip_cases.cpp lays the quads out, each sample's corner in the w's of [1], [2]).
+enum class LevelChoice : uint8_t { Lod, Grad, Implicit };
+
+// For textureLod, textureGrad or texture() samples of the mipmapped texel-id cube (in: P and
 // lambda, dPdx, dPdy as probe.hpp lays them out; got: (face, i, j, d) returned) through sampler
 // s, whose LOD bias is within +-2: cls[s] = 1 where quickMip (mip_judge.hpp) says Exact, 2
 // where it says Allowed (a blend of the reference texels of both levels, d in the strict
-// window) with its bound units, else 0. textureGrad's lambda bounds are acceptMip's (lod.hpp:
-// lambdaRange, exactLambdaOf), computed a sample at a time; the rest is vectorized.
+// window) with its bound units, 3 where it says QualityWarning (such a blend past the strict
+// window, in the spec's), else 0. The derivatives' lambda bounds are acceptMip's (lod.hpp:
+// faceDerivatives, lambdaRange, exactLambdaOf), computed in blocks but the logarithms.
 void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
-                       bool explicitLod, const LodPrecision& strict, const LodPrecision& spec,
+                       LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
                        uint8_t* cls, double* units);
 
 // The same for trilinear samples (LINEAR within each level and between levels: s.linear) of
@@ -68,7 +74,7 @@ void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, cons
 // judgement (a tier's footprint beyond one inner quad of a level, a face not clear of the
 // others, and every failure).
 void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
-                         bool explicitLod, const LodPrecision& strict, const LodPrecision& spec,
+                         LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
                          const LinearPrecision& lStrict, const LinearPrecision& lSpec, uint8_t* cls,
                          double* units, double* texels);
 
