@@ -182,10 +182,7 @@ inline __attribute__((always_inline)) void mipLodBlock(
     const double x = D[0][s], y = D[1][s], z = D[2][s];
     const OnFaceColumns at = onFace(x, y, z);  // selectFace, Table 8.19
     const double m = at.m, face = at.face, sc = at.sc, tc = at.tc;
-    const LevelWindows w = levelWindows<linear>(
-        c, L, s,
-        flag((std::fabs(x) <= 0x1.fffffep127) & (std::fabs(y) <= 0x1.fffffep127) &
-             (std::fabs(z) <= 0x1.fffffep127) & (m >= kFloatMin)));
+    const LevelWindows w = levelWindows<linear>(c, L, s, definedFlag(x, y, z, m));
     const double defined = w.defined, exactD = w.exactD, exactLevel = w.exactLevel, lo = w.lo,
                  hi = w.hi, pLo = w.pLo, pHi = w.pHi;
     const double d = G[3][s];
@@ -202,12 +199,7 @@ inline __attribute__((always_inline)) void mipLodBlock(
     const double levelOk =
         inAny * (linear ? 1.0 : 1.0 - fBlend) * maxOf(1.0 - fBlend, flag(hiLevel + 1.0 <= top));
     // The reference texel at level hiLevel (size na), then the coarser level's (index halved).
-    // 2^-hiLevel built from its exponent bits (hiLevel + 2^52 holds hiLevel in its low bits),
-    // as integer operations that vectorize.
-    const int64_t level = std::bit_cast<int64_t>(hiLevel + 0x1p52) - 0x4330000000000000;
-    const double scale = std::bit_cast<double>((1023 - level) << 52);
-    const double floored = std::floor(size * scale);
-    const double na = floored > 1.0 ? floored : 1.0;  // levelSize
+    const double na = levelSizeOf(size, hiLevel);
     const double md = m, su = sc * na, tv = tc * na, last = na - 1.0;
     const double u = 0.5 * (sc / md + 1.0) * na, v = 0.5 * (tc / md + 1.0) * na;
     const double fu = std::floor(u), fv = std::floor(v);
@@ -295,10 +287,7 @@ void mipFilteredBlock(const double (*D)[kBlock], const double (*L)[kBlock],
   for (int s = 0; s < n; ++s) {
     const double x = D[0][s], y = D[1][s], z = D[2][s];
     const auto [face, m, sc, tc, o1, o2] = onFace(x, y, z);  // selectFace, Table 8.19
-    const LevelWindows w = levelWindows<true>(
-        c, L, s,
-        flag((std::fabs(x) <= 0x1.fffffep127) & (std::fabs(y) <= 0x1.fffffep127) &
-             (std::fabs(z) <= 0x1.fffffep127) & (m >= kFloatMin)));
+    const LevelWindows w = levelWindows<true>(c, L, s, definedFlag(x, y, z, m));
     // onClearFace: no other face within either tier's tie.
     double ok =
         w.defined * flag((o1 < m * pTie) & (o1 < m * sTie) & (o2 < m * pTie) & (o2 < m * sTie));
@@ -311,11 +300,7 @@ void mipFilteredBlock(const double (*D)[kBlock], const double (*L)[kBlock],
     ok *= flag((d >= base) & (d <= top));  // onChain (NaN and infinities fail)
     const double dd = minOf(maxOf(base, d), top);
     const double hiLevel = std::floor(dd), delta = dd - hiLevel, blend = flag(delta > 0.0);
-    // The level sizes, 2^-level from its exponent bits as mipLodBlock builds them.
-    const int64_t level = std::bit_cast<int64_t>(hiLevel + 0x1p52) - 0x4330000000000000;
-    const double fa = std::floor(size * std::bit_cast<double>((1023 - level) << 52));
-    const double fb = std::floor(size * std::bit_cast<double>((1022 - level) << 52));
-    const double na = fa > 1.0 ? fa : 1.0, nb = fb > 1.0 ? fb : 1.0;
+    const double na = levelSizeOf(size, hiLevel), nb = levelSizeOf(size, hiLevel + 1.0);
     // Each level's footprints inside one inner quad (withinQuad for e = coordError * size).
     const LevelBoxes A = levelBoxesAt(na, face, m, sc, tc, lStrict, lSpec);
     const LevelBoxes B = levelBoxesAt(nb, face, m, sc, tc, lStrict, lSpec);
@@ -357,8 +342,8 @@ void mipFilteredBlock(const double (*D)[kBlock], const double (*L)[kBlock],
 // textureGrad's scale factors of a block (D: P, dPdx, dPdy in columns 0 .. 8), before the
 // logarithm: per sample the exact rho_max and each tier's bounds (rows as LambdaRow), as
 // faceDerivatives, derivativeLengths, lambdaRange and exactLambdaOf (lod.cpp) take them, in the
-// same double operations, on the face onFace selects (its s and t numerators and the major
-// axis, applied to the derivatives by the same flags); finite[s] = 0 where a derivative is
+// same double operations, on the face faceChoice selects (its numerators applied to the
+// derivatives too); finite[s] = 0 where a derivative is
 // infinite or NaN (undefined).
 ENVMAP_KERNEL
 void gradRhoBlock(const double (*D)[kBlock], int n, double w, const LodPrecision& strict,
@@ -369,22 +354,16 @@ void gradRhoBlock(const double (*D)[kBlock], int n, double w, const LodPrecision
   const double root2 = std::sqrt(2.0);
   for (int s = 0; s < n; ++s) {
     const double x = D[0][s], y = D[1][s], z = D[2][s];
-    const double ax = std::fabs(x), ay = std::fabs(y), az = std::fabs(z);
-    const double fz = flag((az >= ax) & (az >= ay)), fy = (1.0 - fz) * flag(ay >= ax);
-    const double fx = 1.0 - fz - fy;
-    const double rc = maxOf(maxOf(ax, ay), az), major = fz * z + fy * y + fx * x;
-    const double sign = 1.0 - 2.0 * flag(major < 0.0);
-    const double sc = fx * (-sign * z) + fy * x + fz * (sign * x);  // onFace's
-    const double tc = fy * (sign * z) + (1.0 - fy) * -y;
+    const FaceChoice f = faceChoice(x, y, z);
+    const double rc = f.m, sc = f.sNumerator(x, y, z), tc = f.tNumerator(x, y, z);
     double fin = 1.0, dv[4];
     for (int g = 0; g < 2; ++g) {  // dPdx, then dPdy
       const double gx = D[3 + 3 * g][s], gy = D[4 + 3 * g][s], gz = D[5 + 3 * g][s];
-      fin *= flag((std::fabs(gx) <= 0x1.fffffep127) & (std::fabs(gy) <= 0x1.fffffep127) &
-                  (std::fabs(gz) <= 0x1.fffffep127));
+      fin *= flag((std::fabs(gx) <= kFloatMax) & (std::fabs(gy) <= kFloatMax) &
+                  (std::fabs(gz) <= kFloatMax));
       // The numerators' derivatives: sSign g[sAxis], tSign g[tAxis], rSign g[r].
-      const double gs = fx * (-sign * gz) + fy * gx + fz * (sign * gx);
-      const double gt = fy * (sign * gz) + (1.0 - fy) * -gy;
-      const double gr = sign * (fz * gz + fy * gy + fx * gx);
+      const double gs = f.sNumerator(gx, gy, gz), gt = f.tNumerator(gx, gy, gz);
+      const double gr = f.rNumerator(gx, gy, gz);
       dv[2 * g] = 0.5 * (rc * gs - sc * gr) / (rc * rc);
       dv[2 * g + 1] = 0.5 * (rc * gt - tc * gr) / (rc * rc);
     }
@@ -457,33 +436,45 @@ struct MipColumns {
 
 }  // namespace
 
-void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
-                       LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
-                       uint8_t* cls, double* units) {
+namespace {
+
+// The mip kernels' blocks: the columns of each block of samples filled, then kernel(columns,
+// its first sample, its count).
+template <typename Kernel>
+void forEachMipBlock(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
+                     LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
+                     uint8_t* cls, Kernel kernel) {
   const auto c = std::make_unique_for_overwrite<MipColumns>();
   double classes[kBlock];
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
     c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), how, strict, spec);
-    (s.linear ? mipLodBlockLinear : mipLodBlockNearest)(c->D, c->L, c->G, m, s, strict, spec,
-                                                        classes, units + first);
+    kernel(*c, first, m, classes);
     for (int k = 0; k < m; ++k) cls[first + k] = uint8_t(classes[k]);
   }
+}
+
+}  // namespace
+
+void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
+                       LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
+                       uint8_t* cls, double* units) {
+  forEachMipBlock(in, got, n, s, how, strict, spec, cls,
+                  [&](const MipColumns& c, size_t first, int m, double* classes) {
+                    (s.linear ? mipLodBlockLinear : mipLodBlockNearest)(
+                        c.D, c.L, c.G, m, s, strict, spec, classes, units + first);
+                  });
 }
 
 void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
                          LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
                          const LinearPrecision& lStrict, const LinearPrecision& lSpec, uint8_t* cls,
                          double* units, double* texels) {
-  const auto c = std::make_unique_for_overwrite<MipColumns>();
-  double classes[kBlock];
-  for (size_t first = 0; first < n; first += kBlock) {
-    const int m = int(std::min<size_t>(kBlock, n - first));
-    c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), how, strict, spec);
-    mipFilteredBlock(c->D, c->L, c->G, m, s, strict, spec, lStrict, lSpec, classes, units + first,
-                     texels + first);
-    for (int k = 0; k < m; ++k) cls[first + k] = uint8_t(classes[k]);
-  }
+  forEachMipBlock(in, got, n, s, how, strict, spec, cls,
+                  [&](const MipColumns& c, size_t first, int m, double* classes) {
+                    mipFilteredBlock(c.D, c.L, c.G, m, s, strict, spec, lStrict, lSpec, classes,
+                                     units + first, texels + first);
+                  });
 }
 
 void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size,

@@ -71,11 +71,6 @@ double exactLambdaOf(const DerivativeLengths& len, int baseSize) {
   return lambdaOf(std::max(len.x, len.y) * baseSize);
 }
 
-double exactLambda(const LodQuery& q, Face f, int baseSize) {
-  if (q.explicitLod) return double(q.lod);
-  return exactLambdaOf(derivativeLengths(faceDerivatives(q.dir, q.dPdx, q.dPdy, f)), baseSize);
-}
-
 LambdaRange lambdaRange(const FaceDerivatives& d, const DerivativeLengths& len, int w,
                         const LodPrecision& p) {
   const double ux = std::fabs(d.sx) * w, vx = std::fabs(d.tx) * w;
@@ -93,15 +88,16 @@ LambdaRange lambdaRange(const FaceDerivatives& d, const DerivativeLengths& len, 
 MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const LodPrecision& p) {
   MipAcceptance a;
   if (!isDefinedDirection(q.dir)) return a;
-  double lo, hi;
+  double lo, hi, exact;  // lambda_base: the tier's bounds and the exact one
   if (q.explicitLod) {
     if (std::isnan(q.lod)) return a;
-    lo = hi = double(q.lod);
+    lo = hi = exact = double(q.lod);
   } else {
     if (!finite(q.dPdx) || !finite(q.dPdy)) return a;
     const FaceDerivatives d = faceDerivatives(q.dir, q.dPdx, q.dPdy, f);
-    const LambdaRange r = lambdaRange(d, derivativeLengths(d), s.levelSize(s.base), p);
-    lo = r.lo, hi = r.hi;
+    const DerivativeLengths len = derivativeLengths(d);
+    const LambdaRange r = lambdaRange(d, len, s.levelSize(s.base), p);
+    lo = r.lo, hi = r.hi, exact = exactLambdaOf(len, s.levelSize(s.base));
     if (std::isnan(lo) || std::isnan(hi)) return a;
   }
   const auto [biasLo, biasHi] = biasRange(q, s);
@@ -112,7 +108,7 @@ MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const Lo
   auto add = [](double l, double b) { return std::isnan(l + b) ? b : l + b; };
   a.lambdaLo = add(lo, biasLo) - p.lodError;
   a.lambdaHi = add(hi, biasHi) + p.lodError;
-  a.exactLambda = add(exactLambda(q, f, s.levelSize(s.base)), s.bias + double(q.bias));
+  a.exactLambda = add(exact, s.bias + double(q.bias));
   const double dLo = levelCoordinate(a.lambdaLo, s);
   const double dHi = levelCoordinate(a.lambdaHi, s);
   a.exactD = levelCoordinate(a.exactLambda, s);

@@ -111,10 +111,10 @@ void quickMips(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* ou
                                              ? std::optional(LevelChoice::Implicit)
                                              : std::nullopt;
   const MipSampler s = mipSampler(setup);
-  const bool bilinear = setup.mip.bilinear,
-             plainValues = opt.linear.strict.valueError == glm::dvec4(0.0) &&
-                           opt.linear.spec.valueError == glm::dvec4(0.0);
-  if (!how || (bilinear && (!s.linear || !plainValues)) || !(std::fabs(setup.mip.bias) <= 2.0f) ||
+  // Trilinear only (LINEAR between levels too); the filtered kernel takes RGBA32F's exact texel
+  // values, as every quick path does (hasQuickPath).
+  const bool bilinear = setup.mip.bilinear;
+  if (!how || (bilinear && !s.linear) || !(std::fabs(setup.mip.bias) <= 2.0f) ||
       !hasQuickPath(setup))
     return quickEach(setup, in, out, m, opt, q);
   if (bilinear)

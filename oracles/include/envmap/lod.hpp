@@ -83,10 +83,6 @@ struct FaceDerivatives {
 FaceDerivatives faceDerivatives(const glm::vec3& dir, const glm::vec3& dPdx, const glm::vec3& dPdy,
                                 Face f);
 
-// The exact lambda_base of q on face f: the lod itself, or log2 of rho_max with rho as the
-// lengths; -inf for zero derivatives.
-double exactLambda(const LodQuery& q, Face f, int baseSize);
-
 // log2 of a scale factor: -inf for 0 (zero derivatives: the footprint is a point).
 double lambdaOf(double rho);
 
@@ -105,7 +101,8 @@ struct LambdaRange {
 };
 LambdaRange lambdaRange(const FaceDerivatives& d, const DerivativeLengths& len, int w,
                         const LodPrecision& p);
-// exactLambda's for derivatives of lengths len: log2 of rho_max, rho the lengths.
+// The exact lambda_base for derivatives of lengths len: log2 of rho_max, rho the lengths; -inf
+// for zero derivatives.
 double exactLambdaOf(const DerivativeLengths& len, int baseSize);
 
 struct MipAcceptance {
