@@ -4,6 +4,8 @@
 #include <bit>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "envmap/ball.hpp"
 #include "envmap/cube.hpp"
@@ -238,25 +240,104 @@ void mipLodBlockLinear(const double (*D)[kBlock], const double (*L)[kBlock],
   mipLodBlock<true>(D, L, G, n, ms, strict, spec, classes, units);
 }
 
-// One level's boxes of the texel-id cube where the footprints lie in one inner quad: per tier
-// tierBox's, on the level of na texels (innerQuadBoxes, linear.cpp); ok = 0 elsewhere.
-struct LevelBoxes {
-  double ok, exI, exJ;
-  TierBox t, p;
+// Where a direction (Table 8.19's sc, tc over m) falls on a level of na texels: u = s na - 1/2,
+// v = t na - 1/2 (faceCoord's s, t), and the corner (i0, j0) of its quad.
+struct LevelCoords {
+  double u, v, i0, j0;
 };
-inline LevelBoxes levelBoxesAt(double na, double face, double m, double sc, double tc,
-                               const LinearPrecision& strict, const LinearPrecision& spec) {
+inline LevelCoords levelCoords(double na, double m, double sc, double tc) {
   const double u = 0.5 * (sc / m + 1.0) * na - 0.5, v = 0.5 * (tc / m + 1.0) * na - 0.5;
-  const double i0 = floorOf(u), j0 = floorOf(v);  // NaN fails the comparisons below
-  const double largest = maxOf(maxOf(maxOf(face, i0 + 1.0), j0 + 1.0), 1.0);
-  LevelBoxes b{flag((i0 >= 0.0) & (j0 >= 0.0) & (i0 + 1.0 < na) & (j0 + 1.0 < na)), i0 + (u - i0),
-               j0 + (v - j0), tierBox(LinearScale(strict, na), u, v, i0, j0, largest),
-               tierBox(LinearScale(spec, na), u, v, i0, j0, largest)};
-  return b;
+  return {u, v, floorOf(u), floorOf(v)};  // NaN fails every comparison made of them
+}
+
+// One channel (face, i or j) of a level's boxes where every tier's footprint lies in one quad:
+// the exact blend and each tier's [lo, hi] as acceptLinear builds them from that quad.
+struct Channel {
+  double ex, tLo, tHi, pLo, pHi;
+};
+
+// A level's quad in columns: its four taps' channels face, i, j as QuadTable holds them (the
+// missing corner its average; the w channel is 1 in every texel of the texel-id cube), and
+// 1 at the missing tap, else 0.
+struct QuadTaps {
+  double t[4][3][kBlock], missing[4][kBlock];
+};
+
+inline double lerpOf(double a, double b, double t) {  // linear.cpp's lerp, a channel
+  return a + (b - a) * t;
+}
+
+// One tier's weight box on a quad (weightBox, linear.cpp) and the blend's slack; ok = 0 where
+// the footprint leaves the quad (withinQuad).
+struct TierWeights {
+  double ok, a0, a1, b0, b1, slack;
+};
+inline __attribute__((always_inline)) TierWeights tierWeights(const LinearPrecision& p, double na,
+                                                              const LevelCoords& c,
+                                                              double largest) {
+  const auto [u, v, i0, j0] = c;
+  const double e = p.coordError * na;
+  const double a0 = minOf(maxOf(u - e - i0, 0.0), 1.0), a1 = minOf(maxOf(u + e - i0, 0.0), 1.0);
+  const double b0 = minOf(maxOf(v - e - j0, 0.0), 1.0), b1 = minOf(maxOf(v + e - j0, 0.0), 1.0);
+  return {flag((floorOf(u - e) == i0) & (floorOf(u + e) == i0) & (floorOf(v - e) == j0) &
+               (floorOf(v + e) == j0)),
+          maxOf(0.0, a0 - p.weightError),
+          minOf(1.0, a1 + p.weightError),
+          maxOf(0.0, b0 - p.weightError),
+          minOf(1.0, b1 + p.weightError),
+          p.valueUlps * ulpF32(largest)};
+}
+
+// foldQuad's [lo, hi] (linear.cpp) of one channel: the blends of taps x0 .. x3 at the corners
+// of the weight box w, folded into lo and hi.
+inline __attribute__((always_inline)) void foldBlends(double x0, double x1, double x2, double x3,
+                                                      const TierWeights& w, double& lo,
+                                                      double& hi) {
+  auto at = [&](double a) __attribute__((always_inline)) {
+    const double top = lerpOf(x0, x1, a), bottom = lerpOf(x2, x3, a);
+    const double y0 = lerpOf(top, bottom, w.b0), y1 = lerpOf(top, bottom, w.b1);
+    lo = minOf(minOf(lo, y0), y1);
+    hi = maxOf(maxOf(hi, y0), y1);
+  };
+  at(w.a0);
+  at(w.a1);
+}
+
+// One channel of any one quad (an outer one too, seamless or not) from its taps t0 .. t3 (m:
+// the missing tap's flags): each tier's fold, the missing tap at both ends of the other three's
+// range where the tier takes a range for it (range 1), widened by its slack.
+struct Taps {
+  double t[4], m[4];
+};
+inline __attribute__((always_inline)) Channel quadChannel(const Taps& x, double alpha, double beta,
+                                                          const TierWeights& wt,
+                                                          const TierWeights& wp, double rangeT,
+                                                          double rangeP, double veT, double veP) {
+  double mLo = INFINITY, mHi = -INFINITY;  // the other three's range
+#pragma GCC unroll 4
+  for (int k = 0; k < 4; ++k) {
+    mLo = minOf(mLo, x.m[k] > 0.0 ? INFINITY : x.t[k]);
+    mHi = maxOf(mHi, x.m[k] > 0.0 ? -INFINITY : x.t[k]);
+  }
+  auto fold = [&](const TierWeights& w, double range, double ve, double& lo, double& hi)
+      __attribute__((always_inline)) {
+    lo = INFINITY, hi = -INFINITY;
+    auto end = [&](int k, double e) __attribute__((always_inline)) {
+      return x.m[k] * range > 0.0 ? e : x.t[k];
+    };
+    foldBlends(end(0, mLo), end(1, mLo), end(2, mLo), end(3, mLo), w, lo, hi);
+    foldBlends(end(0, mHi), end(1, mHi), end(2, mHi), end(3, mHi), w, lo, hi);
+    lo -= w.slack + ve, hi += w.slack + ve;
+  };
+  Channel c;
+  c.ex = lerpOf(lerpOf(x.t[0], x.t[1], alpha), lerpOf(x.t[2], x.t[3], alpha), beta);
+  fold(wt, rangeT, veT, c.tLo, c.tHi);
+  fold(wp, rangeP, veP, c.pLo, c.pHi);
+  return c;
 }
 
 // One channel of judgeMipFiltered (mip_judge.cpp): level a's [lo, hi] and exact value, blended
-// with level b's by delta where blend, widened by the blend's slack; whether g lies in the box.
+// with level b's by delta where blend, widened by the blend's slack.
 struct BlendedChannel {
   double lo, hi, exact;
 };
@@ -268,22 +349,47 @@ inline BlendedChannel blendChannel(double blend, double delta, double slack, dou
   return {blend > 0.0 ? lo : loA, blend > 0.0 ? hi : hiA, blend > 0.0 ? ex : exA};
 }
 
+// judgeMipFiltered's channels, accumulated: in each tier's blended box, exactly the blend, the
+// bound units (off over the spec box's room on that side).
+struct FilteredChannels {
+  double inT, inP, exact, units;
+};
+inline FilteredChannels addFiltered(FilteredChannels f, double g, const BlendedChannel& t,
+                                    const BlendedChannel& p) {
+  const double e = t.exact, room = g > e ? p.hi - e : e - p.lo, off = std::fabs(g - e);
+  return {f.inT * flag((g >= t.lo) & (g <= t.hi)), f.inP * flag((g >= p.lo) & (g <= p.hi)),
+          f.exact * flag(g == double(float(e))),
+          maxOf(f.units, off == 0.0 ? 0.0 : off / (room > 0.0 ? room : 1.0))};
+}
+
+// Where the inner-quad kernel leaves a sample for the quads' (QuadRow rows, a column a
+// sample): the level it blends from (-1 where the sample is not the quads' to judge: undefined,
+// a face not clear, off the chain), whether it blends, the face, each level's quad corner.
+enum QuadRow { kQuadLevel, kQuadBlend, kQuadFace, kQuadI0, kQuadJ0, kQuadI1, kQuadJ1, kQuadRows };
+
 // One block of trilinear samples (LINEAR within each level and between levels; columns as
 // mipLodBlock's) as judgeMipFiltered (mip_judge.cpp) judges them, in the same double
-// operations: filteredLevel's d, the level windows, each level's boxes on one inner quad
-// (innerQuadBoxes) blended by delta, the channels' bound units and texel error. cls 1, 2, 3:
-// Exact, Allowed, QualityWarning; 0 where the footprint of a tier leaves an inner quad, the
-// face is not clear, or the sample fails (the full judgement names failures).
-ENVMAP_KERNEL
-void mipFilteredBlock(const double (*D)[kBlock], const double (*L)[kBlock],
-                      const double (*G)[kBlock], int n, const MipSampler& ms,
-                      const LodPrecision& strict, const LodPrecision& spec,
-                      const LinearPrecision& lStrict, const LinearPrecision& lSpec,
-                      double* __restrict classes, double* __restrict units,
-                      double* __restrict texels) {
+// operations: filteredLevel's d, the level windows, each level's boxes on one quad blended by
+// delta, the channels' bound units and texel error. cls 1, 2, 3: Exact, Allowed,
+// QualityWarning; 0 where a tier's footprint leaves a quad, the face is not clear, or the
+// sample fails (the full judgement names failures). anyQuad false: each level's footprint in
+// one inner quad, its boxes in closed form (innerQuadBoxes, linear.cpp), and Q where the
+// levels' quads are (QuadRow); true: any quads, from their taps (A the level hiLevel's, B the
+// next one's).
+template <bool anyQuad>
+inline __attribute__((always_inline)) void filteredBlock(
+    const double (*__restrict D)[kBlock], const double (*__restrict L)[kBlock],
+    const double (*__restrict G)[kBlock], const QuadTaps* A, const QuadTaps* B, int n,
+    const MipSampler& ms, const LodPrecision& strict, const LodPrecision& spec,
+    const LinearPrecision& strictLinear, const LinearPrecision& specLinear,
+    double* __restrict classes, double* __restrict units, double* __restrict texels,
+    double (*__restrict Q)[kBlock]) {
   const MipConstants c(ms, strict, spec);
+  // Locals, so that the stores cannot alias them.
+  const LinearPrecision lStrict = strictLinear, lSpec = specLinear;
   const double base = c.base, top = c.top, size = c.size;
   const double sTie = 1.0 - lStrict.faceTie, pTie = 1.0 - lSpec.faceTie;
+  const double rangeT = lStrict.cornerAverage ? 0.0 : 1.0, rangeP = lSpec.cornerAverage ? 0.0 : 1.0;
   for (int s = 0; s < n; ++s) {
     const double x = D[0][s], y = D[1][s], z = D[2][s];
     const auto [face, m, sc, tc, o1, o2] = onFace(x, y, z);  // selectFace, Table 8.19
@@ -295,48 +401,103 @@ void mipFilteredBlock(const double (*D)[kBlock], const double (*L)[kBlock],
     // round(a) wherever that matters: a tie is half a level from both).
     const double a = G[3][s], k = std::floor(a + 0.5);
     const double d = std::fabs(a - k) <= 16.0 * ulpF32(maxOf(1.0, k)) ? k : a;
-    const double levelT = flag((d >= w.lo) & (d <= w.hi)),
-                 levelP = flag((d >= w.pLo) & (d <= w.pHi));
     ok *= flag((d >= base) & (d <= top));  // onChain (NaN and infinities fail)
     const double dd = minOf(maxOf(base, d), top);
     const double hiLevel = std::floor(dd), delta = dd - hiLevel, blend = flag(delta > 0.0);
     const double na = levelSizeOf(size, hiLevel), nb = levelSizeOf(size, hiLevel + 1.0);
-    // Each level's footprints inside one inner quad (withinQuad for e = coordError * size).
-    const LevelBoxes A = levelBoxesAt(na, face, m, sc, tc, lStrict, lSpec);
-    const LevelBoxes B = levelBoxesAt(nb, face, m, sc, tc, lStrict, lSpec);
-    ok *= A.ok * A.t.ok * A.p.ok * maxOf(1.0 - blend, B.ok * B.t.ok * B.p.ok);
+    const LevelCoords ca = levelCoords(na, m, sc, tc), cb = levelCoords(nb, m, sc, tc);
+    Channel a0, a1, a2, b0, b1, b2;  // each level's channels face, i, j
+    double okA, okB;
+    if constexpr (anyQuad) {
+      auto level = [&](const QuadTaps& q, double nl, const LevelCoords& cl, double& okL, Channel& f,
+                       Channel& i, Channel& j) __attribute__((always_inline)) {
+        Taps t[3];
+        double largestT = 1.0, largestP = 1.0;  // foldQuad's largest |texel| (w: 1)
+#pragma GCC unroll 4
+        for (int tap = 0; tap < 4; ++tap)
+#pragma GCC unroll 3
+          for (int ch = 0; ch < 3; ++ch) {
+            t[ch].t[tap] = q.t[tap][ch][s], t[ch].m[tap] = q.missing[tap][s];
+            // A range's ends are texels of the quad; an average is a value of its own.
+            const double v = std::fabs(t[ch].t[tap]);
+            largestT = maxOf(largestT, t[ch].m[tap] * rangeT > 0.0 ? 0.0 : v);
+            largestP = maxOf(largestP, t[ch].m[tap] * rangeP > 0.0 ? 0.0 : v);
+          }
+        const TierWeights wt = tierWeights(lStrict, nl, cl, largestT),
+                          wp = tierWeights(lSpec, nl, cl, largestP);
+        okL = wt.ok * wp.ok;
+        const double alpha = cl.u - cl.i0, beta = cl.v - cl.j0;
+        f = quadChannel(t[0], alpha, beta, wt, wp, rangeT, rangeP, lStrict.valueError[0],
+                        lSpec.valueError[0]);
+        i = quadChannel(t[1], alpha, beta, wt, wp, rangeT, rangeP, lStrict.valueError[1],
+                        lSpec.valueError[1]);
+        j = quadChannel(t[2], alpha, beta, wt, wp, rangeT, rangeP, lStrict.valueError[2],
+                        lSpec.valueError[2]);
+      };
+      level(*A, na, ca, okA, a0, a1, a2);
+      level(*B, nb, cb, okB, b0, b1, b2);
+    } else {
+      auto level = [&](double nl, const LevelCoords& cl, double& okL, Channel& f, Channel& i,
+                       Channel& j) __attribute__((always_inline)) {
+        const auto [u, v, i0, j0] = cl;
+        const double largest = maxOf(maxOf(maxOf(face, i0 + 1.0), j0 + 1.0), 1.0);
+        const TierBox t = tierBox(LinearScale(lStrict, nl), u, v, i0, j0, largest),
+                      p = tierBox(LinearScale(lSpec, nl), u, v, i0, j0, largest);
+        okL = flag((i0 >= 0.0) & (j0 >= 0.0) & (i0 + 1.0 < nl) & (j0 + 1.0 < nl)) * t.ok * p.ok;
+        f = {face, face - t.slack, face + t.slack, face - p.slack, face + p.slack};
+        i = {i0 + (u - i0), t.loI, t.hiI, p.loI, p.hiI};
+        j = {j0 + (v - j0), t.loJ, t.hiJ, p.loJ, p.hiJ};
+      };
+      level(na, ca, okA, a0, a1, a2);
+      level(nb, cb, okB, b0, b1, b2);
+      Q[kQuadLevel][s] = ok > 0.0 ? hiLevel : -1.0;
+      Q[kQuadBlend][s] = blend, Q[kQuadFace][s] = face;
+      Q[kQuadI0][s] = ca.i0, Q[kQuadJ0][s] = ca.j0, Q[kQuadI1][s] = cb.i0, Q[kQuadJ1][s] = cb.j0;
+    }
+    ok *= okA * maxOf(1.0 - blend, okB);
     const double slack = 0x1p-12 + 0x1p-20 * na;  // blendSlack
-    const BlendedChannel tf = blendChannel(blend, delta, slack, face - A.t.slack, face + A.t.slack,
-                                           face, face - B.t.slack, face + B.t.slack, face);
-    const BlendedChannel pf = blendChannel(blend, delta, slack, face - A.p.slack, face + A.p.slack,
-                                           face, face - B.p.slack, face + B.p.slack, face);
-    const BlendedChannel ti =
-        blendChannel(blend, delta, slack, A.t.loI, A.t.hiI, A.exI, B.t.loI, B.t.hiI, B.exI);
-    const BlendedChannel pi =
-        blendChannel(blend, delta, slack, A.p.loI, A.p.hiI, A.exI, B.p.loI, B.p.hiI, B.exI);
-    const BlendedChannel tj =
-        blendChannel(blend, delta, slack, A.t.loJ, A.t.hiJ, A.exJ, B.t.loJ, B.t.hiJ, B.exJ);
-    const BlendedChannel pj =
-        blendChannel(blend, delta, slack, A.p.loJ, A.p.hiJ, A.exJ, B.p.loJ, B.p.hiJ, B.exJ);
+    auto blended = [&](const Channel& p, const Channel& q, bool spec)
+        __attribute__((always_inline)) {
+      return spec ? blendChannel(blend, delta, slack, p.pLo, p.pHi, p.ex, q.pLo, q.pHi, q.ex)
+                  : blendChannel(blend, delta, slack, p.tLo, p.tHi, p.ex, q.tLo, q.tHi, q.ex);
+    };
+    const BlendedChannel tf = blended(a0, b0, false), pf = blended(a0, b0, true);
+    const BlendedChannel ti = blended(a1, b1, false), pi = blended(a1, b1, true);
+    const BlendedChannel tj = blended(a2, b2, false), pj = blended(a2, b2, true);
     const double g0 = G[0][s], g1 = G[1][s], g2 = G[2][s];
-    auto in = [](double g, const BlendedChannel& b) { return flag((g >= b.lo) & (g <= b.hi)); };
-    const double inT = in(g0, tf) * in(g1, ti) * in(g2, tj);
-    const double inP = in(g0, pf) * in(g1, pi) * in(g2, pj);
-    const double exact = flag(d == double(float(w.exactD))) * flag(g0 == double(float(tf.exact))) *
-                         flag(g1 == double(float(ti.exact))) * flag(g2 == double(float(tj.exact)));
-    const double okT = levelT * inT, okP = levelP * inP;
+    FilteredChannels f{1.0, 1.0, flag(d == double(float(w.exactD))), 0.0};
+    f = addFiltered(f, g0, tf, pf);
+    f = addFiltered(f, g1, ti, pi);
+    f = addFiltered(f, g2, tj, pj);
+    const double okT = flag((d >= w.lo) & (d <= w.hi)) * f.inT;
+    const double okP = flag((d >= w.pLo) & (d <= w.pHi)) * f.inP;
+    const double exact = f.exact;
     classes[s] = ok * maxOf(exact, maxOf(2.0 * (1.0 - exact) * okT,
                                          3.0 * (1.0 - exact) * (1.0 - okT) * okP));
-    // The channels' bound units (off over the spec box's room on that side), the level's.
-    auto channelUnits = [](double g, const BlendedChannel& t, const BlendedChannel& p) {
-      const double e = t.exact, room = g > e ? p.hi - e : e - p.lo, off = std::fabs(g - e);
-      return off == 0.0 ? 0.0 : off / (room > 0.0 ? room : 1.0);
-    };
-    units[s] = maxOf(
-        blendUnits(d, w),
-        maxOf(maxOf(channelUnits(g0, tf, pf), channelUnits(g1, ti, pi)), channelUnits(g2, tj, pj)));
+    units[s] = maxOf(blendUnits(d, w), f.units);
     texels[s] = maxOf(std::fabs(g1 - ti.exact), std::fabs(g2 - tj.exact));
   }
+}
+
+ENVMAP_KERNEL
+void mipFilteredBlock(const double (*__restrict D)[kBlock], const double (*__restrict L)[kBlock],
+                      const double (*__restrict G)[kBlock], int n, const MipSampler& ms,
+                      const LodPrecision& strict, const LodPrecision& spec,
+                      const LinearPrecision& lStrict, const LinearPrecision& lSpec,
+                      double* __restrict classes, double* __restrict units,
+                      double* __restrict texels, double (*__restrict Q)[kBlock]) {
+  filteredBlock<false>(D, L, G, nullptr, nullptr, n, ms, strict, spec, lStrict, lSpec, classes,
+                       units, texels, Q);
+}
+ENVMAP_KERNEL
+void mipQuadsBlock(const double (*__restrict D)[kBlock], const double (*__restrict L)[kBlock],
+                   const double (*__restrict G)[kBlock], const QuadTaps& A, const QuadTaps& B,
+                   int n, const MipSampler& ms, const LodPrecision& strict,
+                   const LodPrecision& spec, const LinearPrecision& lStrict,
+                   const LinearPrecision& lSpec, double* __restrict classes,
+                   double* __restrict units, double* __restrict texels) {
+  filteredBlock<true>(D, L, G, &A, &B, n, ms, strict, spec, lStrict, lSpec, classes, units, texels,
+                      nullptr);
 }
 
 // textureGrad's scale factors of a block (D: P, dPdx, dPdy in columns 0 .. 8), before the
@@ -434,9 +595,61 @@ struct MipColumns {
   }
 };
 
-}  // namespace
+// Level `size`'s quad (i0, j0) of face f into column k of q: from the level's table, or for an
+// inner quad of a face too large for one, its texel ids; false where neither holds it.
+bool putTaps(const std::optional<QuadTable>& table, int size, int f, int i0, int j0, QuadTaps& q,
+             int k) {
+  if (table) {
+    if (i0 < -1 || j0 < -1 || i0 >= size || j0 >= size) return false;
+    const QuadTexels& t = table->at(Face(f), i0, j0);
+    for (int tap = 0; tap < 4; ++tap) {
+      for (int ch = 0; ch < 3; ++ch) q.t[tap][ch][k] = t.t[size_t(tap)][ch];
+      q.missing[tap][k] = flag(tap == t.missing);
+    }
+    return true;
+  }
+  if (i0 < 0 || j0 < 0 || i0 + 1 >= size || j0 + 1 >= size) return false;
+  for (int tap = 0; tap < 4; ++tap) {
+    q.t[tap][0][k] = f, q.t[tap][1][k] = i0 + (tap & 1), q.t[tap][2][k] = j0 + (tap >> 1);
+    q.missing[tap][k] = 0.0;
+  }
+  return true;
+}
 
-namespace {
+// The samples of a block that the inner-quad kernel left where a level's quad is an outer one,
+// compacted with both levels' taps (B: A's again where the sample does not blend): the quads
+// kernel's columns, and what it makes of them.
+struct QuadBlock {
+  double Q[kQuadRows][kBlock];  // the inner-quad kernel's, a column a sample of the block
+  double D[3][kBlock], L[kLambdaRows][kBlock], G[4][kBlock];
+  QuadTaps A, B;
+  double classes[kBlock], units[kBlock], texels[kBlock];
+  int sample[kBlock];  // the column's sample in the block
+  int gather(const MipColumns& c, int m, const double* classes,
+             const std::vector<std::optional<QuadTable>>& tables, const MipSampler& s) {
+    int k = 0;
+    for (int i = 0; i < m; ++i) {
+      if (classes[i] != 0.0 || Q[kQuadLevel][i] < 0.0) continue;
+      const int a = int(Q[kQuadLevel][i]), f = int(Q[kQuadFace][i]);
+      const int b = Q[kQuadBlend][i] > 0.0 ? a + 1 : a;
+      const int i0 = int(Q[kQuadI0][i]), j0 = int(Q[kQuadJ0][i]);
+      const int i1 = b > a ? int(Q[kQuadI1][i]) : i0, j1 = b > a ? int(Q[kQuadJ1][i]) : j0;
+      const int na = s.levelSize(a), nb = s.levelSize(b);
+      auto inner = [](int size, int u, int v) {
+        return u >= 0 && v >= 0 && u + 1 < size && v + 1 < size;
+      };
+      if ((inner(na, i0, j0) && inner(nb, i1, j1)) ||  // the inner kernel's verdict stands
+          !putTaps(tables[size_t(a)], na, f, i0, j0, A, k) ||
+          !putTaps(tables[size_t(b)], nb, f, i1, j1, B, k))
+        continue;
+      for (int r = 0; r < 3; ++r) D[r][k] = c.D[r][i];
+      for (int r = 0; r < kLambdaRows; ++r) L[r][k] = c.L[r][i];
+      for (int r = 0; r < 4; ++r) G[r][k] = c.G[r][i];
+      sample[k++] = i;
+    }
+    return k;
+  }
+};
 
 // The mip kernels' blocks: the columns of each block of samples filled, then kernel(columns,
 // its first sample, its count).
@@ -467,13 +680,28 @@ void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, cons
 }
 
 void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
-                         LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
-                         const LinearPrecision& lStrict, const LinearPrecision& lSpec, uint8_t* cls,
-                         double* units, double* texels) {
+                         bool seamless, LevelChoice how, const LodPrecision& strict,
+                         const LodPrecision& spec, const LinearPrecision& lStrict,
+                         const LinearPrecision& lSpec, uint8_t* cls, double* units,
+                         double* texels) {
+  std::vector<std::optional<QuadTable>> tables(size_t(std::max(s.top, 0)) + 1);
+  for (int l = std::max(s.base, 0); l <= s.top; ++l)
+    tables[size_t(l)] = quadTable(s.levelSize(l), seamless, texelIdValue);
+  const auto q = std::make_unique_for_overwrite<QuadBlock>();
   forEachMipBlock(in, got, n, s, how, strict, spec, cls,
                   [&](const MipColumns& c, size_t first, int m, double* classes) {
                     mipFilteredBlock(c.D, c.L, c.G, m, s, strict, spec, lStrict, lSpec, classes,
-                                     units + first, texels + first);
+                                     units + first, texels + first, q->Q);
+                    const int k = q->gather(c, m, classes, tables, s);
+                    if (k == 0) return;
+                    mipQuadsBlock(q->D, q->L, q->G, q->A, q->B, k, s, strict, spec, lStrict, lSpec,
+                                  q->classes, q->units, q->texels);
+                    for (int i = 0; i < k; ++i) {
+                      if (q->classes[i] == 0.0) continue;
+                      const size_t t = size_t(q->sample[i]);
+                      classes[t] = q->classes[i];
+                      units[first + t] = q->units[i], texels[first + t] = q->texels[i];
+                    }
                   });
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -17,14 +18,7 @@ glm::dvec4 lerp(const glm::dvec4& a, const glm::dvec4& b, double t) {
   return a + (b - a) * t;
 }
 
-// The four texels of the quad at (i0, j0), in the order (i0, j0), (i0+1, j0), (i0, j0+1),
-// (i0+1, j0+1); for a seamless corner the missing one is the average of the other three, or,
-// with `missing` set, left for the caller (the spec lets it lie anywhere between the three).
-struct Quad {
-  std::array<glm::dvec4, 4> t;
-  int missing = -1;
-  bool uniform = false;  // all four hold one value
-};
+using Quad = QuadTexels;
 
 // Without seamless filtering each tap's indices go through the wrap mode (wrap.hpp); a tap of
 // the border reads the border colour (0, 0, 0, 0).
@@ -55,41 +49,46 @@ Quad fetchQuad(Face f, int i0, int j0, int size, bool seamless, TexelValue value
   return q;
 }
 
-// fetchQuad, remembered per thread for every quad of faces up to kCachedSize (i0, j0 in
-// [-1, size - 1], where a lookup's own face puts them), for the last few cubes asked for: the
-// seamless neighbours and the texel values are the same for every sample of a cube. Other quads
-// are fetched each time. A mip chain's judge asks for every level of its chain, seamless and
-// not (7 levels of 64 .. 1, twice: 14 cubes, 5 MiB), so as many are kept.
-constexpr int kCachedSize = 64, kCachedCubes = 16;
-Quad quadAt(Face f, int i0, int j0, int size, bool seamless, TexelValue value,
-            Wrap wrap = Wrap::ClampToEdge) {
+// fetchQuad for every quad of a cube's faces, [face][j0 + 1][i0 + 1], remembered per thread
+// for the last few cubes asked for: the seamless neighbours and the texel values are the same
+// for every sample of a cube. A mip chain's judge asks for every level of its chain, seamless
+// and not (7 levels of 64 .. 1, twice: 14 cubes, 5 MiB), so as many are kept. Null for faces
+// larger than QuadTable::kMaxSize.
+constexpr int kCachedCubes = 16;
+using Quads = std::shared_ptr<const std::vector<Quad>>;
+const Quads& cachedQuads(int size, bool seamless, TexelValue value, Wrap wrap) {
+  static const Quads none;
+  if (size > QuadTable::kMaxSize) return none;
   if (seamless) wrap = Wrap::ClampToEdge;  // ignored (wrap.hpp)
   struct Cube {
     int size = 0;
     bool seamless = false;
     Wrap wrap = Wrap::ClampToEdge;
     TexelValue value = nullptr;
-    std::vector<Quad> quads;  // [face][j0 + 1][i0 + 1]
+    Quads quads;
   };
   thread_local std::array<Cube, kCachedCubes> cubes;
   thread_local int next = 0;  // the one replaced next
-  if (size > kCachedSize || i0 < -1 || j0 < -1 || i0 >= size || j0 >= size)
+  for (const Cube& k : cubes)
+    if (k.quads && k.size == size && k.seamless == seamless && k.wrap == wrap && k.value == value)
+      return k.quads;
+  auto quads = std::make_shared<std::vector<Quad>>();
+  for (int face = 0; face < kFaceCount; ++face)
+    for (int j = -1; j < size; ++j)
+      for (int i = -1; i < size; ++i)
+        quads->push_back(fetchQuad(Face(face), i, j, size, seamless, value, wrap));
+  Cube& c = cubes[size_t(next)];
+  next = (next + 1) % kCachedCubes;
+  c = {size, seamless, wrap, value, std::move(quads)};
+  return c.quads;
+}
+
+Quad quadAt(Face f, int i0, int j0, int size, bool seamless, TexelValue value,
+            Wrap wrap = Wrap::ClampToEdge) {
+  const Quads& quads = cachedQuads(size, seamless, value, wrap);
+  if (!quads || i0 < -1 || j0 < -1 || i0 >= size || j0 >= size)
     return fetchQuad(f, i0, j0, size, seamless, value, wrap);
-  Cube* c = nullptr;
-  for (Cube& k : cubes)
-    if (k.size == size && k.seamless == seamless && k.wrap == wrap && k.value == value) c = &k;
-  if (!c) {
-    c = &cubes[size_t(next)];
-    next = (next + 1) % kCachedCubes;
-    c->quads.clear();
-    for (int face = 0; face < kFaceCount; ++face)
-      for (int j = -1; j < size; ++j)
-        for (int i = -1; i < size; ++i)
-          c->quads.push_back(fetchQuad(Face(face), i, j, size, seamless, value, wrap));
-    c->size = size, c->seamless = seamless, c->wrap = wrap, c->value = value;
-  }
-  const size_t n = size_t(size) + 1;
-  return c->quads[(size_t(f) * n + size_t(j0 + 1)) * n + size_t(i0 + 1)];
+  return (*quads)[QuadTable::index(size, f, i0, j0)];
 }
 
 glm::dvec4 blend(const Quad& q, double a, double b) {
@@ -155,6 +154,12 @@ LinearVerdict verdictFrom(const glm::dvec4& exactBlend, const glm::dvec4& strict
 }
 
 }  // namespace
+
+std::optional<QuadTable> quadTable(int size, bool seamless, TexelValue value, Wrap wrap) {
+  const Quads& quads = cachedQuads(size, seamless, value, wrap);
+  if (!quads) return std::nullopt;
+  return QuadTable(size, quads);
+}
 
 glm::dvec4 texelIdValue(const Texel& t, int) {
   return {double(t.face), double(t.i), double(t.j), 1.0};

@@ -118,7 +118,7 @@ void quickMips(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* ou
       !hasQuickPath(setup))
     return quickEach(setup, in, out, m, opt, q);
   if (bilinear)
-    classifyMipFiltered(in, out, size_t(m), s, *how, opt.lod.strict, opt.lod.spec,
+    classifyMipFiltered(in, out, size_t(m), s, setup.seamless, *how, opt.lod.strict, opt.lod.spec,
                         opt.linear.strict, opt.linear.spec, q.verdict, q.units, q.texels);
   else
     classifyMipLevels(in, out, size_t(m), s, *how, opt.lod.strict, opt.lod.spec, q.verdict,

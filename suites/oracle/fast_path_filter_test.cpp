@@ -315,77 +315,97 @@ TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
       }
 }
 
-// A trilinear readback of direction dir at level coordinate d: each level's texel-coordinate
-// blend (s n - 1/2, t n - 1/2 on the face dir selects), blended by d's fraction.
-glm::vec4 trilinearReadback(const glm::vec3& dir, double d) {
-  const Face f = selectFace(dir);
-  const FaceCoord st = faceCoord(dir, f);
+// A trilinear readback of direction dir at level coordinate d: each level's exact blend (the
+// texel-coordinate blend on an inner quad; the neighbouring faces' texels across an edge, or
+// the clamped ones without seamless filtering), blended by d's fraction.
+glm::vec4 trilinearReadback(const glm::vec3& dir, double d, bool seamless) {
   const int hi = int(std::floor(d));
-  const double delta = d - hi, na = std::max(1, 64 >> hi), nb = std::max(1, 64 >> (hi + 1));
-  auto at = [&](double c, double n) {
-    return (1.0 - delta) * (c * na - 0.5) + delta * (c * nb - 0.5);
+  const double delta = d - hi;
+  auto level = [&](int l) {
+    return acceptLinear(dir, std::max(1, 64 >> l), seamless, texelIdValue,
+                        LinearPrecision::strict())
+        .exact;
   };
-  return {float(int(f)), float(at(st.s, na)), float(at(st.t, nb)), float(d)};
+  const glm::dvec4 a = level(hi), b = delta > 0.0 ? level(hi + 1) : a;
+  return {float((1.0 - delta) * a.x + delta * b.x), float((1.0 - delta) * a.y + delta * b.y),
+          float((1.0 - delta) * a.z + delta * b.z), float(d)};
 }
 
 // The trilinear kernel settles only what the full judgement decides the same way: its verdict
 // (Exact, Allowed or QualityWarning), bound units and texel error, for textureLod, textureGrad
-// and texture(); the whole case is the same with or without it. Readbacks: exact blends, d past
-// the strict window, whole levels (unblended), texels a little and far off, a wrong face,
-// level coordinates 16 ULPs from a whole level, NaN.
+// and texture(), seamless or not, on inner and outer quads (face edges and corners, where the
+// small levels put most footprints); the whole case is the same with or without it. Readbacks:
+// exact blends, d past the strict window, whole levels (unblended), texels a little and far
+// off, a wrong face, level coordinates 16 ULPs from a whole level, NaN.
 TEST(FastPaths, BatchMipFilteredClassesEqualTheFullVerdicts) {
   const size_t n = 20000;
   std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 59);
-  for (size_t k = 0; k < n; ++k)  // a quad corner each, for texture()'s implicit derivatives
+  for (size_t k = 0; k < n; ++k) {  // a quad corner each, for texture()'s implicit derivatives
     in[3 * k + 1].w = float(k & 1), in[3 * k + 2].w = float((k >> 1) & 1);
-  for (const Method method : {Method::Lod, Method::Grad, Method::Builtin}) {
-    SCOPED_TRACE(methodName(method));
-    ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, method};
-    setup.mip = {7, 0, 1000, -1000.0f, 1000.0f, true};
-    setup.mip.bilinear = true;
-    const JudgeOptions opt;
-    const MipSampler sampler = mipSampler(setup);
-    std::vector<glm::vec4> got;
-    for (size_t k = 0; k < n; ++k) {
-      const LodQuery q = lodQuery(setup, &in[3 * k]);
-      const MipAcceptance a = strictAcceptance(setup, q);
-      double d = a.defined ? a.exactD : 1.0;
-      const size_t planted = k % 4 == 3 ? 3 + (k / 4) % 7 : k % 4;  // 0 .. 9
-      if (planted == 2) d = std::min(6.0, d + 0x1p-6);              // past strict
-      if (planted == 3) d = std::floor(d);                          // one level
-      glm::vec4 g = trilinearReadback(q.dir, d);
-      if (planted == 1) g.y += 1e-4f;  // within the strict box
-      if (planted == 4) g.y += 1.0f;   // a texel off
-      if (planted == 5) g.z = stepUlps(g.z, 3);
-      if (planted == 6) g.x = float((int(g.x) + 1) % 6);
-      if (planted == 7) g.w = stepUlps(std::round(g.w), 12);  // a whole level, 12 ULPs off
-      if (planted == 8) g.w = NAN;
-      if (planted == 9) g.z -= 0.01f;  // past the strict box
-      got.push_back(g);
-    }
-    std::vector<uint8_t> cls(n);
-    std::vector<double> units(n), texels(n);
-    classifyMipFiltered(in.data(), got.data(), n, sampler, levelChoice(method), opt.lod.strict,
-                        opt.lod.spec, opt.linear.strict, opt.linear.spec, cls.data(), units.data(),
-                        texels.data());
-    int settled[4] = {};
-    for (size_t k = 0; k < n; ++k) {
-      ++settled[cls[k]];
-      if (cls[k] == 0) continue;
-      const SampleVerdict v = judgeMip(setup, &in[3 * k], &got[k], opt);
-      const Verdict expected[] = {Verdict::Fail, Verdict::Exact, Verdict::Allowed,
-                                  Verdict::QualityWarning};
-      ASSERT_EQ(v.verdict, expected[cls[k]]) << "sample " << k;
-      if (cls[k] == 1) continue;
-      ASSERT_EQ(units[k], v.boundUnits) << "sample " << k;
-      ASSERT_EQ(texels[k], v.texels) << "sample " << k;
-    }
-    EXPECT_GT(settled[0], 2000);
-    EXPECT_GT(settled[1], 500);
-    EXPECT_GT(settled[2], 2000);
-    EXPECT_GT(settled[3], 500);
-    expectSameWithOrWithout(setup, in, got, true);
+    if (k % 5 != 4) continue;
+    // Near a face edge or corner: the level's outer quads, their seams and missing corners.
+    glm::vec4& p = in[3 * k];
+    const float e = 1.0f - std::ldexp(1.0f, -int(k % 9)), side = k % 2 ? 1.0f : -1.0f;
+    p = k % 3 ? glm::vec4(side * e, p.y, 1.0f, p.w) : glm::vec4(-e, side * e, 1.0f, p.w);
   }
+  for (const bool seamless : {true, false})
+    for (const Method method : {Method::Lod, Method::Grad, Method::Builtin}) {
+      SCOPED_TRACE(methodName(method));
+      SCOPED_TRACE(seamless ? "seamless" : "not seamless");
+      ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, seamless, method};
+      setup.mip = {7, 0, 1000, -1000.0f, 1000.0f, true};
+      setup.mip.bilinear = true;
+      const JudgeOptions opt;
+      const MipSampler sampler = mipSampler(setup);
+      std::vector<glm::vec4> got;
+      for (size_t k = 0; k < n; ++k) {
+        const LodQuery q = lodQuery(setup, &in[3 * k]);
+        const MipAcceptance a = strictAcceptance(setup, q);
+        double d = a.defined ? a.exactD : 1.0;
+        const size_t planted = k % 4 == 3 ? 3 + (k / 4) % 7 : k % 4;  // 0 .. 9
+        if (planted == 2) d = std::min(6.0, d + 0x1p-6);              // past strict
+        if (planted == 3) d = std::floor(d);                          // one level
+        glm::vec4 g = trilinearReadback(q.dir, d, seamless);
+        if (planted == 1) g.y += 1e-4f;  // within the strict box
+        if (planted == 4) g.y += 1.0f;   // a texel off
+        if (planted == 5) g.z = stepUlps(g.z, 3);
+        if (planted == 6) g.x = float((int(g.x) + 1) % 6);
+        if (planted == 7) g.w = stepUlps(std::round(g.w), 12);  // a whole level, 12 ULPs off
+        if (planted == 8) g.w = NAN;
+        if (planted == 9) g.z -= 0.01f;  // past the strict box
+        got.push_back(g);
+      }
+      std::vector<uint8_t> cls(n);
+      std::vector<double> units(n), texels(n);
+      classifyMipFiltered(in.data(), got.data(), n, sampler, seamless, levelChoice(method),
+                          opt.lod.strict, opt.lod.spec, opt.linear.strict, opt.linear.spec,
+                          cls.data(), units.data(), texels.data());
+      int settled[4] = {}, outer = 0;
+      for (size_t k = 0; k < n; ++k) {
+        ++settled[cls[k]];
+        if (cls[k] == 0) continue;
+        const SampleVerdict v = judgeMip(setup, &in[3 * k], &got[k], opt);
+        const Verdict expected[] = {Verdict::Fail, Verdict::Exact, Verdict::Allowed,
+                                    Verdict::QualityWarning};
+        ASSERT_EQ(v.verdict, expected[cls[k]]) << "sample " << k;
+        // Settled on an outer quad of the level it blends from: (u, v) in its first or last
+        // half texel.
+        const float d = std::isfinite(got[k].w) ? std::clamp(got[k].w, 0.0f, 6.0f) : 0.0f;
+        const int size = std::max(1, 64 >> int(std::floor(d)));
+        const FaceCoord st = faceCoord(xyz(in[3 * k]), selectFace(xyz(in[3 * k])));
+        const double u = st.s * size - 0.5, w = st.t * size - 0.5;
+        outer += u < 0.0 || w < 0.0 || u >= size - 1 || w >= size - 1;
+        if (cls[k] == 1) continue;
+        ASSERT_EQ(units[k], v.boundUnits) << "sample " << k;
+        ASSERT_EQ(texels[k], v.texels) << "sample " << k;
+      }
+      EXPECT_GT(settled[0], 2000);
+      EXPECT_GT(settled[1], 500);
+      EXPECT_GT(settled[2], 2000);
+      EXPECT_GT(settled[3], 500);
+      EXPECT_GT(outer, 2000);
+      expectSameWithOrWithout(setup, in, got, true);
+    }
 }
 
 }  // namespace

@@ -68,15 +68,15 @@ void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, cons
                        uint8_t* cls, double* units);
 
 // The same for trilinear samples (LINEAR within each level and between levels: s.linear) of
-// the cube through a bilinear sampler, tiers lStrict and lSpec within each level (valueError
-// 0): cls[s] = 1, 2 or 3 where the full judgement (judgeMip, mip_judge.hpp) says Exact, Allowed
-// or QualityWarning, with its bound units and texel error; 0 where it is left to that
-// judgement (a tier's footprint beyond one inner quad of a level, a face not clear of the
-// others, and every failure).
+// the cube through a bilinear sampler, seamless or not, tiers lStrict and lSpec within each
+// level: cls[s] = 1, 2 or 3 where the full judgement (judgeMip, mip_judge.hpp) says Exact,
+// Allowed or QualityWarning, with its bound units and texel error; 0 where it is left to that
+// judgement (a tier's footprint beyond one quad of a level, an outer quad of a level larger
+// than QuadTable's, a face not clear of the others, and every failure).
 void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
-                         LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
-                         const LinearPrecision& lStrict, const LinearPrecision& lSpec, uint8_t* cls,
-                         double* units, double* texels);
+                         bool seamless, LevelChoice how, const LodPrecision& strict,
+                         const LodPrecision& spec, const LinearPrecision& lStrict,
+                         const LinearPrecision& lSpec, uint8_t* cls, double* units, double* texels);
 
 // For LINEAR depth comparisons of a cube (in: the direction and the reference in w; got: the
 // result in x) whose layer holds `depths` (DepthValue::tabulated's table: face by face, row by

@@ -10,8 +10,11 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
 #include <optional>
+#include <vector>
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -34,6 +37,41 @@ glm::dvec4 cornerIdValue(const Texel& t, int size);
 // [0, size): its centre, on f's plane extended past the edge, projected back onto the cube
 // (the inverse of Table 8.19). Nothing at a corner or inside the face.
 std::optional<Texel> adjacentTexel(Face f, int i, int j, int size);
+
+// The four texels of the quad at (i0, j0) of a face, as a LINEAR lookup reads them: (i0, j0),
+// (i0+1, j0), (i0, j0+1), (i0+1, j0+1); at a seamless corner t[missing] (else missing = -1) is
+// the texel that does not exist, here the average of the other three (the spec lets it lie
+// anywhere between them).
+struct QuadTexels {
+  std::array<glm::dvec4, 4> t;
+  int missing = -1;
+  bool uniform = false;  // all four hold one value
+};
+
+// Every quad (i0, j0 in [-1, size - 1], where a lookup's own face puts them) of a cube's faces,
+// as acceptLinear reads them, for faces of at most kMaxSize texels: built once per thread for
+// the last few cubes asked for, and kept alive by each table handed out.
+class QuadTable {
+ public:
+  static constexpr int kMaxSize = 64;
+  static size_t index(int size, Face f, int i0, int j0) {
+    const size_t n = size_t(size) + 1;
+    return (size_t(f) * n + size_t(j0 + 1)) * n + size_t(i0 + 1);
+  }
+  QuadTable(int size, std::shared_ptr<const std::vector<QuadTexels>> quads)
+      : size_(size), quads_(std::move(quads)) {}
+  int size() const { return size_; }
+  const QuadTexels& at(Face f, int i0, int j0) const { return (*quads_)[index(size_, f, i0, j0)]; }
+  const QuadTexels* data() const { return quads_->data(); }  // [face][j0 + 1][i0 + 1]
+
+ private:
+  int size_;
+  std::shared_ptr<const std::vector<QuadTexels>> quads_;
+};
+// Nothing for faces larger than QuadTable::kMaxSize. Without seamless filtering the taps go
+// through `wrap` within the face.
+std::optional<QuadTable> quadTable(int size, bool seamless, TexelValue value,
+                                   Wrap wrap = Wrap::ClampToEdge);
 
 // How far a conformant LINEAR lookup may be from the exact bilinear blend.
 //   strict: coordinates as LookupPrecision::strict; weights snapped to `bits` sub-texel bits,
