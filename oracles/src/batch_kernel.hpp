@@ -13,7 +13,10 @@ namespace envmap::batch {
 
 #define ENVMAP_KERNEL __attribute__((target_clones("avx2", "default")))
 
-constexpr int kBlock = 256;
+// Samples a block: 64 keeps a kernel's columns (the trilinear kernels' up to about 50 rows of
+// doubles) in the first-level cache; 256 judged the trilinear bench rows about 1.6 times slower
+// and 32 about 1.2 times (bench --stage compute, 4M samples), the others alike or a little.
+constexpr int kBlock = 64;
 
 // Branch-free pieces: bitwise & instead of &&, selects the compiler turns into blends.
 inline bool finite(float x) {
