@@ -256,12 +256,14 @@ struct Channel {
   double ex, tLo, tHi, pLo, pHi;
 };
 
-// A level's quad in columns: its four taps' channels face, i, j as QuadTable holds them (the
-// missing corner its average; the w channel is 1 in every texel of the texel-id cube), and
-// 1 at the missing tap, else 0.
-struct QuadTaps {
-  double t[4][3][kBlock], missing[4][kBlock];
+// A quad in columns: its four taps' first C channels as QuadTable holds them (the missing
+// corner its average; the trilinear kernels read face, i, j: w is 1 in every texel of the
+// texel-id cube), and 1 at the missing tap, else 0.
+template <int C>
+struct QuadTapsOf {
+  double t[4][C][kBlock], missing[4][kBlock];
 };
+using QuadTaps = QuadTapsOf<3>;  // the trilinear kernels' channels face, i, j
 
 inline double lerpOf(double a, double b, double t) {  // linear.cpp's lerp, a channel
   return a + (b - a) * t;
@@ -334,6 +336,31 @@ inline __attribute__((always_inline)) Channel quadChannel(const Taps& x, double 
   fold(wt, rangeT, veT, c.tLo, c.tHi);
   fold(wp, rangeP, veP, c.pLo, c.pHi);
   return c;
+}
+
+// Sample s's quad from the taps' columns q, a channel each (t), and each tier's weights on
+// a face of n1 texels (tierWeights), their slack from foldQuad's largest |texel| of the tier:
+// from `largest` up (1 where the w channel, 1 in every texel of the texel-id cube, is not read).
+template <int C>
+inline __attribute__((always_inline)) void readQuad(const QuadTapsOf<C>& q, int s, double n1,
+                                                    const LevelCoords& c,
+                                                    const LinearPrecision& strict,
+                                                    const LinearPrecision& spec, double rangeT,
+                                                    double rangeP, double largest, Taps (&t)[C],
+                                                    TierWeights& wt, TierWeights& wp) {
+  double largestT = largest, largestP = largest;
+#pragma GCC unroll 4
+  for (int tap = 0; tap < 4; ++tap)
+#pragma GCC unroll 4
+    for (int ch = 0; ch < C; ++ch) {
+      t[ch].t[tap] = q.t[tap][ch][s], t[ch].m[tap] = q.missing[tap][s];
+      // A range's ends are texels of the quad; an average is a value of its own.
+      const double v = std::fabs(t[ch].t[tap]);
+      largestT = maxOf(largestT, t[ch].m[tap] * rangeT > 0.0 ? 0.0 : v);
+      largestP = maxOf(largestP, t[ch].m[tap] * rangeP > 0.0 ? 0.0 : v);
+    }
+  wt = tierWeights(strict, n1, c, largestT);
+  wp = tierWeights(spec, n1, c, largestP);
 }
 
 // One channel of judgeMipFiltered (mip_judge.cpp): level a's [lo, hi] and exact value, blended
@@ -412,19 +439,8 @@ inline __attribute__((always_inline)) void filteredBlock(
       auto level = [&](const QuadTaps& q, double nl, const LevelCoords& cl, double& okL, Channel& f,
                        Channel& i, Channel& j) __attribute__((always_inline)) {
         Taps t[3];
-        double largestT = 1.0, largestP = 1.0;  // foldQuad's largest |texel| (w: 1)
-#pragma GCC unroll 4
-        for (int tap = 0; tap < 4; ++tap)
-#pragma GCC unroll 3
-          for (int ch = 0; ch < 3; ++ch) {
-            t[ch].t[tap] = q.t[tap][ch][s], t[ch].m[tap] = q.missing[tap][s];
-            // A range's ends are texels of the quad; an average is a value of its own.
-            const double v = std::fabs(t[ch].t[tap]);
-            largestT = maxOf(largestT, t[ch].m[tap] * rangeT > 0.0 ? 0.0 : v);
-            largestP = maxOf(largestP, t[ch].m[tap] * rangeP > 0.0 ? 0.0 : v);
-          }
-        const TierWeights wt = tierWeights(lStrict, nl, cl, largestT),
-                          wp = tierWeights(lSpec, nl, cl, largestP);
+        TierWeights wt, wp;
+        readQuad(q, s, nl, cl, lStrict, lSpec, rangeT, rangeP, 1.0, t, wt, wp);  // w: 1
         okL = wt.ok * wp.ok;
         const double alpha = cl.u - cl.i0, beta = cl.v - cl.j0;
         f = quadChannel(t[0], alpha, beta, wt, wp, rangeT, rangeP, lStrict.valueError[0],
@@ -498,6 +514,66 @@ void mipQuadsBlock(const double (*__restrict D)[kBlock], const double (*__restri
                    double* __restrict units, double* __restrict texels) {
   filteredBlock<true>(D, L, G, &A, &B, n, ms, strict, spec, lStrict, lSpec, classes, units, texels,
                       nullptr);
+}
+
+// Where each LINEAR lookup of a block lands (face, the quad's corner i0, j0, as doubles) on a
+// face of n1 texels, and ok = 1 where it is defined and clear of the other faces (onClearFace).
+enum PlaceRow { kPlaceOk, kPlaceFace, kPlaceI0, kPlaceJ0, kPlaceRows };
+ENVMAP_KERNEL
+void placeLinearBlock(const double (*__restrict D)[kBlock], int n, double n1, double sTie,
+                      double pTie, double (*__restrict P)[kBlock]) {
+  for (int s = 0; s < n; ++s) {
+    const double x = D[0][s], y = D[1][s], z = D[2][s];
+    const auto [face, m, sc, tc, o1, o2] = onFace(x, y, z);  // selectFace, Table 8.19
+    const LevelCoords c = levelCoords(n1, m, sc, tc);
+    P[kPlaceOk][s] = definedFlag(x, y, z, m) *
+                     flag((o1 < m * pTie) & (o1 < m * sTie) & (o2 < m * pTie) & (o2 < m * sTie));
+    P[kPlaceFace][s] = face, P[kPlaceI0][s] = c.i0, P[kPlaceJ0][s] = c.j0;
+  }
+}
+
+// One block of LINEAR lookups, each on the one quad whose taps T holds (any quad, of any cube
+// QuadTable tabulates), as quickJudgeQuad (linear.cpp) judges them, in the same double
+// operations: both tiers' footprints in that quad, foldQuad's boxes of all four channels,
+// verdictFrom's verdict, bound units and texel error. cls 1, 2, 3: Exact, Allowed,
+// QualityWarning; 0 where a footprint leaves the quad, the face is not clear, or it fails.
+ENVMAP_KERNEL
+void linearQuadsBlock(const double (*__restrict D)[kBlock], const double (*__restrict G)[kBlock],
+                      const QuadTapsOf<4>& T, int n, double n1, const LinearPrecision& strictLinear,
+                      const LinearPrecision& specLinear, double* __restrict cls,
+                      double* __restrict units, double* __restrict texels) {
+  // Locals, so that the stores cannot alias them.
+  const LinearPrecision lStrict = strictLinear, lSpec = specLinear;
+  const double sTie = 1.0 - lStrict.faceTie, pTie = 1.0 - lSpec.faceTie;
+  const double rangeT = lStrict.cornerAverage ? 0.0 : 1.0, rangeP = lSpec.cornerAverage ? 0.0 : 1.0;
+  for (int s = 0; s < n; ++s) {
+    const double x = D[0][s], y = D[1][s], z = D[2][s];
+    const auto [face, m, sc, tc, o1, o2] = onFace(x, y, z);  // selectFace, Table 8.19
+    double ok = definedFlag(x, y, z, m) *
+                flag((o1 < m * pTie) & (o1 < m * sTie) & (o2 < m * pTie) & (o2 < m * sTie));
+    const LevelCoords c = levelCoords(n1, m, sc, tc);
+    Taps t[4];
+    TierWeights wt, wp;
+    readQuad(T, s, n1, c, lStrict, lSpec, rangeT, rangeP, 0.0, t, wt, wp);
+    ok *= wt.ok * wp.ok;
+    const double alpha = c.u - c.i0, beta = c.v - c.j0;
+    double exact = 1.0, inT = 1.0, inP = 1.0, u = 0.0, ex[4];
+#pragma GCC unroll 4
+    for (int ch = 0; ch < 4; ++ch) {  // verdictFrom
+      const Channel b = quadChannel(t[ch], alpha, beta, wt, wp, rangeT, rangeP,
+                                    lStrict.valueError[ch], lSpec.valueError[ch]);
+      const double g = G[ch][s], err = std::fabs(g - b.ex);
+      const double half = maxOf(b.pHi - b.ex, b.ex - b.pLo);
+      exact *= flag(double(float(b.ex)) == g);
+      inT *= flag((g >= b.tLo) & (g <= b.tHi));
+      inP *= flag((g >= b.pLo) & (g <= b.pHi));
+      u = maxOf(u, err == 0.0 ? 0.0 : err / half);  // a NaN is never settled
+      ex[ch] = b.ex;
+    }
+    cls[s] = ok * maxOf(exact, (1.0 - exact) * maxOf(2.0 * inT, 3.0 * (1.0 - inT) * inP));
+    units[s] = u;
+    texels[s] = maxOf(std::fabs(G[1][s] - ex[1]), std::fabs(G[2][s] - ex[2]));
+  }
 }
 
 // textureGrad's scale factors of a block (D: P, dPdx, dPdy in columns 0 .. 8), before the
@@ -597,20 +673,22 @@ struct MipColumns {
 
 // Level `size`'s quad (i0, j0) of face f into column k of q: from the level's table, or for an
 // inner quad of a face too large for one, its texel ids; false where neither holds it.
-bool putTaps(const std::optional<QuadTable>& table, int size, int f, int i0, int j0, QuadTaps& q,
-             int k) {
+template <int C>
+bool putTaps(const std::optional<QuadTable>& table, int size, int f, int i0, int j0,
+             QuadTapsOf<C>& q, int k) {
   if (table) {
     if (i0 < -1 || j0 < -1 || i0 >= size || j0 >= size) return false;
     const QuadTexels& t = table->at(Face(f), i0, j0);
     for (int tap = 0; tap < 4; ++tap) {
-      for (int ch = 0; ch < 3; ++ch) q.t[tap][ch][k] = t.t[size_t(tap)][ch];
+      for (int ch = 0; ch < C; ++ch) q.t[tap][ch][k] = t.t[size_t(tap)][ch];
       q.missing[tap][k] = flag(tap == t.missing);
     }
     return true;
   }
   if (i0 < 0 || j0 < 0 || i0 + 1 >= size || j0 + 1 >= size) return false;
   for (int tap = 0; tap < 4; ++tap) {
-    q.t[tap][0][k] = f, q.t[tap][1][k] = i0 + (tap & 1), q.t[tap][2][k] = j0 + (tap >> 1);
+    const glm::dvec4 id = texelIdValue({Face(f), i0 + (tap & 1), j0 + (tap >> 1)}, size);
+    for (int ch = 0; ch < C; ++ch) q.t[tap][ch][k] = id[ch];
     q.missing[tap][k] = 0.0;
   }
   return true;
@@ -705,19 +783,53 @@ void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, co
                   });
 }
 
-void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size,
-                     const LinearPrecision& strict, const LinearPrecision& spec, uint8_t* cls,
-                     double* units, double* texels) {
-  double D[3][kBlock], G[4][kBlock], classes[kBlock];
+void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size, bool seamless,
+                     TexelValue value, const LinearPrecision& strict, const LinearPrecision& spec,
+                     uint8_t* cls, double* units, double* texels) {
+  struct Columns {
+    double D[3][kBlock], G[4][kBlock], classes[kBlock], P[kPlaceRows][kBlock];
+    // The lookups the inner-quad kernel left, on a quad of the table, compacted.
+    double QD[3][kBlock], QG[4][kBlock], qClasses[kBlock], qUnits[kBlock], qTexels[kBlock];
+    QuadTapsOf<4> T;
+    int sample[kBlock];
+  };
+  const auto c = std::make_unique_for_overwrite<Columns>();
+  const std::optional<QuadTable> table = quadTable(size, seamless, value);
+  const bool ids = value == texelIdValue;  // the inner-quad kernel's closed form
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
     for (int s = 0; s < m; ++s) {
-      for (int k = 0; k < 3; ++k) D[k][s] = dirs[first + s][k];
-      for (int k = 0; k < 4; ++k) G[k][s] = got[first + s][k];
+      for (int k = 0; k < 3; ++k) c->D[k][s] = dirs[first + s][k];
+      for (int k = 0; k < 4; ++k) c->G[k][s] = got[first + s][k];
     }
-    classifyLinearBlock(D, G, m, size, LinearScale(strict, size), LinearScale(spec, size), classes,
-                        units + first, texels + first);
-    for (int s = 0; s < m; ++s) cls[first + s] = uint8_t(classes[s]);
+    if (ids)
+      classifyLinearBlock(c->D, c->G, m, size, LinearScale(strict, size), LinearScale(spec, size),
+                          c->classes, units + first, texels + first);
+    else
+      std::fill(c->classes, c->classes + m, 0.0);
+    if (table) {
+      placeLinearBlock(c->D, m, size, 1.0 - strict.faceTie, 1.0 - spec.faceTie, c->P);
+      int k = 0;
+      for (int s = 0; s < m; ++s) {
+        if (c->classes[s] != 0.0 || c->P[kPlaceOk][s] == 0.0 ||
+            !putTaps(table, size, int(c->P[kPlaceFace][s]), int(c->P[kPlaceI0][s]),
+                     int(c->P[kPlaceJ0][s]), c->T, k))
+          continue;
+        for (int r = 0; r < 3; ++r) c->QD[r][k] = c->D[r][s];
+        for (int r = 0; r < 4; ++r) c->QG[r][k] = c->G[r][s];
+        c->sample[k++] = s;
+      }
+      if (k > 0)
+        linearQuadsBlock(c->QD, c->QG, c->T, k, size, strict, spec, c->qClasses, c->qUnits,
+                         c->qTexels);
+      for (int i = 0; i < k; ++i) {
+        if (c->qClasses[i] == 0.0) continue;
+        const size_t s = size_t(c->sample[i]);
+        c->classes[s] = c->qClasses[i];
+        units[first + s] = c->qUnits[i], texels[first + s] = c->qTexels[i];
+      }
+    }
+    for (int s = 0; s < m; ++s) cls[first + s] = uint8_t(c->classes[s]);
   }
 }
 

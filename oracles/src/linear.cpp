@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -49,38 +50,55 @@ Quad fetchQuad(Face f, int i0, int j0, int size, bool seamless, TexelValue value
   return q;
 }
 
-// fetchQuad for every quad of a cube's faces, [face][j0 + 1][i0 + 1], remembered per thread
-// for the last few cubes asked for: the seamless neighbours and the texel values are the same
-// for every sample of a cube. A mip chain's judge asks for every level of its chain, seamless
-// and not (7 levels of 64 .. 1, twice: 14 cubes, 5 MiB), so as many are kept. Null for faces
-// larger than QuadTable::kMaxSize.
+// fetchQuad for every quad of a cube's faces, [face][j0 + 1][i0 + 1]: the seamless neighbours
+// and the texel values are the same for every sample of a cube. Built once a process for the
+// last few cubes asked for (the judging threads are new for every chunk of samples), and
+// remembered per thread, so that a lookup takes no lock. A mip chain's judge asks for every
+// level of its chain, seamless and not (7 levels of 64 .. 1, twice: 14 cubes, 5 MiB), so as
+// many are kept. Null for faces larger than QuadTable::kMaxSize.
 constexpr int kCachedCubes = 16;
 using Quads = std::shared_ptr<const std::vector<Quad>>;
+struct CachedCube {
+  int size = 0;
+  bool seamless = false;
+  Wrap wrap = Wrap::ClampToEdge;
+  TexelValue value = nullptr;
+  Quads quads;
+  bool is(int n, bool s, TexelValue v, Wrap w) const {
+    return quads && size == n && seamless == s && wrap == w && value == v;
+  }
+};
+struct CubeCache {
+  std::array<CachedCube, kCachedCubes> cubes;
+  int next = 0;  // the one replaced next
+  const CachedCube* find(int size, bool seamless, TexelValue value, Wrap wrap) const {
+    for (const CachedCube& c : cubes)
+      if (c.is(size, seamless, value, wrap)) return &c;
+    return nullptr;
+  }
+  const CachedCube& put(CachedCube c) {
+    CachedCube& slot = cubes[size_t(next)];
+    next = (next + 1) % kCachedCubes;
+    return slot = std::move(c);
+  }
+};
 const Quads& cachedQuads(int size, bool seamless, TexelValue value, Wrap wrap) {
   static const Quads none;
   if (size > QuadTable::kMaxSize) return none;
   if (seamless) wrap = Wrap::ClampToEdge;  // ignored (wrap.hpp)
-  struct Cube {
-    int size = 0;
-    bool seamless = false;
-    Wrap wrap = Wrap::ClampToEdge;
-    TexelValue value = nullptr;
-    Quads quads;
-  };
-  thread_local std::array<Cube, kCachedCubes> cubes;
-  thread_local int next = 0;  // the one replaced next
-  for (const Cube& k : cubes)
-    if (k.quads && k.size == size && k.seamless == seamless && k.wrap == wrap && k.value == value)
-      return k.quads;
+  thread_local CubeCache mine;
+  if (const CachedCube* c = mine.find(size, seamless, value, wrap)) return c->quads;
+  static std::mutex lock;
+  static CubeCache shared;
+  const std::lock_guard<std::mutex> hold(lock);
+  if (const CachedCube* c = shared.find(size, seamless, value, wrap)) return mine.put(*c).quads;
   auto quads = std::make_shared<std::vector<Quad>>();
+  quads->reserve(size_t(kFaceCount) * size_t(size + 1) * size_t(size + 1));
   for (int face = 0; face < kFaceCount; ++face)
     for (int j = -1; j < size; ++j)
       for (int i = -1; i < size; ++i)
         quads->push_back(fetchQuad(Face(face), i, j, size, seamless, value, wrap));
-  Cube& c = cubes[size_t(next)];
-  next = (next + 1) % kCachedCubes;
-  c = {size, seamless, wrap, value, std::move(quads)};
-  return c.quads;
+  return mine.put(shared.put({size, seamless, wrap, value, std::move(quads)})).quads;
 }
 
 Quad quadAt(Face f, int i0, int j0, int size, bool seamless, TexelValue value,

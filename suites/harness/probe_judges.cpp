@@ -108,11 +108,15 @@ glm::dvec4 srgbIdValue(const Texel& t, int) {
   return {srgbDecode(int(t.face)), srgbDecode(t.i), srgbDecode(t.j), 1.0};
 }
 
+}  // namespace
+
 TexelValue cubeValues(const ProbeSetup& setup) {
   if (setup.kind == ProbeKind::LinearCorners) return cornerIdValue;
   if (isCompressedFormat(setup.format)) return blockValues(setup.format);
   return setup.format == TexelFormat::Srgb8A8 ? srgbIdValue : texelIdValue;
 }
+
+namespace {
 
 SampleVerdict judgeFiltered(const ProbeSetup& setup, const glm::vec3& dir, const glm::vec4& got,
                             const JudgeOptions& opt) {
@@ -429,11 +433,11 @@ constexpr ProbeJudge kByKind[kProbeKindCount] = {
     {judgeEnvmap, describeEnvmap, quickEnvmap, notScored, quickEnvmaps},  // envmap-reflect
     {judgeEnvmap, describeEnvmap, quickEnvmap, notScored, quickEnvmaps},  // envmap-refract
     {judgeLinearSample, describeLinearSample, nullptr, viewerLinear, quickLinears},  // linear
-    {judgeLinearSample, describeLinearSample, nullptr, notScored, quickEach},  // linear-corners
-    {judgeMip, describeMip, quickMip, viewerMip, quickMips},                   // mip
-    {judgeGather, describeGather, quickGather, notScored, quickGathers},       // gather
-    {judgeCompare, describeCompare, quickCompare, notScored, quickCompares},   // compare
-    {judgeCompare, describeCompare, quickCompare, notScored, quickCompares},   // compare-linear
+    {judgeLinearSample, describeLinearSample, nullptr, notScored, quickLinears},  // linear-corners
+    {judgeMip, describeMip, quickMip, viewerMip, quickMips},                      // mip
+    {judgeGather, describeGather, quickGather, notScored, quickGathers},          // gather
+    {judgeCompare, describeCompare, quickCompare, notScored, quickCompares},      // compare
+    {judgeCompare, describeCompare, quickCompare, notScored, quickCompares},      // compare-linear
     {judgeCubeTexel, describeCubeTexel, quickCubeTexel, viewerCubeTexel, quickEach},  // render
 };
 static_assert(kByKind[kProbeKindCount - 1].judge != nullptr, "a row for every ProbeKind");

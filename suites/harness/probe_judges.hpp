@@ -71,5 +71,8 @@ SampleVerdict worse(const SampleVerdict& a, const SampleVerdict& b);
 glm::vec3 xyz(const glm::vec4& v);
 std::string str(const glm::vec3& v);
 bool hasQuickPath(const ProbeSetup& setup);
+// What a LINEAR probe's cube holds (linear.hpp's TexelValue): texel ids (sRGB-decoded, or a
+// compressed format's decoded values), or the corner cube's corner ids.
+TexelValue cubeValues(const ProbeSetup& setup);
 
 }  // namespace envmap

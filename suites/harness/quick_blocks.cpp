@@ -94,8 +94,9 @@ void quickEnvmaps(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4*
 void quickLinears(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out, int m,
                   const JudgeOptions& opt, QuickBlock& q) {
   if (!hasQuickPath(setup)) return quickEach(setup, in, out, m, opt, q);
-  classifyLinears(in, out, size_t(m), setup.faceSize, opt.linear.strict, opt.linear.spec, q.verdict,
-                  q.units, q.texels);
+  classifyLinears(in, out, size_t(m), cubeSize(setup.kind, setup.faceSize), setup.seamless,
+                  cubeValues(setup), opt.linear.strict, opt.linear.spec, q.verdict, q.units,
+                  q.texels);
   std::fill(q.ulps, q.ulps + m, 0.0);
   q.fromClasses(m);
 }

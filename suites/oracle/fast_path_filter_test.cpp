@@ -72,56 +72,83 @@ TEST(FastPaths, QuickLinearVerdictsEqualTheFullOnes) {
   }
 }
 
-TEST(FastPaths, BatchLinearClassesEqualTheQuickVerdicts) {
-  for (int size : {2, 7, 16, 64}) {
-    LinearSamples samples(20000, size);
-    // Undefined directions, faces within a tier's tie, texel centres and quad edges (where the
-    // footprint leaves the quad), and results that are not numbers.
-    for (size_t s = 0; s < 2000; ++s) {
-      glm::vec4& d = samples.in[s];
-      const float edge = 2.0f * float(s % (size + 1)) / float(size) - 1.0f;
-      switch (s % 5) {
-        case 0:
-          d = glm::vec4(s % 2 ? NAN : INFINITY, 0.5f, 0.25f, 0.0f);
-          break;
-        case 1:
-          d = glm::vec4(1.0f, stepUlps(1.0f, -int64_t(s % 9)), 0.3f, 0.0f);
-          break;
-        case 2:
-          d = glm::vec4(0.2f, edge, -1.0f, 0.0f);
-          break;
-        case 3:
-          d = glm::vec4(stepUlps(edge, int64_t(s % 7) - 3), -1.0f, 0.1f, 0.0f);
-          break;
-        default:
-          samples.got[s].w = NAN;
+// The LINEAR kernels settle exactly the samples the one-quad verdict settles (quickJudgeQuad,
+// which the full judgement takes where it applies) but its failures, with its verdict, bound
+// units and texel error: the texel-id cube of 2 .. 64 texels (inner quads in closed form, face
+// edges and corners from the quads' taps) and of 100 (inner quads only: no table), and the
+// corner cube, seamless and not.
+TEST(FastPaths, BatchLinearClassesEqualTheOneQuadVerdicts) {
+  struct Cube {
+    int size;
+    TexelValue value;
+  };
+  for (const Cube cube : {Cube{2, texelIdValue}, Cube{7, texelIdValue}, Cube{16, texelIdValue},
+                          Cube{64, texelIdValue}, Cube{100, texelIdValue}, Cube{2, cornerIdValue}})
+    for (const bool seamless : {true, false}) {
+      const int size = cube.size;
+      SCOPED_TRACE(fmt::format("size {} {}{}", size, seamless ? "seamless" : "not seamless",
+                               cube.value == cornerIdValue ? " corner cube" : ""));
+      LinearSamples samples(20000, size);
+      // Undefined directions, faces within a tier's tie, texel centres and quad edges (where
+      // the footprint leaves the quad), and results that are not numbers.
+      for (size_t s = 0; s < 2000; ++s) {
+        glm::vec4& d = samples.in[s];
+        const float edge = 2.0f * float(s % (size + 1)) / float(size) - 1.0f;
+        switch (s % 5) {
+          case 0:
+            d = glm::vec4(s % 2 ? NAN : INFINITY, 0.5f, 0.25f, 0.0f);
+            break;
+          case 1:
+            d = glm::vec4(1.0f, stepUlps(1.0f, -int64_t(s % 9)), 0.3f, 0.0f);
+            break;
+          case 2:
+            d = glm::vec4(0.2f, edge, -1.0f, 0.0f);
+            break;
+          case 3:
+            d = glm::vec4(stepUlps(edge, int64_t(s % 7) - 3), -1.0f, 0.1f, 0.0f);
+            break;
+          default:
+            samples.got[s].w = NAN;
+        }
       }
+      const Tiers<LinearPrecision> tiers;
+      for (size_t s = 2000; s < samples.in.size(); ++s) {  // this cube's exact blends, some off
+        glm::vec4 g(
+            acceptLinear(xyz(samples.in[s]), size, seamless, cube.value, tiers.strict).exact);
+        if (s % 3 == 1) g.y += std::ldexp(s % 2 ? 1.0f : -1.0f, -int(s % 24));
+        if (s % 7 == 0) g.z *= 0.75f;
+        samples.got[s] = g;
+      }
+      const size_t n = samples.in.size();
+      std::vector<uint8_t> cls(n);
+      std::vector<double> units(n), texels(n);
+      classifyLinears(samples.in.data(), samples.got.data(), n, size, seamless, cube.value,
+                      tiers.strict, tiers.spec, cls.data(), units.data(), texels.data());
+      int settled[4] = {}, outer = 0;
+      for (size_t s = 0; s < n; ++s) {
+        const glm::vec3 r = xyz(samples.in[s]);
+        const std::optional<LinearVerdict> q =
+            quickJudgeQuad(r, size, seamless, cube.value, samples.got[s], tiers);
+        // Without a table, the texel-id cube's inner quads' Exact and Allowed verdicts.
+        const bool tabled = size <= QuadTable::kMaxSize ||
+                            (quickJudgeLinear(r, size, {}, tiers) && q &&
+                             (q->verdict == Verdict::Exact || q->verdict == Verdict::Allowed));
+        const bool certain = q && q->verdict != Verdict::Fail && tabled;
+        ++settled[cls[s]];
+        ASSERT_EQ(cls[s], !certain                         ? 0
+                          : q->verdict == Verdict::Exact   ? 1
+                          : q->verdict == Verdict::Allowed ? 2
+                                                           : 3)
+            << "sample " << s;
+        if (!certain) continue;
+        ASSERT_EQ(units[s], q->boundUnits) << "sample " << s;
+        ASSERT_EQ(texels[s], q->texelError) << "sample " << s;
+        outer += !quickJudgeLinear(r, size, {}, tiers).has_value();
+      }
+      EXPECT_GT(settled[0], 1000);
+      EXPECT_GT(settled[1] + settled[2], 2000);
+      if (size <= QuadTable::kMaxSize) EXPECT_GT(outer, size <= 16 ? 1000 : 100);
     }
-    const size_t n = samples.in.size();
-    const Tiers<LinearPrecision> tiers;
-    std::vector<uint8_t> cls(n);
-    std::vector<double> units(n), texels(n);
-    classifyLinears(samples.in.data(), samples.got.data(), n, size, tiers.strict, tiers.spec,
-                    cls.data(), units.data(), texels.data());
-    int settled[3] = {};
-    for (size_t s = 0; s < n; ++s) {
-      const std::optional<LinearVerdict> q =
-          quickJudgeLinear(xyz(samples.in[s]), size, samples.got[s], tiers);
-      const bool certain = q && (q->verdict == Verdict::Exact || q->verdict == Verdict::Allowed);
-      ++settled[cls[s]];
-      ASSERT_EQ(cls[s], !certain                       ? 0
-                        : q->verdict == Verdict::Exact ? 1
-                                                       : 2)
-          << "size " << size << " sample " << s;
-      if (!certain) continue;
-      ASSERT_EQ(units[s], q->boundUnits) << "size " << size << " sample " << s;
-      ASSERT_EQ(texels[s], q->texelError) << "size " << size << " sample " << s;
-    }
-    EXPECT_GT(settled[0], 2000);
-    if (size == 2) continue;  // one inner quad, touching every edge
-    EXPECT_GT(settled[1], 100);
-    EXPECT_GT(settled[2], 2000);
-  }
 }
 
 TEST(FastPaths, UniformAndOneQuadVerdictsEqualTheFullOnes) {

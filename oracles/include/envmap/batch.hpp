@@ -44,12 +44,16 @@ void classifyRefracts(const glm::vec4* in, const glm::vec4* got, size_t gotStrid
                       const ArithmeticPrecision& strict, const ArithmeticPrecision& spec,
                       uint8_t* cls, double* units, double* ulps);
 
-// For LINEAR lookups of the texel-id cube (dirs: the directions, got: the blends returned, a
-// face of `size` texels): cls[s] = 1 or 2 where quickJudgeLinear says Exact or Allowed, with its
-// bound units and texel error, else 0 (its other verdicts are left to the full judgement).
-void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size,
-                     const LinearPrecision& strict, const LinearPrecision& spec, uint8_t* cls,
-                     double* units, double* texels);
+// For LINEAR lookups of a cube whose texels hold `value` (dirs: the directions, got: the blends
+// returned, a face of `size` texels), seamless or not: cls[s] = 1, 2 or 3 where the full
+// judgement (judgeLinear, through quickJudgeQuad) says Exact, Allowed or QualityWarning, with
+// its bound units and texel error; 0 where it is left to that judgement (a footprint beyond one
+// quad, a face not clear of the others, a cube larger than QuadTable's outside the texel-id
+// cube's inner quads, every failure). The texel-id cube's inner quads in closed form
+// (quickJudgeLinear), every other quad from QuadTable's taps.
+void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int size, bool seamless,
+                     TexelValue value, const LinearPrecision& strict, const LinearPrecision& spec,
+                     uint8_t* cls, double* units, double* texels);
 
 // How a mip sample's level is chosen: textureLod's lambda, textureGrad's derivatives, or
 // texture()'s implicit ones, which a quad may share (mip_judge.hpp's acceptFor: the union of its
