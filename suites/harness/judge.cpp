@@ -99,14 +99,16 @@ void quickLook(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
   heatCells(h.at, h.stride, size_t(m), kHeatBins, q.heat);
 }
 
-// Worst first: the higher verdict rank, then the more bound units.
-bool worseThan(const SampleVerdict& a, const SampleVerdict& b) {
-  return std::make_pair(rank(a.verdict), a.boundUnits) >
-         std::make_pair(rank(b.verdict), b.boundUnits);
+// Worst first: the higher verdict rank, then the more bound units, then the earlier sample: a
+// total order, so that the list and its order are the same however the samples were split
+// among threads (ties of rank and units, as failures clamped to one bound unit, were kept in
+// whatever order the heap left them).
+bool worseThan(const WorstSample& a, const WorstSample& b) {
+  const auto ka = std::make_pair(rank(a.verdict.verdict), a.verdict.boundUnits);
+  const auto kb = std::make_pair(rank(b.verdict.verdict), b.verdict.boundUnits);
+  return ka != kb ? ka > kb : a.index < b.index;
 }
-auto lessBad = [](const WorstSample& a, const WorstSample& b) {
-  return worseThan(a.verdict, b.verdict);
-};
+auto lessBad = [](const WorstSample& a, const WorstSample& b) { return worseThan(a, b); };
 
 // One thread's slice: samples [begin, end).
 CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs,
@@ -117,8 +119,8 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
   r.setup = setup;
   r.samples = end - begin;
   // The worst samples, kept as a heap whose front is the least bad of them.
-  auto couldEnterWorst = [&](const SampleVerdict& v) {
-    return r.worst.size() < opt.worstCount || worseThan(v, r.worst.front().verdict);
+  auto couldEnterWorst = [&](size_t index, const SampleVerdict& v) {
+    return r.worst.size() < opt.worstCount || worseThan({index, v, {}}, r.worst.front());
   };
   auto quick = std::make_unique<QuickBlock>();
   std::fill(std::begin(quick->verdict), std::end(quick->verdict), kUnsettled);
@@ -137,7 +139,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       undefined += q == uint8_t(Verdict::Undefined);
       if (q == uint8_t(Verdict::Exact) || q == uint8_t(Verdict::Undefined)) continue;
       const SampleVerdict v{Verdict(q), quick->units[k], quick->ulps[k], quick->texels[k]};
-      if (v.boundUnits <= r.maxBoundUnits && !couldEnterWorst(v)) {
+      if (v.boundUnits <= r.maxBoundUnits && !couldEnterWorst(firstIndex + s, v)) {
         ++r.counts[q];
         r.maxUlps = std::max(r.maxUlps, v.ulps);
         r.maxTexels = std::max(r.maxTexels, v.texels);  // Allowed: a verdict that passed
@@ -177,7 +179,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       ++r.failures[int(v.failure)];
       r.failureWorst[int(v.failure)] = std::max(r.failureWorst[int(v.failure)], v.measure);
     }
-    if (opt.worstCount == 0 || !couldEnterWorst(v)) continue;
+    if (opt.worstCount == 0 || !couldEnterWorst(firstIndex + s, v)) continue;
     r.worst.push_back({firstIndex + s, v, {}});
     std::push_heap(r.worst.begin(), r.worst.end(), lessBad);
     if (r.worst.size() > opt.worstCount) {
