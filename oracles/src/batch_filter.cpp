@@ -98,19 +98,23 @@ void classifyLinearBlock(const double (*D)[kBlock], const double (*G)[kBlock], i
   }
 }
 
+// A mip sample's rows: lambda_base, exact and each tier's bounds (the kLambdaRows that
+// gradRhoBlock's scale factors give), then the bias lambda' adds: the sum of the sampler's and
+// the shader's, and the ends of its range (biasRange, lod.cpp: past +-2, anything from +-2 to
+// the sum, for the driver's limit may be any from 2).
 enum LambdaRow { kExact, kStrictLo, kStrictHi, kSpecLo, kSpecHi, kLambdaRows };
+enum BiasRow { kBiasSum = kLambdaRows, kBiasLo, kBiasHi, kMipRows };
 
 // The sampler's and tiers' numbers the mip kernels read, as locals (so that the stores cannot
 // alias them).
 struct MipConstants {
-  double base, top, q, minLod, maxLod, bias, size, sErr, sStep, pErr, pStep;
+  double base, top, q, minLod, maxLod, size, sErr, sStep, pErr, pStep;
   MipConstants(const MipSampler& ms, const LodPrecision& strict, const LodPrecision& spec)
       : base(ms.base),
         top(ms.top),
         q(ms.top - ms.base),
         minLod(ms.minLod),
         maxLod(ms.maxLod),
-        bias(ms.bias),
         size(ms.size),
         sErr(strict.lodError),
         sStep(strict.fractionStep),
@@ -122,11 +126,12 @@ struct MipConstants {
   }
 };
 
-// A sample's level windows from its lambda rows (L[r][s]), each step as acceptMip (lod.cpp)
-// takes it, in the same double operations: lambda' = lambda_base + bias, d' = level_base +
-// clamp(clamp(lambda', min, max), 0, q), the windows widened by the tier's lambda error and
-// (LINEAR) delta step. defined: the direction's and the lambdas' (NaN is undefined; an infinite
-// lambda is clamped to the chain). [lo, hi] the strict window, [pLo, pHi] the spec's (LINEAR).
+// A sample's level windows from its rows (L[r][s]: LambdaRow, BiasRow), each step as acceptMip
+// (lod.cpp) takes it, in the same double operations: lambda' = lambda_base + bias (a bound
+// plus its end of the bias range), d' = level_base + clamp(clamp(lambda', min, max), 0, q), the
+// windows widened by the tier's lambda error and (LINEAR) delta step. defined: the direction's,
+// the lambdas' and the bias's (NaN is undefined; an infinite lambda or bias is clamped to the
+// chain). [lo, hi] the strict window, [pLo, pHi] the spec's (LINEAR).
 struct LevelWindows {
   double defined, exactD, exactLevel, lo, hi, pLo, pHi;
 };
@@ -136,17 +141,23 @@ inline __attribute__((always_inline)) LevelWindows levelWindows(const MipConstan
                                                                 double directionDefined) {
   const double eL = L[kExact][s], sL = L[kStrictLo][s], sH = L[kStrictHi][s], pL = L[kSpecLo][s],
                pH = L[kSpecHi][s];
-  const double defined =
-      directionDefined * flag((eL == eL) & (sL == sL) & (sH == sH) & (pL == pL) & (pH == pH));
-  auto biased = [&](double l) { return (defined > 0.0 ? l : 0.0) + c.bias; };  // lambda'
-  const double sLo = c.coordinate(biased(sL) - c.sErr), sHi = c.coordinate(biased(sH) + c.sErr);
-  const double exactD = c.coordinate(biased(eL));
+  const double bS = L[kBiasSum][s], bL = L[kBiasLo][s], bH = L[kBiasHi][s];
+  const double defined = directionDefined * flag((eL == eL) & (sL == sL) & (sH == sH) & (pL == pL) &
+                                                 (pH == pH) & (bS == bS));
+  // lambda' (acceptMip's add: inf + -inf, a point footprint biased by inf, is the bias).
+  auto biased = [](double l, double b) {
+    const double x = l + b;
+    return x == x ? x : b;
+  };
+  const double sLo = c.coordinate(biased(sL, bL) - c.sErr),
+               sHi = c.coordinate(biased(sH, bH) + c.sErr);
+  const double exactD = c.coordinate(biased(eL, bS));
   const double lo = linear ? std::max(c.base, sLo - c.sStep)
                            : std::clamp(std::ceil(sLo + 0.5) - 1.0, c.base, c.top);
   const double hi =
       linear ? std::min(c.top, sHi + c.sStep) : std::clamp(std::floor(sHi + 0.5), c.base, c.top);
-  const double cLo = c.coordinate(biased(pL) - c.pErr) - c.pStep;
-  const double cHi = c.coordinate(biased(pH) + c.pErr) + c.pStep;
+  const double cLo = c.coordinate(biased(pL, bL) - c.pErr) - c.pStep;
+  const double cHi = c.coordinate(biased(pH, bH) + c.pErr) + c.pStep;
   return {defined,
           exactD,
           std::ceil(exactD + 0.5) - 1.0,
@@ -624,13 +635,17 @@ void gradRhoBlock(const double (*D)[kBlock], int n, double w, const LodPrecision
 // the level windows are monotonic in lambda, so the union of the windows is the window of the
 // least lower and the greatest upper lambda).
 struct MipColumns {
-  double D[9][kBlock], L[kLambdaRows][kBlock], G[4][kBlock], finite[kBlock];
+  double D[9][kBlock], L[kMipRows][kBlock], G[4][kBlock], finite[kBlock];
   double P[9][kBlock], R[kLambdaRows][kBlock];  // a quad's other pixel, and its rows
-  void fill(const glm::vec4* in, const glm::vec4* got, int m, int w, LevelChoice how,
-            const LodPrecision& strict, const LodPrecision& spec) {
+  void fill(const glm::vec4* in, const glm::vec4* got, int m, int w, double samplerBias,
+            LevelChoice how, const LodPrecision& strict, const LodPrecision& spec) {
     for (int k = 0; k < m; ++k) {
       for (int c = 0; c < 3; ++c) D[c][k] = in[3 * k][c];
       for (int c = 0; c < 4; ++c) G[c][k] = got[k][c];
+      // biasRange's sum s.bias + q.bias, and its range's ends.
+      const double sum =
+          samplerBias + (how == LevelChoice::ImplicitBias ? double(in[3 * k].w) : 0.0);
+      L[kBiasSum][k] = sum, L[kBiasLo][k] = std::min(sum, 2.0), L[kBiasHi][k] = std::max(sum, -2.0);
     }
     if (how == LevelChoice::Lod) {  // textureLod: lambda_base is the lod itself, in every tier
       for (int k = 0; k < m; ++k)
@@ -640,7 +655,7 @@ struct MipColumns {
     for (int k = 0; k < m; ++k)
       for (int c = 0; c < 6; ++c) D[3 + c][k] = in[3 * k + 1 + c / 3][c % 3];
     lambdas(D, m, w, strict, spec, L);
-    if (how != LevelChoice::Implicit) return;
+    if (how == LevelChoice::Grad) return;
     for (int corner = 0; corner < 4; ++corner) {
       bool used[kBlock];
       for (int k = 0; k < m; ++k) {  // the pixel at the corner, as acceptFor makes it (float)
@@ -699,7 +714,7 @@ bool putTaps(const std::optional<QuadTable>& table, int size, int f, int i0, int
 // kernel's columns, and what it makes of them.
 struct QuadBlock {
   double Q[kQuadRows][kBlock];  // the inner-quad kernel's, a column a sample of the block
-  double D[3][kBlock], L[kLambdaRows][kBlock], G[4][kBlock];
+  double D[3][kBlock], L[kMipRows][kBlock], G[4][kBlock];
   QuadTaps A, B;
   double classes[kBlock], units[kBlock], texels[kBlock];
   int sample[kBlock];  // the column's sample in the block
@@ -721,7 +736,7 @@ struct QuadBlock {
           !putTaps(tables[size_t(b)], nb, f, i1, j1, B, k))
         continue;
       for (int r = 0; r < 3; ++r) D[r][k] = c.D[r][i];
-      for (int r = 0; r < kLambdaRows; ++r) L[r][k] = c.L[r][i];
+      for (int r = 0; r < kMipRows; ++r) L[r][k] = c.L[r][i];
       for (int r = 0; r < 4; ++r) G[r][k] = c.G[r][i];
       sample[k++] = i;
     }
@@ -739,7 +754,7 @@ void forEachMipBlock(const glm::vec4* in, const glm::vec4* got, size_t n, const 
   double classes[kBlock];
   for (size_t first = 0; first < n; first += kBlock) {
     const int m = int(std::min<size_t>(kBlock, n - first));
-    c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), how, strict, spec);
+    c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), s.bias, how, strict, spec);
     kernel(*c, first, m, classes);
     for (int k = 0; k < m; ++k) cls[first + k] = uint8_t(classes[k]);
   }

@@ -101,22 +101,22 @@ void quickLinears(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4*
   q.fromClasses(m);
 }
 
-// textureLod or textureGrad of the mip chain (the bias within +-2, where acceptMip adds it
-// unclamped): NEAREST within a level, or trilinear.
+// textureLod, textureGrad or texture() (a shader bias or not) of the mip chain: NEAREST within a
+// level, or trilinear.
 void quickMips(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out, int m,
                const JudgeOptions& opt, QuickBlock& q) {
-  // texture() with a shader bias (per sample) and textureQueryLod: sample by sample.
-  const std::optional<LevelChoice> how = setup.method == Method::Lod    ? LevelChoice::Lod
-                                         : setup.method == Method::Grad ? LevelChoice::Grad
-                                         : setup.method == Method::Builtin
-                                             ? std::optional(LevelChoice::Implicit)
+  // textureQueryLod: sample by sample.
+  const std::optional<LevelChoice> how = setup.method == Method::Lod       ? LevelChoice::Lod
+                                         : setup.method == Method::Grad    ? LevelChoice::Grad
+                                         : setup.method == Method::Builtin ? LevelChoice::Implicit
+                                         : setup.method == Method::Bias
+                                             ? std::optional(LevelChoice::ImplicitBias)
                                              : std::nullopt;
   const MipSampler s = mipSampler(setup);
   // Trilinear only (LINEAR between levels too); the filtered kernel takes RGBA32F's exact texel
   // values, as every quick path does (hasQuickPath).
   const bool bilinear = setup.mip.bilinear;
-  if (!how || (bilinear && !s.linear) || !(std::fabs(setup.mip.bias) <= 2.0f) ||
-      !hasQuickPath(setup))
+  if (!how || (bilinear && !s.linear) || !hasQuickPath(setup))
     return quickEach(setup, in, out, m, opt, q);
   if (bilinear)
     classifyMipFiltered(in, out, size_t(m), s, setup.seamless, *how, opt.lod.strict, opt.lod.spec,

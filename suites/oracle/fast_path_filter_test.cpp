@@ -223,7 +223,7 @@ TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
   std::vector<glm::vec4> in = randomInputs(ProbeKind::Mip, n, 47);
   for (size_t k = 0; k < n; ++k)  // a quad corner each, for texture()'s implicit derivatives
     in[3 * k + 1].w = float(k & 1), in[3 * k + 2].w = float((k >> 1) & 1);
-  for (const Method method : {Method::Lod, Method::Grad, Method::Builtin})
+  for (const Method method : {Method::Lod, Method::Grad, Method::Builtin, Method::Bias})
     for (const bool linear : {false, true}) {
       SCOPED_TRACE(fmt::format("{} linear {}", methodName(method), linear));
       ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, method};
@@ -231,11 +231,7 @@ TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
       const MipSampler sampler{64, 0, 6, -1000.0, 1000.0, linear};
       std::vector<glm::vec4> got;
       for (size_t k = 0; k < n; ++k) {
-        LodQuery q;
-        q.dir = xyz(in[3 * k]);
-        q.explicitLod = method == Method::Lod;
-        q.lod = in[3 * k].w;
-        q.dPdx = xyz(in[3 * k + 1]), q.dPdy = xyz(in[3 * k + 2]);
+        const LodQuery q = lodQuery(setup, &in[3 * k]);  // a shader bias for Method::Bias
         const MipAcceptance a = acceptMip(q, selectFace(q.dir), sampler, LodPrecision::strict());
         double d = linear ? a.exactD : a.exactLevel;
         if (k % 7 == 1 && linear) d = std::min(6.0, d + 0x1p-6);  // past strict, inside spec
@@ -251,9 +247,10 @@ TEST(FastPaths, MipCaseIsTheSameWithOrWithoutThem) {
 }
 
 LevelChoice levelChoice(Method m) {
-  return m == Method::Lod    ? LevelChoice::Lod
-         : m == Method::Grad ? LevelChoice::Grad
-                             : LevelChoice::Implicit;
+  return m == Method::Lod       ? LevelChoice::Lod
+         : m == Method::Grad    ? LevelChoice::Grad
+         : m == Method::Builtin ? LevelChoice::Implicit
+                                : LevelChoice::ImplicitBias;
 }
 
 // The strict tier's acceptance of query q on the face its direction selects.
@@ -298,9 +295,15 @@ TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
   }
   for (size_t k = 0; k < n; ++k)  // a quad corner each, for texture()'s implicit derivatives
     in[3 * k + 1].w = float(k & 1), in[3 * k + 2].w = float((k >> 1) & 1);
-  for (const Method method : {Method::Lod, Method::Grad, Method::Builtin})
+  // texture(cube, P, bias): the shader's biases in [-1.9, 1.7) (P's w), the hostile ones kept.
+  std::vector<glm::vec4> biased = in;
+  for (size_t k = 1800; k < n; ++k) biased[3 * k].w = 0.4f * in[3 * k].w - 1.5f;
+  for (size_t k = 600; k < 1800; k += 7)  // infinite biases, of zero derivatives too
+    biased[3 * k].w = k % 2 ? INFINITY : -INFINITY;
+  for (const Method method : {Method::Lod, Method::Grad, Method::Builtin, Method::Bias})
     for (const bool linear : {false, true})
-      for (const float bias : {0.0f, 1.5f}) {
+      for (const float bias : {0.0f, 1.5f, 2.5f, -3.0f}) {
+        const std::vector<glm::vec4>& ins = method == Method::Bias ? biased : in;
         SCOPED_TRACE(fmt::format("{} linear {} bias {}", methodName(method), linear, bias));
         ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, true, method};
         setup.mip = {7, 1, 5, -0.5f, 4.25f, linear, bias};
@@ -308,7 +311,7 @@ TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
         const MipSampler sampler = mipSampler(setup);
         std::vector<glm::vec4> got;
         for (size_t k = 0; k < n; ++k) {
-          const LodQuery q = lodQuery(setup, &in[3 * k]);
+          const LodQuery q = lodQuery(setup, &ins[3 * k]);
           const MipAcceptance a = strictAcceptance(setup, q);
           double d = !a.defined ? 1.0 : linear ? a.exactD : a.exactLevel;
           if (k % 7 == 1) d = std::min(5.0, d + (linear ? 0x1p-6 : 1.0));  // past strict
@@ -320,11 +323,11 @@ TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
         }
         std::vector<uint8_t> cls(n);
         std::vector<double> units(n);
-        classifyMipLevels(in.data(), got.data(), n, sampler, levelChoice(method), opt.lod.strict,
+        classifyMipLevels(ins.data(), got.data(), n, sampler, levelChoice(method), opt.lod.strict,
                           opt.lod.spec, cls.data(), units.data());
         int settled[4] = {};
         for (size_t k = 0; k < n; ++k) {
-          const std::optional<SampleVerdict> q = quickMip(setup, &in[3 * k], &got[k], opt);
+          const std::optional<SampleVerdict> q = quickMip(setup, &ins[3 * k], &got[k], opt);
           const int expected = !q                                      ? 0
                                : q->verdict == Verdict::Exact          ? 1
                                : q->verdict == Verdict::Allowed        ? 2
@@ -337,7 +340,8 @@ TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
         EXPECT_GT(settled[0], 1000);
         EXPECT_GT(settled[1], 1000);
         if (linear) EXPECT_GT(settled[2], 1000);
-        if (linear) EXPECT_GT(settled[3], 500);  // blends past the strict window
+        // Blends past the strict window (a bias past +-2 widens both windows alike).
+        if (linear && std::fabs(bias) <= 2.0f) EXPECT_GT(settled[3], 500);
         if (linear) EXPECT_GT(settled[2], 1000);
       }
 }
@@ -376,7 +380,7 @@ TEST(FastPaths, BatchMipFilteredClassesEqualTheFullVerdicts) {
     p = k % 3 ? glm::vec4(side * e, p.y, 1.0f, p.w) : glm::vec4(-e, side * e, 1.0f, p.w);
   }
   for (const bool seamless : {true, false})
-    for (const Method method : {Method::Lod, Method::Grad, Method::Builtin}) {
+    for (const Method method : {Method::Lod, Method::Grad, Method::Builtin, Method::Bias}) {
       SCOPED_TRACE(methodName(method));
       SCOPED_TRACE(seamless ? "seamless" : "not seamless");
       ProbeSetup setup{ProbeKind::Mip, Stage::Compute, 64, seamless, method};

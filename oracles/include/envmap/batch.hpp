@@ -57,16 +57,18 @@ void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int 
 
 // How a mip sample's level is chosen: textureLod's lambda, textureGrad's derivatives, or
 // texture()'s implicit ones, which a quad may share (mip_judge.hpp's acceptFor: the union of its
-// pixels' windows; mip_cases.cpp lays the quads out, each sample's corner in the w's of [1], [2]).
-enum class LevelChoice : uint8_t { Lod, Grad, Implicit };
+// pixels' windows; mip_cases.cpp lays the quads out, each sample's corner in the w's of [1], [2]),
+// with or without a shader bias (P's w: texture(cube, P, bias)).
+enum class LevelChoice : uint8_t { Lod, Grad, Implicit, ImplicitBias };
 
-// For textureLod, textureGrad or texture() samples of the mipmapped texel-id cube (in: P and
-// lambda, dPdx, dPdy as probe.hpp lays them out; got: (face, i, j, d) returned) through sampler
-// s, whose LOD bias is within +-2: cls[s] = 1 where quickMip (mip_judge.hpp) says Exact, 2
+// For textureLod, textureGrad or texture() samples (a shader bias or not) of the mipmapped
+// texel-id cube (in: P and lambda or bias, dPdx, dPdy as probe.hpp lays them out; got: (face,
+// i, j, d) returned) through sampler s: cls[s] = 1 where quickMip (mip_judge.hpp) says Exact, 2
 // where it says Allowed (a blend of the reference texels of both levels, d in the strict
 // window) with its bound units, 3 where it says QualityWarning (such a blend past the strict
 // window, in the spec's), else 0. The derivatives' lambda bounds are acceptMip's (lod.hpp:
-// faceDerivatives, lambdaRange, exactLambdaOf), computed in blocks but the logarithms.
+// faceDerivatives, lambdaRange, exactLambdaOf), computed in blocks but the logarithms, and so
+// is the bias it adds (the sampler's and the shader's; past +-2 the range biasRange allows).
 void classifyMipLevels(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
                        LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
                        uint8_t* cls, double* units);
