@@ -2,6 +2,7 @@
 add_library(envmap_oracles STATIC
   src/batch.cpp
   src/batch_filter.cpp
+  src/batch_mip.cpp
   src/batch_depth.cpp
   src/block.cpp
   src/cube.cpp
@@ -21,5 +22,5 @@ target_include_directories(envmap_oracles PUBLIC include)
 target_link_libraries(envmap_oracles PUBLIC glm::glm)
 # The batch kernels are written for the vectorizer: without trapping math it may turn
 # comparisons into selects (results are the same; the suite reads no floating-point flags).
-set_source_files_properties(src/batch.cpp src/batch_filter.cpp src/batch_depth.cpp
+set_source_files_properties(src/batch.cpp src/batch_filter.cpp src/batch_mip.cpp src/batch_depth.cpp
   PROPERTIES COMPILE_OPTIONS -fno-trapping-math)

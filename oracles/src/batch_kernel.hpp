@@ -1,6 +1,6 @@
-// What the batch kernels (batch.cpp, batch_filter.cpp, batch_depth.cpp) share: blocks of
-// kBlock samples in columns, branch-free pieces the vectorizer turns into blends, and face
-// selection without branches. The files are built without trapping math (CMakeLists.txt).
+// What the batch kernels (batch.cpp, batch_filter.cpp, batch_mip.cpp, batch_depth.cpp) share:
+// blocks of kBlock samples in columns, branch-free pieces the vectorizer turns into blends, and
+// face selection without branches. The files are built without trapping math (CMakeLists.txt).
 #pragma once
 
 #include <bit>
