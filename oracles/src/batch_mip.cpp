@@ -155,7 +155,9 @@ inline __attribute__((always_inline)) void filteredBlock(
   const double rangeT = lStrict.cornerAverage ? 0.0 : 1.0, rangeP = lSpec.cornerAverage ? 0.0 : 1.0;
   for (int s = 0; s < n; ++s) {
     const double x = D[0][s], y = D[1][s], z = D[2][s];
-    const auto [face, m, sc, tc, o1, o2] = onFace(x, y, z);  // selectFace, Table 8.19
+    // selectFace, Table 8.19 (named, not bound: the lambdas below take face).
+    const OnFaceColumns at = onFace(x, y, z);
+    const double face = at.face, m = at.m, sc = at.sc, tc = at.tc, o1 = at.o1, o2 = at.o2;
     const LevelWindows w = levelWindows<true>(c, L, s, definedFlag(x, y, z, m));
     // onClearFace: no other face within either tier's tie.
     double ok =
