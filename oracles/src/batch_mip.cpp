@@ -372,10 +372,7 @@ struct QuadBlock {
       const int i0 = int(Q[kQuadI0][i]), j0 = int(Q[kQuadJ0][i]);
       const int i1 = b > a ? int(Q[kQuadI1][i]) : i0, j1 = b > a ? int(Q[kQuadJ1][i]) : j0;
       const int na = s.levelSize(a), nb = s.levelSize(b);
-      auto inner = [](int size, int u, int v) {
-        return u >= 0 && v >= 0 && u + 1 < size && v + 1 < size;
-      };
-      if ((inner(na, i0, j0) && inner(nb, i1, j1)) ||  // the inner kernel's verdict stands
+      if ((innerQuad(na, i0, j0) && innerQuad(nb, i1, j1)) ||  // the inner kernel's verdict stands
           !putTaps(tables[size_t(a)], na, f, i0, j0, A, k) ||
           !putTaps(tables[size_t(b)], nb, f, i1, j1, B, k))
         continue;

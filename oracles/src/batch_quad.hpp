@@ -175,7 +175,7 @@ template <int C>
 bool putTaps(const std::optional<QuadTable>& table, int size, int f, int i0, int j0,
              QuadTapsOf<C>& q, int k) {
   if (table) {
-    if (i0 < -1 || j0 < -1 || i0 >= size || j0 >= size) return false;
+    if (!table->holds(i0, j0)) return false;
     const QuadTexels& t = table->at(Face(f), i0, j0);
     for (int tap = 0; tap < 4; ++tap) {
       for (int ch = 0; ch < C; ++ch) q.t[tap][ch][k] = t.t[size_t(tap)][ch];
@@ -183,7 +183,7 @@ bool putTaps(const std::optional<QuadTable>& table, int size, int f, int i0, int
     }
     return true;
   }
-  if (i0 < 0 || j0 < 0 || i0 + 1 >= size || j0 + 1 >= size) return false;
+  if (!innerQuad(size, i0, j0)) return false;
   for (int tap = 0; tap < 4; ++tap) {
     const glm::dvec4 id = texelIdValue({Face(f), i0 + (tap & 1), j0 + (tap >> 1)}, size);
     for (int ch = 0; ch < C; ++ch) q.t[tap][ch][k] = id[ch];

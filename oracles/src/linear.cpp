@@ -104,7 +104,7 @@ const Quads& cachedQuads(int size, bool seamless, TexelValue value, Wrap wrap) {
 Quad quadAt(Face f, int i0, int j0, int size, bool seamless, TexelValue value,
             Wrap wrap = Wrap::ClampToEdge) {
   const Quads& quads = cachedQuads(size, seamless, value, wrap);
-  if (!quads || i0 < -1 || j0 < -1 || i0 >= size || j0 >= size)
+  if (!quads || !QuadTable::holds(size, i0, j0))
     return fetchQuad(f, i0, j0, size, seamless, value, wrap);
   return (*quads)[QuadTable::index(size, f, i0, j0)];
 }
@@ -331,7 +331,7 @@ std::optional<LinearBoxes> innerQuadBoxes(const glm::vec3& r, int size,
   const std::optional<OnFace> at = onClearFace(r, size, tiers);
   if (!at) return std::nullopt;
   const auto [f, u, v, i0, j0] = *at;
-  if (i0 < 0 || j0 < 0 || i0 + 1 >= size || j0 + 1 >= size) return std::nullopt;
+  if (!innerQuad(size, i0, j0)) return std::nullopt;
   // On an inner quad of texel ids, blend() is (f, i0 + alpha, j0 + beta, 1), each sum rounded
   // once (lerp: a + (b - a) t), so every box acceptLinear would build is computed here as it
   // computes it.

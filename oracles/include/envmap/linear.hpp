@@ -54,15 +54,18 @@ struct QuadTexels {
 class QuadTable {
  public:
   static constexpr int kMaxSize = 64;
+  // Whether quad (i0, j0) of a face of `size` texels is in a table.
+  static bool holds(int size, int i0, int j0) {
+    return i0 >= -1 && j0 >= -1 && i0 < size && j0 < size;
+  }
   static size_t index(int size, Face f, int i0, int j0) {
     const size_t n = size_t(size) + 1;
     return (size_t(f) * n + size_t(j0 + 1)) * n + size_t(i0 + 1);
   }
   QuadTable(int size, std::shared_ptr<const std::vector<QuadTexels>> quads)
       : size_(size), quads_(std::move(quads)) {}
-  int size() const { return size_; }
+  bool holds(int i0, int j0) const { return holds(size_, i0, j0); }
   const QuadTexels& at(Face f, int i0, int j0) const { return (*quads_)[index(size_, f, i0, j0)]; }
-  const QuadTexels* data() const { return quads_->data(); }  // [face][j0 + 1][i0 + 1]
 
  private:
   int size_;
@@ -123,6 +126,10 @@ struct OnFace {
 };
 std::optional<OnFace> onClearFace(const glm::vec3& r, int size,
                                   const Tiers<LinearPrecision>& tiers);
+// Whether quad (i0, j0) lies inside a face of `size` texels: all four taps on the face.
+inline bool innerQuad(int size, int i0, int j0) {
+  return i0 >= 0 && j0 >= 0 && i0 + 1 < size && j0 + 1 < size;
+}
 // Whether the footprint (u, v) +- e lies in quad (i0, j0), as forEachReachableQuad's loops
 // bound it.
 bool withinQuad(double u, double v, double e, int i0, int j0);
