@@ -59,11 +59,8 @@ void runCommand(const SceneOptions& o) {
         return std::nullopt;
       });
   grid.formats = each<TexelFormat>(o.formats, "format", formatFromName);
-  grid.linear = each<bool>(o.filters, "filter", [](const std::string& s) -> std::optional<bool> {
-    if (s == "nearest") return false;
-    if (s == "linear") return true;
-    return std::nullopt;
-  });
+  grid.filters = each<MapFilter>(o.filters, "filter",
+                                 [](const std::string& s) { return mapFilterFromName(s); });
   grid.linearEveryFormat = !o.map.empty();
   SceneStudy study;
   for (const std::string& m : o.materials) {
@@ -184,7 +181,8 @@ void addSceneCommand(CLI::App& app) {
   sub->add_option("--formats", opt->formats,
                   "texel formats (NEAREST): rgba8, rgb10a2, rgba16f, rgba32f")
       ->delimiter(',');
-  sub->add_option("--filters", opt->filters, "nearest, linear")->delimiter(',');
+  sub->add_option("--filters", opt->filters, "nearest, linear, trilinear (a full mip chain)")
+      ->delimiter(',');
   sub->add_option("--width", opt->width, "frame width")->check(wholeIn(1, kTargetWidth));
   sub->add_option("--height", opt->height, "frame height")->check(wholeIn(1, kTargetWidth));
   sub->add_option("--fov", opt->fov, "vertical field of view, degrees")

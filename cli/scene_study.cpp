@@ -38,10 +38,16 @@ SceneStudy defaultSceneStudy() {
   grid.levels = {1, 3, 4, 5};
   grid.mapSizes = {64, 256};
   grid.formats = {TexelFormat::Rgba8};
+  // A full chain of the smaller map, trilinear: what mipmapping buys where the mirror sphere
+  // minifies its map toward the outline.
+  SceneGrid chains = grid;
+  chains.mapSizes = {64};
+  chains.filters = {MapFilter::Trilinear};
   SceneSetup base;
   for (const char* m : {"mirror", "glass-high"}) {
     base.material = m;
-    for (const SceneSetup& c : sceneCandidates(base, grid)) study.candidates.push_back(c);
+    for (const SceneGrid* g : {&grid, &chains})
+      for (const SceneSetup& c : sceneCandidates(base, *g)) study.candidates.push_back(c);
   }
   // The seed's own map: the cube and a coarse sphere, per vertex and per fragment, the cube
   // also refracting; an air bubble in water, past its critical angle near the outline.

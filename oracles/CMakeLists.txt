@@ -15,6 +15,7 @@ add_library(envmap_oracles STATIC
   src/materials.cpp
   src/parameterization.cpp
   src/scene.cpp
+  src/scene_quad.cpp
   src/vector_acceptance.cpp
   src/verdict.cpp
   src/wrap.cpp)

@@ -36,6 +36,7 @@ add_executable(oracle_tests
   oracle/picture_layout_test.cpp
   oracle/colour_test.cpp
   oracle/scene_test.cpp
+  oracle/scene_mip_test.cpp
   oracle/position_test.cpp
   oracle/outcome_test.cpp)
 target_link_libraries(oracle_tests PRIVATE envmap_harness envmap_results envmap_test_paths

@@ -348,7 +348,10 @@ std::string scenesSection(const fs::path& dir, const RunResults& run) {
           "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} {} {}</td>"
           "<td>{}</td><td>{}</td><td>{:.3f} ms</td><td>{}</td></tr>\n",
           esc(driver), esc(material), r.triangles, s.perVertex ? "per vertex" : "per fragment",
-          esc(r.label), s.mapSize, formatName(s.format), s.linear ? "LINEAR" : "NEAREST",
+          esc(r.label), s.mapSize, formatName(s.format),
+          s.mipmapped ? "trilinear chain"
+          : s.linear  ? "LINEAR"
+                      : "NEAREST",
           g3(budget.measure(r)), g3(r.degrees.max), 1e3 * r.frameSeconds, statusName(r.status));
     }
   }

@@ -328,6 +328,7 @@ void sceneFields(IO& io, SceneRecord& rec) {
   io.size("map_size", s.mapSize, 1u << 16);
   io.name("format", s.format, formatName, formatFromName, "format");
   io("linear", s.linear);
+  io.optional("mipmapped", s.mipmapped, false);
   io.size("width", s.view.width, kTargetWidth);
   io.size("height", s.view.height, kTargetWidth);
   io("fov_deg", s.view.fovYDegrees);
@@ -340,6 +341,7 @@ void sceneFields(IO& io, SceneRecord& rec) {
   io("coverage_fails", r.coverageFails);
   io("vector_fails", r.vectorFails);
   io("lookup_fails", r.lookupFails);
+  io.optional("free_levels", r.freeLevels, uint64_t(0));
   io("worst_vector_units", r.worstVectorUnits);
   io("scored", r.scored);
   io("texel_deg", r.texelDegrees);

@@ -37,9 +37,11 @@
 //                  "max_bound_units": exact order statistics (nearest rank) over the defined
 //                  samples, "mismatch_rate", "fails", "quality_warnings"}],
 //     "scenes": [{"driver", "label", "object", "level", "per_vertex", "material", "seed_map",
-//                 "map_size", "format", "linear", "width", "height", "fov_deg", "sweep",
-//                 "triangles", "drawn_triangles", "pixels", "counts", "coverage_fails",
-//                 "vector_fails", "lookup_fails", "worst_vector_units", "scored", "texel_deg",
+//                 "map_size", "format", "linear", "mipmapped" (a full chain, trilinear),
+//                 "width", "height", "fov_deg", "sweep", "triangles", "drawn_triangles",
+//                 "pixels", "counts", "coverage_fails", "vector_fails", "lookup_fails",
+//                 "free_levels" (a chain's pixels whose level is not judged),
+//                 "worst_vector_units", "scored", "texel_deg",
 //                 "p50_deg" .. "max_deg" (the viewer's error), "p50_shading_deg" ..
 //                 "max_shading_deg", "wrong_face_rate", "tir_pixels", "nondeterministic",
 //                 "frame_s", "setup_s", "judge_s", "worst", "status", "reason", "headline",

@@ -89,8 +89,8 @@ std::optional<std::string> Driver::unsupportedScene(const SceneDraw& draw) const
   if (draw.lookup.stage != Stage::Fragment)
     return std::string("a scene samples its cube map in the fragment stage");
   if (draw.lookup.kind != ProbeKind::Lookup && draw.lookup.kind != ProbeKind::Linear &&
-      draw.lookup.kind != ProbeKind::Faces)
-    return fmt::format("a scene samples the lookup, linear or faces cube, not {}",
+      draw.lookup.kind != ProbeKind::Faces && draw.lookup.kind != ProbeKind::Mip)
+    return fmt::format("a scene samples the lookup, linear, faces or mip cube, not {}",
                        probeName(draw.lookup.kind));
   if (draw.lookup.method != Method::Builtin)
     return std::string("a scene samples its cube map with the builtin texture()");

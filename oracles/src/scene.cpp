@@ -73,10 +73,6 @@ bool inside(const BallVec& b, const glm::vec3& v) {
   return b[0].contains(v.x) && b[1].contains(v.y) && b[2].contains(v.z);
 }
 
-glm::dvec3 centreOf(const BallVec& b) {
-  return {b[0].c, b[1].c, b[2].c};
-}
-
 using PositionKey = std::array<uint32_t, 3>;
 PositionKey keyOf(const glm::vec3& p) {
   PositionKey k;
@@ -248,14 +244,19 @@ std::vector<PixelCover> coverFrame(const SceneGeometry& g, const RasterPrecision
   return cover;
 }
 
-glm::dvec3 perspectiveBarycentrics(const SceneGeometry& g, uint32_t t, double x, double y) {
-  const glm::dvec2* v = &g.window[3 * t];
+glm::dvec3 perspectiveWeights(const std::array<glm::dvec2, 3>& v, const double* w, double x,
+                              double y) {
   const glm::dvec2 p(x, y);
   const double area = cross2(v[1] - v[0], v[2] - v[0]);
   glm::dvec3 q;
   for (int k = 0; k < 3; ++k)  // a_k: the sub-triangle opposite vertex k, over the whole
-    q[k] = cross2(v[(k + 1) % 3] - p, v[(k + 2) % 3] - p) / area / g.w[3 * t + k];
+    q[k] = cross2(v[(k + 1) % 3] - p, v[(k + 2) % 3] - p) / area / w[k];
   return q / (q.x + q.y + q.z);
+}
+
+glm::dvec3 perspectiveBarycentrics(const SceneGeometry& g, uint32_t t, double x, double y) {
+  const glm::dvec2* v = &g.window[3 * t];
+  return perspectiveWeights({v[0], v[1], v[2]}, &g.w[3 * t], x, y);
 }
 
 glm::dvec3 eyeRay(const SceneGeometry& g, double x, double y) {

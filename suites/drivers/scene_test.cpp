@@ -95,6 +95,27 @@ TEST_P(SceneDriverTest, SeedCubeAndRefractionPass) {
     }
 }
 
+// A full chain, trilinear, the level from each quad's derivatives: within the spec at every
+// pixel (the level judged at all but a few), and its viewer's error LINEAR's at the same size
+// (the blend is centred on the same coordinate; what the chain changes is the footprint).
+TEST_P(SceneDriverTest, TrilinearChainConformsAtTheLevelsItsQuadsAllow) {
+  for (bool perVertex : {true, false}) {
+    SceneSetup s;
+    s.level = 4, s.perVertex = perVertex, s.mapSize = 64, s.format = TexelFormat::Rgba32f;
+    s.linear = s.mipmapped = true, s.view.width = s.view.height = 96;
+    if (auto why = unsupported(s)) GTEST_SKIP() << *why;
+    const SceneResult r = run(s);
+    EXPECT_FALSE(failsRun(r.status)) << r.label << ": " << r.headline() << "\n"
+                                     << (r.worst.empty() ? "" : r.worst[0]);
+    EXPECT_GT(r.pixels, 4000u);
+    EXPECT_LT(r.freeLevels, r.pixels / 20) << r.headline();
+    SceneSetup single = s;
+    single.mipmapped = false;
+    const SceneResult l = run(single);
+    EXPECT_NEAR(r.degrees.p99, l.degrees.p99, 0.1 * l.degrees.p99) << r.label;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Scene, SceneDriverTest, testing::Values(ENVMAP_DRIVERS),
                          [](const auto& info) {
                            std::string n = info.param;

@@ -116,10 +116,7 @@ MipAcceptance acceptFor(const ProbeSetup& setup, const glm::vec4* in, Face face,
     other.dir = p0 + float(k & 1) * q.dPdx + float(k >> 1) * q.dPdy;
     if (other.dir == q.dir || !isDefinedDirection(other.dir)) continue;
     const MipAcceptance b = acceptMip(other, selectFace(other.dir), s, p);
-    if (!b.defined) continue;
-    a.dLo = std::min(a.dLo, b.dLo), a.dHi = std::max(a.dHi, b.dHi);
-    a.levelLo = std::min(a.levelLo, b.levelLo), a.levelHi = std::max(a.levelHi, b.levelHi);
-    a.lambdaLo = std::min(a.lambdaLo, b.lambdaLo), a.lambdaHi = std::max(a.lambdaHi, b.lambdaHi);
+    if (b.defined) widen(a, b);
   }
   return a;
 }
@@ -217,11 +214,9 @@ FilteredBoxes filteredBoxes(const glm::vec3& dir, float d, const MipSampler& s, 
 
 // A bilinear (or trilinear) readback: its level coordinate as for NEAREST within a level, its
 // channels in the box; failures named as the linear probe names them (unfiltered, seams off).
-SampleVerdict judgeMipFiltered(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
+SampleVerdict judgeMipFiltered(const ProbeSetup& setup, const MipWindows& w, const glm::vec4* out,
                                const JudgeOptions& opt) {
-  const std::optional<MipWindows> w = windowsOn(setup, in, opt);
-  if (!w) return {Verdict::Undefined, 0.0, 0.0};
-  const auto& [q, s, spec, strict] = *w;
+  const auto& [q, s, spec, strict] = w;
   const glm::vec4& got = out[0];
   const float d = filteredLevel(got.w);
   TierCheck p, t;
@@ -299,10 +294,18 @@ LodQuery lodQuery(const ProbeSetup& setup, const glm::vec4* in) {
   return q;
 }
 
+SampleVerdict judgeMipOn(const ProbeSetup& setup, const MipWindows& w, const glm::vec4* out,
+                         const JudgeOptions& opt) {
+  return judgeMipFiltered(setup, w, out, opt);
+}
+
 SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                        const JudgeOptions& opt) {
   if (setup.method == Method::QueryLod) return judgeQueryLod(setup, in, out, opt);
-  if (setup.mip.bilinear) return judgeMipFiltered(setup, in, out, opt);
+  if (setup.mip.bilinear) {
+    const std::optional<MipWindows> w = windowsOn(setup, in, opt);
+    return w ? judgeMipFiltered(setup, *w, out, opt) : SampleVerdict{Verdict::Undefined, 0.0, 0.0};
+  }
   const LodQuery q = lodQuery(setup, in);
   const MipSampler s = mipSampler(setup);
   const glm::vec4& got = out[0];

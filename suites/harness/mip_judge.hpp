@@ -40,6 +40,11 @@ std::optional<MipWindows> windowsOn(const ProbeSetup& setup, const glm::vec4* in
                                     const JudgeOptions& opt);
 bool isWholeNumber(float v);
 
+// A bilinear chain's readback (MipChain::bilinear) judged on windows given by the caller: a
+// scene's quads, whose level coordinates come from the fragments' own values (acceptQuadMip).
+SampleVerdict judgeMipOn(const ProbeSetup& setup, const MipWindows& w, const glm::vec4* out,
+                         const JudgeOptions& opt);
+
 // The viewer's error of a single level's texel (its centre's direction); NaN for a blend.
 double viewerMip(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                  const JudgeOptions& opt);

@@ -55,7 +55,9 @@ std::string sceneLabel(const SceneSetup& s) {
       s.object == SceneObject::Cube ? "cube" : fmt::format("sphere-{}", sceneTriangles(s));
   const std::string map = s.seedMap ? "seed-map"
                                     : fmt::format("{}-{}-{}", s.mapSize, formatName(s.format),
-                                                  s.linear ? "linear" : "nearest");
+                                                  mapFilterName(s.mipmapped ? MapFilter::Trilinear
+                                                                : s.linear  ? MapFilter::Linear
+                                                                            : MapFilter::Nearest));
   const std::string sweep =
       s.sweep == SceneSweep::None ? "" : fmt::format("{}-sweep.", sweepName(s.sweep));
   return fmt::format("{}{}.{}.{}.{}", sweep, object, s.perVertex ? "per-vertex" : "per-fragment",
@@ -68,7 +70,21 @@ size_t sceneTriangles(const SceneSetup& s) {
 
 size_t mapBytes(const SceneSetup& s) {
   if (s.seedMap) return 6 * 3;
-  return size_t(6) * s.mapSize * s.mapSize * formatBytes(s.format);
+  size_t texels = 0;
+  for (int l = 0, levels = s.mipmapped ? fullChain(s.mapSize) : 1; l < levels; ++l)
+    texels += size_t(std::max(1, s.mapSize >> l)) * std::max(1, s.mapSize >> l);
+  return size_t(6) * texels * formatBytes(s.format);
+}
+
+std::string_view mapFilterName(MapFilter f) {
+  static constexpr std::string_view kNames[] = {"nearest", "linear", "trilinear"};
+  return kNames[int(f)];
+}
+
+std::optional<MapFilter> mapFilterFromName(std::string_view name) {
+  for (MapFilter f : {MapFilter::Nearest, MapFilter::Linear, MapFilter::Trilinear})
+    if (mapFilterName(f) == name) return f;
+  return std::nullopt;
 }
 
 ProbeSetup lookupOf(const SceneSetup& s) {
@@ -78,6 +94,12 @@ ProbeSetup lookupOf(const SceneSetup& s) {
   p.faceSize = s.seedMap ? 1 : s.mapSize;
   p.format = s.linear || s.seedMap ? TexelFormat::Rgba32f : s.format;
   p.seamless = true;
+  if (s.mipmapped && !s.seedMap) {  // texture() with the quad's derivatives, trilinear
+    p.kind = ProbeKind::Mip;
+    p.method = Method::Builtin;
+    p.mip.levels = fullChain(s.mapSize);
+    p.mip.linear = p.mip.bilinear = true;
+  }
   return p;
 }
 
@@ -88,6 +110,9 @@ std::string SceneResult::headline() const {
       setup.seedMap ? fmt::format("{:.2f} % of pixels show another face", 100.0 * wrongFaceRate)
                     : fmt::format("viewer's error p99.9 {:.3g} deg ({:.3g} texels), max {:.3g} deg",
                                   degrees.p999, degrees.p999 / texelDegrees, degrees.max);
+  if (freeLevels)
+    error += fmt::format("; the level of {} pixels not judged (their quads' values unbounded)",
+                         freeLevels);
   if (colourScored)
     error +=
         fmt::format("; colour dE00 p99 {:.3g}, max {:.3g}", colourDeltaE.p99, colourDeltaE.max);
@@ -166,16 +191,17 @@ std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid&
   // The map outermost, so frames in a row share its host image (hostCubeImage keeps two).
   for (int size : grid.mapSizes)
     for (TexelFormat f : grid.formats)
-      for (bool linear : grid.linear) {
+      for (MapFilter filter : grid.filters) {
+        const bool linear = filter != MapFilter::Nearest, chain = filter == MapFilter::Trilinear;
         if (size > formatMaxSize(f) ||
-            (linear && !grid.linearEveryFormat && f != grid.formats.front()))
+            (linear && (chain || !grid.linearEveryFormat) && f != grid.formats.front()))
           continue;
         for (int level : base.object == SceneObject::Cube ? cubeLevel : grid.levels)
           for (bool perVertex : grid.perVertex) {
             SceneSetup s = base;
             s.level = level, s.perVertex = perVertex, s.seedMap = false, s.mapSize = size;
-            s.format = linear && !grid.linearEveryFormat ? TexelFormat::Rgba32f : f;
-            s.linear = linear;
+            s.format = linear && (chain || !grid.linearEveryFormat) ? TexelFormat::Rgba32f : f;
+            s.linear = linear, s.mipmapped = chain;
             out.push_back(s);
           }
       }
@@ -187,7 +213,7 @@ std::optional<size_t> cheapestSetup(const std::vector<SceneResult>& results,
   std::optional<size_t> best;
   auto cost = [&](size_t i) {
     const SceneSetup& s = results[i].setup;
-    return std::make_tuple(sceneTriangles(s), !s.perVertex, mapBytes(s), s.linear);
+    return std::make_tuple(sceneTriangles(s), !s.perVertex, mapBytes(s), s.linear, s.mipmapped);
   };
   for (size_t i = 0; i < results.size(); ++i)
     if (budget.meets(results[i]) && (!best || cost(i) < cost(*best))) best = i;

@@ -11,6 +11,8 @@
 
 #include "envmap/colour.hpp"
 #include "envmap/materials.hpp"
+#include "scene_levels.hpp"
+#include "scene_viewer.hpp"
 
 namespace envmap {
 namespace {
@@ -27,43 +29,6 @@ Mesh meshOf(const SceneSetup& s) {
   return s.object == SceneObject::Cube ? seedCube() : octasphere(s.level);
 }
 
-// The heat image's colour for an error of `texels` (green within half a texel, yellow at one,
-// red from two), white for the other side of the critical angle or coverage, magenta where
-// the driver fails.
-std::array<uint8_t, 3> heatColour(double texels, bool fail) {
-  if (fail) return {255, 0, 255};
-  if (std::isnan(texels)) return {90, 90, 90};
-  if (texels >= 1e6) return {255, 255, 255};
-  const double t = std::clamp(texels / 2.0, 0.0, 1.0);
-  return {uint8_t(255 * std::min(1.0, 2.0 * t)),
-          uint8_t(255 * std::min(1.0, 2.0 - 2.0 * t) * 0.8 + 40), 30};
-}
-
-// The environment colour a returned texel stands for: the seed's colour as read back, the
-// texel's centre, or LINEAR's blend of ids (the footprint's centre, on the nearest face).
-std::array<uint8_t, 3> returnedColour(const SceneSetup& s, const glm::vec4& t) {
-  if (s.seedMap)
-    return {uint8_t(std::lround(std::clamp(t.x, 0.0f, 1.0f) * 255)),
-            uint8_t(std::lround(std::clamp(t.y, 0.0f, 1.0f) * 255)),
-            uint8_t(std::lround(std::clamp(t.z, 0.0f, 1.0f) * 255))};
-  const glm::vec4 id = canonicalTexel(t, s.linear ? TexelFormat::Rgba32f : s.format);
-  if (!std::isfinite(id.x) || !std::isfinite(id.y) || !std::isfinite(id.z)) return {0, 0, 0};
-  const int f = std::clamp(int(std::lround(id.x)), 0, kFaceCount - 1);
-  return environmentColour(Face(f), (id.y + 0.5) / s.mapSize, (id.z + 0.5) / s.mapSize);
-}
-
-std::array<uint8_t, 3> exactColour(const SceneSetup& s, const glm::dvec3& d) {
-  if (d == glm::dvec3(0.0)) return {0, 0, 0};
-  const glm::vec3 r(d);
-  const Face f = selectFace(r);
-  if (s.seedMap) {
-    const glm::vec4 c = encodeTexel(ProbeKind::Faces, {f, 0, 0}, 1);
-    return {uint8_t(c.x * 255), uint8_t(c.y * 255), uint8_t(c.z * 255)};
-  }
-  const FaceCoord st = faceCoord(r, f);
-  return environmentColour(f, st.s, st.t);
-}
-
 void put(std::vector<uint8_t>& img, const SceneImages& im, int x, int y,
          const std::array<uint8_t, 3>& c) {
   const size_t row = size_t(im.height - 1 - y);  // top row first; window y = 0 is the bottom
@@ -77,23 +42,6 @@ bool nearOutline(const SceneGeometry& g, double x, double y, double m, const Sce
   for (const auto& [dx, dy] : {std::pair{m, 0.0}, {-m, 0.0}, {0.0, m}, {0.0, -m}})
     if (exactSurface(g, x + dx, y + dy, sh).has_value() != here) return true;
   return false;
-}
-
-// LINEAR: degrees from `exact` to the footprint's centre that the blend of texel ids reveals,
-// scored where the driver's vector `got` puts all four taps on its own face (NaN where they
-// straddle an edge: blended ids of two faces say nothing); 180 for a blend that is no texel of
-// that face. (judge.hpp's viewerDegrees scores footprints on the exact direction's face; a
-// scene's lookup direction is the driver's own vector.)
-double footprintDegrees(const glm::dvec3& exact, const glm::vec3& got, const glm::vec4& b, int n) {
-  const Face f = selectFace(got);
-  const FaceCoord st = faceCoord(got, f);
-  const double u = st.s * n, v = st.t * n;
-  if (u < 0.5 || u > n - 0.5 || v < 0.5 || v > n - 0.5) return NAN;
-  if (!(std::fabs(b.x - float(int(f))) < 1e-3f) || !(std::fabs(b.w - 1.0f) < 1e-3f) ||
-      !std::isfinite(b.y) || !std::isfinite(b.z))
-    return 180.0;
-  return degreesBetween(exact, directionOnFace(f, 2.0 * (double(b.y) + 0.5) / n - 1.0,
-                                               2.0 * (double(b.z) + 0.5) / n - 1.0));
 }
 
 // How far the exact surface at this pixel is from where the sweep's methods fail (SceneSweep).
@@ -141,15 +89,6 @@ Verdict worse(Verdict a, Verdict b) {
 
 }  // namespace
 
-std::array<uint8_t, 3> environmentColour(Face f, double s, double t) {
-  static constexpr uint8_t kBase[kFaceCount][3] = {{220, 60, 50},  {60, 190, 80},  {70, 110, 230},
-                                                   {60, 200, 210}, {210, 80, 200}, {230, 210, 60}};
-  const int cs = std::clamp(int(s * 8.0), 0, 7), ct = std::clamp(int(t * 8.0), 0, 7);
-  const double k = (cs + ct) % 2 ? 1.0 : 0.55;
-  const auto& b = kBase[int(f)];
-  return {uint8_t(b[0] * k), uint8_t(b[1] * k), uint8_t(b[2] * k)};
-}
-
 SceneGeometry geometryOf(const SceneSetup& s) {
   return sceneGeometry(s.object, meshOf(s), s.view);
 }
@@ -181,6 +120,8 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
     SceneResult r;
     std::vector<double> degrees, shading;
     uint64_t wrongFaces = 0;
+    std::vector<uint32_t> drawers;  // the triangles whose shading holds a pixel's vector
+    SceneQuadCache quads;
   };
   const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
   std::vector<Part> parts(threads);
@@ -193,6 +134,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
   // Each triangle's vertex stage, per tier: the same at every pixel it may draw.
   const std::vector<VertexStage> specStages = vertexStages(g, sh, opt.arithmetic.spec),
                                  strictStages = vertexStages(g, sh, opt.arithmetic.strict);
+  const SceneFrame frame{g, sh, px, specStages, strictStages, opt, raster};
   auto judgeRows = [&](int y0, int y1, Part& part) {
     SceneResult& r = part.r;
     std::vector<double>& degrees = part.degrees;
@@ -223,11 +165,15 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
         }
         // The vector, against every triangle that may have drawn the pixel.
         const glm::vec3 got = xyz(vec);
+        bool lookupFailed = false;
         if (drawn && pc.count > 0 && !pc.crowded) {
           bool strictOk = false, specOk = false;
           double units = INFINITY;  // pixelUnits, below, for the sweeps
           glm::dvec3 centre(0.0);
-          for (int k = 0; k < pc.count && !strictOk; ++k) {
+          // Every triangle that may have drawn it, for a chain's quads; else the first whose
+          // strict tier holds the vector settles it.
+          part.drawers.clear();
+          for (int k = 0; k < pc.count && (!strictOk || s.mipmapped); ++k) {
             const uint32_t t = pc.tris[size_t(k)];
             const VectorSet spec =
                 acceptShading(g, specStages[t], t, cx, cy, sh, opt.arithmetic.spec, raster);
@@ -235,9 +181,11 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
             units = std::min(units, spec.boundUnits(got));
             if (!spec.contains(got)) continue;
             specOk = true;
-            strictOk =
-                acceptShading(g, strictStages[t], t, cx, cy, sh, opt.arithmetic.strict, raster)
-                    .contains(got);
+            part.drawers.push_back(t);
+            if (!strictOk)
+              strictOk =
+                  acceptShading(g, strictStages[t], t, cx, cy, sh, opt.arithmetic.strict, raster)
+                      .contains(got);
           }
           const Verdict vv = classify(false, strictOk, specOk);
           pixelUnits = std::max(pixelUnits, units);
@@ -253,11 +201,22 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
           // The texel, as the lookup of the driver's own vector may return it.
           if (!isZero(got) && std::isfinite(got.x + got.y + got.z)) {
             const glm::vec4 in(got, 0.0f);
-            const SampleVerdict sv = judgeSample(lookup, &in, &texel, lookupOpt);
+            SampleVerdict sv;
+            std::optional<MipWindows> levels;
+            if (s.mipmapped) {  // the level from the quad's derivatives (scene_levels.hpp)
+              if (specOk) levels = sceneLevels(frame, lookup, x, y, part.drawers, part.quads);
+              if (!levels) ++r.freeLevels;
+              sv = judgeMipOn(lookup, levels ? *levels : anyLevel(lookup, got), &texel, lookupOpt);
+            } else {
+              sv = judgeSample(lookup, &in, &texel, lookupOpt);
+            }
             pixelUnits = std::max(pixelUnits, sv.boundUnits);
-            if (sv.verdict == Verdict::Fail) {
+            lookupFailed = sv.verdict == Verdict::Fail;
+            if (lookupFailed) {
               ++r.lookupFails;
-              if (why.empty()) why = describeSample(lookup, &in, &texel, lookupOpt);
+              if (why.empty())
+                why = s.mipmapped ? describeSceneMip(lookup, got, texel, levels)
+                                  : describeSample(lookup, &in, &texel, lookupOpt);
             }
             v = worse(v, sv.verdict == Verdict::Allowed ? Verdict::Exact : sv.verdict);
           }
@@ -280,7 +239,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
             wrongFaces += wrongFace;
             ++r.scored;
           } else if (s.linear) {
-            err = footprintDegrees(hit->direction, got, texel, s.mapSize);
+            err = footprintDegrees(s, hit->direction, got, texel, lookupFailed);
           } else {
             const glm::vec4 in(glm::vec3(hit->direction), 0.0f);
             err = viewerDegrees(lookup, &in, &texel, lookupOpt);
@@ -330,6 +289,7 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
     const SceneResult& q = part.r;
     r.pixels += q.pixels, r.coverageFails += q.coverageFails, r.vectorFails += q.vectorFails;
     r.lookupFails += q.lookupFails, r.scored += q.scored, r.tirPixels += q.tirPixels;
+    r.freeLevels += q.freeLevels;
     r.worstVectorUnits = std::max(r.worstVectorUnits, q.worstVectorUnits);
     for (int v = 0; v < kVerdictCount; ++v) r.counts[size_t(v)] += q.counts[size_t(v)];
     for (const std::string& w : q.worst)

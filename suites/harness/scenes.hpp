@@ -45,18 +45,23 @@ struct SceneSetup {
   int mapSize = 256;
   TexelFormat format = TexelFormat::Rgba8;
   bool linear = false;  // LINEAR (seamless), else NEAREST
+  // With linear: a full mip chain of the map (RGBA32F texel ids that carry the level), LINEAR
+  // between levels too (trilinear), the level from the fragment quad's derivatives.
+  bool mipmapped = false;
   SceneView view;
   SceneSweep sweep = SceneSweep::None;
   bool operator==(const SceneSetup&) const = default;
 };
 // Whether refract() and with which eta, or nothing for an unknown material name.
 std::optional<SceneShading> shadingOf(const SceneSetup& s);
-// "sphere-512.per-vertex.mirror.256-rgba8-nearest", "cube.per-fragment.water.seed-map", a
+// "sphere-512.per-vertex.mirror.256-rgba8-nearest", "...64-rgba32f-trilinear" (a chain),
+// "cube.per-fragment.water.seed-map", a
 // sweep's name first ("silhouette-sweep.sphere-512..."): unique per setup but for the view, and
 // a file name.
 std::string sceneLabel(const SceneSetup& s);
 size_t sceneTriangles(const SceneSetup& s);  // of the whole mesh
-// The map's bytes: 6 size^2 texels of the format (the seed's map: 6 RGB texels).
+// The map's bytes: 6 size^2 texels of the format, every level's for a chain (the seed's map:
+// 6 RGB texels).
 size_t mapBytes(const SceneSetup& s);
 // The probe whose cube map and filter the scene samples (SceneDraw::lookup).
 ProbeSetup lookupOf(const SceneSetup& s);
@@ -94,6 +99,9 @@ struct SceneResult {
   // something must), a vector outside what the shading allows, a texel the lookup of the
   // driver's own vector may not return.
   uint64_t coverageFails = 0, vectorFails = 0, lookupFails = 0;
+  // A mip chain's pixels whose level is not judged (scene_levels.hpp: a value of the quad is no
+  // single ball); their texel is judged against the levels the readback names.
+  uint64_t freeLevels = 0;
   double worstVectorUnits = 0.0;  // the largest bound units of a failing vector
   // The viewer's error, over pixels the exact surface and the driver both show or where they
   // differ beyond snapping (those count 180): degrees between the exact surface's direction
@@ -156,20 +164,27 @@ struct SceneBudget {
 };
 std::optional<SceneBudget> parseBudget(std::string_view text, std::string& why);
 
+// How a candidate's map is filtered: one level NEAREST or LINEAR, or a full chain trilinear.
+enum class MapFilter : uint8_t { Nearest, Linear, Trilinear };
+std::string_view mapFilterName(MapFilter f);  // "nearest", "linear", "trilinear"
+std::optional<MapFilter> mapFilterFromName(std::string_view name);
+
 // The candidates to search: every combination, each format only where it holds the size.
 struct SceneGrid {
   std::vector<int> levels{0, 1, 2, 3, 4, 5};
   std::vector<bool> perVertex{true, false};
   std::vector<int> mapSizes{32, 64, 128, 256, 512};
   std::vector<TexelFormat> formats{TexelFormat::Rgba8, TexelFormat::Rgb10a2};
-  std::vector<bool> linear{false, true};
+  std::vector<MapFilter> filters{MapFilter::Nearest, MapFilter::Linear};
   // LINEAR in every format (the colour frame filters the format itself), else in the first
-  // only, as RGBA32F (the texel ids' blend is what the angular error reads).
+  // only, as RGBA32F (the texel ids' blend is what the angular error reads); a chain always in
+  // RGBA32F (its ids carry the level).
   bool linearEveryFormat = false;
 };
 std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid& grid);
 // The cheapest of `results` that meets the budget: fewest triangles, then per vertex before
-// per fragment, then the fewest map bytes, then NEAREST before LINEAR; nothing when none does.
+// per fragment, then the fewest map bytes, then NEAREST before LINEAR before a chain; nothing
+// when none does.
 std::optional<size_t> cheapestSetup(const std::vector<SceneResult>& results,
                                     const SceneBudget& budget);
 

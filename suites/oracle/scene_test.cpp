@@ -12,10 +12,13 @@
 #include <glm/trigonometric.hpp>
 
 #include "envmap/scene.hpp"
+#include "scene_emulation.hpp"
 #include "scenes.hpp"
 
 namespace envmap {
 namespace {
+
+using test::emulate;
 
 SceneView smallView(int w = 32, int h = 24) {
   SceneView v;
@@ -109,25 +112,6 @@ TEST(SceneOracle, CoverageMatchesBruteForceRayCasting) {
     EXPECT_GT(inside, 300) << objectName(object);
     EXPECT_GT(outside, 300) << objectName(object);
   }
-}
-
-// The seed's shaders in float32, as a conformant driver could run them: the vertex shader at
-// the three vertices, then the interpolation at weights rounded to float.
-glm::vec3 emulate(const SceneGeometry& g, uint32_t t, double x, double y, const SceneShading& s) {
-  const glm::dvec3 bd = perspectiveBarycentrics(g, t, x, y);
-  const glm::vec3 b(bd);
-  const glm::mat4& mv = g.camera.modelView;
-  glm::vec3 eye[3], nn[3], out[3];
-  for (int k = 0; k < 3; ++k) {
-    eye[k] = glm::vec3(mv * glm::vec4(g.front.positions[3 * t + k], 1.0f));
-    nn[k] = glm::vec3(mv * glm::vec4(g.front.normals[3 * t + k], 0.0f));
-    const glm::vec3 I = glm::normalize(eye[k]), N = glm::normalize(nn[k]);
-    out[k] = s.refract ? glm::refract(I, N, s.eta) : glm::reflect(I, N);
-  }
-  if (s.perVertex) return b.x * out[0] + b.y * out[1] + b.z * out[2];
-  const glm::vec3 I = glm::normalize(b.x * eye[0] + b.y * eye[1] + b.z * eye[2]);
-  const glm::vec3 N = glm::normalize(b.x * nn[0] + b.y * nn[1] + b.z * nn[2]);
-  return s.refract ? glm::refract(I, N, s.eta) : glm::reflect(I, N);
 }
 
 TEST(SceneOracle, ShadingAcceptsAFloat32EmulationAndRejectsATurnedVector) {
@@ -272,6 +256,16 @@ TEST(SceneBudget, CheapestIsFewestTrianglesThenPerVertexThenSmallestMapThenNeare
   std::vector<SceneResult> failing = rs;
   failing[3].status = Status::Fail;
   EXPECT_EQ(cheapestSetup(failing, budget), std::optional<size_t>(2));
+  // A chain of 64 (6 x 16 x (64^2 + 32^2 + ... + 1) bytes, 4/3 of its first level) loses to its
+  // first level alone at the same error, and beats NEAREST at 256.
+  SceneResult chain = result(4, true, 64, true, 0.7);
+  chain.setup.mipmapped = true;
+  EXPECT_EQ(mapBytes(chain.setup), size_t(6) * 16 * 5461);
+  std::vector<SceneResult> chains = rs;
+  chains.push_back(chain);
+  EXPECT_EQ(cheapestSetup(chains, budget), std::optional<size_t>(3));
+  chains[3].status = Status::Fail;
+  EXPECT_EQ(cheapestSetup(chains, budget), std::optional<size_t>(5));
 }
 
 namespace envmap {
@@ -285,6 +279,13 @@ TEST(SceneLabel, SweepsAndCandidatesDiffer) {
   sweep.sweep = SceneSweep::Silhouette;
   EXPECT_EQ(sceneLabel(candidate), "sphere-512.per-vertex.mirror.256-rgba8-nearest");
   EXPECT_EQ(sceneLabel(sweep), "silhouette-sweep.sphere-512.per-vertex.mirror.256-rgba8-nearest");
+  SceneSetup chain = candidate;
+  chain.linear = chain.mipmapped = true, chain.format = TexelFormat::Rgba32f;
+  EXPECT_EQ(sceneLabel(chain), "sphere-512.per-vertex.mirror.256-rgba32f-trilinear");
+  const ProbeSetup lookup = lookupOf(chain);
+  EXPECT_EQ(lookup.kind, ProbeKind::Mip);
+  EXPECT_EQ(lookup.mip.levels, 9);
+  EXPECT_TRUE(lookup.mip.linear && lookup.mip.bilinear);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <array>
 #include <cmath>
 
+#include <glm/vec3.hpp>
+
 #include "envmap/float_bits.hpp"
 
 namespace envmap {
@@ -49,6 +51,12 @@ struct Ball {
   double hi() const { return c + r; }
 };
 using BallVec = std::array<Ball, 3>;
+inline glm::dvec3 centreOf(const BallVec& b) {
+  return {b[0].c, b[1].c, b[2].c};
+}
+inline double radiusOf(const BallVec& b) {  // the largest component's
+  return std::max({b[0].r, b[1].r, b[2].r});
+}
 
 // The smallest ball centred on a's centre holding both a and b.
 inline Ball hull(Ball a, Ball b) {

@@ -30,6 +30,9 @@
 // filters within a level, as here, that is the level d' = level_base selects anyway.
 #pragma once
 
+#include <array>
+#include <vector>
+
 #include <glm/vec3.hpp>
 
 #include "envmap/cube.hpp"
@@ -115,5 +118,36 @@ struct MipAcceptance {
   double exactLambda = 0.0;               // the exact lambda'
 };
 MipAcceptance acceptMip(const LodQuery& q, Face f, const MipSampler& s, const LodPrecision& p);
+// Widens `into`'s windows (d', the levels, lambda') to hold a's too: a sample that may take
+// either's lambda. The exact values stay into's.
+void widen(MipAcceptance& into, const MipAcceptance& a);
+
+// A 2 x 2 quad of fragments whose P move together: quad[c][k] is fragment k's P in
+// configuration c of what the driver may do (a scene triangle's snapped vertices: scene.hpp
+// quadShading), [0] the nominal one; fragment 0 at (x0, y0), 1 at (x0 + 1, y0), 2 at
+// (x0, y0 + 1), 3 at (x0 + 1, y0 + 1). radius[k]: how far each component may be off beyond
+// that (the shader's arithmetic), per tier.
+struct QuadShading {
+  std::vector<std::array<glm::dvec3, 4>> configs;
+  std::array<double, 4> specRadius{}, strictRadius{};
+};
+// Each fragment's level coordinates, per tier: the same windows (the union over the quad), each
+// fragment's own exact level.
+struct QuadLevels {
+  bool defined = false;
+  std::array<MipAcceptance, 4> spec, strict;
+};
+// The level coordinates texture()'s implicit derivatives may give the fragments of such a quad:
+// GLSL 4.60 §8.14.1's differences, dFdx either row's (fine: the fragment's own; coarse: one for
+// the quad) and dFdy either column's, and lambda from any of the four fragments (one lambda per
+// quad, as acceptMip's planar quads allow it: Vulkan "Derivative Operations"), on each face a
+// configuration selects. Each rho measure's spread over the configurations (its largest ratio to
+// the nominal one's, a quarter more for curvature, as scene.hpp samples snapping), and what the
+// radii can move a face derivative (the mean value theorem on ds/dx = (|rc| dsc - sc d|rc|) /
+// (2 rc^2), with an ULP of the driver's own float32 difference) widen the tier's derivError.
+// A fragment's exact values are the nominal configuration's with its fine derivatives.
+// Undefined where a value is not a defined direction or rho keeps no positive lower bound.
+QuadLevels acceptQuadMip(const QuadShading& quad, const MipSampler& s,
+                         const Tiers<LodPrecision>& p);
 
 }  // namespace envmap

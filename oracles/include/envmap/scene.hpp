@@ -27,6 +27,7 @@
 #include <glm/vec3.hpp>
 
 #include "envmap/ball.hpp"
+#include "envmap/lod.hpp"
 #include "envmap/vector_acceptance.hpp"
 
 namespace envmap {
@@ -108,6 +109,9 @@ std::vector<PixelCover> coverFrame(const SceneGeometry& g, const RasterPrecision
 // (eq. 14.9's weights a_i / w_i / sum a_j / w_j), and by an independent route: the eye ray
 // through the pixel centre meeting the triangle's plane (what the tests compare).
 glm::dvec3 perspectiveBarycentrics(const SceneGeometry& g, uint32_t t, double x, double y);
+// The same weights for a triangle at window positions v (its clip w's in w[0..2]): snapped.
+glm::dvec3 perspectiveWeights(const std::array<glm::dvec2, 3>& v, const double* w, double x,
+                              double y);
 glm::dvec3 rayBarycentrics(const SceneGeometry& g, uint32_t t, double x, double y);
 // The eye-space direction of the ray through window position (x, y).
 glm::dvec3 eyeRay(const SceneGeometry& g, double x, double y);
@@ -149,6 +153,17 @@ VectorSet acceptShading(const SceneGeometry& g, const VertexStage& v, uint32_t t
 VectorSet acceptShading(const SceneGeometry& g, uint32_t t, double x, double y,
                         const SceneShading& s, const ArithmeticPrecision& a,
                         const RasterPrecision& p);
+
+// A 2 x 2 quad of triangle t's fragments from pixel (x0, y0) (lod.hpp QuadShading): what
+// triangle t's shading computes at each of the four pixel centres (extrapolated past the
+// triangle for helper invocations) with its vertices snapped together, each vertex at each
+// corner of its snapping square (64 configurations; the first unmoved), and each value's own
+// arithmetic per tier (acceptShading without snapping; v and strict the tiers' vertex stages).
+// Nothing where a value is no single ball (refraction that may meet the critical angle).
+std::optional<QuadShading> quadShading(const SceneGeometry& g, const VertexStage& v,
+                                       const VertexStage& strict, uint32_t t, int x0, int y0,
+                                       const SceneShading& s, const Tiers<ArithmeticPrecision>& a,
+                                       const RasterPrecision& p);
 
 // The exact surface's answer at pixel centre (x, y), the reference the viewer's error is
 // scored against: the true sphere (radius 1) or the cube's own faces, its exact normal, and
