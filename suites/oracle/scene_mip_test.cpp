@@ -3,7 +3,10 @@
 // a sub-pixel step, lambda computed here from the quad's differences as the spec states it;
 // and the frame judge refusing frames read at the wrong level.
 #include <cmath>
+#include <map>
+#include <optional>
 #include <random>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -48,14 +51,21 @@ TEST(SceneLevels, QuadWindowsHoldWhatSnappedFloat32DriversCompute) {
         const std::vector<VertexStage> spec = vertexStages(g, s, a.spec),
                                        strict = vertexStages(g, s, a.strict);
         int judged = 0, free = 0, refused = 0, unclamped = 0;
+        SceneGeometry moved = g;  // triangle t's vertices moved for a trial, then put back
+        std::map<std::tuple<int, int, uint32_t>, std::pair<std::optional<QuadShading>, QuadLevels>>
+            quads;  // a quad's four pixels share its windows
         for (int y = 0; y < 64; ++y)
           for (int x = 0; x < 64; ++x) {
             const PixelCover& pc = cover[size_t(y) * 64 + x];
             if (!pc.certain) continue;
             const uint32_t t = pc.tris[0];
             const int x0 = x & ~1, y0 = y & ~1, own = (x - x0) + 2 * (y - y0);
-            const auto q = quadShading(g, spec[t], strict[t], t, x0, y0, s, a, raster);
-            const QuadLevels l = q ? acceptQuadMip(*q, chain, Tiers<LodPrecision>{}) : QuadLevels{};
+            auto [it, added] = quads.try_emplace({x0, y0, t});
+            auto& [q, l] = it->second;
+            if (added) {
+              q = quadShading(g, spec[t], strict[t], t, x0, y0, s, a, raster);
+              if (q) l = acceptQuadMip(*q, chain, Tiers<LodPrecision>{});
+            }
             if (!l.defined) {
               ++free;
               continue;
@@ -63,9 +73,9 @@ TEST(SceneLevels, QuadWindowsHoldWhatSnappedFloat32DriversCompute) {
             const MipAcceptance& w = l.strict[size_t(own)];
             ++judged;
             for (int trial = 0; trial < 3; ++trial) {
-              SceneGeometry moved = g;
               for (int k = 0; k < 3; ++k)
-                moved.window[3 * t + k] += glm::dvec2(jitter(rng), jitter(rng));
+                moved.window[3 * t + k] =
+                    g.window[3 * t + k] + glm::dvec2(jitter(rng), jitter(rng));
               glm::vec3 v[4];
               for (int k = 0; k < 4; ++k)
                 v[k] = emulate(moved, t, x0 + (k & 1) + 0.5, y0 + (k >> 1) + 0.5, s);
