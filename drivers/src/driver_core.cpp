@@ -48,12 +48,14 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (const auto& why = caps_.noUpload[int(setup.upload)]) return why;
   if (const auto& why = caps_.noRender[int(setup.render)]; why && setup.kind == ProbeKind::Render)
     return why;
-  if (setup.content && ((setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear) ||
+  if (setup.content && ((setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear &&
+                         setup.kind != ProbeKind::Mip) ||
                         setup.cubeLayers > 0 || setup.content->size != setup.faceSize ||
+                        setup.content->levels != (mipmapped(setup.kind) ? setup.mip.levels : 1) ||
                         !packsColours(setup.format)))
     return fmt::format(
-        "a picture's colours are uploaded only to a lookup or linear cube of "
-        "their size in rgba32f, rgba16f, rgba8 or rgb10a2, not {} {} {}",
+        "a picture's colours are uploaded only to a lookup, linear or mip cube of their size "
+        "(a mip cube: with every level) in rgba32f, rgba16f, rgba8 or rgb10a2, not {} {} {}",
         probeName(setup.kind), setup.faceSize, formatName(setup.format));
   if (setup.cubeLayers > 0 && caps_.noCubeArray) return caps_.noCubeArray;
   if (setup.cubeLayers > 0 && int64_t(kFaceCount) * setup.cubeLayers > caps_.maxArrayLayers)
@@ -138,12 +140,13 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
       setup.format == TexelFormat::Rgba32ui || setup.format == TexelFormat::Rgba32i;
   if (setup.format != TexelFormat::Rgba32f && !compares(setup.kind)) {
     const bool linear = setup.kind == ProbeKind::Linear;
+    const bool pictureChain = mipmapped(setup.kind) && setup.content && setup.content->colours;
     if ((setup.kind != ProbeKind::Lookup && !(setup.kind == ProbeKind::Gather && wideInteger) &&
-         !linear) ||
+         !linear && !pictureChain) ||
         parameterizationOf(setup.method))
       return fmt::format(
-          "only the cube lookup, linear (and gather, of rgba32ui or rgba32i) take a texel format "
-          "other than rgba32f, not {}",
+          "only the cube lookup, linear (and gather, of rgba32ui or rgba32i; a mip chain of a "
+          "picture's colours) take a texel format other than rgba32f, not {}",
           probeName(setup.kind));
     if (linear && isIntegerFormat(setup.format))
       return fmt::format(

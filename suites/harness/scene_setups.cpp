@@ -194,13 +194,13 @@ std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid&
       for (MapFilter filter : grid.filters) {
         const bool linear = filter != MapFilter::Nearest, chain = filter == MapFilter::Trilinear;
         if (size > formatMaxSize(f) ||
-            (linear && (chain || !grid.linearEveryFormat) && f != grid.formats.front()))
+            (linear && !grid.linearEveryFormat && f != grid.formats.front()))
           continue;
         for (int level : base.object == SceneObject::Cube ? cubeLevel : grid.levels)
           for (bool perVertex : grid.perVertex) {
             SceneSetup s = base;
             s.level = level, s.perVertex = perVertex, s.seedMap = false, s.mapSize = size;
-            s.format = linear && (chain || !grid.linearEveryFormat) ? TexelFormat::Rgba32f : f;
+            s.format = linear && !grid.linearEveryFormat ? TexelFormat::Rgba32f : f;
             s.linear = linear, s.mipmapped = chain;
             out.push_back(s);
           }

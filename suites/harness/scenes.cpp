@@ -319,10 +319,21 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
   return r;
 }
 
-std::shared_ptr<const CubeImage> SceneMap::at(int n) const {
+std::shared_ptr<const CubeImage> SceneMap::at(int n, bool chain) const {
+  const int levels = chain ? fullChain(n) : 1;
   for (const auto& m : made_)
-    if (m->size == n) return m;
-  made_.push_back(resampleCube(source, n));
+    if (m->size == n && m->levels == levels) return m;
+  if (!chain) {
+    made_.push_back(resampleCube(source, n));
+  } else {
+    auto img = std::make_shared<CubeImage>(*at(n));
+    img->levels = levels;
+    for (int l = 1; l < levels; ++l) {
+      const std::shared_ptr<const CubeImage> level = at(std::max(1, n >> l));
+      img->rgba32f.insert(img->rgba32f.end(), level->rgba32f.begin(), level->rgba32f.end());
+    }
+    made_.push_back(img);
+  }
   return made_.back();
 }
 
@@ -415,7 +426,7 @@ SceneResult runScene(Driver& driver, const SceneSetup& s, const JudgeOptions& op
     // The same draw with the map's colours in place of the texel ids: what a viewer sees.
     SceneDraw coloured = draw;
     coloured.lookup.format = s.format;
-    coloured.lookup.content = map->at(s.mapSize);
+    coloured.lookup.content = map->at(s.mapSize, s.mipmapped);
     if (auto why = driver.unsupportedScene(coloured)) {
       r.status = Status::Skipped, r.reason = "colour frame: " + *why;
       return r;

@@ -72,7 +72,9 @@ struct SceneMap {
   std::shared_ptr<const CubeImage> source;  // RGBA32F colours, face after face
   bool highDynamicRange = false;
   std::string name;  // the file, for the report
-  std::shared_ptr<const CubeImage> at(int n) const;
+  // The map at face size n (resampleCube), or with `chain` its full mip chain, each level made
+  // from the map the same way (a box filter where the level divides the map's faces).
+  std::shared_ptr<const CubeImage> at(int n, bool chain = false) const;
 
  private:
   mutable std::vector<std::shared_ptr<const CubeImage>> made_;
@@ -176,9 +178,9 @@ struct SceneGrid {
   std::vector<int> mapSizes{32, 64, 128, 256, 512};
   std::vector<TexelFormat> formats{TexelFormat::Rgba8, TexelFormat::Rgb10a2};
   std::vector<MapFilter> filters{MapFilter::Nearest, MapFilter::Linear};
-  // LINEAR in every format (the colour frame filters the format itself), else in the first
-  // only, as RGBA32F (the texel ids' blend is what the angular error reads); a chain always in
-  // RGBA32F (its ids carry the level).
+  // LINEAR and chains in every format (the colour frame filters the format itself), else in
+  // the first only, as RGBA32F (the texel ids' blend is what the angular error reads; a chain's
+  // ids carry the level).
   bool linearEveryFormat = false;
 };
 std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid& grid);

@@ -375,9 +375,10 @@ TEST(MapCli, SceneOnAUserMapReportsColourErrorAndTheCheapestForAColourBudget) {
   const std::string sky = (dir / "sky.exr").string();
   ASSERT_EQ(writeMap(sky, PictureLayout::LatLong, 32, mapContent(MapContent::Sky)).size(), 0u);
   const fs::path out = dir / "out";
-  CliRun r = runCli("scene --map '" + sky + "' --driver gl-egl --levels 1 --sizes 8,16 " +
-                    "--shading per-fragment --filters nearest,linear --repeats 1 --width 48 " +
-                    "--height 48 --budget 'p99<=30de' --out '" + out.string() + "'");
+  CliRun r =
+      runCli("scene --map '" + sky + "' --driver gl-egl --levels 1 --sizes 8,16 " +
+             "--shading per-fragment --filters nearest,linear,trilinear --repeats 1 " +
+             "--width 48 " + "--height 48 --budget 'p99<=30de' --out '" + out.string() + "'");
   if (r.status == 3) GTEST_SKIP() << "gl-egl is not offered here: " << r.err;
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("map " + sky + ": exr latlong, faces of 16, high dynamic range"),
@@ -394,7 +395,8 @@ TEST(MapCli, SceneOnAUserMapReportsColourErrorAndTheCheapestForAColourBudget) {
     EXPECT_GE(s["max_colour_de"].get<double>(), s["p99_colour_de"].get<double>());
     coloured += s["images"].get<std::string>().empty() ? 0 : 1;
   }
-  EXPECT_EQ(j["scenes"].size(), 2u * 3 * 2);  // sizes x formats (rgba8, rgb10a2, rgba16f) x filters
+  // sizes x formats (rgba8, rgb10a2, rgba16f) x filters: the chains' colour frames drawn too.
+  EXPECT_EQ(j["scenes"].size(), 2u * 3 * 3);
   EXPECT_GT(coloured, 0u);
   for (const auto& s : j["scenes"])
     if (!s["images"].get<std::string>().empty())

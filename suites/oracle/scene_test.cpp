@@ -2,6 +2,7 @@
 // perspective-correct weights against ray casting, coverage against a brute-force ray cast over
 // every triangle, the shading acceptance against a float32 emulation of the seed's shaders, and
 // the frame judge catching broken frames.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -330,6 +331,21 @@ TEST(SceneColour, SamplingAndResamplingKeepWhatTheMapHolds) {
   const auto third = resampleCube(flat, 3);
   ASSERT_EQ(third->rgba32f.size(), 6u * 3 * 3 * 4);
   for (float v : third->rgba32f) EXPECT_FLOAT_EQ(v, 0.25f);
+  // A chain of the map at 8: levels 8, 4, 2 and 1, each what the map at that size is, level
+  // after level as the uploads read them.
+  SceneMap user;
+  user.source = map;
+  const auto chain = user.at(8, true);
+  ASSERT_EQ(chain->levels, 4);
+  ASSERT_EQ(chain->rgba32f.size(), chain->levelOffset(4));
+  EXPECT_TRUE(chain->colours);
+  for (int l = 0; l < 4; ++l) {
+    const auto level = resampleCube(map, 8 >> l);
+    EXPECT_TRUE(std::equal(level->rgba32f.begin(), level->rgba32f.end(),
+                           chain->rgba32f.begin() + ptrdiff_t(chain->levelOffset(l))))
+        << "level " << l;
+  }
+  EXPECT_EQ(user.at(8), map);  // the single level is kept apart
 }
 
 TEST(SceneColour, TheReferenceScoresZeroAndAWrongFaceScoresWhatAViewerSees) {
