@@ -175,15 +175,15 @@ QuadLevels acceptQuadMip(const QuadShading& quad, const MipSampler& s,
   MipAcceptance spec, strict;  // the windows
   std::array<MipAcceptance, 4> exactSpec, exactStrict;
   bool first = true;
-  for (int k = 0; k < 4; ++k)
+  for (int k = 0; k < 4; ++k) {
+    FaceSet faces;  // every face fragment k's configurations select
+    for (const auto& c : quad.configs) {
+      const glm::vec3 P(c[size_t(k)]);
+      if (!isDefinedDirection(P)) return {};
+      faces.add(selectFace(P));
+    }
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j) {
-        FaceSet faces;
-        for (const auto& c : quad.configs) {
-          const glm::vec3 P(c[size_t(k)]);
-          if (!isDefinedDirection(P)) return {};
-          faces.add(selectFace(P));
-        }
         const auto& nominal = quad.configs[0];
         const glm::vec3 P0(nominal[size_t(k)]);
         const glm::vec3 dx0(nominal[size_t(kRows[i][1])] - nominal[size_t(kRows[i][0])]);
@@ -222,6 +222,7 @@ QuadLevels acceptQuadMip(const QuadShading& quad, const MipSampler& s,
             exactSpec[size_t(k)] = tier[0], exactStrict[size_t(k)] = tier[1];
         }
       }
+  }
   out.defined = true;
   for (int k = 0; k < 4; ++k) {
     for (auto [into, window, exact] :
