@@ -119,23 +119,26 @@ void heatFrom(const json& v, FaceHeat& heat) {
 }
 
 // {failure class: {"count", "worst"}} for the classes that occurred.
-json failuresToJson(const CaseResult& r) {
+// Failures by kind, {"wrong-texel": {"count", "worst"}, ...}: a case's samples, a scene's
+// lookups.
+json failuresToJson(const std::array<uint64_t, kFailureCount>& count,
+                    const std::array<double, kFailureCount>& worst) {
   json j = json::object();
   for (int f = 1; f < kFailureCount; ++f)
-    if (r.failures[f])
-      j[std::string(failureName(Failure(f)))] = {{"count", r.failures[f]},
-                                                 {"worst", number(r.failureWorst[f])}};
+    if (count[f])
+      j[std::string(failureName(Failure(f)))] = {{"count", count[f]}, {"worst", number(worst[f])}};
   return j;
 }
-void failuresFrom(const json& v, CaseResult& r) {
-  if (!v.is_object()) throw std::runtime_error("'failures' is not an object");
+void failuresFrom(const json& v, const char* key, std::array<uint64_t, kFailureCount>& count,
+                  std::array<double, kFailureCount>& worst) {
+  if (!v.is_object()) throw std::runtime_error(fmt::format("'{}' is not an object", key));
   for (const auto& [name, f] : v.items()) {
     int k = 1;
     while (k < kFailureCount && failureName(Failure(k)) != name) ++k;
     if (k == kFailureCount)
       throw std::runtime_error("unknown failure kind '" + name.substr(0, 40) + "'");
-    r.failures[k] = whole(f, "count");
-    r.failureWorst[k] = numberValue(field(f, "worst"), "worst");
+    count[k] = whole(f, "count");
+    worst[k] = numberValue(field(f, "worst"), "worst");
   }
 }
 
@@ -189,7 +192,8 @@ void caseFields(IO& io, CaseRecord& c) {
   io.derived("headline", [&] { return r.samples ? r.headline() : std::string(); });
   if (io.present(true, "failures"))
     io.custom(
-        "failures", [&] { return failuresToJson(r); }, [&](const json& v) { failuresFrom(v, r); });
+        "failures", [&] { return failuresToJson(r.failures, r.failureWorst); },
+        [&](const json& v) { failuresFrom(v, "failures", r.failures, r.failureWorst); });
   io.object("histograms", [&](auto& h) {
     h.histogram("ulps", r.ulpHistogram);
     h.histogram("bound_units", r.unitHistogram);
@@ -341,6 +345,12 @@ void sceneFields(IO& io, SceneRecord& rec) {
   io("coverage_fails", r.coverageFails);
   io("vector_fails", r.vectorFails);
   io("lookup_fails", r.lookupFails);
+  if (io.present(r.lookupFails > 0, "lookup_failures"))  // by kind, where any failed
+    io.custom(
+        "lookup_failures", [&] { return failuresToJson(r.lookupFailures, r.lookupFailureWorst); },
+        [&](const json& v) {
+          failuresFrom(v, "lookup_failures", r.lookupFailures, r.lookupFailureWorst);
+        });
   io.optional("free_levels", r.freeLevels, uint64_t(0));
   io("worst_vector_units", r.worstVectorUnits);
   io("scored", r.scored);

@@ -40,6 +40,7 @@
 //                 "map_size", "format", "linear", "mipmapped" (a full chain, trilinear),
 //                 "width", "height", "fov_deg", "sweep", "triangles", "drawn_triangles",
 //                 "pixels", "counts", "coverage_fails", "vector_fails", "lookup_fails",
+//                 "lookup_failures" (where any: by kind, as a case's "failures"),
 //                 "free_levels" (a chain's pixels whose level is not judged),
 //                 "worst_vector_units", "scored", "texel_deg",
 //                 "p50_deg" .. "max_deg" (the viewer's error), "p50_shading_deg" ..

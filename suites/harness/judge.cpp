@@ -378,13 +378,12 @@ std::string_view failureName(Failure f) {
   return kNames[int(f)];
 }
 
-std::string CaseResult::headline() const {
-  const uint64_t fails = count(Verdict::Fail);
-  if (fails == 0) return fmt::format("worst {:.3g} bound units", maxBoundUnits);
+std::string failureParts(const std::array<uint64_t, kFailureCount>& count,
+                         const std::array<double, kFailureCount>& worst) {
   std::vector<std::string> parts;
   auto part = [&](Failure f, const char* text) {
-    if (const uint64_t n = failures[int(f)])
-      parts.push_back(fmt::format(fmt::runtime(text), n, failureWorst[int(f)]));
+    if (const uint64_t n = count[int(f)])
+      parts.push_back(fmt::format(fmt::runtime(text), n, worst[int(f)]));
   };
   part(Failure::WrongFace, "{} wrong face (up to {:.3g} degrees from the direction)");
   part(Failure::WrongTexel, "{} wrong texel (up to {:.3g} texels from the exact coordinate)");
@@ -412,7 +411,14 @@ std::string CaseResult::headline() const {
   part(Failure::WrapApplied,
        "{} the wrap mode applied within the face of a seamless cube, which ignores it (up to "
        "{:.3g} bound units beyond the bound)");
-  return fmt::format("{} of {} samples fail: {}", fails, samples, fmt::join(parts, ", "));
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+std::string CaseResult::headline() const {
+  const uint64_t fails = count(Verdict::Fail);
+  if (fails == 0) return fmt::format("worst {:.3g} bound units", maxBoundUnits);
+  return fmt::format("{} of {} samples fail: {}", fails, samples,
+                     failureParts(failures, failureWorst));
 }
 
 std::string CaseResult::report() const {

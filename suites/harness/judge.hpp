@@ -88,6 +88,10 @@ enum class Failure : uint8_t {
 };
 constexpr int kFailureCount = 17;
 std::string_view failureName(Failure f);  // "wrong-face", ..., as results.json spells it
+// What failed, a part per kind with its count and worst measure ("3 wrong texel (up to 1.5
+// texels from the exact coordinate), ..."): the headlines' words.
+std::string failureParts(const std::array<uint64_t, kFailureCount>& count,
+                         const std::array<double, kFailureCount>& worst);
 
 struct SampleVerdict {
   Verdict verdict;

@@ -122,7 +122,11 @@ std::string SceneResult::headline() const {
   if (vectorFails)
     parts.push_back(fmt::format("{} vectors beyond the bound (worst {:.3g} bound units)",
                                 vectorFails, worstVectorUnits));
-  if (lookupFails) parts.push_back(fmt::format("{} lookups", lookupFails));
+  if (lookupFails) {
+    const std::string kinds = failureParts(lookupFailures, lookupFailureWorst);
+    parts.push_back(kinds.empty() ? fmt::format("{} lookups", lookupFails)
+                                  : fmt::format("{} lookups ({})", lookupFails, kinds));
+  }
   return fmt::format("{} of {} pixels fail: {}; {}", fails(), pixels, fmt::join(parts, ", "),
                      error);
 }

@@ -214,9 +214,13 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
             lookupFailed = sv.verdict == Verdict::Fail;
             if (lookupFailed) {
               ++r.lookupFails;
+              const int f = int(sv.failure);
+              ++r.lookupFailures[f];
+              r.lookupFailureWorst[f] = std::max(r.lookupFailureWorst[f], sv.measure);
               if (why.empty())
-                why = s.mipmapped ? describeSceneMip(lookup, got, texel, levels)
-                                  : describeSample(lookup, &in, &texel, lookupOpt);
+                why = fmt::format("{}: {}", failureName(sv.failure),
+                                  s.mipmapped ? describeSceneMip(lookup, got, texel, levels)
+                                              : describeSample(lookup, &in, &texel, lookupOpt));
             }
             v = worse(v, sv.verdict == Verdict::Allowed ? Verdict::Exact : sv.verdict);
           }
@@ -290,6 +294,11 @@ SceneResult judgeScene(const SceneSetup& s, const SceneGeometry& g, std::span<co
     r.pixels += q.pixels, r.coverageFails += q.coverageFails, r.vectorFails += q.vectorFails;
     r.lookupFails += q.lookupFails, r.scored += q.scored, r.tirPixels += q.tirPixels;
     r.freeLevels += q.freeLevels;
+    for (int f = 0; f < kFailureCount; ++f) {
+      r.lookupFailures[size_t(f)] += q.lookupFailures[size_t(f)];
+      r.lookupFailureWorst[size_t(f)] =
+          std::max(r.lookupFailureWorst[size_t(f)], q.lookupFailureWorst[size_t(f)]);
+    }
     r.worstVectorUnits = std::max(r.worstVectorUnits, q.worstVectorUnits);
     for (int v = 0; v < kVerdictCount; ++v) r.counts[size_t(v)] += q.counts[size_t(v)];
     for (const std::string& w : q.worst)

@@ -101,6 +101,9 @@ struct SceneResult {
   // something must), a vector outside what the shading allows, a texel the lookup of the
   // driver's own vector may not return.
   uint64_t coverageFails = 0, vectorFails = 0, lookupFails = 0;
+  // The failing lookups by what went wrong (judge.hpp Failure), each kind's worst measure.
+  std::array<uint64_t, kFailureCount> lookupFailures{};
+  std::array<double, kFailureCount> lookupFailureWorst{};
   // A mip chain's pixels whose level is not judged (scene_levels.hpp: a value of the quad is no
   // single ball); their texel is judged against the levels the readback names.
   uint64_t freeLevels = 0;

@@ -163,6 +163,11 @@ TEST(SceneLevels, TheFrameJudgeRefusesTheWrongLevel) {
   ASSERT_GT(coarsened, 300);
   const SceneResult f = judgeScene(s, g, flat, opt);
   EXPECT_GT(f.lookupFails, uint64_t(0.9 * minified)) << f.headline();
+  // Named as what went wrong: the base level where lambda selects a smaller one.
+  EXPECT_GT(f.lookupFailures[int(Failure::BaseLevelOnly)], uint64_t(0.9 * minified));
+  EXPECT_NE(f.headline().find("the base level returned where lambda selects a smaller one"),
+            std::string::npos)
+      << f.headline();
   const SceneResult c = judgeScene(s, g, coarse, opt);
   EXPECT_GT(c.lookupFails, uint64_t(0.9 * coarsened)) << c.headline();
 }
