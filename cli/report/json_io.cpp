@@ -16,6 +16,49 @@ json counts(const std::array<uint64_t, kVerdictCount>& c) {
   return j;
 }
 
+json heatToJson(const FaceHeat& heat) {
+  json j = json::array();
+  for (int cls = 0; cls < 3 && !heat.cells.empty(); ++cls)
+    for (int f = 0; f < kFaceCount; ++f)
+      for (int tb = 0; tb < kHeatBins; ++tb)
+        for (int sb = 0; sb < kHeatBins; ++sb)
+          if (const uint32_t n = heat.at(cls, f, tb, sb)) j.push_back({cls, f, tb, sb, n});
+  return j;
+}
+void heatFromJson(const json& v, FaceHeat& heat) {
+  for (const json& h : arrayValue(v, "heat")) {
+    if (!h.is_array() || h.size() != 5)
+      throw std::runtime_error("a 'heat' entry is not [class, face, t bin, s bin, n]");
+    const uint64_t cls = wholeValue(h[0], "heat class", 2), face = wholeValue(h[1], "heat face", 5),
+                   tb = wholeValue(h[2], "heat t bin", kHeatBins - 1),
+                   sb = wholeValue(h[3], "heat s bin", kHeatBins - 1),
+                   n = wholeValue(h[4], "heat count", UINT32_MAX);
+    if (heat.cells.empty()) heat.cells.assign(size_t(3) * kFaceCount * kHeatBins * kHeatBins, 0);
+    heat.cells[((cls * kFaceCount + face) * kHeatBins + tb) * kHeatBins + sb] = uint32_t(n);
+  }
+}
+
+json failuresToJson(const std::array<uint64_t, kFailureCount>& count,
+                    const std::array<double, kFailureCount>& worst) {
+  json j = json::object();
+  for (int f = 1; f < kFailureCount; ++f)
+    if (count[f])
+      j[std::string(failureName(Failure(f)))] = {{"count", count[f]}, {"worst", number(worst[f])}};
+  return j;
+}
+void failuresFrom(const json& v, const char* key, std::array<uint64_t, kFailureCount>& count,
+                  std::array<double, kFailureCount>& worst) {
+  if (!v.is_object()) throw std::runtime_error(fmt::format("'{}' is not an object", key));
+  for (const auto& [name, f] : v.items()) {
+    int k = 1;
+    while (k < kFailureCount && failureName(Failure(k)) != name) ++k;
+    if (k == kFailureCount)
+      throw std::runtime_error("unknown failure kind '" + name.substr(0, 40) + "'");
+    count[k] = whole(f, "count");
+    worst[k] = numberValue(field(f, "worst"), "worst");
+  }
+}
+
 const json& field(const json& j, const std::string& key) {
   if (!j.is_object()) throw std::runtime_error(fmt::format("expected an object holding '{}'", key));
   const auto it = j.find(key);

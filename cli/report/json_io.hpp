@@ -28,6 +28,16 @@ using nlohmann::json;
 json number(double x);
 json counts(const std::array<uint64_t, kVerdictCount>& c);
 
+// A case's heat map, [[class, face, t bin, s bin, n], ...] for the cells that are not 0; and
+// failures by kind, {"wrong-texel": {"count", "worst"}, ...} for the kinds that occurred (a
+// case's samples, a scene's lookups). Each read back, a malformed entry named.
+json heatToJson(const FaceHeat& heat);
+void heatFromJson(const json& v, FaceHeat& heat);
+json failuresToJson(const std::array<uint64_t, kFailureCount>& count,
+                    const std::array<double, kFailureCount>& worst);
+void failuresFrom(const json& v, const char* key, std::array<uint64_t, kFailureCount>& count,
+                  std::array<double, kFailureCount>& worst);
+
 // Checked reads of one value; `key` names it in the error.
 const json& field(const json& j, const std::string& key);  // j[key], which must be there
 uint64_t wholeValue(const json& v, const std::string& key, uint64_t hi = UINT64_MAX);

@@ -95,53 +95,6 @@ void worstFields(IO& io, WorstSample& w) {
   io("detail", w.detail);
 }
 
-// [[class, face, t bin, s bin, n], ...] for the cells that are not 0.
-json heatToJson(const FaceHeat& heat) {
-  json j = json::array();
-  for (int cls = 0; cls < 3 && !heat.cells.empty(); ++cls)
-    for (int f = 0; f < kFaceCount; ++f)
-      for (int tb = 0; tb < kHeatBins; ++tb)
-        for (int sb = 0; sb < kHeatBins; ++sb)
-          if (const uint32_t n = heat.at(cls, f, tb, sb)) j.push_back({cls, f, tb, sb, n});
-  return j;
-}
-void heatFrom(const json& v, FaceHeat& heat) {
-  for (const json& h : arrayValue(v, "heat")) {
-    if (!h.is_array() || h.size() != 5)
-      throw std::runtime_error("a 'heat' entry is not [class, face, t bin, s bin, n]");
-    const uint64_t cls = wholeValue(h[0], "heat class", 2), face = wholeValue(h[1], "heat face", 5),
-                   tb = wholeValue(h[2], "heat t bin", kHeatBins - 1),
-                   sb = wholeValue(h[3], "heat s bin", kHeatBins - 1),
-                   n = wholeValue(h[4], "heat count", UINT32_MAX);
-    if (heat.cells.empty()) heat.cells.assign(size_t(3) * kFaceCount * kHeatBins * kHeatBins, 0);
-    heat.cells[((cls * kFaceCount + face) * kHeatBins + tb) * kHeatBins + sb] = uint32_t(n);
-  }
-}
-
-// {failure class: {"count", "worst"}} for the classes that occurred.
-// Failures by kind, {"wrong-texel": {"count", "worst"}, ...}: a case's samples, a scene's
-// lookups.
-json failuresToJson(const std::array<uint64_t, kFailureCount>& count,
-                    const std::array<double, kFailureCount>& worst) {
-  json j = json::object();
-  for (int f = 1; f < kFailureCount; ++f)
-    if (count[f])
-      j[std::string(failureName(Failure(f)))] = {{"count", count[f]}, {"worst", number(worst[f])}};
-  return j;
-}
-void failuresFrom(const json& v, const char* key, std::array<uint64_t, kFailureCount>& count,
-                  std::array<double, kFailureCount>& worst) {
-  if (!v.is_object()) throw std::runtime_error(fmt::format("'{}' is not an object", key));
-  for (const auto& [name, f] : v.items()) {
-    int k = 1;
-    while (k < kFailureCount && failureName(Failure(k)) != name) ++k;
-    if (k == kFailureCount)
-      throw std::runtime_error("unknown failure kind '" + name.substr(0, 40) + "'");
-    count[k] = whole(f, "count");
-    worst[k] = numberValue(field(f, "worst"), "worst");
-  }
-}
-
 uint64_t digestFrom(const json& v) {
   const std::string digest = textValue(v, "digest");
   if (digest.empty() || digest.size() > 16 ||
@@ -218,7 +171,8 @@ void caseFields(IO& io, CaseRecord& c) {
   if (io.present(true, "alternatives")) io("alternatives", r.alternatives);
   if (io.present(true, "heat"))
     io.custom(
-        "heat", [&] { return heatToJson(r.heat); }, [&](const json& v) { heatFrom(v, r.heat); });
+        "heat", [&] { return heatToJson(r.heat); },
+        [&](const json& v) { heatFromJson(v, r.heat); });
 }
 
 template <typename IO>

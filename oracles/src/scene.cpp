@@ -153,6 +153,11 @@ double RasterPrecision::snap(int width, int height) const {
   return std::sqrt(2.0) * grid + positionUlps * kEps * double(std::max(width, height));
 }
 
+double RasterPrecision::snapPerAxis(int width, int height) const {
+  return std::ldexp(1.0, -(subPixelBits + 1)) +
+         positionUlps * kEps * double(std::max(width, height));
+}
+
 SceneGeometry sceneGeometry(SceneObject object, const Mesh& mesh, const SceneView& view) {
   SceneGeometry g;
   g.object = object;

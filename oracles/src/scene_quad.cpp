@@ -46,10 +46,8 @@ std::optional<QuadShading> quadShading(const SceneGeometry& g, const VertexStage
     if (k < 0.0) defined = false;
     return eta * I - (eta * d + std::sqrt(std::max(k, 0.0))) * N;
   };
-  // Per axis: half a sub-pixel step and the transform's float error (snap() bounds the move's
-  // length).
-  const double h = std::ldexp(1.0, -(p.subPixelBits + 1)) +
-                   p.positionUlps * 0x1p-23 * double(std::max(g.view.width, g.view.height));
+  // Per axis: half a sub-pixel step and the transform's float error.
+  const double h = p.snapPerAxis(g.view.width, g.view.height);
   const glm::dvec2* exact = &g.window[3 * t];
   q.configs.resize(64);
   for (int c = 0; c < 64; ++c) {  // each vertex at a corner of its square (c = 0: unmoved)

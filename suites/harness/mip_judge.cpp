@@ -20,7 +20,7 @@ double blendSlack(int size) {
 
 // The face whose derivatives pick the level: the readback's, where the direction may select
 // it, else the reference face.
-Face levelFace(const glm::vec3& dir, const glm::vec4& got, const LookupAcceptance& spec) {
+Face levelFace(const glm::vec4& got, const LookupAcceptance& spec) {
   if (isWholeNumber(got.x) && got.x >= 0.0f && got.x < float(kFaceCount) &&
       spec.faces.has(Face(got.x)))
     return Face(int(got.x));
@@ -310,7 +310,7 @@ SampleVerdict judgeMip(const ProbeSetup& setup, const glm::vec4* in, const glm::
   const MipSampler s = mipSampler(setup);
   const glm::vec4& got = out[0];
   if (!isDefinedDirection(q.dir)) return {Verdict::Undefined, 0.0, 0.0};
-  const Face face = levelFace(q.dir, got, acceptLookup(q.dir, s.size, opt.lookup.spec));
+  const Face face = levelFace(got, acceptLookup(q.dir, s.size, opt.lookup.spec));
   const MipAcceptance spec = acceptFor(setup, in, face, s, opt.lod.spec);
   const MipAcceptance strict = acceptFor(setup, in, face, s, opt.lod.strict);
   if (!spec.defined) return {Verdict::Undefined, 0.0, 0.0};
@@ -413,7 +413,7 @@ std::string describeMip(const ProbeSetup& setup, const glm::vec4* in, const glm:
   const MipSampler s = mipSampler(setup);
   const glm::vec4& got = out[0];
   const LookupAcceptance top = acceptLookup(q.dir, s.size, opt.lookup.spec);
-  const Face face = levelFace(q.dir, got, top);
+  const Face face = levelFace(got, top);
   const MipAcceptance strict = acceptFor(setup, in, face, s, opt.lod.strict);
   const MipAcceptance spec = acceptFor(setup, in, face, s, opt.lod.spec);
   std::string by = q.explicitLod ? fmt::format("lod {}", q.lod)

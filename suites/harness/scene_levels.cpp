@@ -1,8 +1,6 @@
 #include "scene_levels.hpp"
 
 #include <algorithm>
-#include <array>
-#include <cmath>
 
 #include <fmt/format.h>
 

@@ -56,6 +56,7 @@ struct SceneView {
   double fovYDegrees = 45.0;
   double distance = 3.2;
   double yawDegrees = 30.0, pitchDegrees = 25.0;
+  bool operator==(const SceneView&) const = default;
 };
 // ModelView and Projection in float32, as the shader receives them. Projection maps depth to
 // [0, 1] (inside both APIs' clip volumes).
@@ -74,6 +75,8 @@ struct RasterPrecision {
   // How far a snapped vertex may be from the exact one, in pixels: half a sub-pixel step on
   // each axis, and the float error of the transform.
   double snap(int width, int height) const;
+  // The same move along one axis (the square a snapped vertex lies in, half its side).
+  double snapPerAxis(int width, int height) const;
   // How far an edge may move: a pixel centre nearer than this may go to either side.
   double margin(int width, int height) const { return snap(width, height); }
 };
