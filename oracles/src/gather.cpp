@@ -48,4 +48,11 @@ GatherAcceptance acceptGather(const glm::vec3& r, int size, bool seamless,
   return acc;
 }
 
+GatherAnswer answerGather(const glm::vec3& r, int size, bool seamless,
+                          const Tiers<LinearPrecision>& tiers) {
+  GatherAnswer a{acceptGather(r, size, seamless, tiers.strict), {}};
+  if (a.strict.defined) a.spec = acceptGather(r, size, seamless, tiers.spec);
+  return a;
+}
+
 }  // namespace envmap

@@ -232,11 +232,17 @@ LinearAcceptance acceptLinear(const glm::vec3& r, int size, bool seamless, Texel
   return acc;
 }
 
+LinearAnswer answerLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
+                          const Tiers<LinearPrecision>& tiers, Wrap wrap) {
+  LinearAnswer a{acceptLinear(r, size, seamless, value, tiers.strict, wrap), {}};
+  if (a.strict.defined) a.spec = acceptLinear(r, size, seamless, value, tiers.spec, wrap);
+  return a;
+}
+
 LinearVerdict judgeLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
                           const glm::vec4& got, const Tiers<LinearPrecision>& tiers, Wrap wrap) {
-  const LinearAcceptance strict = acceptLinear(r, size, seamless, value, tiers.strict, wrap);
+  const auto [strict, spec] = answerLinear(r, size, seamless, value, tiers, wrap);
   if (!strict.defined) return {Verdict::Undefined, 0.0, 0.0};
-  const LinearAcceptance spec = acceptLinear(r, size, seamless, value, tiers.spec, wrap);
   return verdictFrom(strict.exact, strict.lo, strict.hi, spec.lo, spec.hi, got);
 }
 

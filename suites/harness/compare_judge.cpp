@@ -94,8 +94,7 @@ Judged judged(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out
     if (!isDefinedDirection(dir) || std::isnan(ref)) return j;
     j.defined = true;
     const float taps[4] = {out[0].x, out[0].y, out[0].z, out[0].w};
-    const GatherAcceptance strict = acceptGather(dir, n, setup.seamless, opt.linear.strict);
-    const GatherAcceptance spec = acceptGather(dir, n, setup.seamless, opt.linear.spec);
+    const auto [strict, spec] = answerGather(dir, n, setup.seamless, opt.linear);
     j.exact = readsExactGather(setup, dir, ref, taps);
     j.inStrict = j.exact || readsAny(strict, setup, taps, ref, true);
     j.inSpec = j.inStrict || readsAny(spec, setup, taps, ref, false);

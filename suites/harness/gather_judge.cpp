@@ -63,9 +63,8 @@ SampleVerdict judgeGather(const ProbeSetup& setup, const glm::vec4* in, const gl
                           const JudgeOptions& opt) {
   const glm::vec3 dir = xyz(in[0]);
   const int n = setup.faceSize;
-  const GatherAcceptance strict = acceptGather(dir, n, setup.seamless, opt.linear.strict);
+  const auto [strict, spec] = answerGather(dir, n, setup.seamless, opt.linear);
   if (!strict.defined) return {Verdict::Undefined, 0.0, 0.0};
-  const GatherAcceptance spec = acceptGather(dir, n, setup.seamless, opt.linear.spec);
   const bool exact = reads(strict.exact, out, setup, true);
   const bool inStrict = exact || readsAny(strict, out, setup, true);
   const bool inSpec = inStrict || readsAny(spec, out, setup, false);
@@ -134,9 +133,8 @@ void classifyGatherBlock(const ProbeSetup& setup, const glm::vec4* in, const glm
 std::string describeGather(const ProbeSetup& setup, const glm::vec4* in, const glm::vec4* out,
                            const JudgeOptions& opt) {
   const glm::vec3 dir = xyz(in[0]);
-  const GatherAcceptance strict =
-      acceptGather(dir, setup.faceSize, setup.seamless, opt.linear.strict);
-  const GatherAcceptance spec = acceptGather(dir, setup.faceSize, setup.seamless, opt.linear.spec);
+  // The oracle's own answer: the sets a verdict on this gather is decided on.
+  const auto [strict, spec] = answerGather(dir, setup.faceSize, setup.seamless, opt.linear);
   const auto taps = tapsRead(out, setup);
   std::string exact;
   for (int k = 0; k < 4; ++k)

@@ -175,10 +175,8 @@ std::string describeFiltered(const ProbeSetup& setup, const glm::vec3& dir, cons
                    : fmt::format("(face {:.7g}, i {:.7g}, j {:.7g}, w {:.7g})", v.x, v.y, v.z, v.w);
   };
   const Wrap wrap = faceWrap(setup);
-  const LinearAcceptance s =
-      acceptLinear(dir, size, setup.seamless, cubeValues(setup), opt.linear.strict, wrap);
-  const LinearAcceptance p =
-      acceptLinear(dir, size, setup.seamless, cubeValues(setup), opt.linear.spec, wrap);
+  // The oracle's own answer: the sets a verdict on this lookup is decided on.
+  const auto [s, p] = answerLinear(dir, size, setup.seamless, cubeValues(setup), opt.linear, wrap);
   return fmt::format("linear{}{}{} dir={} got={} exact={} strict=[{} .. {}] spec=[{} .. {}]",
                      setup.format == TexelFormat::Srgb8A8 ? " sRGB-decoded"
                      : block ? fmt::format(" {}-decoded", formatName(setup.format))

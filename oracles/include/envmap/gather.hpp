@@ -42,6 +42,14 @@ struct GatherAcceptance {
 GatherAcceptance acceptGather(const glm::vec3& r, int size, bool seamless,
                               const LinearPrecision& p);
 
+// Both tiers' (the spec tier's only where the strict tier's is defined): what a verdict on the
+// gather is decided on, and what a failure's evidence shows.
+struct GatherAnswer {
+  GatherAcceptance strict, spec;
+};
+GatherAnswer answerGather(const glm::vec3& r, int size, bool seamless,
+                          const Tiers<LinearPrecision>& tiers);
+
 // The footprint (i0, j0) of face f, in the result's order.
 GatherQuad gatherQuad(Face f, int i0, int j0, int size, bool seamless);
 // acceptGather's `exact` alone (a defined direction).

@@ -144,6 +144,14 @@ struct LinearAcceptance {
 LinearAcceptance acceptLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
                               const LinearPrecision& p, Wrap wrap = Wrap::ClampToEdge);
 
+// Both tiers' acceptances: what a verdict on this lookup is decided on, and what a failure's
+// evidence shows (the spec tier's only where the strict tier's is defined).
+struct LinearAnswer {
+  LinearAcceptance strict, spec;
+};
+LinearAnswer answerLinear(const glm::vec3& r, int size, bool seamless, TexelValue value,
+                          const Tiers<LinearPrecision>& tiers = {}, Wrap wrap = Wrap::ClampToEdge);
+
 struct LinearVerdict {
   Verdict verdict;
   double boundUnits;  // the largest |got - exact| / spec half-width over the components
