@@ -115,6 +115,7 @@ bool takeOwnFlags(int& argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  envmap::preferHugePages(argv);
   if (!takeOwnFlags(argc, argv)) return 2;
   testing::InitGoogleTest(&argc, argv);
   static const std::vector<CaseSpec> cases = defaultCases(settings.samples);

@@ -21,6 +21,7 @@
 #include "scene_command.hpp"
 
 int main(int argc, char** argv) {
+  envmap::preferHugePages(argv);  // its workers are forked from it: theirs too
   CLI::App app{"envmap-conform: environment-mapping conformance of GL and Vulkan drivers"};
   app.require_subcommand(1);
   envmap::cli::addOracleCommand(app);

@@ -19,7 +19,7 @@ add_library(envmap_driver_core STATIC src/probe.cpp src/probe_formats.cpp src/pr
 target_include_directories(envmap_driver_core PUBLIC include)
 target_link_libraries(envmap_driver_core PUBLIC envmap_oracles PRIVATE fmt::fmt)
 
-add_library(envmap_drivers STATIC src/driver.cpp)
+add_library(envmap_drivers STATIC src/driver.cpp src/huge_pages.cpp)
 target_link_libraries(envmap_drivers PUBLIC envmap_driver_core PRIVATE fmt::fmt)
 
 if(OSMESA_FOUND OR EGL_FOUND)

@@ -65,14 +65,14 @@ foreach(driver gl egl gles vulkan)
   elseif(driver STREQUAL gles)
     set(name gles-egl)
   endif()
-  add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp
+  add_executable(${driver}_tests drivers/main.cpp drivers/driver_test.cpp drivers/probe_cli_test.cpp
     drivers/hard_case_test.cpp drivers/scene_test.cpp drivers/render_test.cpp
     drivers/texgen_test.cpp)
   if(driver STREQUAL vulkan)
     target_sources(${driver}_tests PRIVATE drivers/vulkan_loader_test.cpp)
   endif()
   target_link_libraries(${driver}_tests PRIVATE envmap_drivers envmap_harness envmap_test_paths
-    fmt::fmt nlohmann_json::nlohmann_json GTest::gtest_main)
+    fmt::fmt nlohmann_json::nlohmann_json GTest::gtest)
   target_include_directories(${driver}_tests PRIVATE .)
   target_compile_definitions(${driver}_tests PRIVATE ENVMAP_DRIVERS="${name}")
   add_dependencies(${driver}_tests envmap-conform)
