@@ -167,6 +167,27 @@ void DriverProbeTest::independentOfBatch() {
 // memory stays bounded whatever the batch, and the last, partial chunk is judged too.
 // Mesa reads a variant's settings as its libraries load: after another driver has started in
 // this process they would be ignored, so the variant is refused with the reason.
+// This program's main (main.cpp) asked for huge pages, so it runs again with the tunable set;
+// a GLIBC_TUNABLES that names it already is the user's and stays (no second run: this test
+// would start over).
+TEST(HugePages, TheDriversRunWithThemAndAUsersChoiceStands) {
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "AddressSanitizer's allocator is not glibc's: preferHugePages does nothing";
+#endif
+#endif
+  const char* now = std::getenv("GLIBC_TUNABLES");
+  ASSERT_NE(now, nullptr);
+  EXPECT_NE(std::string(now).find("glibc.malloc.hugetlb=1"), std::string::npos) << now;
+  const std::string kept = now;
+  ASSERT_EQ(setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=0", 1), 0);
+  char name[] = "driver_tests";
+  char* argv[] = {name, nullptr};
+  preferHugePages(argv);
+  EXPECT_STREQ(std::getenv("GLIBC_TUNABLES"), "glibc.malloc.hugetlb=0");
+  setenv("GLIBC_TUNABLES", kept.c_str(), 1);
+}
+
 TEST(Variants, RefusedInAProcessThatStartedADriver) {
   DriverStart first = createDriver("vulkan/lavapipe");
   if (!first.driver) GTEST_SKIP() << "vulkan/lavapipe: " << first.reason;
