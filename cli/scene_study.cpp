@@ -1,7 +1,6 @@
 #include "scene_study.hpp"
 
 #include <map>
-#include <tuple>
 
 #include <fmt/format.h>
 
@@ -30,53 +29,6 @@ std::string keepImages(const SceneImages& im, const std::filesystem::path& out,
     writePpm(out / (rel + "-reference.ppm"), im.width, im.height, im.reference);
   }
   return rel;
-}
-
-SceneStudy defaultSceneStudy() {
-  SceneStudy study;
-  SceneGrid grid;
-  grid.levels = {1, 3, 4, 5};
-  grid.mapSizes = {64, 256};
-  grid.formats = {TexelFormat::Rgba8};
-  // A full chain of the smaller map, trilinear: what mipmapping buys where the mirror sphere
-  // minifies its map toward the outline.
-  SceneGrid chains = grid;
-  chains.mapSizes = {64};
-  chains.filters = {MapFilter::Trilinear};
-  SceneSetup base;
-  for (const char* m : {"mirror", "glass-high"}) {
-    base.material = m;
-    for (const SceneGrid* g : {&grid, &chains})
-      for (const SceneSetup& c : sceneCandidates(base, *g)) study.candidates.push_back(c);
-  }
-  // The seed's own map: the cube and a coarse sphere, per vertex and per fragment, the cube
-  // also refracting; an air bubble in water, past its critical angle near the outline.
-  for (const char* m : {"mirror", "glass-high", "bubble-in-water"})
-    for (SceneObject object : {SceneObject::Cube, SceneObject::Sphere})
-      for (bool perVertex : {true, false}) {
-        SceneSetup s;
-        s.object = object, s.level = 2, s.perVertex = perVertex, s.material = m, s.seedMap = true;
-        study.gallery.push_back(s);
-      }
-  // The rest of the seed's table, the sphere per vertex: air, the low end of glass, water,
-  // sapphire, diamond.
-  for (const char* m : {"air", "glass-low", "water", "sapphire", "diamond"}) {
-    SceneSetup s;
-    s.level = 2, s.material = m, s.seedMap = true;
-    study.gallery.push_back(s);
-  }
-  // The sweeps: toward the outline (a mirror), toward the critical angle (a bubble, whose rim
-  // refracts nowhere) and across cube edges inside the cube's triangles, all per vertex.
-  for (const auto& [sweep, object, material] :
-       {std::tuple{SceneSweep::Silhouette, SceneObject::Sphere, "mirror"},
-        {SceneSweep::Critical, SceneObject::Sphere, "bubble-in-water"},
-        {SceneSweep::CubeEdge, SceneObject::Cube, "mirror"}}) {
-    SceneSetup s;
-    s.sweep = sweep, s.object = object, s.level = 3, s.material = material;
-    s.view.width = s.view.height = 192;
-    study.gallery.push_back(s);
-  }
-  return study;
 }
 
 std::vector<report::SceneRecord> runSceneStudy(Driver& driver, const SceneStudy& study,

@@ -1,5 +1,6 @@
 // The scene's setups (scenes.hpp): their names and labels, what they cost, the candidates of
-// the cheapest-setup search, the error budget and the cheapest setup that meets it.
+// the cheapest-setup search, the error budget and the cheapest setup that meets it, and the
+// main job's study.
 #include "scenes.hpp"
 
 #include <algorithm>
@@ -222,6 +223,53 @@ std::optional<size_t> cheapestSetup(const std::vector<SceneResult>& results,
   for (size_t i = 0; i < results.size(); ++i)
     if (budget.meets(results[i]) && (!best || cost(i) < cost(*best))) best = i;
   return best;
+}
+
+SceneStudy defaultSceneStudy() {
+  SceneStudy study;
+  SceneGrid grid;
+  grid.levels = {1, 3, 4, 5};
+  grid.mapSizes = {64, 256};
+  grid.formats = {TexelFormat::Rgba8};
+  // A full chain of the smaller map, trilinear: what mipmapping buys where the mirror sphere
+  // minifies its map toward the outline.
+  SceneGrid chains = grid;
+  chains.mapSizes = {64};
+  chains.filters = {MapFilter::Trilinear};
+  SceneSetup base;
+  for (const char* m : {"mirror", "glass-high"}) {
+    base.material = m;
+    for (const SceneGrid* g : {&grid, &chains})
+      for (const SceneSetup& c : sceneCandidates(base, *g)) study.candidates.push_back(c);
+  }
+  // The seed's own map: the cube and a coarse sphere, per vertex and per fragment, the cube
+  // also refracting; an air bubble in water, past its critical angle near the outline.
+  for (const char* m : {"mirror", "glass-high", "bubble-in-water"})
+    for (SceneObject object : {SceneObject::Cube, SceneObject::Sphere})
+      for (bool perVertex : {true, false}) {
+        SceneSetup s;
+        s.object = object, s.level = 2, s.perVertex = perVertex, s.material = m, s.seedMap = true;
+        study.gallery.push_back(s);
+      }
+  // The rest of the seed's table, the sphere per vertex: air, the low end of glass, water,
+  // sapphire, diamond.
+  for (const char* m : {"air", "glass-low", "water", "sapphire", "diamond"}) {
+    SceneSetup s;
+    s.level = 2, s.material = m, s.seedMap = true;
+    study.gallery.push_back(s);
+  }
+  // The sweeps: toward the outline (a mirror), toward the critical angle (a bubble, whose rim
+  // refracts nowhere) and across cube edges inside the cube's triangles, all per vertex.
+  for (const auto& [sweep, object, material] :
+       {std::tuple{SceneSweep::Silhouette, SceneObject::Sphere, "mirror"},
+        {SceneSweep::Critical, SceneObject::Sphere, "bubble-in-water"},
+        {SceneSweep::CubeEdge, SceneObject::Cube, "mirror"}}) {
+    SceneSetup s;
+    s.sweep = sweep, s.object = object, s.level = 3, s.material = material;
+    s.view.width = s.view.height = 192;
+    study.gallery.push_back(s);
+  }
+  return study;
 }
 
 }  // namespace envmap

@@ -193,4 +193,15 @@ std::vector<SceneSetup> sceneCandidates(const SceneSetup& base, const SceneGrid&
 std::optional<size_t> cheapestSetup(const std::vector<SceneResult>& results,
                                     const SceneBudget& budget);
 
+// The budget the main job's report applies, and its default scene: the seed's sphere as a
+// mirror and as glass, the tessellations and maps it searches, and the seed-map frames it shows.
+constexpr const char* kDefaultBudget = "p99<=1deg";
+struct SceneStudy {
+  std::vector<SceneSetup> candidates;
+  // Frames whose images are kept besides the cheapest's: the tessellation series at one map
+  // (where interpolation errs) and the seed's own six-colour map.
+  std::vector<SceneSetup> gallery;
+};
+SceneStudy defaultSceneStudy();
+
 }  // namespace envmap
