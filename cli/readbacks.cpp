@@ -29,9 +29,7 @@ namespace {
 // case's:
 // --array-layer).
 bool layerColumn(const ProbeSetup& setup) {
-  const ProbeKind k = setup.kind;
-  return setup.cubeLayers > 0 &&
-         (k == ProbeKind::Lookup || k == ProbeKind::Linear || k == ProbeKind::Gather);
+  return setup.cubeLayers > 0 && probeKindRow(setup.kind).layerColumn;
 }
 
 }  // namespace
@@ -55,26 +53,18 @@ void appendInputs(const ProbeSetup& setup, const float* v, std::vector<glm::vec4
 }
 
 bool rawReadback(const ProbeSetup& setup) {
-  const ProbeKind kind = setup.kind;
-  return filtersLinear(kind) || mipmapped(kind) || kind == ProbeKind::Gather || compares(kind) ||
-         setup.cubeLayers > 0 || isCompressedFormat(setup.format);  // judged by its decode
+  return probeKindRow(setup.kind).rawReadback || setup.cubeLayers > 0 ||
+         isCompressedFormat(setup.format);  // judged by its decode
 }
 
 std::string probeCsvHeader(const ProbeSetup& setup) {
-  const ProbeKind kind = setup.kind;
-  const int columns = inputColumns(kind);
-  if (mipmapped(kind)) return "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz,r,g,b,a";
-  const std::string xyz = layerColumn(setup) ? "x,y,z,layer" : "x,y,z";
-  // gather: the four taps of the method's first component, then of its second (probe.hpp).
-  if (kind == ProbeKind::Gather) return xyz + ",a0,a1,a2,a3,b0,b1,b2,b3";
-  if (compares(kind)) return "x,y,z,ref,r,g,b,a";  // r: the comparison
-  std::string h = columns == 3 ? xyz : "ix,iy,iz,nx,ny,nz";
-  if (columns == 7) h += ",eta";
-  if (kind == ProbeKind::Reflect || kind == ProbeKind::EnvmapReflect) h += ",rx,ry,rz";
-  if (kind == ProbeKind::Refract || kind == ProbeKind::EnvmapRefract) h += ",tx,ty,tz";
+  const ProbeKindRow& row = probeKindRow(setup.kind);
+  std::string h(row.inputHeader);
+  if (layerColumn(setup)) h += ",layer";
+  if (!row.vectorHeader.empty()) h += fmt::format(",{}", row.vectorHeader);
+  if (!row.readbackHeader.empty()) return fmt::format("{},{}", h, row.readbackHeader);
   if (rawReadback(setup)) return h + ",r,g,b,a";
-  if (samplesCube(kind)) h += ",face,i,j";
-  return h;
+  return row.samplesCube ? h + ",face,i,j" : h;
 }
 
 // A CSV field as RFC 4180 writes it: quoted, inner quotes doubled, where it holds a comma, a

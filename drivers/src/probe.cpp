@@ -16,9 +16,35 @@
 namespace envmap {
 namespace {
 
-constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = {
-    "lookup",         "faces", "reflect", "refract", "envmap-reflect", "envmap-refract", "linear",
-    "linear-corners", "mip",   "gather",  "compare", "compare-linear", "render"};
+// clang-format off
+constexpr std::string_view kDirection = "x,y,z", kIN = "ix,iy,iz,nx,ny,nz",
+    kINEta = "ix,iy,iz,nx,ny,nz,eta", kReflected = "rx,ry,rz", kRefr = "tx,ty,tz";
+constexpr std::array<ProbeKindRow, kProbeKindCount> kKinds = {{
+//  name              vec4s in, out, columns, cube size, samples the cube, LINEAR, mip, compares,
+//                    raw readback, layer column, CSV: inputs, vector, readback
+    {"lookup",         1, 1, 3,  0, true,  false, false, false, false, true,  kDirection, "", ""},
+    {"faces",          1, 1, 3,  1, true,  false, false, false, false, false, kDirection, "", ""},
+    {"reflect",        2, 1, 6,  0, false, false, false, false, false, false, kIN, kReflected, ""},
+    {"refract",        2, 1, 7,  0, false, false, false, false, false, false, kINEta, kRefr, ""},
+    {"envmap-reflect", 2, 2, 6,  0, true,  false, false, false, false, false, kIN, kReflected, ""},
+    {"envmap-refract", 2, 2, 7,  0, true,  false, false, false, false, false, kINEta, kRefr, ""},
+    {"linear",         1, 1, 3,  0, true,  true,  false, false, true,  true,  kDirection, "", ""},
+    {"linear-corners", 1, 1, 3,  2, true,  true,  false, false, true,  false, kDirection, "", ""},
+    {"mip",            3, 1, 10, 0, true,  false, true,  false, true,  false,
+     "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz", "", ""},
+    // gather: the four taps of the method's first component, then of its second.
+    {"gather",         1, 2, 3,  0, true,  false, false, false, true,  true,  kDirection, "",
+     "a0,a1,a2,a3,b0,b1,b2,b3"},
+    {"compare",        1, 1, 4,  0, true,  false, false, true,  true,  false, "x,y,z,ref", "", ""},
+    {"compare-linear", 1, 1, 4,  0, true,  false, false, true,  true,  false, "x,y,z,ref", "", ""},
+    {"render",         1, 1, 3,  0, true,  false, false, false, false, false, kDirection, "", ""},
+}};
+// clang-format on
+constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = [] {
+  std::array<std::string_view, kProbeKindCount> names;
+  for (int k = 0; k < kProbeKindCount; ++k) names[size_t(k)] = kKinds[size_t(k)].name;
+  return names;
+}();
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
 // clang-format off
 constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
@@ -45,6 +71,9 @@ constexpr std::array<std::string_view, kCompareOpCount> kCompareOpNames = {
 
 }  // namespace
 
+const ProbeKindRow& probeKindRow(ProbeKind k) {
+  return kKinds[size_t(k)];
+}
 std::string_view probeName(ProbeKind k) {
   return kProbeNames[int(k)];
 }
@@ -222,17 +251,13 @@ std::vector<std::string> compareOpNames() {
 }
 
 int inputVec4s(ProbeKind k) {
-  if (k == ProbeKind::Mip) return 3;
-  return k == ProbeKind::Lookup || k == ProbeKind::Faces || filtersLinear(k) ||
-                 k == ProbeKind::Gather || compares(k) || k == ProbeKind::Render
-             ? 1
-             : 2;
+  return probeKindRow(k).inputVec4s;
 }
 bool mipmapped(ProbeKind k) {
-  return k == ProbeKind::Mip;
+  return probeKindRow(k).mipmapped;
 }
 bool compares(ProbeKind k) {
-  return k == ProbeKind::Compare || k == ProbeKind::CompareLinear;
+  return probeKindRow(k).compares;
 }
 int fullChain(int faceSize) {
   int levels = 1;
@@ -260,24 +285,20 @@ Wrap faceWrap(const ProbeSetup& setup) {
 }
 
 bool filtersLinear(ProbeKind k) {
-  return k == ProbeKind::Linear || k == ProbeKind::LinearCorners;
+  return probeKindRow(k).filtersLinear;
 }
 int outputVec4s(ProbeKind k) {
-  return k == ProbeKind::EnvmapReflect || k == ProbeKind::EnvmapRefract || k == ProbeKind::Gather
-             ? 2
-             : 1;
+  return probeKindRow(k).outputVec4s;
 }
 bool samplesCube(ProbeKind k) {
-  return k != ProbeKind::Reflect && k != ProbeKind::Refract;
+  return probeKindRow(k).samplesCube;
 }
 int cubeSize(ProbeKind k, int requested) {
-  return k == ProbeKind::Faces ? 1 : k == ProbeKind::LinearCorners ? 2 : requested;
+  const int fixed = probeKindRow(k).cubeSize;
+  return fixed ? fixed : requested;
 }
 int inputColumns(ProbeKind k) {
-  if (compares(k)) return 4;
-  if (inputVec4s(k) == 1) return 3;
-  if (k == ProbeKind::Mip) return 10;
-  return k == ProbeKind::Refract || k == ProbeKind::EnvmapRefract ? 7 : 6;
+  return probeKindRow(k).inputColumns;
 }
 
 SamplerType samplerType(const ProbeSetup& setup) {

@@ -48,6 +48,23 @@ enum class ProbeKind : uint8_t {
 };
 constexpr int kProbeKindCount = 13;
 
+// What a probe kind is, one row each (probe.cpp's table, in ProbeKind's order): its name, the
+// vec4s a sample reads and writes (below), the numbers of one input line of text, its cube, how
+// it samples, and the CSV columns `probe` prints and `judge` reads (cli/readbacks.hpp).
+struct ProbeKindRow {
+  std::string_view name;
+  int inputVec4s, outputVec4s, inputColumns;
+  int cubeSize;  // its faces' size whatever the case asks (faces 1, linear-corners 2), or 0
+  bool samplesCube, filtersLinear, mipmapped, compares;
+  bool rawReadback;  // the readback written as r,g,b,a (a blend, a level's id, a comparison)
+  bool layerColumn;  // on a cube map array, the layer coordinate is an input column after x,y,z
+  std::string_view inputHeader;     // the input columns
+  std::string_view vectorHeader;    // the vector it returns ("" for none)
+  std::string_view readbackHeader;  // its own readback columns (gather's taps); "": r,g,b,a where
+                                    // raw, face,i,j where it samples the cube, else none
+};
+const ProbeKindRow& probeKindRow(ProbeKind k);
+
 // The ways a shader author writes an operation (each a shader variant of its probe):
 //   reflect: builtin reflect(); explicit I - 2.0*dot(N,I)*N; seed 2(N.V)N - V with V = -I; and
 //            both formulas `precise`.
