@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <initializer_list>
 #include <mutex>
 #include <utility>
 
@@ -46,16 +47,57 @@ constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = [] {
   return names;
 }();
 constexpr std::array<std::string_view, 2> kStageNames = {"fragment", "compute"};
+// One row per method, in Method's order: its name, the probes it is a way of writing, what its
+// shader declares and where its derivatives come from, the parameterization it samples.
+struct MethodRow {
+  std::string_view name;
+  uint16_t kinds;  // a bit per ProbeKind; every probe's for builtin
+  bool precise;    // declaresPrecise
+  bool fixed;      // fixedFunction
+  bool implicit;   // the mip probe's level from the quad's derivatives (implicitDerivatives)
+  std::optional<Parameterization> map;
+};
+constexpr uint16_t bitsOf(std::initializer_list<ProbeKind> kinds) {
+  uint16_t b = 0;
+  for (ProbeKind k : kinds) b = uint16_t(b | 1u << int(k));
+  return b;
+}
+constexpr uint16_t kEvery = (1u << kProbeKindCount) - 1;
+constexpr uint16_t kVectors = bitsOf({ProbeKind::Reflect, ProbeKind::Refract});
+constexpr uint16_t kLookup = bitsOf({ProbeKind::Lookup}), kMip = bitsOf({ProbeKind::Mip});
+using P = Parameterization;
 // clang-format off
-constexpr std::array<std::string_view, kMethodCount> kMethodNames = {
-    "builtin",           "explicit",              "seed",              "explicit-precise",
-    "seed-precise",      "heckbert",              "mediump",           "lod",
-    "manual-face",       "float16",               "sphere-map",        "equirect",
-    "dual-paraboloid",   "octahedral",            "grad",              "bias",
-    "query-lod",         "blue-alpha",            "gather",            "texgen-normal-map",
-    "texgen-reflection-map", "texgen-sphere-map"};
+constexpr std::array<MethodRow, kMethodCount> kMethods = {{
+    // name                   probes                    precise fixed  implicit map
+    {"builtin",               kEvery,                   false, false, true,  {}},
+    {"explicit",              kVectors,                 false, false, false, {}},
+    {"seed",                  bitsOf({ProbeKind::Reflect}), false, false, false, {}},
+    {"explicit-precise",      kVectors,                 true,  false, false, {}},
+    {"seed-precise",          bitsOf({ProbeKind::Reflect}), true, false, false, {}},
+    {"heckbert",              bitsOf({ProbeKind::Refract}), false, false, false, {}},
+    {"mediump",               kVectors,                 false, false, false, {}},
+    {"lod",                   kLookup | kMip,           false, false, false, {}},
+    {"manual-face",           kLookup,                  false, false, false, {}},
+    {"float16",               kVectors,                 false, false, false, {}},
+    {"sphere-map",            kLookup,                  false, false, false, P::Sphere},
+    {"equirect",              kLookup,                  false, false, false, P::Equirect},
+    {"dual-paraboloid",       kLookup,                  false, false, false, P::DualParaboloid},
+    {"octahedral",            kLookup,                  false, false, false, P::Octahedral},
+    {"grad",                  kMip,                     false, false, false, {}},
+    {"bias",                  kMip,                     false, false, true,  {}},
+    {"query-lod",             kMip,                     false, false, true,  {}},
+    {"blue-alpha",            bitsOf({ProbeKind::Gather}), false, false, false, {}},
+    {"gather",                bitsOf({ProbeKind::Compare}), false, false, false, {}},
+    {"texgen-normal-map",     kLookup,                  false, true,  false, {}},
+    {"texgen-reflection-map", kLookup,                  false, true,  false, {}},
+    {"texgen-sphere-map",     kLookup,                  false, true,  false, P::Sphere},
+}};
 // clang-format on
-static_assert(!kMethodNames.back().empty(), "a name for every Method");
+constexpr std::array<std::string_view, kMethodCount> kMethodNames = [] {
+  std::array<std::string_view, kMethodCount> names;
+  for (int m = 0; m < kMethodCount; ++m) names[size_t(m)] = kMethods[size_t(m)].name;
+  return names;
+}();
 
 constexpr std::array<std::string_view, kWrapCount> kWrapNames = {
     "clamp-to-edge", "repeat", "mirrored-repeat", "clamp-to-border"};
@@ -156,66 +198,21 @@ std::optional<Method> methodFromName(std::string_view name) {
 }
 
 bool methodApplies(ProbeKind k, Method m) {
-  switch (m) {
-    case Method::Builtin:
-      return true;
-    case Method::Explicit:
-      return k == ProbeKind::Reflect || k == ProbeKind::Refract;
-    case Method::Seed:
-    case Method::SeedPrecise:
-      return k == ProbeKind::Reflect;
-    case Method::ExplicitPrecise:
-      return k == ProbeKind::Reflect || k == ProbeKind::Refract;
-    case Method::Heckbert:
-      return k == ProbeKind::Refract;
-    case Method::Mediump:
-    case Method::Float16:
-      return k == ProbeKind::Reflect || k == ProbeKind::Refract;
-    case Method::Lod:
-      return k == ProbeKind::Lookup || k == ProbeKind::Mip;
-    case Method::Grad:
-    case Method::Bias:
-    case Method::QueryLod:
-      return k == ProbeKind::Mip;
-    case Method::BlueAlpha:
-      return k == ProbeKind::Gather;
-    case Method::Gather:
-      return k == ProbeKind::Compare;
-    case Method::ManualFace:
-    case Method::TexgenNormalMap:
-    case Method::TexgenReflectionMap:
-    case Method::TexgenSphereMap:
-    case Method::SphereMap:
-    case Method::Equirect:
-    case Method::DualParaboloid:
-    case Method::Octahedral:
-      return k == ProbeKind::Lookup;
-  }
-  return false;
+  return (kMethods[size_t(m)].kinds >> int(k)) & 1u;
 }
 
 bool fixedFunction(Method m) {
-  return m == Method::TexgenNormalMap || m == Method::TexgenReflectionMap ||
-         m == Method::TexgenSphereMap;
+  return kMethods[size_t(m)].fixed;
 }
 
 bool implicitDerivatives(ProbeKind k, Method m) {
-  return k == ProbeKind::Mip &&
-         (m == Method::Builtin || m == Method::Bias || m == Method::QueryLod);
+  return k == ProbeKind::Mip && kMethods[size_t(m)].implicit;
 }
 
 std::optional<Parameterization> parameterizationOf(Method m) {
-  // The methods that sample another parameterization than the cube, each joined to its map by
-  // name, not by its place in either enum.
-  static constexpr std::pair<Method, Parameterization> kMaps[] = {
-      {Method::SphereMap, Parameterization::Sphere},
-      {Method::TexgenSphereMap, Parameterization::Sphere},
-      {Method::Equirect, Parameterization::Equirect},
-      {Method::DualParaboloid, Parameterization::DualParaboloid},
-      {Method::Octahedral, Parameterization::Octahedral}};
-  for (const auto& [method, map] : kMaps)
-    if (method == m) return map;
-  return std::nullopt;
+  // The methods that sample another parameterization than the cube, each joined to its map in
+  // the table, not by its place in either enum.
+  return kMethods[size_t(m)].map;
 }
 
 MapImage mapImageFor(Parameterization p, int faceSize) {
@@ -231,7 +228,7 @@ MapImage mapImageFor(Parameterization p, int faceSize) {
 }
 
 bool declaresPrecise(Method m) {
-  return m == Method::ExplicitPrecise || m == Method::SeedPrecise;
+  return kMethods[size_t(m)].precise;
 }
 
 std::vector<std::string> probeNames() {
