@@ -10,6 +10,13 @@ endif()
 add_compile_options(-Wall -Wextra -fno-math-errno)  # sqrt() as one instruction, no errno
 # The suite's version, as --version, results.json and the report state it.
 add_compile_definitions(ENVMAP_VERSION="${PROJECT_VERSION}")
+# LLVM's lld where the compiler can link with it (ci/setup installs it): the sanitizer
+# configuration's executables link in half the time GNU ld takes. Without it, GNU ld.
+include(CheckLinkerFlag)
+check_linker_flag(CXX "-fuse-ld=lld" ENVMAP_LINK_WITH_LLD)
+if(ENVMAP_LINK_WITH_LLD)
+  add_link_options(-fuse-ld=lld)
+endif()
 
 # The sanitizer configuration (ci/test --sanitize): AddressSanitizer and UndefinedBehavior-
 # Sanitizer on every target, and with clang the libFuzzer targets (suites/fuzz/).
