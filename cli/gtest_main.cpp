@@ -23,6 +23,7 @@
 #include "case_run.hpp"
 #include "cases.hpp"
 #include "envmap/driver.hpp"
+#include "envmap/huge_pages.hpp"
 #include "outcome.hpp"
 
 namespace {

@@ -10,6 +10,7 @@
 #include "baseline_command.hpp"
 #include "bench_command.hpp"
 #include "envmap/driver.hpp"
+#include "envmap/huge_pages.hpp"
 #include "exits.hpp"
 #include "input.hpp"
 #include "judge_command.hpp"

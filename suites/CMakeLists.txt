@@ -14,6 +14,9 @@ const char* const testData = \"${CMAKE_CURRENT_SOURCE_DIR}/oracle/data\";
 ")
 add_library(envmap_test_paths STATIC ${CMAKE_CURRENT_BINARY_DIR}/test_paths.cpp)
 target_include_directories(envmap_test_paths PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Every suite's main (test_main.cpp): GoogleTest's, after asking for huge pages.
+add_library(envmap_test_main OBJECT test_main.cpp)
+target_link_libraries(envmap_test_main PUBLIC envmap_drivers GTest::gtest)
 
 add_executable(oracle_tests
   oracle/cube_test.cpp
@@ -40,7 +43,7 @@ add_executable(oracle_tests
   oracle/position_test.cpp
   oracle/outcome_test.cpp)
 target_link_libraries(oracle_tests PRIVATE envmap_harness envmap_results envmap_test_paths
-  fmt::fmt GTest::gtest_main)
+  fmt::fmt envmap_test_main)
 target_include_directories(oracle_tests PRIVATE .)
 add_dependencies(oracle_tests envmap-conform)
 gtest_discover_tests(oracle_tests PROPERTIES LABELS oracle)
@@ -48,7 +51,7 @@ gtest_discover_tests(oracle_tests PROPERTIES LABELS oracle)
 # Map files (OpenImageIO): a program of their own, so that only it loads OpenImageIO's plugins.
 add_executable(map_tests oracle/map_file_test.cpp)
 target_link_libraries(map_tests PRIVATE envmap_maps envmap_test_paths fmt::fmt PkgConfig::OIIO
-  GTest::gtest_main)
+  envmap_test_main)
 target_include_directories(map_tests PRIVATE .)
 add_dependencies(map_tests envmap-conform)
 gtest_discover_tests(map_tests PROPERTIES LABELS oracle)
@@ -65,14 +68,14 @@ foreach(driver gl egl gles vulkan)
   elseif(driver STREQUAL gles)
     set(name gles-egl)
   endif()
-  add_executable(${driver}_tests drivers/main.cpp drivers/driver_test.cpp drivers/probe_cli_test.cpp
+  add_executable(${driver}_tests drivers/driver_test.cpp drivers/probe_cli_test.cpp
     drivers/hard_case_test.cpp drivers/scene_test.cpp drivers/render_test.cpp
     drivers/texgen_test.cpp)
   if(driver STREQUAL vulkan)
     target_sources(${driver}_tests PRIVATE drivers/vulkan_loader_test.cpp)
   endif()
   target_link_libraries(${driver}_tests PRIVATE envmap_drivers envmap_harness envmap_test_paths
-    fmt::fmt nlohmann_json::nlohmann_json GTest::gtest)
+    fmt::fmt nlohmann_json::nlohmann_json envmap_test_main)
   target_include_directories(${driver}_tests PRIVATE .)
   target_compile_definitions(${driver}_tests PRIVATE ENVMAP_DRIVERS="${name}")
   add_dependencies(${driver}_tests envmap-conform)
@@ -98,7 +101,7 @@ endif()
 add_executable(report_tests report/run_test.cpp report/regression_mechanics_test.cpp
   report/trust_test.cpp report/hostile_input_test.cpp report/hostile_files_test.cpp report/hostile.cpp report/signals_test.cpp report/outputs_test.cpp)
 target_link_libraries(report_tests PRIVATE envmap_test_paths fmt::fmt nlohmann_json::nlohmann_json
-  GTest::gtest_main)
+  envmap_test_main)
 target_include_directories(report_tests PRIVATE .)
 add_dependencies(report_tests envmap-conform envmap-conform-gtest oracle_tests)
 # The hostile tests' seeds (a small real run and scene study) are made once, by HostileSeeds, as a
@@ -113,7 +116,7 @@ gtest_discover_tests(report_tests TEST_FILTER "-HostileSeeds.*"
 function(envmap_driver_cli_suite name label source cost)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE envmap_drivers envmap_test_paths fmt::fmt
-    nlohmann_json::nlohmann_json GTest::gtest_main)
+    nlohmann_json::nlohmann_json envmap_test_main)
   target_include_directories(${name} PRIVATE .)
   add_dependencies(${name} envmap-conform)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} COST ${cost})

@@ -1,10 +1,10 @@
-// preferHugePages (driver.hpp).
+// preferHugePages (huge_pages.hpp).
 #include <unistd.h>
 
 #include <cstdlib>
 #include <string>
 
-#include "envmap/driver.hpp"
+#include "envmap/huge_pages.hpp"
 
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
@@ -17,8 +17,16 @@
 
 namespace envmap {
 
+bool hugePagesApply() {
+#ifdef ENVMAP_SANITIZER_ALLOCATOR
+  return false;
+#else
+  return true;
+#endif
+}
+
 void preferHugePages(char** argv) {
-#ifndef ENVMAP_SANITIZER_ALLOCATOR
+  if (!hugePagesApply()) return;
   constexpr const char* kTunable = "glibc.malloc.hugetlb";
   const char* now = std::getenv("GLIBC_TUNABLES");
   const std::string tunables = now ? now : "";
@@ -26,9 +34,6 @@ void preferHugePages(char** argv) {
   const std::string wanted = (tunables.empty() ? "" : tunables + ":") + kTunable + "=1";
   if (setenv("GLIBC_TUNABLES", wanted.c_str(), 1) != 0) return;
   execv("/proc/self/exe", argv);  // returns only where it failed: go on as we are
-#else
-  (void)argv;
-#endif
 }
 
 }  // namespace envmap

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "envmap/driver.hpp"
+#include "envmap/huge_pages.hpp"
 #include "generators.hpp"
 #include "judge.hpp"
 #include "shared_drivers.hpp"
@@ -167,15 +168,12 @@ void DriverProbeTest::independentOfBatch() {
 // memory stays bounded whatever the batch, and the last, partial chunk is judged too.
 // Mesa reads a variant's settings as its libraries load: after another driver has started in
 // this process they would be ignored, so the variant is refused with the reason.
-// This program's main (main.cpp) asked for huge pages, so it runs again with the tunable set;
-// a GLIBC_TUNABLES that names it already is the user's and stays (no second run: this test
-// would start over).
+// This program's main (suites/test_main.cpp) asked for huge pages, so it runs again with the
+// tunable set; a GLIBC_TUNABLES that names it already is the user's and stays (no second run: this
+// test would start over).
 TEST(HugePages, TheDriversRunWithThemAndAUsersChoiceStands) {
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  GTEST_SKIP() << "AddressSanitizer's allocator is not glibc's: preferHugePages does nothing";
-#endif
-#endif
+  if (!hugePagesApply())
+    GTEST_SKIP() << "AddressSanitizer's allocator is not glibc's: preferHugePages does nothing";
   const char* now = std::getenv("GLIBC_TUNABLES");
   ASSERT_NE(now, nullptr);
   EXPECT_NE(std::string(now).find("glibc.malloc.hugetlb=1"), std::string::npos) << now;
