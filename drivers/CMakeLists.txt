@@ -1,4 +1,5 @@
-# Drivers: the shared core (probe layouts, cube maps, shader sources), one library per backend
+# Drivers: the probe vocabulary (probe/, the layer below them), the shared core (the driver
+# interface's support policy and chunking, shader sources), one library per backend
 # (built only when its dependency is found), and the factory that knows them all.
 
 # drivers/shaders/*.glsl, embedded as C strings; editing one re-runs the configure step.
@@ -14,10 +15,11 @@ endforeach()
 string(APPEND embedded "}  // namespace envmap\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shader_text.cpp CONTENT "${embedded}" @ONLY)
 
-add_library(envmap_driver_core STATIC src/probe.cpp src/probe_formats.cpp src/probe_images.cpp src/blocks.cpp src/driver_core.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/shader_text.cpp)
+add_subdirectory(probe)
+
+add_library(envmap_driver_core STATIC src/driver_core.cpp ${CMAKE_CURRENT_BINARY_DIR}/shader_text.cpp)
 target_include_directories(envmap_driver_core PUBLIC include)
-target_link_libraries(envmap_driver_core PUBLIC envmap_oracles PRIVATE fmt::fmt)
+target_link_libraries(envmap_driver_core PUBLIC envmap_probe PRIVATE fmt::fmt)
 
 add_library(envmap_drivers STATIC src/driver.cpp src/huge_pages.cpp)
 target_link_libraries(envmap_drivers PUBLIC envmap_driver_core PRIVATE fmt::fmt)

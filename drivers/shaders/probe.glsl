@@ -3,7 +3,7 @@
 // cube map array, its layer coordinate the input's w (the compare and mip probes': the case's,
 // params.layer); SAMPLER_UINT or SAMPLER_INT for a cube of
 // an integer format (its numbers returned as floats, exact below 2^24).
-// Layouts and methods: drivers/include/envmap/probe.hpp.
+// Layouts and methods: drivers/probe/include/envmap/probe.hpp.
 
 #ifdef METHOD_FLOAT16
 #extension GL_EXT_shader_explicit_arithmetic_types_float16 : require
