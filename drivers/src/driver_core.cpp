@@ -48,9 +48,8 @@ std::optional<std::string> Driver::unsupported(const ProbeSetup& setup) const {
   if (const auto& why = caps_.noUpload[int(setup.upload)]) return why;
   if (const auto& why = caps_.noRender[int(setup.render)]; why && setup.kind == ProbeKind::Render)
     return why;
-  if (setup.content && ((setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear &&
-                         setup.kind != ProbeKind::Mip) ||
-                        setup.cubeLayers > 0 || setup.content->size != setup.faceSize ||
+  if (setup.content && (!kindTakes(setup.kind, kTakesPicture) || setup.cubeLayers > 0 ||
+                        setup.content->size != setup.faceSize ||
                         setup.content->levels != (mipmapped(setup.kind) ? setup.mip.levels : 1) ||
                         !packsColours(setup.format)))
     return fmt::format(
@@ -90,8 +89,7 @@ std::optional<std::string> Driver::unsupportedScene(const SceneDraw& draw) const
     return fmt::format("a {} x {} frame is outside 1..{} each way", draw.width, draw.height, w);
   if (draw.lookup.stage != Stage::Fragment)
     return std::string("a scene samples its cube map in the fragment stage");
-  if (draw.lookup.kind != ProbeKind::Lookup && draw.lookup.kind != ProbeKind::Linear &&
-      draw.lookup.kind != ProbeKind::Faces && draw.lookup.kind != ProbeKind::Mip)
+  if (!kindTakes(draw.lookup.kind, kTakesScene))
     return fmt::format("a scene samples the lookup, linear, faces or mip cube, not {}",
                        probeName(draw.lookup.kind));
   if (draw.lookup.method != Method::Builtin)
@@ -141,8 +139,8 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
   if (setup.format != TexelFormat::Rgba32f && !compares(setup.kind)) {
     const bool linear = setup.kind == ProbeKind::Linear;
     const bool pictureChain = mipmapped(setup.kind) && setup.content && setup.content->colours;
-    if ((setup.kind != ProbeKind::Lookup && !(setup.kind == ProbeKind::Gather && wideInteger) &&
-         !linear && !pictureChain) ||
+    if ((!kindTakes(setup.kind, kTakesFormats) &&
+         !(setup.kind == ProbeKind::Gather && wideInteger) && !pictureChain) ||
         parameterizationOf(setup.method))
       return fmt::format(
           "only the cube lookup, linear (and gather, of rgba32ui or rgba32i; a mip chain of a "
@@ -183,17 +181,15 @@ std::optional<std::string> unsupportedMethod(const ProbeSetup& setup) {
                        : setup.method == Method::Bias   ? "texture() with a bias"
                                                         : "texture()");
   if (setup.wrap != Wrap::ClampToEdge) {
-    if ((setup.kind != ProbeKind::Lookup && setup.kind != ProbeKind::Linear) ||
+    if (!kindTakes(setup.kind, kTakesWrap) ||
         (setup.method != Method::Builtin && setup.method != Method::Lod))
       return std::string(
           "wrap modes are set on the cube's sampler: lookup and linear, sampling "
           "the cube");
   }
   if (setup.cubeLayers != 0) {
-    const bool kind = setup.kind == ProbeKind::Lookup || setup.kind == ProbeKind::Linear ||
-                      setup.kind == ProbeKind::Gather || compares(setup.kind) ||
-                      mipmapped(setup.kind);
-    if (!kind || (setup.format != TexelFormat::Rgba32f && !compares(setup.kind)) ||
+    if (!kindTakes(setup.kind, kTakesArray) ||
+        (setup.format != TexelFormat::Rgba32f && !compares(setup.kind)) ||
         (!mipmapped(setup.kind) && setup.method != Method::Builtin && setup.method != Method::Lod &&
          setup.method != Method::BlueAlpha && setup.method != Method::Gather))
       return std::string(

@@ -20,25 +20,33 @@ namespace {
 // clang-format off
 constexpr std::string_view kDirection = "x,y,z", kIN = "ix,iy,iz,nx,ny,nz",
     kINEta = "ix,iy,iz,nx,ny,nz,eta", kReflected = "rx,ry,rz", kRefr = "tx,ty,tz";
+constexpr uint8_t kCubeLike = kTakesFormats | kTakesPicture | kTakesScene | kTakesWrap | kTakesArray;
 constexpr std::array<ProbeKindRow, kProbeKindCount> kKinds = {{
 //  name              vec4s in, out, columns, cube size, samples the cube, LINEAR, mip, compares,
-//                    raw readback, layer column, CSV: inputs, vector, readback
-    {"lookup",         1, 1, 3,  0, true,  false, false, false, false, true,  kDirection, "", ""},
-    {"faces",          1, 1, 3,  1, true,  false, false, false, false, false, kDirection, "", ""},
-    {"reflect",        2, 1, 6,  0, false, false, false, false, false, false, kIN, kReflected, ""},
-    {"refract",        2, 1, 7,  0, false, false, false, false, false, false, kINEta, kRefr, ""},
-    {"envmap-reflect", 2, 2, 6,  0, true,  false, false, false, false, false, kIN, kReflected, ""},
-    {"envmap-refract", 2, 2, 7,  0, true,  false, false, false, false, false, kINEta, kRefr, ""},
-    {"linear",         1, 1, 3,  0, true,  true,  false, false, true,  true,  kDirection, "", ""},
-    {"linear-corners", 1, 1, 3,  2, true,  true,  false, false, true,  false, kDirection, "", ""},
+//                    raw readback, layer column, CSV: inputs, vector, readback; what it takes
+    {"lookup",         1, 1, 3,  0, true,  false, false, false, false, true,  kDirection, "", "",
+     kCubeLike},
+    {"faces",          1, 1, 3,  1, true,  false, false, false, false, false, kDirection, "", "",
+     kTakesScene},
+    {"reflect",        2, 1, 6,  0, false, false, false, false, false, false, kIN, kReflected, "", 0},
+    {"refract",        2, 1, 7,  0, false, false, false, false, false, false, kINEta, kRefr, "", 0},
+    {"envmap-reflect", 2, 2, 6,  0, true,  false, false, false, false, false, kIN, kReflected, "", 0},
+    {"envmap-refract", 2, 2, 7,  0, true,  false, false, false, false, false, kINEta, kRefr, "", 0},
+    {"linear",         1, 1, 3,  0, true,  true,  false, false, true,  true,  kDirection, "", "",
+     kCubeLike},
+    {"linear-corners", 1, 1, 3,  2, true,  true,  false, false, true,  false, kDirection, "", "", 0},
+    // mip: a picture's colours with every level (texel formats only as such a chain).
     {"mip",            3, 1, 10, 0, true,  false, true,  false, true,  false,
-     "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz", "", ""},
-    // gather: the four taps of the method's first component, then of its second.
+     "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz", "", "", kTakesPicture | kTakesScene | kTakesArray},
+    // gather: the four taps of the method's first component, then of its second (texel formats:
+    // rgba32ui and rgba32i, unsupportedMethod's own rule).
     {"gather",         1, 2, 3,  0, true,  false, false, false, true,  true,  kDirection, "",
-     "a0,a1,a2,a3,b0,b1,b2,b3"},
-    {"compare",        1, 1, 4,  0, true,  false, false, true,  true,  false, "x,y,z,ref", "", ""},
-    {"compare-linear", 1, 1, 4,  0, true,  false, false, true,  true,  false, "x,y,z,ref", "", ""},
-    {"render",         1, 1, 3,  0, true,  false, false, false, false, false, kDirection, "", ""},
+     "a0,a1,a2,a3,b0,b1,b2,b3", kTakesArray},
+    {"compare",        1, 1, 4,  0, true,  false, false, true,  true,  false, "x,y,z,ref", "", "",
+     kTakesArray},
+    {"compare-linear", 1, 1, 4,  0, true,  false, false, true,  true,  false, "x,y,z,ref", "", "",
+     kTakesArray},
+    {"render",         1, 1, 3,  0, true,  false, false, false, false, false, kDirection, "", "", 0},
 }};
 // clang-format on
 constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = [] {
@@ -115,6 +123,9 @@ constexpr std::array<std::string_view, kCompareOpCount> kCompareOpNames = {
 
 const ProbeKindRow& probeKindRow(ProbeKind k) {
   return kKinds[size_t(k)];
+}
+bool kindTakes(ProbeKind k, KindTakes what) {
+  return (probeKindRow(k).takes & what) != 0;
 }
 std::string_view probeName(ProbeKind k) {
   return kProbeNames[int(k)];

@@ -51,6 +51,16 @@ constexpr int kProbeKindCount = 13;
 // What a probe kind is, one row each (probe.cpp's table, in ProbeKind's order): its name, the
 // vec4s a sample reads and writes (below), the numbers of one input line of text, its cube, how
 // it samples, and the CSV columns `probe` prints and `judge` reads (cli/readbacks.hpp).
+// What a kind takes besides RGBA32F texel ids on a plain cube with CLAMP_TO_EDGE
+// (ProbeKindRow::takes, a bit each), as the support policy reads it (Driver::unsupported).
+enum KindTakes : uint8_t {
+  kTakesFormats = 1,  // texel formats other than RGBA32F (its cube's ids packed into them)
+  kTakesPicture = 2,  // a picture's colours as its cube (ProbeSetup::content)
+  kTakesScene = 4,    // being the scene's cube (SceneDraw::lookup)
+  kTakesWrap = 8,     // a wrap mode other than CLAMP_TO_EDGE on its sampler
+  kTakesArray = 16,   // a cube map array (ProbeSetup::cubeLayers)
+};
+
 struct ProbeKindRow {
   std::string_view name;
   int inputVec4s, outputVec4s, inputColumns;
@@ -62,8 +72,10 @@ struct ProbeKindRow {
   std::string_view vectorHeader;    // the vector it returns ("" for none)
   std::string_view readbackHeader;  // its own readback columns (gather's taps); "": r,g,b,a where
                                     // raw, face,i,j where it samples the cube, else none
+  uint8_t takes;                    // KindTakes' bits
 };
 const ProbeKindRow& probeKindRow(ProbeKind k);
+bool kindTakes(ProbeKind k, KindTakes what);
 
 // The ways a shader author writes an operation (each a shader variant of its probe):
 //   reflect: builtin reflect(); explicit I - 2.0*dot(N,I)*N; seed 2(N.V)N - V with V = -I; and
