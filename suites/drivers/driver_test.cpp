@@ -1,5 +1,8 @@
 // Every probe on every stage of the driver(s) this executable is built for (ENVMAP_DRIVERS),
 // judged sample by sample by the oracle's acceptance sets.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -184,6 +187,29 @@ TEST(HugePages, TheDriversRunWithThemAndAUsersChoiceStands) {
   preferHugePages(argv);
   EXPECT_STREQ(std::getenv("GLIBC_TUNABLES"), "glibc.malloc.hugetlb=0");
   setenv("GLIBC_TUNABLES", kept.c_str(), 1);
+}
+
+// Started without the tunable (ci/test sets it for every test, so that no test program starts
+// twice), a program runs again with it: a child of this one, the tunable removed, asks for huge
+// pages with the argv of the test above, and only the program started again runs that test (exit
+// 0); where preferHugePages returned instead, the child ends 3.
+TEST(HugePages, AProgramStartedWithoutThemRunsAgainWithThem) {
+  if (!hugePagesApply())
+    GTEST_SKIP() << "AddressSanitizer's allocator is not glibc's: preferHugePages does nothing";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    unsetenv("GLIBC_TUNABLES");
+    char name[] = "driver_tests";
+    char filter[] = "--gtest_filter=HugePages.TheDriversRunWithThemAndAUsersChoiceStands";
+    char* argv[] = {name, filter, nullptr};
+    preferHugePages(argv);
+    _exit(3);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 TEST(Variants, RefusedInAProcessThatStartedADriver) {
