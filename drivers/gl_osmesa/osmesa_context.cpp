@@ -27,7 +27,7 @@ OSMesaContext coreContext(int major, int minor, int profile = OSMESA_CORE_PROFIL
 
 // Why no 4.5 core context: what OSMesa does offer, from the newest core version it creates.
 std::string offered() {
-  for (const auto [major, minor] :
+  for (const auto& [major, minor] :
        {std::pair{4, 4}, {4, 3}, {4, 2}, {4, 1}, {4, 0}, {3, 3}, {3, 2}, {3, 1}})
     if (OSMesaContext ctx = coreContext(major, minor)) {
       uint32_t pixel = 0;

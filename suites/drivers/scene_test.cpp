@@ -90,8 +90,9 @@ TEST_P(SceneDriverTest, SeedCubeAndRefractionPass) {
       if (auto why = unsupported(s)) GTEST_SKIP() << *why;
       const SceneResult r = run(s);
       EXPECT_EQ(r.status, Status::Pass) << r.label << ": " << r.headline();
-      if (std::string(material) == "bubble-in-water" && object == SceneObject::Sphere)
+      if (std::string(material) == "bubble-in-water" && object == SceneObject::Sphere) {
         EXPECT_GT(r.tirPixels, 0u) << "past the critical angle near the outline";
+      }
     }
 }
 

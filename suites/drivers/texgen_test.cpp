@@ -42,8 +42,9 @@ TEST_P(TexgenFaults, PassesAndAPlantedFaultFails) {
       unreflected[k][int(k % 3)] = -unreflected[k][int(k % 3)];
   const CaseResult wrong = judgeCase(setup, unreflected, out, opt);
   EXPECT_GT(wrong.count(Verdict::Fail), unreflected.size() / 4) << wrong.headline();
-  if (GetParam() != Method::TexgenSphereMap)
+  if (GetParam() != Method::TexgenSphereMap) {
     EXPECT_GT(wrong.failures[int(Failure::WrongFace)], unreflected.size() / 4) << wrong.headline();
+  }
 
   // One texel one off (i, the readback's y, of the cube's and the sphere map's ids alike), at a
   // random sample: the widening is far below a texel.

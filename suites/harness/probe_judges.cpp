@@ -438,7 +438,12 @@ constexpr ProbeJudge kByKind[kProbeKindCount] = {
     {judgeCompare, describeCompare, quickCompare, notScored, quickCompares},      // compare-linear
     {judgeCubeTexel, describeCubeTexel, quickCubeTexel, viewerCubeTexel, quickEach},  // render
 };
-static_assert(kByKind[kProbeKindCount - 1].judge != nullptr, "a row for every ProbeKind");
+constexpr bool everyKindHasARow() {  // a missing trailing row is all null
+  for (const ProbeJudge& row : kByKind)
+    if (row.judge == nullptr || row.describe == nullptr || row.block == nullptr) return false;
+  return true;
+}
+static_assert(everyKindHasARow(), "a row for every ProbeKind");
 // A lookup of another parameterization than the cube (parameterization.hpp).
 constexpr ProbeJudge kMap = {judgeMap, describeMap, nullptr, viewerMap, quickEach};
 

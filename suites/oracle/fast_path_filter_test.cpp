@@ -147,7 +147,9 @@ TEST(FastPaths, BatchLinearClassesEqualTheOneQuadVerdicts) {
       }
       EXPECT_GT(settled[0], 1000);
       EXPECT_GT(settled[1] + settled[2], 2000);
-      if (size <= QuadTable::kMaxSize) EXPECT_GT(outer, size <= 16 ? 1000 : 100);
+      if (size <= QuadTable::kMaxSize) {
+        EXPECT_GT(outer, size <= 16 ? 1000 : 100);
+      }
     }
 }
 
@@ -335,14 +337,22 @@ TEST(FastPaths, BatchMipLevelClassesEqualTheQuickVerdicts) {
                                                                        : 0;
           ++settled[cls[k]];
           ASSERT_EQ(cls[k], expected) << "sample " << k;
-          if (cls[k] >= 2) ASSERT_EQ(units[k], q->boundUnits) << "sample " << k;
+          if (cls[k] >= 2) {
+            ASSERT_EQ(units[k], q->boundUnits) << "sample " << k;
+          }
         }
         EXPECT_GT(settled[0], 1000);
         EXPECT_GT(settled[1], 1000);
-        if (linear) EXPECT_GT(settled[2], 1000);
+        if (linear) {
+          EXPECT_GT(settled[2], 1000);
+        }
         // Blends past the strict window (a bias past +-2 widens both windows alike).
-        if (linear && std::fabs(bias) <= 2.0f) EXPECT_GT(settled[3], 500);
-        if (linear) EXPECT_GT(settled[2], 1000);
+        if (linear && std::fabs(bias) <= 2.0f) {
+          EXPECT_GT(settled[3], 500);
+        }
+        if (linear) {
+          EXPECT_GT(settled[2], 1000);
+        }
       }
 }
 

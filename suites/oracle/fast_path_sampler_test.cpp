@@ -85,7 +85,9 @@ TEST(FastPaths, CompareLinearCasesAreTheSameWithOrWithoutThem) {
         if (!cls[s]) continue;
         const SampleVerdict v = judgeSample(setup, &in[s], &got[s], full);
         EXPECT_EQ(int(v.verdict), int(cls[s] == 1 ? Verdict::Exact : Verdict::Allowed)) << s;
-        if (cls[s] == 2) EXPECT_EQ(v.boundUnits, units[s]) << s;
+        if (cls[s] == 2) {
+          EXPECT_EQ(v.boundUnits, units[s]) << s;
+        }
       }
       expectSameWithOrWithout(setup, in, got, true);
     }
@@ -132,9 +134,10 @@ TEST(FastPaths, CompareNearestCasesAreTheSameWithOrWithoutThem) {
       JudgeOptions full;
       full.quick = false;
       for (size_t s = 0; s < n && !HasFailure(); ++s)
-        if (cls[s])
+        if (cls[s]) {
           EXPECT_EQ(int(judgeSample(setup, &in[s], &got[s], full).verdict), int(Verdict::Exact))
               << s;
+        }
       expectSameWithOrWithout(setup, in, got, true);
     }
 }
@@ -178,9 +181,10 @@ TEST(FastPaths, GatherCasesAreTheSameWithOrWithoutThem) {
     JudgeOptions full;
     full.quick = false;
     for (size_t s = 0; s < n && !HasFailure(); ++s)
-      if (cls[s])
+      if (cls[s]) {
         EXPECT_EQ(int(judgeSample(setup, &in[s], &got[2 * s], full).verdict), int(Verdict::Exact))
             << s;
+      }
     expectSameWithOrWithout(setup, in, got, true);
   }
 }

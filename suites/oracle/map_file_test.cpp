@@ -73,12 +73,16 @@ TEST_P(MapRoundTrip, LandsOnTheRightFacesTheRightWayUp) {
     // Labelled from 32 pixels a face but in JPEG; their texels judged, those at an edge not
     // where the layout resamples (and none where it holds the texels).
     const bool labels = orientationLabelled(GetParam().format, n);
-    if (!labels) EXPECT_EQ(c.labelTexels + c.labelEdges + c.lookupLabelEdges, 0u);
+    if (!labels) {
+      EXPECT_EQ(c.labelTexels + c.labelEdges + c.lookupLabelEdges, 0u);
+    }
     if (labels && holdsTexels(GetParam().layout)) {
       EXPECT_GT(c.labelTexels, 0u) << c.summary();
       EXPECT_EQ(c.labelEdges, 0u) << c.summary();
     }
-    if (labels) EXPECT_GT(c.texels, 4u * map.cube.size * map.cube.size) << c.summary();
+    if (labels) {
+      EXPECT_GT(c.texels, 4u * map.cube.size * map.cube.size) << c.summary();
+    }
     // 8-bit formats say that they were read as codes.
     const bool codes = GetParam().format == MapFormat::Png || GetParam().format == MapFormat::Jpeg;
     EXPECT_EQ(map.conversions.size(), codes ? 1u : 0u);
@@ -399,8 +403,9 @@ TEST(MapCli, SceneOnAUserMapReportsColourErrorAndTheCheapestForAColourBudget) {
   EXPECT_EQ(j["scenes"].size(), 2u * 3 * 3);
   EXPECT_GT(coloured, 0u);
   for (const auto& s : j["scenes"])
-    if (!s["images"].get<std::string>().empty())
+    if (!s["images"].get<std::string>().empty()) {
       EXPECT_TRUE(fs::exists(out / (s["images"].get<std::string>() + "-colour.ppm")));
+    }
 
   // Bad input: one line naming the problem, exit 2, no output folder.
   const fs::path none = dir / "none";

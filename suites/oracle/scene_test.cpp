@@ -105,9 +105,15 @@ TEST(SceneOracle, CoverageMatchesBruteForceRayCasting) {
           for (int k = 0; k < pc.count; ++k) listed = listed || pc.tris[size_t(k)] == t;
           EXPECT_TRUE(listed) << "pixel " << x << "," << y << " triangle " << t;
         }
-        if (pc.count == 0) EXPECT_FALSE(hit) << "pixel " << x << "," << y;
-        if (!hit) EXPECT_TRUE(pc.backgroundAllowed) << "pixel " << x << "," << y;
-        if (pc.certain) EXPECT_TRUE(hit);
+        if (pc.count == 0) {
+          EXPECT_FALSE(hit) << "pixel " << x << "," << y;
+        }
+        if (!hit) {
+          EXPECT_TRUE(pc.backgroundAllowed) << "pixel " << x << "," << y;
+        }
+        if (pc.certain) {
+          EXPECT_TRUE(hit);
+        }
         inside += pc.certain, outside += pc.count == 0;
       }
     EXPECT_GT(inside, 300) << objectName(object);
@@ -152,7 +158,9 @@ TEST(SceneOracle, ShadingAcceptsAFloat32EmulationAndRejectsATurnedVector) {
       // per fragment the ball arithmetic of normalize() and reflect() over interpolated inputs.
       EXPECT_GT(rejected, 0.75 * judged) << "eta " << eta;
       EXPECT_GT(rejected3, 0.95 * judged) << "eta " << eta;
-      if (eta > 1.0f) EXPECT_GT(tir, 0) << "an air bubble in water refracts nowhere near its rim";
+      if (eta > 1.0f) {
+        EXPECT_GT(tir, 0) << "an air bubble in water refracts nowhere near its rim";
+      }
     }
 }
 

@@ -302,11 +302,11 @@ struct ProbeSetup {
   Upload upload = Upload::Storage;          // a plain cube's (not arrays, compressed or 2D maps)
   RenderPath render = RenderPath::PerFace;  // render only
   // render only: the cameras drawn through; nothing for the suite's own (cubeCameras).
-  std::optional<std::array<glm::mat4, kFaceCount>> cameras;
+  std::optional<std::array<glm::mat4, kFaceCount>> cameras{};
   // lookup and linear only: a picture's texels (a user's map, RGBA32F, faceSize^2 a face, one
   // level) uploaded in place of the texel ids; what the lookup returns is then its colour, for
   // the scene's colour frame (scenes.hpp), never judged as a texel id.
-  std::shared_ptr<const struct CubeImage> content;
+  std::shared_ptr<const struct CubeImage> content{};
   bool operator==(const ProbeSetup&) const = default;
 };
 // Where a setup's texels come from, as part of a backend's cube key: 0 for the suite's own;
