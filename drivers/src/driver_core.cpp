@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 
@@ -252,6 +253,16 @@ const char* versionLines(bool es) {
               "precision highp isamplerCube;\n"
             : "#version 450\n";
 }
+// The method's define in probe.glsl: METHOD_ and its name in capitals, '-' as '_' ("seed-
+// precise": METHOD_SEED_PRECISE). texgen-*: drawn without a shader (gl_texgen.hpp); their probe
+// shader is the lookup's.
+std::string methodDefine(Method m) {
+  std::string define = "METHOD_";
+  for (const char c : methodName(m))
+    define += c == '-' ? '_' : char(std::toupper(static_cast<unsigned char>(c)));
+  return define;
+}
+
 }  // namespace
 
 std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
@@ -266,20 +277,11 @@ std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
       "PROBE_GATHER",         "PROBE_COMPARE",
       "PROBE_COMPARE",  // compare-linear: the same sample; the sampler filters
       "PROBE_LOOKUP"};  // render: the same sample of a cube drawn, not uploaded
-  static constexpr const char* kMethods[kMethodCount] = {
-      "METHOD_BUILTIN", "METHOD_EXPLICIT", "METHOD_SEED", "METHOD_EXPLICIT_PRECISE",
-      "METHOD_SEED_PRECISE", "METHOD_HECKBERT", "METHOD_MEDIUMP", "METHOD_LOD",
-      "METHOD_MANUAL_FACE", "METHOD_FLOAT16", "METHOD_SPHERE_MAP", "METHOD_EQUIRECT",
-      "METHOD_DUAL_PARABOLOID", "METHOD_OCTAHEDRAL", "METHOD_GRAD", "METHOD_BIAS",
-      "METHOD_QUERY_LOD", "METHOD_BLUE_ALPHA", "METHOD_GATHER",
-      // texgen-*: drawn without a shader (gl_texgen.hpp); their probe shader is the lookup's
-      "METHOD_TEXGEN_NORMAL_MAP", "METHOD_TEXGEN_REFLECTION_MAP", "METHOD_TEXGEN_SPHERE_MAP"};
-  static_assert(kMethods[kMethodCount - 1] != nullptr, "a define for every Method");
   static constexpr const char* kSamplers[] = {"", "#define CUBE_ARRAY\n", "#define SAMPLER_UINT\n",
                                               "#define SAMPLER_INT\n"};
   const bool fragment = setup.stage == Stage::Fragment;
   return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}{}\n{}",
-                     version, kDefines[int(setup.kind)], kMethods[int(setup.method)],
+                     version, kDefines[int(setup.kind)], methodDefine(setup.method),
                      fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind),
                      kSamplers[int(samplerType(setup))], probe_glsl,
                      fragment ? probe_frag_glsl : probe_comp_glsl);
