@@ -268,20 +268,11 @@ std::string methodDefine(Method m) {
 std::string probeShaderSource(const ProbeSetup& setup, bool vertex, bool es) {
   const char* version = versionLines(es);
   if (vertex) return std::string(version) + fullscreen_vert_glsl;
-  static constexpr const char* kDefines[kProbeKindCount] = {
-      "PROBE_LOOKUP",         "PROBE_FACES",
-      "PROBE_REFLECT",        "PROBE_REFRACT",
-      "PROBE_ENVMAP_REFLECT", "PROBE_ENVMAP_REFRACT",
-      "PROBE_LOOKUP",  // linear, linear-corners: the same sample; the sampler filters
-      "PROBE_LOOKUP",         "PROBE_MIP",
-      "PROBE_GATHER",         "PROBE_COMPARE",
-      "PROBE_COMPARE",  // compare-linear: the same sample; the sampler filters
-      "PROBE_LOOKUP"};  // render: the same sample of a cube drawn, not uploaded
   static constexpr const char* kSamplers[] = {"", "#define CUBE_ARRAY\n", "#define SAMPLER_UINT\n",
                                               "#define SAMPLER_INT\n"};
   const bool fragment = setup.stage == Stage::Fragment;
   return fmt::format("{}#define {}\n#define {}\n#define {}\n#define OUT_VEC4S {}\n{}{}\n{}",
-                     version, kDefines[int(setup.kind)], methodDefine(setup.method),
+                     version, probeKindRow(setup.kind).shaderDefine, methodDefine(setup.method),
                      fragment ? "STAGE_FRAGMENT" : "STAGE_COMPUTE", outputVec4s(setup.kind),
                      kSamplers[int(samplerType(setup))], probe_glsl,
                      fragment ? probe_frag_glsl : probe_comp_glsl);

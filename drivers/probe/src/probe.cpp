@@ -20,33 +20,42 @@ namespace {
 // clang-format off
 constexpr std::string_view kDirection = "x,y,z", kIN = "ix,iy,iz,nx,ny,nz",
     kINEta = "ix,iy,iz,nx,ny,nz,eta", kReflected = "rx,ry,rz", kRefr = "tx,ty,tz";
-constexpr uint8_t kCubeLike = kTakesFormats | kTakesPicture | kTakesScene | kTakesWrap | kTakesArray;
+constexpr uint8_t kCubeLike =
+    kTakesFormats | kTakesPicture | kTakesScene | kTakesWrap | kTakesArray;
 constexpr std::array<ProbeKindRow, kProbeKindCount> kKinds = {{
 //  name              vec4s in, out, columns, cube size, samples the cube, LINEAR, mip, compares,
-//                    raw readback, layer column, CSV: inputs, vector, readback; what it takes
+//                    raw readback, layer column, CSV: inputs, vector, readback; what it takes;
+//                    its shader define
     {"lookup",         1, 1, 3,  0, true,  false, false, false, false, true,  kDirection, "", "",
-     kCubeLike},
+     kCubeLike, "PROBE_LOOKUP"},
     {"faces",          1, 1, 3,  1, true,  false, false, false, false, false, kDirection, "", "",
-     kTakesScene},
-    {"reflect",        2, 1, 6,  0, false, false, false, false, false, false, kIN, kReflected, "", 0},
-    {"refract",        2, 1, 7,  0, false, false, false, false, false, false, kINEta, kRefr, "", 0},
-    {"envmap-reflect", 2, 2, 6,  0, true,  false, false, false, false, false, kIN, kReflected, "", 0},
-    {"envmap-refract", 2, 2, 7,  0, true,  false, false, false, false, false, kINEta, kRefr, "", 0},
+     kTakesScene, "PROBE_FACES"},
+    {"reflect",        2, 1, 6,  0, false, false, false, false, false, false, kIN, kReflected, "",
+     0, "PROBE_REFLECT"},
+    {"refract",        2, 1, 7,  0, false, false, false, false, false, false, kINEta, kRefr, "",
+     0, "PROBE_REFRACT"},
+    {"envmap-reflect", 2, 2, 6,  0, true,  false, false, false, false, false, kIN, kReflected, "",
+     0, "PROBE_ENVMAP_REFLECT"},
+    {"envmap-refract", 2, 2, 7,  0, true,  false, false, false, false, false, kINEta, kRefr, "",
+     0, "PROBE_ENVMAP_REFRACT"},
     {"linear",         1, 1, 3,  0, true,  true,  false, false, true,  true,  kDirection, "", "",
-     kCubeLike},
-    {"linear-corners", 1, 1, 3,  2, true,  true,  false, false, true,  false, kDirection, "", "", 0},
+     kCubeLike, "PROBE_LOOKUP"},
+    {"linear-corners", 1, 1, 3,  2, true,  true,  false, false, true,  false, kDirection, "", "",
+     0, "PROBE_LOOKUP"},
     // mip: a picture's colours with every level (texel formats only as such a chain).
     {"mip",            3, 1, 10, 0, true,  false, true,  false, true,  false,
-     "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz", "", "", kTakesPicture | kTakesScene | kTakesArray},
+     "x,y,z,lod,dxx,dxy,dxz,dyx,dyy,dyz", "", "",
+     kTakesPicture | kTakesScene | kTakesArray, "PROBE_MIP"},
     // gather: the four taps of the method's first component, then of its second (texel formats:
     // rgba32ui and rgba32i, unsupportedMethod's own rule).
     {"gather",         1, 2, 3,  0, true,  false, false, false, true,  true,  kDirection, "",
-     "a0,a1,a2,a3,b0,b1,b2,b3", kTakesArray},
+     "a0,a1,a2,a3,b0,b1,b2,b3", kTakesArray, "PROBE_GATHER"},
     {"compare",        1, 1, 4,  0, true,  false, false, true,  true,  false, "x,y,z,ref", "", "",
-     kTakesArray},
+     kTakesArray, "PROBE_COMPARE"},
     {"compare-linear", 1, 1, 4,  0, true,  false, false, true,  true,  false, "x,y,z,ref", "", "",
-     kTakesArray},
-    {"render",         1, 1, 3,  0, true,  false, false, false, false, false, kDirection, "", "", 0},
+     kTakesArray, "PROBE_COMPARE"},
+    {"render",         1, 1, 3,  0, true,  false, false, false, false, false, kDirection, "", "",
+     0, "PROBE_LOOKUP"},
 }};
 // clang-format on
 constexpr std::array<std::string_view, kProbeKindCount> kProbeNames = [] {

@@ -48,9 +48,6 @@ enum class ProbeKind : uint8_t {
 };
 constexpr int kProbeKindCount = 13;
 
-// What a probe kind is, one row each (probe.cpp's table, in ProbeKind's order): its name, the
-// vec4s a sample reads and writes (below), the numbers of one input line of text, its cube, how
-// it samples, and the CSV columns `probe` prints and `judge` reads (cli/readbacks.hpp).
 // What a kind takes besides RGBA32F texel ids on a plain cube with CLAMP_TO_EDGE
 // (ProbeKindRow::takes, a bit each), as the support policy reads it (Driver::unsupported).
 enum KindTakes : uint8_t {
@@ -61,6 +58,9 @@ enum KindTakes : uint8_t {
   kTakesArray = 16,   // a cube map array (ProbeSetup::cubeLayers)
 };
 
+// What a probe kind is, one row each (probe.cpp's table, in ProbeKind's order): its name, the
+// vec4s a sample reads and writes (below), the numbers of one input line of text, its cube, how
+// it samples, and the CSV columns `probe` prints and `judge` reads (cli/readbacks.hpp).
 struct ProbeKindRow {
   std::string_view name;
   int inputVec4s, outputVec4s, inputColumns;
@@ -73,6 +73,9 @@ struct ProbeKindRow {
   std::string_view readbackHeader;  // its own readback columns (gather's taps); "": r,g,b,a where
                                     // raw, face,i,j where it samples the cube, else none
   uint8_t takes;                    // KindTakes' bits
+  // Its define in probe.glsl: its own, or the kind whose sample it is (linear's and render's the
+  // lookup's, compare-linear's the compare's: the sampler filters, or the cube was drawn).
+  std::string_view shaderDefine;
 };
 const ProbeKindRow& probeKindRow(ProbeKind k);
 bool kindTakes(ProbeKind k, KindTakes what);
