@@ -32,6 +32,7 @@ struct Options {
   int repeats = 5;
   unsigned threads = 0;
   uint64_t seed = 1;
+  bool serial = false;
 };
 
 double median(std::vector<double> v) {
@@ -169,6 +170,7 @@ void runBench(const Options& opt) {
         if (compares(kind)) plan.setup.format = TexelFormat::D32f;  // LESS_OR_EQUAL
         plan.seed = opt.seed;
         plan.threads = opt.threads;
+        plan.serial = opt.serial;
         plan.judge = JudgeOptions::forDriver(driver.identity());
         if (auto why = driver.unsupported(plan.setup)) {
           fmt::print("{:<10} {:<15} {:<8} skipped: {}\n", name, row.name, stageName(stage), *why);
@@ -197,6 +199,7 @@ void runBench(const Options& opt) {
                               {"stage", stageName(stage)},
                               {"samples", opt.samples},
                               {"repeats", opt.repeats},
+                              {"serial", opt.serial},
                               {"driver_s", median(drv)},
                               {"oracle_s", median(ora)},
                               {"harness_s", median(har)},
@@ -279,6 +282,9 @@ void addBenchCommand(CLI::App& app) {
   sub->add_option("--threads", opt->threads, "judging threads (0: one per core)")
       ->check(wholeIn(0, 256))
       ->capture_default_str();
+  sub->add_flag("--serial", opt->serial,
+                "judge each chunk before the next one runs, so that the driver and the judging "
+                "are each timed alone (by default they overlap, as in a conformance run)");
   sub->add_option("--seed", opt->seed, "sample stream seed")
       ->check(wholeIn(0, UINT64_MAX))
       ->capture_default_str();

@@ -2,6 +2,7 @@
 // about a few directions gets the driver's own answers, one row per input line, in order.
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
 
@@ -10,6 +11,7 @@
 
 #include "cli_run.hpp"
 #include "envmap/driver.hpp"
+#include "stream.hpp"
 
 namespace envmap {
 namespace {
@@ -166,6 +168,30 @@ TEST(BenchCli, WritesOneRecordPerCase) {
     EXPECT_NEAR(rec["verified_per_s"].get<double>(), 70000 / rec["total_s"].get<double>(), 1.0);
   }
   EXPECT_EQ(records[1]["probe"], "reflect");
+}
+
+// bench --serial: the chunks judged one after the other, each alone, give the very case the
+// overlapped run gives (compare-linear: its alternatives listed too, ascending over an odd
+// number of chunks, whose last two once arrived out of order).
+TEST(BenchCli, SerialJudgingGivesTheSameCase) {
+  DriverStart start = createDriver(ENVMAP_DRIVERS);
+  if (!start.driver) GTEST_SKIP() << "driver " << ENVMAP_DRIVERS << ": " << start.reason;
+  StreamPlan plan;
+  plan.setup = {ProbeKind::CompareLinear, Stage::Compute, 64};
+  plan.setup.format = TexelFormat::D32f;
+  if (auto why = start.driver->unsupported(plan.setup)) GTEST_SKIP() << *why;
+  plan.samples = 5000, plan.chunk = 1024;
+  plan.judge = JudgeOptions::forDriver(start.driver->identity());
+  const CaseResult overlapped = verifyStream(*start.driver, plan);
+  plan.serial = true;
+  const CaseResult serial = verifyStream(*start.driver, plan);
+  EXPECT_EQ(serial.samples, 5000u);
+  EXPECT_EQ(serial.counts, overlapped.counts);
+  EXPECT_EQ(serial.digest, overlapped.digest);
+  EXPECT_EQ(serial.alternatives, overlapped.alternatives);
+  EXPECT_FALSE(serial.alternatives.empty());
+  EXPECT_TRUE(std::is_sorted(overlapped.alternatives.begin(), overlapped.alternatives.end()));
+  EXPECT_EQ(serial.unitHistogram, overlapped.unitHistogram);
 }
 
 }  // namespace

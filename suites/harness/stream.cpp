@@ -44,7 +44,8 @@ CaseResult StreamVerifier::run(Driver& driver, const StreamPlan& plan) {
   auto collect = [&](int k) {
     if (judged[k].valid()) total.merge(judged[k].get(), plan.judge.worstCount);
   };
-  for (size_t first = 0, c = 0; first < plan.samples; first += plan.chunk, ++c) {
+  size_t c = 0;  // chunks
+  for (size_t first = 0; first < plan.samples; first += plan.chunk, ++c) {
     Slot& slot = slots_[c % 2];
     collect(c % 2);  // the chunk judged two steps ago frees its buffers
     const size_t n = std::min(plan.chunk, plan.samples - first);
@@ -67,9 +68,10 @@ CaseResult StreamVerifier::run(Driver& driver, const StreamPlan& plan) {
           return judgeCase(plan.setup, slot.in, slot.out, plan.judge, first, threads);
         });
     hashed = std::move(next);
+    if (plan.serial) collect(c % 2);
   }
-  collect(0);
-  collect(1);
+  collect(c % 2);  // the last two chunks, in order (merge keeps the alternatives ascending)
+  collect((c + 1) % 2);
   total.digest = digest.h;
   total.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
   return total;

@@ -20,6 +20,9 @@ struct StreamPlan {
   JudgeOptions judge;
   unsigned threads = 0;  // judging threads; 0 = one per core
   size_t chunk = kChunkSamples;
+  // Each chunk judged before the next one runs, so that the driver and the judging are each
+  // timed alone (bench --serial); by default they overlap.
+  bool serial = false;
 };
 
 // Runs plans, keeping its two chunks of buffers from one run to the next (fresh memory costs a
