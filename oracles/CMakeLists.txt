@@ -24,4 +24,4 @@ target_link_libraries(envmap_oracles PUBLIC glm::glm)
 # The batch kernels are written for the vectorizer: without trapping math it may turn
 # comparisons into selects (results are the same; the suite reads no floating-point flags).
 set_source_files_properties(src/batch.cpp src/batch_filter.cpp src/batch_mip.cpp src/batch_depth.cpp
-  PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+  PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")

@@ -164,8 +164,9 @@ void classifyLinears(const glm::vec4* dirs, const glm::vec4* got, size_t n, int 
         for (int r = 0; r < 4; ++r) c->QG[r][k] = c->G[r][s];
         c->sample[k++] = s;
       }
+      padColumns<3>(c->QD, k), padColumns<4>(c->QG, k), padColumns(c->T, k);
       if (k > 0)
-        linearQuadsBlock(c->QD, c->QG, c->T, k, size, strict, spec, c->qClasses, c->qUnits,
+        linearQuadsBlock(c->QD, c->QG, c->T, padded(k), size, strict, spec, c->qClasses, c->qUnits,
                          c->qTexels);
       for (int i = 0; i < k; ++i) {
         if (c->qClasses[i] == 0.0) continue;

@@ -3,6 +3,7 @@
 // face selection without branches. The files are built without trapping math (CMakeLists.txt).
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -11,12 +12,18 @@
 
 namespace envmap::batch {
 
-#define ENVMAP_KERNEL __attribute__((target_clones("avx2", "default")))
+#define ENVMAP_KERNEL __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 
 // Samples a block: 64 keeps a kernel's columns (the trilinear kernels' up to about 50 rows of
 // doubles) in the first-level cache; 256 judged the trilinear bench rows about 1.6 times slower
 // and 32 about 1.2 times (bench --stage compute, 4M samples), the others alike or a little.
 constexpr int kBlock = 64;
+// The widest vector's doubles (AVX-512's 8): a kernel given a multiple of it runs no scalar
+// remainder.
+constexpr int kLanes = 8;
+inline int padded(int n) {
+  return std::min(kBlock, (n + kLanes - 1) / kLanes * kLanes);
+}
 
 // Branch-free pieces: bitwise & instead of &&, selects the compiler turns into blends.
 inline bool finite(float x) {

@@ -127,7 +127,8 @@ inline FilteredChannels addFiltered(FilteredChannels f, double g, const BlendedC
 
 // Where the inner-quad kernel leaves a sample for the quads' (QuadRow rows, a column a
 // sample): the level it blends from (-1 where the sample is not the quads' to judge: undefined,
-// a face not clear, off the chain), whether it blends, the face, each level's quad corner.
+// a face not clear, off the chain, settled, or each level's quad an inner one), whether it
+// blends, the face, each level's quad corner.
 enum QuadRow { kQuadLevel, kQuadBlend, kQuadFace, kQuadI0, kQuadJ0, kQuadI1, kQuadJ1, kQuadRows };
 
 // One block of trilinear samples (LINEAR within each level and between levels; columns as
@@ -139,7 +140,7 @@ enum QuadRow { kQuadLevel, kQuadBlend, kQuadFace, kQuadI0, kQuadJ0, kQuadI1, kQu
 // one inner quad, its boxes in closed form (innerQuadBoxes, linear.cpp), and Q where the
 // levels' quads are (QuadRow); true: any quads, from their taps (A the level hiLevel's, B the
 // next one's).
-template <bool anyQuad>
+template <bool anyQuad, bool cornerT = true, bool cornerP = true, bool blends = true>
 inline __attribute__((always_inline)) void filteredBlock(
     const double (*__restrict D)[kBlock], const double (*__restrict L)[kBlock],
     const double (*__restrict G)[kBlock], const QuadTaps* A, const QuadTaps* B, int n,
@@ -178,18 +179,22 @@ inline __attribute__((always_inline)) void filteredBlock(
                        Channel& i, Channel& j) __attribute__((always_inline)) {
         Taps t[3];
         TierWeights wt, wp;
-        readQuad(q, s, nl, cl, lStrict, lSpec, rangeT, rangeP, 1.0, t, wt, wp);  // w: 1
+        readQuad<3, cornerT, cornerP>(q, s, nl, cl, lStrict, lSpec, rangeT, rangeP, 1.0, t, wt,
+                                      wp);  // w: 1
         okL = wt.ok * wp.ok;
         const double alpha = cl.u - cl.i0, beta = cl.v - cl.j0;
-        f = quadChannel(t[0], alpha, beta, wt, wp, rangeT, rangeP, lStrict.valueError[0],
-                        lSpec.valueError[0]);
-        i = quadChannel(t[1], alpha, beta, wt, wp, rangeT, rangeP, lStrict.valueError[1],
-                        lSpec.valueError[1]);
-        j = quadChannel(t[2], alpha, beta, wt, wp, rangeT, rangeP, lStrict.valueError[2],
-                        lSpec.valueError[2]);
+        f = quadChannel<cornerT, cornerP>(t[0], alpha, beta, wt, wp, rangeT, rangeP,
+                                          lStrict.valueError[0], lSpec.valueError[0]);
+        i = quadChannel<cornerT, cornerP>(t[1], alpha, beta, wt, wp, rangeT, rangeP,
+                                          lStrict.valueError[1], lSpec.valueError[1]);
+        j = quadChannel<cornerT, cornerP>(t[2], alpha, beta, wt, wp, rangeT, rangeP,
+                                          lStrict.valueError[2], lSpec.valueError[2]);
       };
       level(*A, na, ca, okA, a0, a1, a2);
-      level(*B, nb, cb, okB, b0, b1, b2);
+      if constexpr (blends)
+        level(*B, nb, cb, okB, b0, b1, b2);
+      else  // no sample blends: the next level is never read
+        okB = okA, b0 = a0, b1 = a1, b2 = a2;
     } else {
       auto level = [&](double nl, const LevelCoords& cl, double& okL, Channel& f, Channel& i,
                        Channel& j) __attribute__((always_inline)) {
@@ -204,7 +209,13 @@ inline __attribute__((always_inline)) void filteredBlock(
       };
       level(na, ca, okA, a0, a1, a2);
       level(nb, cb, okB, b0, b1, b2);
-      Q[kQuadLevel][s] = ok > 0.0 ? hiLevel : -1.0;
+      // Each level's quad an inner one (the next level's where the sample blends): the
+      // verdict below stands, settled or not.
+      auto inner = [](const LevelCoords& cl, double nl) __attribute__((always_inline)) {
+        return flag((cl.i0 >= 0.0) & (cl.j0 >= 0.0) & (cl.i0 + 1.0 < nl) & (cl.j0 + 1.0 < nl));
+      };
+      Q[kQuadLevel][s] =
+          ok * (1.0 - inner(ca, na) * maxOf(1.0 - blend, inner(cb, nb))) > 0.0 ? hiLevel : -1.0;
       Q[kQuadBlend][s] = blend, Q[kQuadFace][s] = face;
       Q[kQuadI0][s] = ca.i0, Q[kQuadJ0][s] = ca.j0, Q[kQuadI1][s] = cb.i0, Q[kQuadJ1][s] = cb.j0;
     }
@@ -230,6 +241,7 @@ inline __attribute__((always_inline)) void filteredBlock(
                                          3.0 * (1.0 - exact) * (1.0 - okT) * okP));
     units[s] = maxOf(blendUnits(d, w), f.units);
     texels[s] = maxOf(std::fabs(g1 - ti.exact), std::fabs(g2 - tj.exact));
+    if constexpr (!anyQuad) Q[kQuadLevel][s] = classes[s] != 0.0 ? -1.0 : Q[kQuadLevel][s];
   }
 }
 
@@ -243,15 +255,20 @@ void mipFilteredBlock(const double (*__restrict D)[kBlock], const double (*__res
   filteredBlock<false>(D, L, G, nullptr, nullptr, n, ms, strict, spec, lStrict, lSpec, classes,
                        units, texels, Q);
 }
-ENVMAP_KERNEL
-void mipQuadsBlock(const double (*__restrict D)[kBlock], const double (*__restrict L)[kBlock],
-                   const double (*__restrict G)[kBlock], const QuadTaps& A, const QuadTaps& B,
-                   int n, const MipSampler& ms, const LodPrecision& strict,
-                   const LodPrecision& spec, const LinearPrecision& lStrict,
-                   const LinearPrecision& lSpec, double* __restrict classes,
-                   double* __restrict units, double* __restrict texels) {
-  filteredBlock<true>(D, L, G, &A, &B, n, ms, strict, spec, lStrict, lSpec, classes, units, texels,
-                      nullptr);
+// The quads kernel, for samples where a level's quad has a missing (seamless corner) tap
+// (cornerT: the strict tier takes a range for it, cornerP: the spec tier), or neither has;
+// blends false where no sample blends two levels (B unread).
+template <bool cornerT, bool cornerP, bool blends>
+ENVMAP_KERNEL void mipQuadsBlock(const double (*__restrict D)[kBlock],
+                                 const double (*__restrict L)[kBlock],
+                                 const double (*__restrict G)[kBlock], const QuadTaps& A,
+                                 const QuadTaps& B, int n, const MipSampler& ms,
+                                 const LodPrecision& strict, const LodPrecision& spec,
+                                 const LinearPrecision& lStrict, const LinearPrecision& lSpec,
+                                 double* __restrict classes, double* __restrict units,
+                                 double* __restrict texels) {
+  filteredBlock<true, cornerT, cornerP, blends>(D, L, G, &A, &B, n, ms, strict, spec, lStrict,
+                                                lSpec, classes, units, texels, nullptr);
 }
 
 // textureGrad's scale factors of a block (D: P, dPdx, dPdy in columns 0 .. 8), before the
@@ -357,40 +374,84 @@ struct MipColumns {
 // compacted with both levels' taps (B: A's again where the sample does not blend): the quads
 // kernel's columns, and what it makes of them.
 struct QuadBlock {
-  double Q[kQuadRows][kBlock];  // the inner-quad kernel's, a column a sample of the block
+  bool blends;  // its samples blend two levels (else B is not read)
   double D[3][kBlock], L[kMipRows][kBlock], G[4][kBlock];
   QuadTaps A, B;
   double classes[kBlock], units[kBlock], texels[kBlock];
-  int sample[kBlock];  // the column's sample in the block
-  int gather(const MipColumns& c, int m, const double* classes,
-             const std::vector<std::optional<QuadTable>>& tables, const MipSampler& s) {
-    int k = 0;
+  size_t sample[kBlock];  // the column's sample in classifyMipFiltered's
+  int k = 0;              // columns taken
+  // Sample i of c (index: in classifyMipFiltered's), each level's quad from its table (putTaps).
+  void take(const MipColumns& c, int i, size_t index, const std::optional<QuadTable>& ta,
+            const std::optional<QuadTable>& tb, int f, int i0, int j0, int i1, int j1, int na,
+            int nb) {
+    putTaps(ta, na, f, i0, j0, A, k);
+    if (blends) putTaps(tb, nb, f, i1, j1, B, k);
+    for (int r = 0; r < 3; ++r) D[r][k] = c.D[r][i];
+    for (int r = 0; r < kMipRows; ++r) L[r][k] = c.L[r][i];
+    for (int r = 0; r < 4; ++r) G[r][k] = c.G[r][i];
+    sample[k++] = index;
+  }
+  void pad() {  // padColumns
+    padColumns<3>(D, k), padColumns<kMipRows>(L, k), padColumns<4>(G, k);
+    padColumns(A, k);
+    if (blends) padColumns(B, k);
+  }
+};
+
+// The quads kernel's blocks: [corner][blends], corner where a level's quad has a missing tap,
+// blends where the sample blends two levels.
+struct QuadBlocks {
+  double Q[kQuadRows][kBlock];  // the inner-quad kernel's, a column a sample of the block
+  QuadBlock blocks[2][2];
+  QuadBlocks() {
+    for (int c = 0; c < 2; ++c)
+      for (int b = 0; b < 2; ++b) blocks[c][b].blends = b, blocks[c][b].k = 0;
+  }
+  // Sorts the block's samples that the inner kernel left to the quads' into the blocks: first
+  // the list of those (without branches: which they are is not predictable), then each with
+  // its taps. A block is judged (flush(block, corner, blends)) as it fills, so that the kernel
+  // takes whole blocks; the caller flushes the rest at the end.
+  template <typename Flush>
+  void gather(const MipColumns& c, int m, size_t first,
+              const std::vector<std::optional<QuadTable>>& tables, const MipSampler& s,
+              const Flush& flush) {
+    int list[kBlock], n = 0;
     for (int i = 0; i < m; ++i) {
-      if (classes[i] != 0.0 || Q[kQuadLevel][i] < 0.0) continue;
+      list[n] = i;
+      n += Q[kQuadLevel][i] >= 0.0;
+    }
+    for (int k = 0; k < n; ++k) {
+      const int i = list[k];
       const int a = int(Q[kQuadLevel][i]), f = int(Q[kQuadFace][i]);
       const int b = Q[kQuadBlend][i] > 0.0 ? a + 1 : a;
       const int i0 = int(Q[kQuadI0][i]), j0 = int(Q[kQuadJ0][i]);
       const int i1 = b > a ? int(Q[kQuadI1][i]) : i0, j1 = b > a ? int(Q[kQuadJ1][i]) : j0;
       const int na = s.levelSize(a), nb = s.levelSize(b);
-      if ((innerQuad(na, i0, j0) && innerQuad(nb, i1, j1)) ||  // the inner kernel's verdict stands
-          !putTaps(tables[size_t(a)], na, f, i0, j0, A, k) ||
-          !putTaps(tables[size_t(b)], nb, f, i1, j1, B, k))
-        continue;
-      for (int r = 0; r < 3; ++r) D[r][k] = c.D[r][i];
-      for (int r = 0; r < kMipRows; ++r) L[r][k] = c.L[r][i];
-      for (int r = 0; r < 4; ++r) G[r][k] = c.G[r][i];
-      sample[k++] = i;
+      // Each level's quad's missing tap (-1: none), from its table, or for an inner quad of a
+      // face too large for one, none (its texel ids, putTaps); -2 where neither holds it: left to
+      // the full judgement.
+      auto missing = [&](int level, int size, int qi, int qj) {
+        const std::optional<QuadTable>& table = tables[size_t(level)];
+        if (!table) return innerQuad(size, qi, qj) ? -1 : -2;
+        return table->holds(qi, qj) ? table->at(Face(f), qi, qj).missing : -2;
+      };
+      const int missA = missing(a, na, i0, j0), missB = missing(b, nb, i1, j1);
+      if (missA < -1 || missB < -1) continue;
+      const bool corners = (missA >= 0) | (missB >= 0);
+      QuadBlock& block = blocks[corners][b > a];
+      block.take(c, i, first + size_t(i), tables[size_t(a)], tables[size_t(b)], f, i0, j0, i1, j1,
+                 na, nb);
+      if (block.k == kBlock) flush(block, corners, b > a);
     }
-    return k;
   }
 };
 
 // The mip kernels' blocks: the columns of each block of samples filled, then kernel(columns,
-// its first sample, its count).
-template <typename Kernel>
+// its first sample, its count), its classes written to cls, then then(columns, first, count).
+template <typename Kernel, typename Then = decltype([](const MipColumns&, size_t, int) {})>
 void forEachMipBlock(const glm::vec4* in, const glm::vec4* got, size_t n, const MipSampler& s,
                      LevelChoice how, const LodPrecision& strict, const LodPrecision& spec,
-                     uint8_t* cls, Kernel kernel) {
+                     uint8_t* cls, Kernel kernel, Then then = {}) {
   const auto c = std::make_unique_for_overwrite<MipColumns>();
   double classes[kBlock];
   for (size_t first = 0; first < n; first += kBlock) {
@@ -398,6 +459,7 @@ void forEachMipBlock(const glm::vec4* in, const glm::vec4* got, size_t n, const 
     c->fill(in + 3 * first, got + first, m, s.levelSize(s.base), s.bias, how, strict, spec);
     kernel(*c, first, m, classes);
     for (int k = 0; k < m; ++k) cls[first + k] = uint8_t(classes[k]);
+    then(*c, first, m);
   }
 }
 
@@ -421,22 +483,36 @@ void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, co
   std::vector<std::optional<QuadTable>> tables(size_t(std::max(s.top, 0)) + 1);
   for (int l = std::max(s.base, 0); l <= s.top; ++l)
     tables[size_t(l)] = quadTable(s.levelSize(l), seamless, texelIdValue);
-  const auto q = std::make_unique_for_overwrite<QuadBlock>();
-  forEachMipBlock(in, got, n, s, how, strict, spec, cls,
-                  [&](const MipColumns& c, size_t first, int m, double* classes) {
-                    mipFilteredBlock(c.D, c.L, c.G, m, s, strict, spec, lStrict, lSpec, classes,
-                                     units + first, texels + first, q->Q);
-                    const int k = q->gather(c, m, classes, tables, s);
-                    if (k == 0) return;
-                    mipQuadsBlock(q->D, q->L, q->G, q->A, q->B, k, s, strict, spec, lStrict, lSpec,
-                                  q->classes, q->units, q->texels);
-                    for (int i = 0; i < k; ++i) {
-                      if (q->classes[i] == 0.0) continue;
-                      const size_t t = size_t(q->sample[i]);
-                      classes[t] = q->classes[i];
-                      units[first + t] = q->units[i], texels[first + t] = q->texels[i];
-                    }
-                  });
+  const auto q = std::make_unique<QuadBlocks>();
+  // The quads kernel for each block (the strict tier's missing tap its average, the spec
+  // tier's a range: the tiers' usual choice; else both generic), its settled samples written.
+  using Kernel = decltype(&mipQuadsBlock<true, true, true>);
+  const bool usual = lStrict.cornerAverage && !lSpec.cornerAverage;
+  const Kernel kernels[2][2] = {
+      {mipQuadsBlock<false, false, false>, mipQuadsBlock<false, false, true>},
+      {usual ? mipQuadsBlock<false, true, false> : mipQuadsBlock<true, true, false>,
+       usual ? mipQuadsBlock<false, true, true> : mipQuadsBlock<true, true, true>}};
+  auto flush = [&](QuadBlock& b, bool corner, bool blends) {
+    b.pad();
+    kernels[corner][blends](b.D, b.L, b.G, b.A, b.B, padded(b.k), s, strict, spec, lStrict, lSpec,
+                            b.classes, b.units, b.texels);
+    for (int i = 0; i < b.k; ++i) {
+      if (b.classes[i] == 0.0) continue;
+      const size_t t = b.sample[i];
+      cls[t] = uint8_t(b.classes[i]), units[t] = b.units[i], texels[t] = b.texels[i];
+    }
+    b.k = 0;
+  };
+  forEachMipBlock(
+      in, got, n, s, how, strict, spec, cls,
+      [&](const MipColumns& c, size_t first, int m, double* classes) {
+        mipFilteredBlock(c.D, c.L, c.G, m, s, strict, spec, lStrict, lSpec, classes, units + first,
+                         texels + first, q->Q);
+      },
+      [&](const MipColumns& c, size_t first, int m) { q->gather(c, m, first, tables, s, flush); });
+  for (int corner = 0; corner < 2; ++corner)
+    for (int blends = 0; blends < 2; ++blends)
+      if (q->blocks[corner][blends].k > 0) flush(q->blocks[corner][blends], corner, blends);
 }
 
 }  // namespace envmap

@@ -71,6 +71,20 @@ struct QuadTapsOf {
 };
 using QuadTaps = QuadTapsOf<3>;  // the trilinear kernels' channels face, i, j
 
+// Columns k .. padded(k) of the rows (each kBlock long) copies of column k - 1: a kernel given
+// a multiple of kLanes runs no scalar remainder (which took about a third of the quads kernels'
+// time). Nothing where k is 0.
+template <int R>
+void padColumns(double (*rows)[kBlock], int k) {
+  for (int p = k; k > 0 && p < padded(k); ++p)
+    for (int r = 0; r < R; ++r) rows[r][p] = rows[r][k - 1];
+}
+template <int C>
+void padColumns(QuadTapsOf<C>& q, int k) {
+  for (auto& tap : q.t) padColumns<C>(tap, k);
+  padColumns<4>(q.missing, k);
+}
+
 inline double lerpOf(double a, double b, double t) {  // linear.cpp's lerp, a channel
   return a + (b - a) * t;
 }
@@ -113,41 +127,50 @@ inline __attribute__((always_inline)) void foldBlends(double x0, double x1, doub
 
 // One channel of any one quad (an outer one too, seamless or not) from its taps t0 .. t3 (m:
 // the missing tap's flags): each tier's fold, the missing tap at both ends of the other three's
-// range where the tier takes a range for it (range 1), widened by its slack.
+// range where the tier takes a range for it (range 1), widened by its slack. Where no sample
+// has a missing tap, or a tier takes none (cornerT, cornerP false), both ends are the taps
+// themselves, and one fold gives the same [lo, hi].
 struct Taps {
   double t[4], m[4];
 };
+template <bool cornerT = true, bool cornerP = true>
 inline __attribute__((always_inline)) Channel quadChannel(const Taps& x, double alpha, double beta,
                                                           const TierWeights& wt,
                                                           const TierWeights& wp, double rangeT,
                                                           double rangeP, double veT, double veP) {
   double mLo = INFINITY, mHi = -INFINITY;  // the other three's range
+  if constexpr (cornerT || cornerP) {
 #pragma GCC unroll 4
-  for (int k = 0; k < 4; ++k) {
-    mLo = minOf(mLo, x.m[k] > 0.0 ? INFINITY : x.t[k]);
-    mHi = maxOf(mHi, x.m[k] > 0.0 ? -INFINITY : x.t[k]);
+    for (int k = 0; k < 4; ++k) {
+      mLo = minOf(mLo, x.m[k] > 0.0 ? INFINITY : x.t[k]);
+      mHi = maxOf(mHi, x.m[k] > 0.0 ? -INFINITY : x.t[k]);
+    }
   }
-  auto fold = [&](const TierWeights& w, double range, double ve, double& lo, double& hi)
-      __attribute__((always_inline)) {
+  auto fold = [&]<bool corner>(const TierWeights& w, double range, double ve, double& lo,
+                               double& hi) __attribute__((always_inline)) {
     lo = INFINITY, hi = -INFINITY;
-    auto end = [&](int k, double e) __attribute__((always_inline)) {
-      return x.m[k] * range > 0.0 ? e : x.t[k];
-    };
-    foldBlends(end(0, mLo), end(1, mLo), end(2, mLo), end(3, mLo), w, lo, hi);
-    foldBlends(end(0, mHi), end(1, mHi), end(2, mHi), end(3, mHi), w, lo, hi);
+    if constexpr (corner) {
+      auto end = [&](int k, double e) __attribute__((always_inline)) {
+        return x.m[k] * range > 0.0 ? e : x.t[k];
+      };
+      foldBlends(end(0, mLo), end(1, mLo), end(2, mLo), end(3, mLo), w, lo, hi);
+      foldBlends(end(0, mHi), end(1, mHi), end(2, mHi), end(3, mHi), w, lo, hi);
+    } else {
+      foldBlends(x.t[0], x.t[1], x.t[2], x.t[3], w, lo, hi);
+    }
     lo -= w.slack + ve, hi += w.slack + ve;
   };
   Channel c;
   c.ex = lerpOf(lerpOf(x.t[0], x.t[1], alpha), lerpOf(x.t[2], x.t[3], alpha), beta);
-  fold(wt, rangeT, veT, c.tLo, c.tHi);
-  fold(wp, rangeP, veP, c.pLo, c.pHi);
+  fold.template operator()<cornerT>(wt, rangeT, veT, c.tLo, c.tHi);
+  fold.template operator()<cornerP>(wp, rangeP, veP, c.pLo, c.pHi);
   return c;
 }
 
 // Sample s's quad from the taps' columns q, a channel each (t), and each tier's weights on
 // a face of n1 texels (tierWeights), their slack from foldQuad's largest |texel| of the tier:
 // from `largest` up (1 where the w channel, 1 in every texel of the texel-id cube, is not read).
-template <int C>
+template <int C, bool cornerT = true, bool cornerP = true>
 inline __attribute__((always_inline)) void readQuad(const QuadTapsOf<C>& q, int s, double n1,
                                                     const LevelCoords& c,
                                                     const LinearPrecision& strict,
@@ -159,11 +182,12 @@ inline __attribute__((always_inline)) void readQuad(const QuadTapsOf<C>& q, int 
   for (int tap = 0; tap < 4; ++tap)
 #pragma GCC unroll 4
     for (int ch = 0; ch < C; ++ch) {
-      t[ch].t[tap] = q.t[tap][ch][s], t[ch].m[tap] = q.missing[tap][s];
+      t[ch].t[tap] = q.t[tap][ch][s];
+      t[ch].m[tap] = cornerT || cornerP ? q.missing[tap][s] : 0.0;
       // A range's ends are texels of the quad; an average is a value of its own.
       const double v = std::fabs(t[ch].t[tap]);
-      largestT = maxOf(largestT, t[ch].m[tap] * rangeT > 0.0 ? 0.0 : v);
-      largestP = maxOf(largestP, t[ch].m[tap] * rangeP > 0.0 ? 0.0 : v);
+      largestT = maxOf(largestT, cornerT && t[ch].m[tap] * rangeT > 0.0 ? 0.0 : v);
+      largestP = maxOf(largestP, cornerP && t[ch].m[tap] * rangeP > 0.0 ? 0.0 : v);
     }
   wt = tierWeights(strict, n1, c, largestT);
   wp = tierWeights(spec, n1, c, largestP);
