@@ -118,9 +118,18 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
   CaseResult r;
   r.setup = setup;
   r.samples = end - begin;
-  // The worst samples, kept as a heap whose front is the least bad of them.
-  auto couldEnterWorst = [&](size_t index, const SampleVerdict& v) {
-    return r.worst.size() < opt.worstCount || worseThan({index, v, {}}, r.worst.front());
+  // The worst samples, kept as a heap whose front is the least bad of them. A later sample
+  // (a higher index) enters only if worse than the front by rank and units (worseThan), so
+  // the front's are kept at hand (entry) while the list is full.
+  std::pair<int, double> entry{-1, 0.0};
+  auto couldEnterWorst = [&](const SampleVerdict& v) {
+    return r.worst.size() < opt.worstCount || std::make_pair(rank(v.verdict), v.boundUnits) > entry;
+  };
+  // Where a kind lists alternatives, most of its samples may be (every LINEAR comparison that
+  // is not exact): room for the rest of the slice at the first, so that the list never moves.
+  auto addAlternative = [&](size_t s) {
+    if (r.alternatives.empty()) r.alternatives.reserve(end - s);
+    r.alternatives.push_back(firstIndex + s);
   };
   auto quick = std::make_unique<QuickBlock>();
   std::fill(std::begin(quick->verdict), std::end(quick->verdict), kUnsettled);
@@ -139,14 +148,14 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       undefined += q == uint8_t(Verdict::Undefined);
       if (q == uint8_t(Verdict::Exact) || q == uint8_t(Verdict::Undefined)) continue;
       const SampleVerdict v{Verdict(q), quick->units[k], quick->ulps[k], quick->texels[k]};
-      if (v.boundUnits <= r.maxBoundUnits && !couldEnterWorst(firstIndex + s, v)) {
+      if (v.boundUnits <= r.maxBoundUnits && !couldEnterWorst(v)) {
         ++r.counts[q];
         r.maxUlps = std::max(r.maxUlps, v.ulps);
         r.maxTexels = std::max(r.maxTexels, v.texels);  // Allowed: a verdict that passed
         ++r.ulpHistogram[ulpBin(v.ulps)];
         ++r.unitHistogram[unitBin(v.boundUnits)];  // an upper bound
         if (quick->alternative[k]) {  // as the full judgement below records an Allowed one
-          r.alternatives.push_back(firstIndex + s);
+          addAlternative(s);
           if (samplesCube(setup.kind)) r.heat.addCell(0, quick->heat[k]);
         } else if (v.verdict == Verdict::QualityWarning) {  // and a quality warning
           if (samplesCube(setup.kind))
@@ -165,7 +174,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       ++r.unitHistogram[unitBin(v.boundUnits)];
     }
     if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) continue;
-    if (v.alternative && v.verdict != Verdict::Fail) r.alternatives.push_back(firstIndex + s);
+    if (v.alternative && v.verdict != Verdict::Fail) addAlternative(s);
     if (v.verdict != Verdict::Allowed || (samplesCube(setup.kind) && v.alternative)) {
       const int cls = v.verdict == Verdict::Allowed          ? 0
                       : v.verdict == Verdict::QualityWarning ? 1
@@ -179,13 +188,15 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
       ++r.failures[int(v.failure)];
       r.failureWorst[int(v.failure)] = std::max(r.failureWorst[int(v.failure)], v.measure);
     }
-    if (opt.worstCount == 0 || !couldEnterWorst(firstIndex + s, v)) continue;
+    if (opt.worstCount == 0 || !couldEnterWorst(v)) continue;
     r.worst.push_back({firstIndex + s, v, {}});
     std::push_heap(r.worst.begin(), r.worst.end(), lessBad);
     if (r.worst.size() > opt.worstCount) {
       std::pop_heap(r.worst.begin(), r.worst.end(), lessBad);
       r.worst.pop_back();
     }
+    const SampleVerdict& front = r.worst.front().verdict;
+    entry = {rank(front.verdict), front.boundUnits};
   }
   r.counts[int(Verdict::Exact)] += exact, r.counts[int(Verdict::Undefined)] += undefined;
   r.ulpHistogram[0] += exact, r.unitHistogram[0] += exact;
