@@ -136,6 +136,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
   // Exact and undefined samples the quick look settled: certain, and unable to move the maxima
   // or the worst list, so only counted (added to r at the end).
   uint64_t exact = 0, undefined = 0;
+  const bool cube = samplesCube(setup.kind);
   for (size_t s = begin; s < end; ++s) {
     const glm::vec4* i = &inputs[s * in];
     const glm::vec4* o = &outputs[s * out];
@@ -156,9 +157,9 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
         ++r.unitHistogram[unitBin(v.boundUnits)];  // an upper bound
         if (quick->alternative[k]) {  // as the full judgement below records an Allowed one
           addAlternative(s);
-          if (samplesCube(setup.kind)) r.heat.addCell(0, quick->heat[k]);
+          if (cube) r.heat.addCell(0, quick->heat[k]);
         } else if (v.verdict == Verdict::QualityWarning) {  // and a quality warning
-          if (samplesCube(setup.kind))
+          if (cube)
             r.heat.addCell(1, quick->heat[k]);
           else
             r.heat.add(1, xyz(heatSource(setup, i, o).at[0]));
@@ -175,7 +176,7 @@ CaseResult judgeSlice(const ProbeSetup& setup, std::span<const glm::vec4> inputs
     }
     if (v.verdict == Verdict::Exact || v.verdict == Verdict::Undefined) continue;
     if (v.alternative && v.verdict != Verdict::Fail) addAlternative(s);
-    if (v.verdict != Verdict::Allowed || (samplesCube(setup.kind) && v.alternative)) {
+    if (v.verdict != Verdict::Allowed || (cube && v.alternative)) {
       const int cls = v.verdict == Verdict::Allowed          ? 0
                       : v.verdict == Verdict::QualityWarning ? 1
                                                              : 2;
