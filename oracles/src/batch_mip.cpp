@@ -255,21 +255,27 @@ void mipFilteredBlock(const double (*__restrict D)[kBlock], const double (*__res
   filteredBlock<false>(D, L, G, nullptr, nullptr, n, ms, strict, spec, lStrict, lSpec, classes,
                        units, texels, Q);
 }
-// The quads kernel, for samples where a level's quad has a missing (seamless corner) tap
+// The quads kernels, for samples where a level's quad has a missing (seamless corner) tap
 // (cornerT: the strict tier takes a range for it, cornerP: the spec tier), or neither has;
-// blends false where no sample blends two levels (B unread).
-template <bool cornerT, bool cornerP, bool blends>
-ENVMAP_KERNEL void mipQuadsBlock(const double (*__restrict D)[kBlock],
-                                 const double (*__restrict L)[kBlock],
-                                 const double (*__restrict G)[kBlock], const QuadTaps& A,
-                                 const QuadTaps& B, int n, const MipSampler& ms,
-                                 const LodPrecision& strict, const LodPrecision& spec,
-                                 const LinearPrecision& lStrict, const LinearPrecision& lSpec,
-                                 double* __restrict classes, double* __restrict units,
-                                 double* __restrict texels) {
-  filteredBlock<true, cornerT, cornerP, blends>(D, L, G, &A, &B, n, ms, strict, spec, lStrict,
-                                                lSpec, classes, units, texels, nullptr);
-}
+// blends false where no sample blends two levels (B unread). A function each, for
+// target_clones takes no templates.
+#define ENVMAP_QUADS_KERNEL(name, cornerT, cornerP, blends)                                      \
+  ENVMAP_KERNEL void name(                                                                       \
+      const double(*__restrict D)[kBlock], const double(*__restrict L)[kBlock],                  \
+      const double(*__restrict G)[kBlock], const QuadTaps& A, const QuadTaps& B, int n,          \
+      const MipSampler& ms, const LodPrecision& strict, const LodPrecision& spec,                \
+      const LinearPrecision& lStrict, const LinearPrecision& lSpec, double* __restrict classes,  \
+      double* __restrict units, double* __restrict texels) {                                     \
+    filteredBlock<true, cornerT, cornerP, blends>(D, L, G, &A, &B, n, ms, strict, spec, lStrict, \
+                                                  lSpec, classes, units, texels, nullptr);       \
+  }
+ENVMAP_QUADS_KERNEL(quadsPlain, false, false, false)
+ENVMAP_QUADS_KERNEL(quadsPlainBlending, false, false, true)
+ENVMAP_QUADS_KERNEL(quadsCorner, false, true, false)
+ENVMAP_QUADS_KERNEL(quadsCornerBlending, false, true, true)
+ENVMAP_QUADS_KERNEL(quadsCornerRanges, true, true, false)
+ENVMAP_QUADS_KERNEL(quadsCornerRangesBlending, true, true, true)
+#undef ENVMAP_QUADS_KERNEL
 
 // textureGrad's scale factors of a block (D: P, dPdx, dPdy in columns 0 .. 8), before the
 // logarithm: per sample the exact rho_max and each tier's bounds (rows as LambdaRow), as
@@ -486,12 +492,11 @@ void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, co
   const auto q = std::make_unique<QuadBlocks>();
   // The quads kernel for each block (the strict tier's missing tap its average, the spec
   // tier's a range: the tiers' usual choice; else both generic), its settled samples written.
-  using Kernel = decltype(&mipQuadsBlock<true, true, true>);
+  using Kernel = decltype(&quadsPlain);
   const bool usual = lStrict.cornerAverage && !lSpec.cornerAverage;
-  const Kernel kernels[2][2] = {
-      {mipQuadsBlock<false, false, false>, mipQuadsBlock<false, false, true>},
-      {usual ? mipQuadsBlock<false, true, false> : mipQuadsBlock<true, true, false>,
-       usual ? mipQuadsBlock<false, true, true> : mipQuadsBlock<true, true, true>}};
+  const Kernel kernels[2][2] = {{quadsPlain, quadsPlainBlending},
+                                {usual ? quadsCorner : quadsCornerRanges,
+                                 usual ? quadsCornerBlending : quadsCornerRangesBlending}};
   auto flush = [&](QuadBlock& b, bool corner, bool blends) {
     b.pad();
     kernels[corner][blends](b.D, b.L, b.G, b.A, b.B, padded(b.k), s, strict, spec, lStrict, lSpec,
