@@ -386,12 +386,12 @@ struct QuadBlock {
   double classes[kBlock], units[kBlock], texels[kBlock];
   size_t sample[kBlock];  // the column's sample in classifyMipFiltered's
   int k = 0;              // columns taken
-  // Sample i of c (index: in classifyMipFiltered's), each level's quad from its table (putTaps).
-  void take(const MipColumns& c, int i, size_t index, const std::optional<QuadTable>& ta,
-            const std::optional<QuadTable>& tb, int f, int i0, int j0, int i1, int j1, int na,
-            int nb) {
-    putTaps(ta, na, f, i0, j0, A, k);
-    if (blends) putTaps(tb, nb, f, i1, j1, B, k);
+  // Sample i of c (index: in classifyMipFiltered's), each level's quad (putQuad: ta, tb its
+  // table's texels, or null for its texel ids).
+  void take(const MipColumns& c, int i, size_t index, const QuadTexels* ta, const QuadTexels* tb,
+            int f, int i0, int j0, int i1, int j1, int na, int nb) {
+    putQuad(ta, na, f, i0, j0, A, k);
+    if (blends) putQuad(tb, nb, f, i1, j1, B, k);
     for (int r = 0; r < 3; ++r) D[r][k] = c.D[r][i];
     for (int r = 0; r < kMipRows; ++r) L[r][k] = c.L[r][i];
     for (int r = 0; r < 4; ++r) G[r][k] = c.G[r][i];
@@ -417,9 +417,14 @@ struct QuadBlocks {
   // the list of those (without branches: which they are is not predictable), then each with
   // its taps. A block is judged (flush(block, corner, blends)) as it fills, so that the kernel
   // takes whole blocks; the caller flushes the rest at the end.
+  // A level's quads as gather reads them: its table's (null where its faces are too large for
+  // one) and its size.
+  struct LevelQuads {
+    const QuadTexels* quads;
+    int size;
+  };
   template <typename Flush>
-  void gather(const MipColumns& c, int m, size_t first,
-              const std::vector<std::optional<QuadTable>>& tables, const MipSampler& s,
+  void gather(const MipColumns& c, int m, size_t first, const LevelQuads* levels,
               const Flush& flush) {
     int list[kBlock], n = 0;
     for (int i = 0; i < m; ++i) {
@@ -432,21 +437,22 @@ struct QuadBlocks {
       const int b = Q[kQuadBlend][i] > 0.0 ? a + 1 : a;
       const int i0 = int(Q[kQuadI0][i]), j0 = int(Q[kQuadJ0][i]);
       const int i1 = b > a ? int(Q[kQuadI1][i]) : i0, j1 = b > a ? int(Q[kQuadJ1][i]) : j0;
-      const int na = s.levelSize(a), nb = s.levelSize(b);
-      // Each level's quad's missing tap (-1: none), from its table, or for an inner quad of a
-      // face too large for one, none (its texel ids, putTaps); -2 where neither holds it: left to
-      // the full judgement.
-      auto missing = [&](int level, int size, int qi, int qj) {
-        const std::optional<QuadTable>& table = tables[size_t(level)];
-        if (!table) return innerQuad(size, qi, qj) ? -1 : -2;
-        return table->holds(qi, qj) ? table->at(Face(f), qi, qj).missing : -2;
+      // Each level's quad from its table, or for an inner quad of a face too large for one, its
+      // texel ids (null); neither: left to the full judgement.
+      auto quad = [&](const LevelQuads& l, int qi, int qj, const QuadTexels*& t) {
+        t = nullptr;
+        if (!l.quads) return innerQuad(l.size, qi, qj);
+        if (!QuadTable::holds(l.size, qi, qj)) return false;
+        return t = l.quads + QuadTable::index(l.size, Face(f), qi, qj), true;
       };
-      const int missA = missing(a, na, i0, j0), missB = missing(b, nb, i1, j1);
-      if (missA < -1 || missB < -1) continue;
+      const QuadTexels *ta, *tb;
+      if (!quad(levels[a], i0, j0, ta) || !quad(levels[b], i1, j1, tb)) continue;
+      // (Selects, not branches: which quads have a missing tap is not predictable.)
+      const int missA = ta ? ta->missing : -1, missB = tb ? tb->missing : -1;
       const bool corners = (missA >= 0) | (missB >= 0);
       QuadBlock& block = blocks[corners][b > a];
-      block.take(c, i, first + size_t(i), tables[size_t(a)], tables[size_t(b)], f, i0, j0, i1, j1,
-                 na, nb);
+      block.take(c, i, first + size_t(i), ta, tb, f, i0, j0, i1, j1, levels[a].size,
+                 levels[b].size);
       if (block.k == kBlock) flush(block, corners, b > a);
     }
   }
@@ -487,8 +493,11 @@ void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, co
                          const LinearPrecision& lSpec, uint8_t* cls, double* units,
                          double* texels) {
   std::vector<std::optional<QuadTable>> tables(size_t(std::max(s.top, 0)) + 1);
-  for (int l = std::max(s.base, 0); l <= s.top; ++l)
+  std::vector<QuadBlocks::LevelQuads> levels(tables.size());
+  for (int l = std::max(s.base, 0); l <= s.top; ++l) {
     tables[size_t(l)] = quadTable(s.levelSize(l), seamless, texelIdValue);
+    levels[size_t(l)] = {tables[size_t(l)] ? tables[size_t(l)]->quads() : nullptr, s.levelSize(l)};
+  }
   const auto q = std::make_unique<QuadBlocks>();
   // The quads kernel for each block (the strict tier's missing tap its average, the spec
   // tier's a range: the tiers' usual choice; else both generic), its settled samples written.
@@ -514,7 +523,9 @@ void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, co
         mipFilteredBlock(c.D, c.L, c.G, m, s, strict, spec, lStrict, lSpec, classes, units + first,
                          texels + first, q->Q);
       },
-      [&](const MipColumns& c, size_t first, int m) { q->gather(c, m, first, tables, s, flush); });
+      [&](const MipColumns& c, size_t first, int m) {
+        q->gather(c, m, first, levels.data(), flush);
+      });
   for (int corner = 0; corner < 2; ++corner)
     for (int blends = 0; blends < 2; ++blends)
       if (q->blocks[corner][blends].k > 0) flush(q->blocks[corner][blends], corner, blends);

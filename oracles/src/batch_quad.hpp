@@ -193,26 +193,25 @@ inline __attribute__((always_inline)) void readQuad(const QuadTapsOf<C>& q, int 
   wp = tierWeights(spec, n1, c, largestP);
 }
 
-// Level `size`'s quad (i0, j0) of face f into column k of q: from the level's table, or for an
-// inner quad of a face too large for one, its texel ids; false where neither holds it.
+// Quad (i0, j0) of face f of a level of `size` texels into column k of q: its texels t from the
+// level's table, or where t is null (an inner quad of a face too large for one) its texel ids.
+template <int C>
+void putQuad(const QuadTexels* t, int size, int f, int i0, int j0, QuadTapsOf<C>& q, int k) {
+  for (int tap = 0; tap < 4; ++tap) {
+    const glm::dvec4 id =
+        t ? t->t[size_t(tap)] : texelIdValue({Face(f), i0 + (tap & 1), j0 + (tap >> 1)}, size);
+    for (int ch = 0; ch < C; ++ch) q.t[tap][ch][k] = id[ch];
+    q.missing[tap][k] = flag(t && tap == t->missing);
+  }
+}
+
+// The same from the level's table, or for an inner quad of a face too large for one, its texel
+// ids; false where neither holds it.
 template <int C>
 bool putTaps(const std::optional<QuadTable>& table, int size, int f, int i0, int j0,
              QuadTapsOf<C>& q, int k) {
-  if (table) {
-    if (!table->holds(i0, j0)) return false;
-    const QuadTexels& t = table->at(Face(f), i0, j0);
-    for (int tap = 0; tap < 4; ++tap) {
-      for (int ch = 0; ch < C; ++ch) q.t[tap][ch][k] = t.t[size_t(tap)][ch];
-      q.missing[tap][k] = flag(tap == t.missing);
-    }
-    return true;
-  }
-  if (!innerQuad(size, i0, j0)) return false;
-  for (int tap = 0; tap < 4; ++tap) {
-    const glm::dvec4 id = texelIdValue({Face(f), i0 + (tap & 1), j0 + (tap >> 1)}, size);
-    for (int ch = 0; ch < C; ++ch) q.t[tap][ch][k] = id[ch];
-    q.missing[tap][k] = 0.0;
-  }
+  if (table ? !table->holds(i0, j0) : !innerQuad(size, i0, j0)) return false;
+  putQuad(table ? &table->at(Face(f), i0, j0) : nullptr, size, f, i0, j0, q, k);
   return true;
 }
 

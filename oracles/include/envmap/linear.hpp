@@ -66,6 +66,7 @@ class QuadTable {
       : size_(size), quads_(std::move(quads)) {}
   bool holds(int i0, int j0) const { return holds(size_, i0, j0); }
   const QuadTexels& at(Face f, int i0, int j0) const { return (*quads_)[index(size_, f, i0, j0)]; }
+  const QuadTexels* quads() const { return quads_->data(); }  // in index() order
 
  private:
   int size_;
