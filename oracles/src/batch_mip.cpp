@@ -380,6 +380,7 @@ struct MipColumns {
 // compacted with both levels' taps (B: A's again where the sample does not blend): the quads
 // kernel's columns, and what it makes of them.
 struct QuadBlock {
+  bool corner;  // a level's quad of each sample has a missing tap
   bool blends;  // its samples blend two levels (else B is not read)
   double D[3][kBlock], L[kMipRows][kBlock], G[4][kBlock];
   QuadTaps A, B;
@@ -411,18 +412,18 @@ struct QuadBlocks {
   QuadBlock blocks[2][2];
   QuadBlocks() {
     for (int c = 0; c < 2; ++c)
-      for (int b = 0; b < 2; ++b) blocks[c][b].blends = b, blocks[c][b].k = 0;
+      for (int b = 0; b < 2; ++b) blocks[c][b].corner = c, blocks[c][b].blends = b;
   }
-  // Sorts the block's samples that the inner kernel left to the quads' into the blocks: first
-  // the list of those (without branches: which they are is not predictable), then each with
-  // its taps. A block is judged (flush(block, corner, blends)) as it fills, so that the kernel
-  // takes whole blocks; the caller flushes the rest at the end.
   // A level's quads as gather reads them: its table's (null where its faces are too large for
   // one) and its size.
   struct LevelQuads {
     const QuadTexels* quads;
     int size;
   };
+  // Sorts the block's samples that the inner kernel left to the quads' into the blocks: first
+  // the list of those (without branches: which they are is not predictable), then each with
+  // its taps. A block is judged (flush(block)) as it fills, so that the kernel takes whole
+  // blocks; the caller flushes the rest at the end.
   template <typename Flush>
   void gather(const MipColumns& c, int m, size_t first, const LevelQuads* levels,
               const Flush& flush) {
@@ -453,7 +454,7 @@ struct QuadBlocks {
       QuadBlock& block = blocks[corners][b > a];
       block.take(c, i, first + size_t(i), ta, tb, f, i0, j0, i1, j1, levels[a].size,
                  levels[b].size);
-      if (block.k == kBlock) flush(block, corners, b > a);
+      if (block.k == kBlock) flush(block);
     }
   }
 };
@@ -492,7 +493,7 @@ void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, co
                          const LodPrecision& spec, const LinearPrecision& lStrict,
                          const LinearPrecision& lSpec, uint8_t* cls, double* units,
                          double* texels) {
-  std::vector<std::optional<QuadTable>> tables(size_t(std::max(s.top, 0)) + 1);
+  std::vector<std::optional<QuadTable>> tables(size_t(std::max(s.top, 0)) + 1);  // levels' quads
   std::vector<QuadBlocks::LevelQuads> levels(tables.size());
   for (int l = std::max(s.base, 0); l <= s.top; ++l) {
     tables[size_t(l)] = quadTable(s.levelSize(l), seamless, texelIdValue);
@@ -506,10 +507,10 @@ void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, co
   const Kernel kernels[2][2] = {{quadsPlain, quadsPlainBlending},
                                 {usual ? quadsCorner : quadsCornerRanges,
                                  usual ? quadsCornerBlending : quadsCornerRangesBlending}};
-  auto flush = [&](QuadBlock& b, bool corner, bool blends) {
+  auto flush = [&](QuadBlock& b) {
     b.pad();
-    kernels[corner][blends](b.D, b.L, b.G, b.A, b.B, padded(b.k), s, strict, spec, lStrict, lSpec,
-                            b.classes, b.units, b.texels);
+    kernels[b.corner][b.blends](b.D, b.L, b.G, b.A, b.B, padded(b.k), s, strict, spec, lStrict,
+                                lSpec, b.classes, b.units, b.texels);
     for (int i = 0; i < b.k; ++i) {
       if (b.classes[i] == 0.0) continue;
       const size_t t = b.sample[i];
@@ -526,9 +527,9 @@ void classifyMipFiltered(const glm::vec4* in, const glm::vec4* got, size_t n, co
       [&](const MipColumns& c, size_t first, int m) {
         q->gather(c, m, first, levels.data(), flush);
       });
-  for (int corner = 0; corner < 2; ++corner)
-    for (int blends = 0; blends < 2; ++blends)
-      if (q->blocks[corner][blends].k > 0) flush(q->blocks[corner][blends], corner, blends);
+  for (auto& row : q->blocks)
+    for (QuadBlock& b : row)
+      if (b.k > 0) flush(b);
 }
 
 }  // namespace envmap

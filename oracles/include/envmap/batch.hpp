@@ -1,6 +1,6 @@
 // Batch kernels: the first, cheap look at many samples at once. Plain loops without branches
-// or calls, which the compiler vectorizes; each is built for AVX2 and for baseline x86-64 and
-// the better one is picked at run time. They compute exactly what the scalar functions compute
+// or calls, which the compiler vectorizes; each is built for AVX-512 (x86-64-v4), AVX2 and
+// baseline x86-64, and the best one is picked at run time. They compute exactly what the scalar functions compute
 // (same double operations in the same order) and only ever say "certain" where those would:
 // every other sample is left for the full judgement.
 #pragma once
